@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian 12 packages that svg360's build, tests and demo need.
+# Idempotent: when every package is already installed it only runs dpkg-query (well under a second).
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config
+  librsvg2-dev libcairo2-dev librsvg2-bin
+  libpugixml-dev
+  libopencv-dev
+  libeigen3-dev
+  libpotrace-dev
+  liblcms2-dev
+  nlohmann-json3-dev
+  libcli11-dev
+  libspdlog-dev libfmt-dev
+  libtbb-dev
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+# apt lists may be absent on a fresh machine; update before installing.
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,7 @@
+# Stage libraries, stacked in dependency order (each may use only those above it):
+# util → color → svg → camera → lift → render → vectorize → refine → pipeline → exe
+add_subdirectory(util)
+add_subdirectory(color)
+add_subdirectory(svg)
+add_subdirectory(pipeline)
+add_subdirectory(exe)

@@ -1,0 +1,10 @@
+add_executable(svg360 main.cc commands.cc)
+target_link_libraries(svg360 PRIVATE svg360_pipeline CLI11::CLI11)
+set_target_properties(svg360 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+if(SVG360_BUILD_TESTS)
+  # The command line as a user meets it: exit codes, messages, nothing written on bad input.
+  add_test(NAME cli_contract
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:svg360>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

@@ -1,0 +1,97 @@
+#include "svg360/exe/commands.h"
+
+#include <spdlog/spdlog.h>
+
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "svg360/pipeline/pipeline.h"
+#include "svg360/svg/drawing.h"
+
+namespace svg360::cli {
+
+namespace {
+
+// Registers the options of the input stage on `cmd`.
+void AddInputOptions(CLI::App& cmd, InputOptions& input, std::string& parts) {
+  cmd.add_option("--size", input.size, "raster side in pixels (longest canvas side)")->capture_default_str();
+  cmd.add_option("--parts", parts, "part granularity: elements | groups")->capture_default_str();
+  cmd.add_option("--max-file-bytes", input.load.max_file_bytes, "refuse larger input files")->capture_default_str();
+  cmd.add_option("--max-elements", input.load.max_elements, "refuse files with more elements")->capture_default_str();
+  cmd.add_option("--max-depth", input.load.max_depth, "refuse deeper element nesting")->capture_default_str();
+  cmd.add_option("--max-expanded", input.load.max_expanded_elements, "refuse files whose <use> expansion is larger")
+      ->capture_default_str();
+}
+
+}  // namespace
+
+Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
+  struct State {
+    std::string input, output, parts = "elements";
+    RunOptions options;
+  };
+  auto state = std::make_shared<State>();
+  cmd.add_option("input", state->input, "input SVG file")->required();
+  cmd.add_option("-o,--output", state->output, "output folder (written atomically)")->required();
+  cmd.add_flag("--force", state->options.force, "replace an existing output folder");
+  AddInputOptions(cmd, state->options.input, state->parts);
+  return [state, &global]() {
+    state->options.input.parts = ParsePartMode(state->parts);
+    state->options.threads = global.threads;
+    state->options.debug_dir = global.debug_dir;
+    const RunSummary summary = RunPipeline(state->input, state->output, state->options);
+    spdlog::info("wrote {} ({} parts) in {:.2f} s", state->output, summary.parts, summary.seconds);
+    return 0;
+  };
+}
+
+Action AddInspectCommand(CLI::App& cmd, const GlobalOptions& global) {
+  struct State {
+    std::string input, parts = "elements";
+    bool json = false;
+    InputOptions options;
+  };
+  auto state = std::make_shared<State>();
+  cmd.add_option("input", state->input, "input SVG file")->required();
+  cmd.add_flag("--json", state->json, "print JSON for machines");
+  AddInputOptions(cmd, state->options, state->parts);
+  return [state, &global]() {
+    state->options.parts = ParsePartMode(state->parts);
+    ThreadScope threads(global.threads);
+    const Drawing drawing = LoadDrawing(state->input, state->options);
+    if (!global.debug_dir.empty()) WriteInputDebug(drawing, global.debug_dir);
+    if (state->json) {
+      nlohmann::json j = {{"file", state->input},
+                          {"canvas",
+                           {{"view_box", {drawing.doc.view_x, drawing.doc.view_y, drawing.doc.view_width, drawing.doc.view_height}},
+                            {"size", drawing.size()},
+                            {"scale", drawing.canvas.scale}}},
+                          {"foreground_pixels", drawing.ForegroundPixels()},
+                          {"parts", PartsToJson(drawing)},
+                          {"palette", PaletteToJson(drawing)},
+                          {"warnings", drawing.doc.warnings}};
+      std::cout << j.dump(2) << "\n";
+      return 0;
+    }
+    std::cout << state->input << "\n  canvas: viewBox " << drawing.doc.view_x << " " << drawing.doc.view_y << " "
+              << drawing.doc.view_width << " " << drawing.doc.view_height << " -> " << drawing.size() << " x "
+              << drawing.size() << " px (" << drawing.canvas.scale << " px/unit)\n";
+    std::cout << "  parts: " << drawing.parts.size() << "   foreground pixels: " << drawing.ForegroundPixels() << "\n";
+    std::cout << "  label  id                    tag       fill        opacity  visible  coverage\n";
+    for (const Part& p : drawing.parts) {
+      std::cout << "  " << std::setw(5) << p.label << "  " << std::left << std::setw(20) << p.id.substr(0, 20) << "  "
+                << std::setw(8) << p.tag << "  " << std::setw(10) << ToHex(p.color)
+                << (p.fill.kind == Paint::Kind::kGradient ? "g" : " ") << std::right << std::setw(8)
+                << std::setprecision(3) << p.opacity << std::setw(9) << p.visible_area << std::setw(10)
+                << p.coverage_area << "\n";
+    }
+    std::cout << "  palette:";
+    for (const PaletteEntry& e : drawing.palette) std::cout << " " << ToHex(e.color) << "(" << int64_t(e.weight) << ")";
+    std::cout << "\n";
+    for (const auto& w : drawing.doc.warnings) std::cout << "  warning: " << w << "\n";
+    return 0;
+  };
+}
+
+}  // namespace svg360::cli

@@ -1,0 +1,22 @@
+// `svg360 <command>`: each command registers its options on a CLI11 subcommand and runs through a
+// thin Run* wrapper over the reusable library functions.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace svg360::cli {
+
+// Options every command shares.
+struct GlobalOptions {
+  int threads = 0;
+  bool verbose = false;
+  std::string debug_dir;
+};
+
+using Action = std::function<int()>;
+// Each Add* registers one subcommand and returns what to run when it is chosen.
+Action AddRunCommand(CLI::App& app, const GlobalOptions& global);
+Action AddInspectCommand(CLI::App& app, const GlobalOptions& global);
+
+}  // namespace svg360::cli

@@ -1,0 +1,4 @@
+svg360_library(svg
+  SOURCES document.cc style.cc renderer.cc drawing.cc
+  DEPS svg360_color pugixml::pugixml PkgConfig::RSVG
+  TESTS document_test.cc drawing_test.cc)

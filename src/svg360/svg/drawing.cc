@@ -1,0 +1,230 @@
+#include "svg360/svg/drawing.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <opencv2/imgproc.hpp>
+
+#include "svg360/util/error.h"
+#include "svg360/util/image.h"
+#include "svg360/util/progress.h"
+
+namespace svg360 {
+
+namespace {
+
+Layer CropLayer(const cv::Mat& full) {
+  cv::Mat alpha;
+  cv::extractChannel(full, alpha, 3);
+  Layer layer;
+  layer.roi = cv::boundingRect(alpha);
+  layer.rgba = layer.roi.area() > 0 ? full(layer.roi).clone() : cv::Mat(0, 0, CV_8UC4);
+  return layer;
+}
+
+// Alpha-weighted mean colour of a layer (what a gradient looks like on average).
+std::optional<Rgb> MeanColor(const Layer& layer) {
+  double sum[3] = {0, 0, 0}, weight = 0;
+  for (int y = 0; y < layer.rgba.rows; ++y) {
+    const cv::Vec4b* row = layer.rgba.ptr<cv::Vec4b>(y);
+    for (int x = 0; x < layer.rgba.cols; ++x) {
+      const double a = row[x][3];
+      for (int c = 0; c < 3; ++c) sum[c] += a * row[x][c];
+      weight += a;
+    }
+  }
+  if (weight <= 0) return std::nullopt;
+  return Rgb{static_cast<uint8_t>(std::lround(sum[0] / weight)), static_cast<uint8_t>(std::lround(sum[1] / weight)),
+             static_cast<uint8_t>(std::lround(sum[2] / weight))};
+}
+
+std::string PaintKindName(Paint::Kind kind) {
+  switch (kind) {
+    case Paint::Kind::kNone: return "none";
+    case Paint::Kind::kColor: return "color";
+    case Paint::Kind::kGradient: return "gradient";
+    case Paint::Kind::kUnresolved: return "unresolved";
+  }
+  return "?";
+}
+
+}  // namespace
+
+void InputOptions::Check() const {
+  CheckOption(size >= 16 && size <= 4096, "--size", "must be between 16 and 4096 pixels");
+  load.Check();
+}
+
+int64_t Drawing::ForegroundPixels() const {
+  cv::Mat alpha;
+  cv::extractChannel(raster, alpha, 3);
+  return cv::countNonZero(alpha);
+}
+
+cv::Mat ComputePartMap(const std::vector<Layer>& layers, const cv::Mat& raster) {
+  const int rows = raster.rows, cols = raster.cols;
+  CheckInvariant(layers.size() < 65535, "too many parts for a 16-bit part map");
+  cv::Mat best(rows, cols, CV_32F, cv::Scalar(0.f));
+  cv::Mat transmittance(rows, cols, CV_32F, cv::Scalar(1.f));
+  cv::Mat labels(rows, cols, CV_16U, cv::Scalar(0));
+  // Front to back: contribution_i = alpha_i * prod_{j>i}(1 - alpha_j). Strict '>' keeps the
+  // front-most part on ties.
+  for (int i = static_cast<int>(layers.size()) - 1; i >= 0; --i) {
+    const Layer& layer = layers[i];
+    for (int y = 0; y < layer.roi.height; ++y) {
+      const cv::Vec4b* src = layer.rgba.ptr<cv::Vec4b>(y);
+      float* b = best.ptr<float>(y + layer.roi.y) + layer.roi.x;
+      float* t = transmittance.ptr<float>(y + layer.roi.y) + layer.roi.x;
+      uint16_t* l = labels.ptr<uint16_t>(y + layer.roi.y) + layer.roi.x;
+      for (int x = 0; x < layer.roi.width; ++x) {
+        const float a = src[x][3] / 255.f;
+        if (a <= 0.f) continue;
+        const float c = a * t[x];
+        if (c > b[x]) {
+          b[x] = c;
+          l[x] = static_cast<uint16_t>(i + 1);
+        }
+        t[x] *= 1.f - a;
+      }
+    }
+  }
+  // Agree with the document raster on what is foreground.
+  cv::Mat alpha;
+  cv::extractChannel(raster, alpha, 3);
+  labels.setTo(0, alpha == 0);
+  cv::Mat unlabeled = (alpha > 0) & (labels == 0);
+  if (cv::countNonZero(unlabeled) > 0 && cv::countNonZero(labels) > 0) {
+    // Foreground no single layer explains (filters, group effects): nearest labelled pixel.
+    cv::Mat source = labels == 0, distance, nearest;
+    cv::distanceTransform(source, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+    std::vector<uint16_t> label_of_index(1, 0);
+    for (int y = 0; y < rows; ++y)
+      for (int x = 0; x < cols; ++x)
+        if (labels.at<uint16_t>(y, x) != 0) label_of_index.push_back(labels.at<uint16_t>(y, x));
+    for (int y = 0; y < rows; ++y) {
+      for (int x = 0; x < cols; ++x) {
+        if (!unlabeled.at<uint8_t>(y, x)) continue;
+        const int idx = nearest.at<int>(y, x);
+        if (idx > 0 && idx < static_cast<int>(label_of_index.size())) labels.at<uint16_t>(y, x) = label_of_index[idx];
+      }
+    }
+  }
+  return labels;
+}
+
+Drawing BuildDrawing(Document doc, const InputOptions& options) {
+  options.Check();
+  Drawing drawing;
+  const std::vector<DrawableElement> drawables = doc.Drawables(options.parts);
+  SvgRenderer renderer(doc, options.size);
+  drawing.canvas = renderer.transform();
+  drawing.raster = renderer.RenderDocument();
+
+  Progress progress("input: element layers", static_cast<int>(drawables.size()));
+  for (const DrawableElement& element : drawables) {
+    Layer layer = CropLayer(renderer.RenderElement(element.id));
+    progress.Tick();
+    if (layer.roi.area() == 0) continue;  // paints nothing anywhere (empty, clipped away, ...)
+    Part part;
+    part.id = element.id;
+    part.tag = element.tag;
+    part.paint_order = static_cast<int>(drawing.parts.size());
+    part.label = part.paint_order + 1;
+    const ComputedStyle style = ResolveStyle(doc, element.node);
+    part.fill = style.fill;
+    part.opacity = style.opacity * style.fill_opacity * (style.fill.kind == Paint::Kind::kColor ? style.fill.alpha : 1.0);
+    if (style.stroke.kind == Paint::Kind::kColor && style.stroke_width > 0) {
+      part.stroke = style.stroke.color;
+      part.stroke_width = style.stroke_width;
+    }
+    const std::optional<Rgb> measured = MeanColor(layer);
+    if (style.fill.kind == Paint::Kind::kColor) {
+      part.color = style.fill.color;
+    } else if (style.fill.kind == Paint::Kind::kNone && part.stroke) {
+      part.color = *part.stroke;
+      part.opacity = style.opacity * style.stroke_opacity;
+    } else {
+      part.color = measured.value_or(Rgb{0, 0, 0});
+    }
+    part.bbox = layer.roi;
+    cv::Mat alpha;
+    cv::extractChannel(layer.rgba, alpha, 3);
+    part.coverage_area = cv::countNonZero(alpha);
+    drawing.parts.push_back(std::move(part));
+    drawing.layers.push_back(std::move(layer));
+  }
+
+  drawing.part_map = ComputePartMap(drawing.layers, drawing.raster);
+  std::vector<int64_t> counts(drawing.parts.size() + 1, 0);
+  for (int y = 0; y < drawing.part_map.rows; ++y) {
+    const uint16_t* row = drawing.part_map.ptr<uint16_t>(y);
+    for (int x = 0; x < drawing.part_map.cols; ++x) counts[row[x]]++;
+  }
+  for (Part& part : drawing.parts) part.visible_area = counts[part.label];
+
+  // Palette: distinct fill colours weighted by visible area; a gradient adds its stops.
+  std::map<Rgb, double> weights;
+  for (const Part& part : drawing.parts) {
+    if (part.visible_area == 0) continue;
+    if (part.fill.kind == Paint::Kind::kGradient) {
+      for (const Rgb& stop : part.fill.stops) weights[stop] += double(part.visible_area) / part.fill.stops.size();
+    } else {
+      weights[part.color] += part.visible_area;
+    }
+  }
+  for (const auto& [color, weight] : weights) drawing.palette.push_back({color, weight});
+  std::stable_sort(drawing.palette.begin(), drawing.palette.end(),
+                   [](const PaletteEntry& a, const PaletteEntry& b) { return a.weight > b.weight; });
+  drawing.doc = std::move(doc);
+  return drawing;
+}
+
+Drawing LoadDrawing(const std::filesystem::path& path, const InputOptions& options) {
+  options.Check();
+  return BuildDrawing(LoadSvgFile(path, options.load), options);
+}
+
+nlohmann::json PartsToJson(const Drawing& drawing) {
+  nlohmann::json parts = nlohmann::json::array();
+  for (const Part& p : drawing.parts) {
+    nlohmann::json j = {{"label", p.label},
+                        {"id", p.id},
+                        {"tag", p.tag},
+                        {"paint_order", p.paint_order},
+                        {"fill_kind", PaintKindName(p.fill.kind)},
+                        {"color", ToHex(p.color)},
+                        {"opacity", p.opacity},
+                        {"visible_area", p.visible_area},
+                        {"coverage_area", p.coverage_area},
+                        {"bbox", {p.bbox.x, p.bbox.y, p.bbox.width, p.bbox.height}}};
+    if (p.fill.kind == Paint::Kind::kGradient) {
+      nlohmann::json stops = nlohmann::json::array();
+      for (const Rgb& s : p.fill.stops) stops.push_back(ToHex(s));
+      j["gradient"] = {{"id", p.fill.gradient_id}, {"stops", stops}};
+    }
+    if (p.stroke) {
+      j["stroke"] = ToHex(*p.stroke);
+      j["stroke_width"] = p.stroke_width;
+    }
+    parts.push_back(std::move(j));
+  }
+  return parts;
+}
+
+nlohmann::json PaletteToJson(const Drawing& drawing) {
+  nlohmann::json palette = nlohmann::json::array();
+  for (const PaletteEntry& e : drawing.palette) palette.push_back({{"color", ToHex(e.color)}, {"weight", e.weight}});
+  return palette;
+}
+
+void WriteInputDebug(const Drawing& drawing, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  WritePng(dir / "raster.png", drawing.raster);
+  WritePng(dir / "partmap.png", ColorizeLabels(drawing.part_map));
+  nlohmann::json j = {{"parts", PartsToJson(drawing)}, {"palette", PaletteToJson(drawing)}};
+  std::ofstream(dir / "parts.json") << j.dump(2) << "\n";
+}
+
+}  // namespace svg360

@@ -1,0 +1,88 @@
+// The SVG input stage, part 4: the Drawing — raster, per-element layers, part table, part map
+// and palette of one input SVG. Everything later stages know about the input comes from here.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "svg360/color/color.h"
+#include "svg360/svg/document.h"
+#include "svg360/svg/renderer.h"
+#include "svg360/svg/style.h"
+
+namespace svg360 {
+
+struct InputOptions {
+  // Raster side in pixels (the longest side of the canvas). Default 512.
+  int size = 512;
+  // One part per drawable element, or per top-level group. Default: elements.
+  PartMode parts = PartMode::kElements;
+  LoadOptions load;
+
+  void Check() const;
+};
+
+struct Part {
+  int label = 0;        // value in part maps, 1..N in paint order (0 = background)
+  std::string id;       // element id, stable across all outputs
+  std::string tag;      // element name
+  int paint_order = 0;  // 0-based index in paint order
+  Paint fill;           // as resolved from the document
+  // The part's representative colour: its solid fill; for a gradient, the area-weighted mean of
+  // its rendered pixels; for stroke-only shapes, the stroke; else the measured mean colour.
+  Rgb color;
+  double opacity = 1.0;  // opacity x fill-opacity (x colour alpha), as resolved
+  std::optional<Rgb> stroke;
+  double stroke_width = 0;
+  int64_t visible_area = 0;   // pixels where this part wins the part map
+  int64_t coverage_area = 0;  // pixels its own layer covers (alpha > 0), also where hidden
+  cv::Rect bbox;              // of its coverage, in raster pixels
+};
+
+// One element rendered alone, cropped to where its alpha is non-zero.
+struct Layer {
+  cv::Rect roi;  // in raster pixels
+  cv::Mat rgba;  // roi-sized straight RGBA
+  // Alpha in [0,1] at raster pixel (x, y); 0 outside the roi.
+  float AlphaAt(int x, int y) const {
+    if (!roi.contains({x, y})) return 0.f;
+    return rgba.at<cv::Vec4b>(y - roi.y, x - roi.x)[3] / 255.f;
+  }
+};
+
+struct PaletteEntry {
+  Rgb color;
+  double weight = 0;  // visible pixels carrying this colour
+};
+
+struct Drawing {
+  Document doc;
+  CanvasTransform canvas;
+  cv::Mat raster;             // CV_8UC4 straight RGBA, size x size
+  std::vector<Part> parts;    // paint order; parts[i].label == i + 1
+  std::vector<Layer> layers;  // layers[i] belongs to parts[i]
+  cv::Mat part_map;           // CV_16UC1, argmax_i alpha_i * prod_{j>i} (1 - alpha_j); 0 = background
+  std::vector<PaletteEntry> palette;  // distinct fill colours, heaviest first
+
+  int size() const { return raster.cols; }
+  int64_t ForegroundPixels() const;  // raster alpha > 0
+};
+
+// Runs the whole input stage. Throws InputError for unusable files.
+Drawing LoadDrawing(const std::filesystem::path& path, const InputOptions& options);
+Drawing BuildDrawing(Document doc, const InputOptions& options);
+
+// The part map rule alone: labels (1-based layer index) from layers in paint order. Pixels with
+// `foreground` alpha 0 are background; foreground pixels no layer covers take the nearest label.
+cv::Mat ComputePartMap(const std::vector<Layer>& layers, const cv::Mat& raster);
+
+nlohmann::json PartsToJson(const Drawing& drawing);
+nlohmann::json PaletteToJson(const Drawing& drawing);
+// Writes raster.png, partmap.png (false colours) and parts.json into `dir`.
+void WriteInputDebug(const Drawing& drawing, const std::filesystem::path& dir);
+
+}  // namespace svg360

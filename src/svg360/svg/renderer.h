@@ -1,0 +1,51 @@
+// The SVG input stage, part 3: rasterize with librsvg + cairo.
+//
+// The canvas (viewBox) is scaled so that its longest side is `size` pixels and centred in a
+// size x size square. Output is straight (un-premultiplied) RGBA, R first, as cairo's own PNG
+// writer (and so rsvg-convert) produces it.
+#pragma once
+
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "svg360/svg/document.h"
+
+namespace svg360 {
+
+// Canvas mapping: pixel = offset + scale * (user - view origin).
+struct CanvasTransform {
+  int size = 0;          // square raster side in pixels
+  double scale = 1;      // pixels per user unit
+  double offset_x = 0, offset_y = 0;  // where the viewBox's top-left corner lands, in pixels
+  double view_x = 0, view_y = 0;
+};
+
+class SvgRenderer {
+ public:
+  // Loads the sanitized document into librsvg. Throws InputError naming the file when librsvg
+  // refuses it.
+  SvgRenderer(const Document& doc, int size);
+  ~SvgRenderer();
+  SvgRenderer(const SvgRenderer&) = delete;
+  SvgRenderer& operator=(const SvgRenderer&) = delete;
+
+  const CanvasTransform& transform() const { return transform_; }
+  // The whole document.
+  cv::Mat RenderDocument() const;
+  // One element alone (and its subtree), in its document position: its full coverage, also
+  // where later elements would hide it. Empty (all transparent) when librsvg cannot find it.
+  cv::Mat RenderElement(const std::string& id) const;
+
+ private:
+  cv::Mat Render(const char* id) const;
+  std::string source_;
+  void* handle_ = nullptr;  // RsvgHandle*
+  CanvasTransform transform_;
+};
+
+// Converts a cairo ARGB32 (premultiplied, native endian) buffer into straight RGBA, rounding as
+// cairo's PNG writer does.
+cv::Mat UnpremultiplyArgb32(const unsigned char* data, int width, int height, int stride);
+
+}  // namespace svg360

@@ -1,0 +1,115 @@
+#include "svg360/util/image.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "svg360/util/error.h"
+
+namespace svg360 {
+
+namespace {
+cv::Mat ToBgrOrder(const cv::Mat& image) {
+  cv::Mat out;
+  if (image.channels() == 4) {
+    cv::cvtColor(image, out, cv::COLOR_RGBA2BGRA);
+  } else if (image.channels() == 3) {
+    cv::cvtColor(image, out, cv::COLOR_RGB2BGR);
+  } else {
+    out = image;
+  }
+  return out;
+}
+const std::vector<int> kPngParams = {cv::IMWRITE_PNG_COMPRESSION, 6};
+}  // namespace
+
+void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
+  if (!cv::imwrite(path.string(), ToBgrOrder(image), kPngParams)) {
+    throw std::runtime_error("cannot write PNG " + path.string());
+  }
+}
+
+std::vector<uint8_t> EncodePng(const cv::Mat& rgba) {
+  std::vector<uint8_t> bytes;
+  cv::imencode(".png", ToBgrOrder(rgba), bytes, kPngParams);
+  return bytes;
+}
+
+cv::Mat ReadPngRgba(const std::filesystem::path& path) {
+  cv::Mat image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  if (image.empty()) throw InputError(path.string() + ": cannot read image");
+  if (image.depth() != CV_8U) {
+    image.convertTo(image, CV_8U, 1.0 / 257.0);
+  }
+  cv::Mat rgba;
+  switch (image.channels()) {
+    case 1: cv::cvtColor(image, rgba, cv::COLOR_GRAY2RGBA); break;
+    case 3: cv::cvtColor(image, rgba, cv::COLOR_BGR2RGBA); break;
+    case 4: cv::cvtColor(image, rgba, cv::COLOR_BGRA2RGBA); break;
+    default: throw InputError(path.string() + ": unsupported channel count");
+  }
+  return rgba;
+}
+
+cv::Vec3b LabelColor(int label) {
+  if (label == 0) return {255, 255, 255};
+  // Golden-ratio hue walk: neighbouring labels get clearly different colours.
+  const double hue = std::fmod(label * 0.61803398875, 1.0) * 180.0;
+  const double sat = 150 + (label * 37) % 100;
+  const double val = 170 + (label * 53) % 80;
+  cv::Mat hsv(1, 1, CV_8UC3, cv::Scalar(hue, sat, val));
+  cv::Mat rgb;
+  cv::cvtColor(hsv, rgb, cv::COLOR_HSV2RGB);
+  return rgb.at<cv::Vec3b>(0, 0);
+}
+
+cv::Mat ColorizeLabels(const cv::Mat& labels) {
+  CheckInvariant(labels.type() == CV_16UC1, "ColorizeLabels expects CV_16UC1");
+  cv::Mat out(labels.size(), CV_8UC3);
+  std::vector<cv::Vec3b> cache;
+  for (int y = 0; y < labels.rows; ++y) {
+    const uint16_t* row = labels.ptr<uint16_t>(y);
+    cv::Vec3b* dst = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      const int l = row[x];
+      if (l >= static_cast<int>(cache.size())) {
+        for (int k = cache.size(); k <= l; ++k) cache.push_back(LabelColor(k));
+      }
+      dst[x] = cache[l];
+    }
+  }
+  return out;
+}
+
+cv::Mat CompositeOver(const cv::Mat& rgba, cv::Vec3b background) {
+  CheckInvariant(rgba.type() == CV_8UC4, "CompositeOver expects CV_8UC4");
+  cv::Mat out(rgba.size(), CV_8UC3);
+  for (int y = 0; y < rgba.rows; ++y) {
+    const cv::Vec4b* src = rgba.ptr<cv::Vec4b>(y);
+    cv::Vec3b* dst = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < rgba.cols; ++x) {
+      const int a = src[x][3];
+      for (int c = 0; c < 3; ++c) {
+        dst[x][c] = static_cast<uint8_t>((src[x][c] * a + background[c] * (255 - a) + 127) / 255);
+      }
+    }
+  }
+  return out;
+}
+
+double MaskIou(const cv::Mat& a, const cv::Mat& b) {
+  CheckInvariant(a.size() == b.size(), "MaskIou: size mismatch");
+  cv::Mat ia = a != 0, ib = b != 0;
+  const double inter = cv::countNonZero(ia & ib);
+  const double uni = cv::countNonZero(ia | ib);
+  return uni == 0 ? 1.0 : inter / uni;
+}
+
+cv::Mat AlphaMask(const cv::Mat& rgba, int threshold) {
+  CheckInvariant(rgba.type() == CV_8UC4, "AlphaMask expects CV_8UC4");
+  cv::Mat alpha;
+  cv::extractChannel(rgba, alpha, 3);
+  return alpha >= threshold;
+}
+
+}  // namespace svg360

@@ -1,0 +1,40 @@
+// Image conventions used everywhere in svg360:
+//  * colour images are cv::Mat CV_8UC4 in R,G,B,A channel order with straight (un-premultiplied)
+//    alpha; (0,0) is the top-left pixel, x to the right, y down;
+//  * label images (part maps) are CV_16UC1, 0 = background;
+//  * depth maps are CV_32FC1 in object units, +inf where nothing was hit.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace svg360 {
+
+// Writes an RGBA (R first), gray or BGR image as PNG. Throws std::runtime_error naming the path.
+void WritePng(const std::filesystem::path& path, const cv::Mat& image);
+
+// Reads a PNG as RGBA (R first); throws InputError naming the file when it cannot be read.
+cv::Mat ReadPngRgba(const std::filesystem::path& path);
+
+// Encodes an RGBA image as PNG bytes (deterministic: fixed compression level).
+std::vector<uint8_t> EncodePng(const cv::Mat& rgba);
+
+// False-colour rendering of a label image: label 0 is white, every other label a fixed colour
+// derived from its value (stable across runs and views).
+cv::Mat ColorizeLabels(const cv::Mat& labels);
+
+// The colour used for `label` by ColorizeLabels, as R,G,B.
+cv::Vec3b LabelColor(int label);
+
+// Composites a straight-alpha RGBA image over an opaque background colour; returns RGB (R first).
+cv::Mat CompositeOver(const cv::Mat& rgba, cv::Vec3b background);
+
+// Intersection over union of two binary masks (non-zero = inside). 1 when both are empty.
+double MaskIou(const cv::Mat& a, const cv::Mat& b);
+
+// Alpha >= threshold (0..255) as a CV_8U 0/255 mask.
+cv::Mat AlphaMask(const cv::Mat& rgba, int threshold = 128);
+
+}  // namespace svg360

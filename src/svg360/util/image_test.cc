@@ -1,0 +1,36 @@
+#include "svg360/util/image.h"
+
+#include <gtest/gtest.h>
+
+#include "svg360/util/testing.h"
+
+namespace svg360 {
+namespace {
+
+TEST(Image, PngRoundTripKeepsStraightAlpha) {
+  cv::Mat rgba(4, 5, CV_8UC4, cv::Scalar(10, 200, 30, 77));
+  rgba.at<cv::Vec4b>(1, 2) = {255, 0, 0, 255};
+  const auto path = testing::TempDir("png") / "a.png";
+  WritePng(path, rgba);
+  cv::Mat back = ReadPngRgba(path);
+  ASSERT_EQ(back.size(), rgba.size());
+  EXPECT_EQ(cv::norm(back, rgba, cv::NORM_INF), 0.0);
+  EXPECT_EQ(back.at<cv::Vec4b>(1, 2), cv::Vec4b(255, 0, 0, 255));
+}
+
+TEST(Image, MaskIou) {
+  cv::Mat a = cv::Mat::zeros(10, 10, CV_8U), b = cv::Mat::zeros(10, 10, CV_8U);
+  a(cv::Rect(0, 0, 4, 10)).setTo(255);  // 40 px
+  b(cv::Rect(2, 0, 4, 10)).setTo(255);  // 40 px, 20 shared
+  EXPECT_NEAR(MaskIou(a, b), 20.0 / 60.0, 1e-12);
+  EXPECT_EQ(MaskIou(cv::Mat::zeros(3, 3, CV_8U), cv::Mat::zeros(3, 3, CV_8U)), 1.0);
+}
+
+TEST(Image, LabelColorsAreStableAndDistinct) {
+  EXPECT_EQ(LabelColor(0), cv::Vec3b(255, 255, 255));
+  EXPECT_EQ(LabelColor(7), LabelColor(7));
+  EXPECT_NE(LabelColor(1), LabelColor(2));
+}
+
+}  // namespace
+}  // namespace svg360
