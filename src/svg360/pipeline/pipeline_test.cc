@@ -17,7 +17,7 @@ TEST(Pipeline, WritesOutputAndOptions) {
   const fs::path dir = testing::TempDir("pipeline");
   const fs::path svg = testing::WriteText(
       dir, "two.svg",
-      R"(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><rect width="10" height="5" fill="red"/><circle cx="5" cy="5" r="3" fill="blue"/></svg>)");
+      R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><rect width="10" height="5" fill="red"/><circle cx="5" cy="5" r="3" fill="blue"/></svg>)SVG");
   RunOptions options;
   options.input.size = 64;
   const RunSummary summary = RunPipeline(svg, dir / "out", options);

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# The command-line contract: exit codes (0 ok, 2 bad input/usage), one clear line on stderr that
+# names the file, and nothing written for bad input. Usage: cli_test.sh path/to/svg360
+set -u
+BIN=$1
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail=0; passed=0
+
+expect() {  # expect CODE PATTERN -- command...
+  local code=$1 pattern=$2; shift 3
+  "$@" >"$T/stdout" 2>"$T/stderr"
+  local got=$?
+  if [ "$got" -ne "$code" ] || { [ -n "$pattern" ] && ! grep -qE -- "$pattern" "$T/stderr" "$T/stdout"; }; then
+    echo "FAIL: $* -> exit $got (want $code), stderr: $(head -c 300 "$T/stderr")"; fail=$((fail+1))
+  else
+    passed=$((passed+1))
+  fi
+}
+
+good='<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><rect width="10" height="5" fill="#c33"/><circle cx="5" cy="5" r="3" fill="#33c"/></svg>'
+echo "$good" >"$T/good.svg"
+: >"$T/empty.svg"
+echo "this is not xml <" >"$T/notxml.svg"
+echo '<html><body/></html>' >"$T/html.svg"
+head -c 60 "$T/good.svg" >"$T/truncated.svg"
+echo '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 -5 10"/>' >"$T/negative.svg"
+echo '<svg xmlns="http://www.w3.org/2000/svg" width="0" height="0"/>' >"$T/zero.svg"
+{ printf '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10">'; for i in $(seq 1 100000); do printf '<rect width="1" height="1"/>'; done; printf '</svg>'; } >"$T/many.svg"
+{ printf '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10">'; for i in $(seq 1 10000); do printf '<g>'; done; for i in $(seq 1 10000); do printf '</g>'; done; printf '</svg>'; } >"$T/deep.svg"
+echo '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><g id="a"><use href="#b"/></g><g id="b"><use href="#a"/></g></svg>' >"$T/cycle.svg"
+echo '<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink" viewBox="0 0 10 10"><image xlink:href="http://example.com/x.png" width="10" height="10"/><rect width="5" height="5"/></svg>' >"$T/external.svg"
+echo '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><script>alert(1)</script><rect width="5" height="5"/></svg>' >"$T/script.svg"
+
+expect 0 "Usage|usage" -- "$BIN" --help
+expect 0 "--size.*512" -- "$BIN" run --help
+expect 0 "--parts.*elements" -- "$BIN" run --help
+expect 2 "svg360" -- "$BIN"
+expect 2 "svg360" -- "$BIN" frobnicate
+expect 2 "--size" -- "$BIN" inspect "$T/good.svg" --size 3
+expect 2 "--parts" -- "$BIN" inspect "$T/good.svg" --parts wholes
+expect 0 "palette" -- "$BIN" inspect "$T/good.svg"
+expect 0 '"parts"' -- "$BIN" inspect --json "$T/good.svg"
+expect 2 "missing.svg: no such file" -- "$BIN" inspect "$T/missing.svg"
+expect 2 "empty.svg: empty file" -- "$BIN" inspect "$T/empty.svg"
+expect 2 "notxml.svg: not valid XML" -- "$BIN" inspect "$T/notxml.svg"
+expect 2 "html.svg: not an SVG document" -- "$BIN" inspect "$T/html.svg"
+expect 2 "truncated.svg: not valid XML" -- "$BIN" inspect "$T/truncated.svg"
+expect 2 "negative.svg: the canvas size must be positive" -- "$BIN" inspect "$T/negative.svg"
+expect 2 "zero.svg: the canvas size must be positive" -- "$BIN" inspect "$T/zero.svg"
+expect 2 "many.svg: more than 50000 elements" -- "$BIN" inspect "$T/many.svg"
+expect 2 "deep.svg: elements nested deeper" -- "$BIN" inspect "$T/deep.svg"
+expect 2 "cycle.svg: <use> reference cycle" -- "$BIN" inspect "$T/cycle.svg"
+expect 0 "removed external reference http://example.com" -- "$BIN" inspect "$T/external.svg"
+expect 0 "removed <script>" -- "$BIN" inspect "$T/script.svg"
+
+# Bad input through `run` writes nothing at all.
+for bad in empty notxml html truncated negative many deep cycle; do
+  expect 2 "$bad.svg" -- "$BIN" run "$T/$bad.svg" -o "$T/out-$bad"
+  if [ -e "$T/out-$bad" ] || ls -a "$T" | grep -q "^\.out-$bad"; then
+    echo "FAIL: run on $bad.svg left output behind"; fail=$((fail+1))
+  fi
+done
+# A good run writes options.json; a second run refuses to overwrite without --force.
+expect 0 "" -- "$BIN" run "$T/good.svg" -o "$T/out"
+[ -f "$T/out/options.json" ] || { echo "FAIL: no options.json"; fail=$((fail+1)); }
+expect 2 "exists.*--force" -- "$BIN" run "$T/good.svg" -o "$T/out"
+expect 0 "" -- "$BIN" run "$T/good.svg" -o "$T/out" --force
+
+echo "cli: $passed passed, $fail failed"
+[ "$fail" -eq 0 ]
