@@ -3,5 +3,8 @@
 add_subdirectory(util)
 add_subdirectory(color)
 add_subdirectory(svg)
+add_subdirectory(camera)
+add_subdirectory(lift)
+add_subdirectory(render)
 add_subdirectory(pipeline)
 add_subdirectory(exe)

@@ -28,20 +28,42 @@ void AddInputOptions(CLI::App& cmd, InputOptions& input, std::string& parts) {
 
 Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   struct State {
-    std::string input, output, parts = "elements";
+    std::string input, output, parts = "elements", back = "mirror", shading = "flat";
+    std::string export_mesh, export_gaussians;
     RunOptions options;
   };
   auto state = std::make_shared<State>();
+  RunOptions& o = state->options;
   cmd.add_option("input", state->input, "input SVG file")->required();
   cmd.add_option("-o,--output", state->output, "output folder (written atomically)")->required();
-  cmd.add_flag("--force", state->options.force, "replace an existing output folder");
-  AddInputOptions(cmd, state->options.input, state->parts);
+  cmd.add_flag("--force", o.output.force, "replace an existing output folder");
+  AddInputOptions(cmd, o.input, state->parts);
+  cmd.add_option("--grid", o.grid, "views: default (51) | yaw=A:B:S,pitch=C:D:S | Y/P;Y/P;...")->capture_default_str();
+  cmd.add_option("--max-views", o.max_views, "refuse grids with more views")->capture_default_str();
+  cmd.add_option("--depth", o.lift.depth, "inflation kappa (1 = disks become hemispheres)")->capture_default_str();
+  cmd.add_option("--max-thickness", o.lift.max_half_thickness, "soft cap of half thickness / drawing size")
+      ->capture_default_str();
+  cmd.add_option("--decal-inside", o.lift.decal_inside, "a part this much inside an earlier one is a decal")
+      ->capture_default_str();
+  cmd.add_option("--grid-px", o.lift.grid_px, "lift grid spacing in pixels, 0 = size/256")->capture_default_str();
+  cmd.add_option("--back", state->back, "back of bodies: mirror | base")->capture_default_str();
+  cmd.add_option("--supersample", o.render.supersample, "render samples per pixel side")->capture_default_str();
+  cmd.add_option("--shading", state->shading, "flat | toon")->capture_default_str();
+  cmd.add_flag("--keep-rasters", o.output.keep_rasters, "write rasters/NNN_yawYYY_pitch+PP.png for every view");
+  cmd.add_option("--export-mesh", state->export_mesh, "also write the lifted asset as FILE.obj (+ .mtl)");
+  cmd.add_option("--export-gaussians", state->export_gaussians, "also write it as a 3D Gaussian PLY (INRIA layout + part)");
   return [state, &global]() {
     state->options.input.parts = ParsePartMode(state->parts);
+    state->options.lift.back = ParseBackMode(state->back);
+    state->options.render.shading = ParseShading(state->shading);
+    state->options.output.export_mesh = state->export_mesh;
+    state->options.output.export_gaussians = state->export_gaussians;
     state->options.threads = global.threads;
     state->options.debug_dir = global.debug_dir;
     const RunSummary summary = RunPipeline(state->input, state->output, state->options);
-    spdlog::info("wrote {} ({} parts) in {:.2f} s", state->output, summary.parts, summary.seconds);
+    spdlog::info("wrote {}: {} parts, {} views, {} triangles in {:.2f} s (input {:.2f}, lift {:.2f}, render {:.2f})",
+                 state->output, summary.parts, summary.views, summary.triangles, summary.seconds,
+                 summary.seconds_input, summary.seconds_lift, summary.seconds_render);
     return 0;
   };
 }

@@ -6,6 +6,10 @@ namespace svg360 {
 
 void RunOptions::Check() const {
   input.Check();
+  lift.Check();
+  render.Check();
+  CheckOption(max_views >= 1 && max_views <= 100000, "--max-views", "must be 1 to 100000");
+  ParseGrid(grid, max_views);  // throws on a bad spec
   CheckOption(threads >= 0 && threads <= 1024, "--threads", "must be between 0 (all cores) and 1024");
 }
 
@@ -17,8 +21,17 @@ nlohmann::json RunOptions::ToJson() const {
             {"max_elements", input.load.max_elements},
             {"max_depth", input.load.max_depth},
             {"max_expanded_elements", input.load.max_expanded_elements}}},
-          {"threads", threads},
-          {"force", force}};
+          {"grid", grid},
+          {"max_views", max_views},
+          {"lift", lift.ToJson()},
+          {"render",
+           {{"supersample", render.supersample},
+            {"shading", ToString(render.shading)}}},
+          {"output",
+           {{"keep_rasters", output.keep_rasters},
+            {"export_mesh", output.export_mesh.string()},
+            {"export_gaussians", output.export_gaussians.string()}}},
+          {"threads", threads}};
 }
 
 }  // namespace svg360

@@ -6,18 +6,35 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "svg360/camera/camera.h"
+#include "svg360/lift/inflate/inflate.h"
+#include "svg360/render/rasterizer.h"
 #include "svg360/svg/drawing.h"
 
 namespace svg360 {
 
+struct OutputOptions {
+  // Write every rendered view as rasters/NNN_yawYYY_pitch±PP.png.
+  bool keep_rasters = false;
+  // Also write the lifted asset: FILE.obj (+ .mtl) and/or an INRIA 3DGS PLY with a `part` field.
+  std::filesystem::path export_mesh, export_gaussians;
+  // Replace an existing output folder.
+  bool force = false;
+};
+
 struct RunOptions {
   InputOptions input;
+  // Camera grid: "default" (51 views), "yaw=A:B:S,pitch=C:D:S" or "Y/P;Y/P;...".
+  std::string grid = "default";
+  // Most views a grid may have (default 1000).
+  int max_views = 1000;
+  InflateOptions lift;
+  RenderOptions render;
+  OutputOptions output;
   // Worker threads; 0 = all cores. Outputs are byte-identical whatever the count.
   int threads = 0;
   // Where every stage dumps its intermediates (PNG/JSON) for a person to look at; empty = none.
   std::filesystem::path debug_dir;
-  // Replace an existing output folder.
-  bool force = false;
 
   void Check() const;
   nlohmann::json ToJson() const;

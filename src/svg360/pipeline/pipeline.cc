@@ -7,6 +7,7 @@
 #include <fstream>
 #include <thread>
 
+#include "svg360/lift/export.h"
 #include "svg360/util/image.h"
 #include "svg360/util/output_dir.h"
 
@@ -24,36 +25,77 @@ ThreadScope::ThreadScope(int threads) : impl_(new Impl(threads)) {}
 ThreadScope::~ThreadScope() { delete impl_; }
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
 void WriteJson(const fs::path& path, const nlohmann::json& j) {
   std::ofstream out(path);
   out << j.dump(2) << "\n";
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
+
 }  // namespace
 
 RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunOptions& options) {
   options.Check();
-  const auto start = std::chrono::steady_clock::now();
+  const auto start = Clock::now();
   ThreadScope threads(options.threads);
-  AtomicOutputDir out(output, options.force);
+  const std::vector<ViewAngle> views = ParseGrid(options.grid, options.max_views);
+  AtomicOutputDir out(output, options.output.force);
+  RunSummary summary;
+  const fs::path debug = options.debug_dir;
 
   // Stage 1 — input: parse, sanitize, rasterize, parts, part map, palette.
+  auto t = Clock::now();
   const Drawing drawing = LoadDrawing(input, options.input);
+  summary.seconds_input = Since(t);
   spdlog::info("input: {} parts, {} palette colours, canvas {}x{}", drawing.parts.size(), drawing.palette.size(),
                drawing.size(), drawing.size());
   WritePng(out.path() / "input.png", drawing.raster);
   WritePng(out.path() / "partmap.png", ColorizeLabels(drawing.part_map));
   WriteJson(out.path() / "parts.json", {{"parts", PartsToJson(drawing)}, {"palette", PaletteToJson(drawing)}});
-  if (!options.debug_dir.empty()) WriteInputDebug(drawing, options.debug_dir / "input");
+  if (!debug.empty()) WriteInputDebug(drawing, debug / "input");
+
+  // Stage 2 — lift: layered inflation into a closed, labelled asset.
+  t = Clock::now();
+  LiftReport lift_report;
+  const Asset3D asset = InflateDrawing(drawing, options.lift, &lift_report);
+  summary.seconds_lift = Since(t);
+  if (!options.output.export_mesh.empty()) ExportMesh(asset, drawing, options.output.export_mesh);
+  if (!options.output.export_gaussians.empty()) ExportGaussiansPly(asset, options.output.export_gaussians);
+  if (!debug.empty()) WriteJson(debug / "lift.json", lift_report.ToJson());
+
+  // Stage 3 — render every view of the grid.
+  t = Clock::now();
+  const std::vector<ViewRender> renders = RenderViews(asset, views, options.render);
+  summary.seconds_render = Since(t);
+  std::vector<cv::Mat> view_images;
+  std::vector<std::string> captions;
+  if (options.output.keep_rasters) fs::create_directories(out.path() / "rasters");
+  for (size_t i = 0; i < renders.size(); ++i) {
+    const std::string stem = ViewStem(int(i), renders[i].view);
+    if (options.output.keep_rasters) WritePng(out.path() / "rasters" / (stem + ".png"), renders[i].rgba);
+    if (!debug.empty()) {
+      fs::create_directories(debug / "render");
+      WritePng(debug / "render" / (stem + "_parts.png"), ColorizeLabels(renders[i].labels));
+    }
+    view_images.push_back(renders[i].rgba);
+    char caption[48];
+    std::snprintf(caption, sizeof caption, "%d: %+.0f/%+.0f", int(i), renders[i].view.yaw, renders[i].view.pitch);
+    captions.push_back(caption);
+  }
+  WritePng(out.path() / "contact.png", ContactSheet(view_images, captions));
 
   nlohmann::json resolved = options.ToJson();
   resolved["input_file"] = input.string();
   WriteJson(out.path() / "options.json", resolved);
   out.Commit();
 
-  RunSummary summary;
   summary.parts = static_cast<int>(drawing.parts.size());
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.views = static_cast<int>(views.size());
+  summary.triangles = static_cast<int64_t>(asset.mesh.faces.size());
+  summary.seconds = Since(start);
   return summary;
 }
 

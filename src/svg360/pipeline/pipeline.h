@@ -8,8 +8,10 @@
 namespace svg360 {
 
 struct RunSummary {
-  int parts = 0;
-  double seconds = 0;
+  int parts = 0, views = 0;
+  int64_t triangles = 0;
+  double seconds = 0;  // whole run
+  double seconds_input = 0, seconds_lift = 0, seconds_render = 0;
 };
 
 // Runs the whole pipeline on `input` and writes the output folder `output` atomically.

@@ -1,0 +1,74 @@
+// The embedded lifter: layered Poisson inflation of the SVG's own parts into a closed, labelled
+// 3D asset (the CPU stand-in for SVG360 §3.1's TRELLIS lift).
+//
+//  1. full mask of every part (its own layer, also where later parts hide it);
+//  2. decal or body: a part >= 95 % inside one earlier part is a decal painted on that part's
+//     root body; any other part is a body;
+//  3. inflate each body: solve  lap(h) = -4  inside its mask with h = 0 on the boundary
+//     (Baran & Lehtinen, "Notes on inflating curves"; Monster Mash), z = kappa * sqrt(h);
+//  4. depth order from paint order: each body's mid-surface is attached (harmonically) to the
+//     front surface of the earlier bodies it overlaps, so later parts are in front;
+//  5. closed mesh per body: front sheet mid + z and back sheet mid - z sharing the contour;
+//  6. colour: textures from the body's layer composited with its decals (exactly the input's
+//     pixels); back = the same design (mirrored when seen from behind) or the base fill.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "svg360/lift/asset.h"
+#include "svg360/svg/drawing.h"
+
+namespace svg360 {
+
+enum class BackMode {
+  kMirror,  // back sheet shows the front design: seen from behind it is mirrored (profiles)
+  kBase,    // back sheet shows the body's own fill without decals (faces, fronts)
+};
+BackMode ParseBackMode(const std::string& text);  // "mirror" | "base"
+std::string ToString(BackMode mode);
+
+struct InflateOptions {
+  // kappa in z = kappa * sqrt(h): 1 turns a disk into a hemisphere. Default 0.6, chosen on the
+  // dev set so that profiles (animals, vehicles) look round but not balloon-like from the side.
+  double depth = 0.6;
+  // Soft cap of a body's half thickness, as a fraction of the drawing's longest side
+  // (z -> cap * tanh(z / cap)). Default 0.18.
+  double max_half_thickness = 0.18;
+  // A part whose mask lies at least this much inside one earlier part is a decal. Default 0.95.
+  double decal_inside = 0.95;
+  // Grid spacing for the Poisson solve and the mesh, in raster pixels; 0 = automatic
+  // (size / 256, at least 1: 2 px at 512). Smaller is smoother and slower.
+  int grid_px = 0;
+  BackMode back = BackMode::kMirror;
+
+  void Check() const;
+  nlohmann::json ToJson() const;
+};
+
+// What the lift decided, for the manifest and the debug dump.
+struct LiftReport {
+  struct Entry {
+    int label = 0;
+    std::string role;  // "body" | "decal"
+    int parent = 0;    // decal: the root body's label
+    int triangles = 0;
+    float max_half_thickness = 0;  // object units
+  };
+  std::vector<Entry> parts;
+  double seconds_layers = 0, seconds_solve = 0, seconds_mesh = 0;
+  nlohmann::json ToJson() const;
+};
+
+Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, LiftReport* report = nullptr);
+
+// Step 2 alone: for each part (paint order), the label of the root body it is painted on, or 0
+// when it is a body itself.
+std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction);
+
+// Step 6 alone: the texture of one body (its layer composited with its decals in paint order).
+BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std::vector<int>& members,
+                               BackMode back);
+
+}  // namespace svg360

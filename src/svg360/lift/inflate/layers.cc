@@ -1,0 +1,157 @@
+// Decal classification and body textures (steps 2 and 6 of inflate.h).
+#include <opencv2/imgproc.hpp>
+
+#include "svg360/lift/inflate/inflate.h"
+#include "svg360/util/error.h"
+
+namespace svg360 {
+
+namespace {
+
+// A layer's mask: alpha at least half of the layer's own peak alpha, so parts drawn with
+// opacity < 1 keep their full shape.
+cv::Mat LayerMask(const Layer& layer) {
+  cv::Mat alpha;
+  cv::extractChannel(layer.rgba, alpha, 3);
+  double peak = 0;
+  cv::minMaxLoc(alpha, nullptr, &peak);
+  return alpha >= std::max(1.0, peak * 0.5);
+}
+
+// Fills colour (and labels) of texels whose alpha is below half the peak from the nearest texel
+// above it, so that sampling at the silhouette never reads undefined colour ("rims take the
+// colour of the nearest contour texel").
+void BleedOutward(cv::Mat& rgba, cv::Mat& labels) {
+  cv::Mat alpha;
+  cv::extractChannel(rgba, alpha, 3);
+  double peak = 0;
+  cv::minMaxLoc(alpha, nullptr, &peak);
+  const cv::Mat solid = alpha >= std::max(1.0, peak * 0.5);
+  if (cv::countNonZero(solid) == 0) return;
+  cv::Mat distance, nearest;
+  cv::distanceTransform(~solid, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  std::vector<cv::Point> seeds(1);
+  for (int y = 0; y < solid.rows; ++y)
+    for (int x = 0; x < solid.cols; ++x)
+      if (solid.at<uint8_t>(y, x)) seeds.push_back({x, y});
+  for (int y = 0; y < rgba.rows; ++y) {
+    for (int x = 0; x < rgba.cols; ++x) {
+      if (solid.at<uint8_t>(y, x)) continue;
+      const int idx = nearest.at<int>(y, x);
+      if (idx <= 0 || idx >= static_cast<int>(seeds.size())) continue;
+      const cv::Point s = seeds[idx];
+      cv::Vec4b& px = rgba.at<cv::Vec4b>(y, x);
+      const cv::Vec4b& src = rgba.at<cv::Vec4b>(s);
+      px = {src[0], src[1], src[2], px[3]};
+      labels.at<uint16_t>(y, x) = labels.at<uint16_t>(s);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction) {
+  const int n = static_cast<int>(drawing.parts.size());
+  std::vector<cv::Mat> masks(n);
+  std::vector<int> areas(n);
+  for (int i = 0; i < n; ++i) {
+    masks[i] = LayerMask(drawing.layers[i]);
+    areas[i] = cv::countNonZero(masks[i]);
+  }
+  std::vector<int> parent(n, 0);  // 1-based label of the direct parent, 0 = body
+  for (int i = 0; i < n; ++i) {
+    if (areas[i] == 0) continue;
+    const cv::Rect ri = drawing.layers[i].roi;
+    int best = -1, best_overlap = 0;
+    for (int j = 0; j < i; ++j) {
+      const cv::Rect both = ri & drawing.layers[j].roi;
+      if (both.area() == 0 || areas[j] == 0) continue;
+      const cv::Mat a = masks[i](both - ri.tl()), b = masks[j](both - drawing.layers[j].roi.tl());
+      const int overlap = cv::countNonZero(a & b);
+      if (overlap > best_overlap) {
+        best_overlap = overlap;
+        best = j;
+      }
+    }
+    if (best >= 0 && best_overlap >= inside_fraction * areas[i]) parent[i] = best + 1;
+  }
+  // Chains resolve to the root body.
+  std::vector<int> root(n, 0);
+  for (int i = 0; i < n; ++i) {
+    int p = parent[i];
+    while (p != 0 && parent[p - 1] != 0) p = parent[p - 1];
+    root[i] = p;
+  }
+  return root;
+}
+
+BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std::vector<int>& members,
+                               BackMode back) {
+  const Layer& body_layer = drawing.layers[body_label - 1];
+  BodyTexture tex;
+  tex.part_label = body_label;
+  tex.roi = body_layer.roi;
+  const cv::Rect roi = tex.roi;
+  // Straight-alpha "over" compositing in paint order, in float; labels by largest contribution
+  // (the part-map rule of the input stage, restricted to this body and its decals).
+  cv::Mat color(roi.size(), CV_32FC3, cv::Scalar::all(0)), alpha(roi.size(), CV_32F, cv::Scalar(0));
+  cv::Mat best(roi.size(), CV_32F, cv::Scalar(0)), trans(roi.size(), CV_32F, cv::Scalar(1));
+  tex.front_labels = cv::Mat(roi.size(), CV_16U, cv::Scalar(body_label));
+  for (int label : members) {
+    const Layer& layer = drawing.layers[label - 1];
+    const cv::Rect both = layer.roi & roi;
+    for (int y = both.y; y < both.y + both.height; ++y) {
+      for (int x = both.x; x < both.x + both.width; ++x) {
+        const cv::Vec4b s = layer.rgba.at<cv::Vec4b>(y - layer.roi.y, x - layer.roi.x);
+        const float a = s[3] / 255.f;
+        if (a <= 0) continue;
+        const int ty = y - roi.y, tx = x - roi.x;
+        cv::Vec3f& c = color.at<cv::Vec3f>(ty, tx);
+        float& da = alpha.at<float>(ty, tx);
+        const float out_a = a + da * (1 - a);
+        for (int k = 0; k < 3; ++k) c[k] = (s[k] * a + c[k] * da * (1 - a)) / out_a;
+        da = out_a;
+      }
+    }
+  }
+  // Labels: front to back over members.
+  for (auto it = members.rbegin(); it != members.rend(); ++it) {
+    const Layer& layer = drawing.layers[*it - 1];
+    const cv::Rect both = layer.roi & roi;
+    for (int y = both.y; y < both.y + both.height; ++y) {
+      for (int x = both.x; x < both.x + both.width; ++x) {
+        const float a = layer.rgba.at<cv::Vec4b>(y - layer.roi.y, x - layer.roi.x)[3] / 255.f;
+        if (a <= 0) continue;
+        const int ty = y - roi.y, tx = x - roi.x;
+        float& t = trans.at<float>(ty, tx);
+        if (a * t > best.at<float>(ty, tx)) {
+          best.at<float>(ty, tx) = a * t;
+          tex.front_labels.at<uint16_t>(ty, tx) = static_cast<uint16_t>(*it);
+        }
+        t *= 1 - a;
+      }
+    }
+  }
+  tex.front_rgba = cv::Mat(roi.size(), CV_8UC4);
+  for (int y = 0; y < roi.height; ++y) {
+    for (int x = 0; x < roi.width; ++x) {
+      const cv::Vec3f c = color.at<cv::Vec3f>(y, x);
+      tex.front_rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
+                                            cv::saturate_cast<uint8_t>(c[2]),
+                                            cv::saturate_cast<uint8_t>(alpha.at<float>(y, x) * 255.f)};
+    }
+  }
+  BleedOutward(tex.front_rgba, tex.front_labels);
+  if (back == BackMode::kMirror) {
+    tex.back_rgba = tex.front_rgba;
+    tex.back_labels = tex.front_labels;
+  } else {
+    tex.back_rgba = body_layer.rgba.clone();
+    tex.back_labels = cv::Mat(roi.size(), CV_16U, cv::Scalar(body_label));
+    BleedOutward(tex.back_rgba, tex.back_labels);
+  }
+  tex.opacity = static_cast<float>(std::clamp(drawing.parts[body_label - 1].opacity, 0.0, 1.0));
+  return tex;
+}
+
+}  // namespace svg360

@@ -1,0 +1,276 @@
+#include "svg360/render/rasterizer.h"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <limits>
+
+#include "svg360/util/error.h"
+#include "svg360/util/progress.h"
+
+namespace svg360 {
+
+namespace {
+
+constexpr int kSubBits = 8;  // fixed-point sub-sample precision for the edge functions
+constexpr int64_t kOne = int64_t{1} << kSubBits;
+
+struct ScreenVertex {
+  int64_t x, y;  // fixed point, sample space
+  double fx, fy; // float, sample space
+  float z;
+};
+
+struct SampleBuffer {
+  int n;
+  std::vector<float> depth;
+  std::vector<int> face;
+  explicit SampleBuffer(int n_) : n(n_), depth(size_t(n_) * n_, std::numeric_limits<float>::infinity()), face(size_t(n_) * n_, -1) {}
+};
+
+int64_t Edge(const ScreenVertex& a, const ScreenVertex& b, int64_t px, int64_t py) {
+  return (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x);
+}
+
+// Top-left style ownership: of the two triangles sharing an edge (traversed in opposite
+// directions), exactly one owns samples lying exactly on it.
+bool OwnsEdge(const ScreenVertex& a, const ScreenVertex& b) {
+  const int64_t dy = b.y - a.y, dx = b.x - a.x;
+  return dy > 0 || (dy == 0 && dx < 0);
+}
+
+// Rasterizes one triangle into `buffer`. `test_depth_limit` (if non-null) additionally requires
+// the sample to be closer than that buffer's depth (transparent pass). Returns nothing; writes
+// depth and face index where the triangle is the closest so far.
+void RasterizeTriangle(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, int face, SampleBuffer& buffer,
+                       const SampleBuffer* closer_than) {
+  int64_t area = Edge(v0, v1, v2.x, v2.y);
+  if (area == 0) return;
+  if (area < 0) {
+    std::swap(v1, v2);
+    area = -area;
+  }
+  const int n = buffer.n;
+  const auto to_sample = [](int64_t v) { return int(v >> kSubBits); };
+  int x0 = std::max(0, to_sample(std::min({v0.x, v1.x, v2.x})));
+  int x1 = std::min(n - 1, to_sample(std::max({v0.x, v1.x, v2.x})));
+  int y0 = std::max(0, to_sample(std::min({v0.y, v1.y, v2.y})));
+  int y1 = std::min(n - 1, to_sample(std::max({v0.y, v1.y, v2.y})));
+  if (x0 > x1 || y0 > y1) return;
+  const int64_t bias0 = OwnsEdge(v1, v2) ? 0 : -1, bias1 = OwnsEdge(v2, v0) ? 0 : -1, bias2 = OwnsEdge(v0, v1) ? 0 : -1;
+  const double inv_area = 1.0 / double(area);
+  const int64_t half = kOne / 2;
+  // Edge function steps per sample in x and y.
+  const int64_t a12 = -(v2.y - v1.y) * kOne, b12 = (v2.x - v1.x) * kOne;
+  const int64_t a20 = -(v0.y - v2.y) * kOne, b20 = (v0.x - v2.x) * kOne;
+  const int64_t a01 = -(v1.y - v0.y) * kOne, b01 = (v1.x - v0.x) * kOne;
+  const int64_t px0 = x0 * kOne + half, py0 = y0 * kOne + half;
+  int64_t row0 = Edge(v1, v2, px0, py0), row1 = Edge(v2, v0, px0, py0), row2 = Edge(v0, v1, px0, py0);
+  for (int y = y0; y <= y1; ++y) {
+    int64_t e0 = row0, e1 = row1, e2 = row2;
+    float* depth = buffer.depth.data() + size_t(y) * n;
+    int* faces = buffer.face.data() + size_t(y) * n;
+    const float* limit = closer_than ? closer_than->depth.data() + size_t(y) * n : nullptr;
+    for (int x = x0; x <= x1; ++x) {
+      if ((e0 + bias0) >= 0 && (e1 + bias1) >= 0 && (e2 + bias2) >= 0) {
+        const float z = float((e0 * double(v0.z) + e1 * double(v1.z) + e2 * double(v2.z)) * inv_area);
+        if (z < depth[x] && (!limit || z < limit[x])) {
+          depth[x] = z;
+          faces[x] = face;
+        }
+      }
+      e0 += a12;
+      e1 += a20;
+      e2 += a01;
+    }
+    row0 += b12;
+    row1 += b20;
+    row2 += b01;
+  }
+}
+
+struct TexelRead {
+  cv::Vec3f color;
+  int label;
+};
+
+}  // namespace
+
+Shading ParseShading(const std::string& text) {
+  if (text == "flat") return Shading::kFlat;
+  if (text == "toon") return Shading::kToon;
+  throw InputError("--shading: expected 'flat' or 'toon', got '" + text + "'");
+}
+std::string ToString(Shading shading) { return shading == Shading::kFlat ? "flat" : "toon"; }
+
+void RenderOptions::Check() const {
+  CheckOption(supersample >= 1 && supersample <= 8, "--supersample", "must be 1 to 8");
+  CheckOption(toon_threshold >= 0 && toon_threshold < 1, "toon threshold", "must be in [0, 1)");
+  CheckOption(toon_darken > 0 && toon_darken <= 1, "toon darken", "must be in (0, 1]");
+}
+
+Camera CameraFor(const Asset3D& asset, const ViewAngle& view) {
+  return Camera(view, asset.size, asset.scale, asset.center.x(), asset.center.y());
+}
+
+ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options) {
+  options.Check();
+  const int size = camera.size(), ss = options.supersample, n = size * ss;
+  const Mesh& mesh = asset.mesh;
+  std::vector<ScreenVertex> screen(mesh.positions.size());
+  for (size_t i = 0; i < mesh.positions.size(); ++i) {
+    const Eigen::Vector3d p = camera.Project(mesh.positions[i].cast<double>());
+    ScreenVertex& s = screen[i];
+    s.fx = p.x() * ss;
+    s.fy = p.y() * ss;
+    s.x = std::llround(s.fx * kOne);
+    s.y = std::llround(s.fy * kOne);
+    s.z = float(p.z());
+  }
+  // Opaque pass, then the nearest see-through surface in front of it (one layer of blending).
+  SampleBuffer opaque(n), clear(n);
+  bool any_clear = false;
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const Eigen::Vector3i& face = mesh.faces[f];
+    const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
+    // Back-face culling: faces are counter-clockwise from outside, which is positive area in
+    // image coordinates (y down). The mesh is closed, so culled faces are hidden anyway.
+    if (Edge(a, b, c.x, c.y) <= 0) continue;
+    if (asset.bodies[mesh.face_body[f]].opacity < 0.98f) {
+      any_clear = true;
+      continue;
+    }
+    RasterizeTriangle(a, b, c, int(f), opaque, nullptr);
+  }
+  if (any_clear) {
+    for (size_t f = 0; f < mesh.faces.size(); ++f) {
+      if (asset.bodies[mesh.face_body[f]].opacity >= 0.98f) continue;
+      const Eigen::Vector3i& face = mesh.faces[f];
+      const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
+      if (Edge(a, b, c.x, c.y) <= 0) continue;
+      RasterizeTriangle(a, b, c, int(f), clear, &opaque);
+    }
+  }
+
+  const Eigen::Vector3d to_camera = camera.ToCamera();
+  auto shade = [&](int f, const cv::Vec3f& color) {
+    if (options.shading != Shading::kToon) return color;
+    const Eigen::Vector3i& face = mesh.faces[f];
+    const Eigen::Vector3f nrm = (mesh.positions[face[1]] - mesh.positions[face[0]])
+                                    .cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
+    const double len = nrm.norm();
+    if (len <= 0) return color;
+    const double cosine = nrm.cast<double>().dot(to_camera) / len;
+    return cosine < options.toon_threshold ? cv::Vec3f(color * float(options.toon_darken)) : color;
+  };
+  // Texture lookup at sample (sx, sy) of face f: barycentrics from the float positions.
+  auto read = [&](int f, int sx, int sy) -> TexelRead {
+    const Eigen::Vector3i& face = mesh.faces[f];
+    const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
+    const double px = sx + 0.5, py = sy + 0.5;
+    const double area = (b.fx - a.fx) * (c.fy - a.fy) - (b.fy - a.fy) * (c.fx - a.fx);
+    double w1 = 0, w2 = 0;
+    if (std::abs(area) > 1e-12) {
+      w1 = ((px - a.fx) * (c.fy - a.fy) - (py - a.fy) * (c.fx - a.fx)) / area;
+      w2 = ((b.fx - a.fx) * (py - a.fy) - (b.fy - a.fy) * (px - a.fx)) / area;
+    }
+    w1 = std::clamp(w1, 0.0, 1.0);
+    w2 = std::clamp(w2, 0.0, 1.0 - w1);
+    const double w0 = 1.0 - w1 - w2;
+    const Eigen::Vector2f uv = (mesh.uvs[face[0]] * float(w0) + mesh.uvs[face[1]] * float(w1) + mesh.uvs[face[2]] * float(w2));
+    const BodyTexture& tex = asset.bodies[mesh.face_body[f]];
+    const int tx = std::clamp(int(std::floor(uv.x())) - tex.roi.x, 0, tex.roi.width - 1);
+    const int ty = std::clamp(int(std::floor(uv.y())) - tex.roi.y, 0, tex.roi.height - 1);
+    const bool back = mesh.face_back[f];
+    const cv::Vec4b t = (back ? tex.back_rgba : tex.front_rgba).at<cv::Vec4b>(ty, tx);
+    const int label = (back ? tex.back_labels : tex.front_labels).at<uint16_t>(ty, tx);
+    return {shade(f, cv::Vec3f(t[0], t[1], t[2])), label};
+  };
+
+  ViewRender out;
+  out.view = camera.view();
+  out.rgba = cv::Mat(size, size, CV_8UC4, cv::Scalar::all(0));
+  out.labels = cv::Mat(size, size, CV_16U, cv::Scalar(0));
+  out.depth = cv::Mat(size, size, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
+  const float samples = float(ss * ss);
+  std::vector<std::pair<int, float>> votes;
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      cv::Vec3f sum(0, 0, 0);
+      float coverage = 0, min_depth = std::numeric_limits<float>::infinity();
+      votes.clear();
+      auto vote = [&](int label, float weight) {
+        for (auto& v : votes)
+          if (v.first == label) {
+            v.second += weight;
+            return;
+          }
+        votes.emplace_back(label, weight);
+      };
+      for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
+        for (int sx = x * ss; sx < (x + 1) * ss; ++sx) {
+          const size_t idx = size_t(sy) * n + sx;
+          const int fo = opaque.face[idx], fc = any_clear ? clear.face[idx] : -1;
+          if (fo < 0 && fc < 0) continue;
+          cv::Vec3f color(0, 0, 0);
+          float alpha = 0;
+          if (fo >= 0) {
+            const TexelRead r = read(fo, sx, sy);
+            color = r.color;
+            alpha = 1;
+            min_depth = std::min(min_depth, opaque.depth[idx]);
+            if (fc < 0) vote(r.label, 1);
+            else {
+              const TexelRead t = read(fc, sx, sy);
+              const float a = asset.bodies[mesh.face_body[fc]].opacity;
+              color = t.color * a + color * (1 - a);
+              vote(a > 0.5f ? t.label : r.label, 1);
+              min_depth = std::min(min_depth, clear.depth[idx]);
+            }
+          } else {
+            const TexelRead t = read(fc, sx, sy);
+            const float a = asset.bodies[mesh.face_body[fc]].opacity;
+            color = t.color;  // straight colour; coverage carries the opacity
+            alpha = a;
+            vote(t.label, 1);
+            min_depth = std::min(min_depth, clear.depth[idx]);
+          }
+          sum += color * alpha;
+          coverage += alpha;
+        }
+      }
+      if (coverage <= 0) continue;
+      const cv::Vec3f c = sum / coverage;
+      out.rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
+                                      cv::saturate_cast<uint8_t>(c[2]),
+                                      cv::saturate_cast<uint8_t>(coverage / samples * 255.f)};
+      out.depth.at<float>(y, x) = min_depth;
+      // Majority label; ties go to the label seen first (deterministic scan order).
+      int best = 0;
+      float best_w = -1;
+      for (const auto& v : votes)
+        if (v.second > best_w) {
+          best_w = v.second;
+          best = v.first;
+        }
+      out.labels.at<uint16_t>(y, x) = static_cast<uint16_t>(best);
+    }
+  }
+  return out;
+}
+
+std::vector<ViewRender> RenderViews(const Asset3D& asset, const std::vector<ViewAngle>& views,
+                                    const RenderOptions& options) {
+  options.Check();
+  std::vector<ViewRender> out(views.size());
+  Progress progress("render: views", static_cast<int>(views.size()));
+  tbb::parallel_for(size_t(0), views.size(), [&](size_t i) {
+    out[i] = RenderView(asset, CameraFor(asset, views[i]), options);
+    progress.Tick();
+  });
+  return out;
+}
+
+}  // namespace svg360

@@ -1,0 +1,53 @@
+// The software renderer: a z-buffer triangle rasterizer with supersampling, run for every view
+// of the grid in parallel (each view on one thread, so results do not depend on the thread
+// count). Per view: straight-alpha RGBA, the part id of the front-most surface and depth.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "svg360/camera/camera.h"
+#include "svg360/lift/asset.h"
+
+namespace svg360 {
+
+enum class Shading {
+  kFlat,  // the texture's colours as they are: the look of the input
+  kToon,  // plus one darker band on surfaces turned away from the viewer
+};
+Shading ParseShading(const std::string& text);  // "flat" | "toon"
+std::string ToString(Shading shading);
+
+struct RenderOptions {
+  // Samples per pixel side (antialiasing by supersampling). Default 3 (9 samples per pixel).
+  int supersample = 3;
+  Shading shading = Shading::kFlat;
+  // Toon: surfaces whose normal makes cos < this with the view direction are darkened.
+  double toon_threshold = 0.3;
+  double toon_darken = 0.82;
+
+  void Check() const;
+};
+
+struct ViewRender {
+  ViewAngle view;
+  cv::Mat rgba;    // CV_8UC4 straight alpha
+  cv::Mat labels;  // CV_16UC1, 0 = background
+  cv::Mat depth;   // CV_32FC1, +inf = background; smaller = closer
+};
+
+// The camera of `view` for `asset`: the input raster's scale and frame for every view, the
+// object origin where the input drawing's centre is, so view (0, 0) overlays the input exactly.
+Camera CameraFor(const Asset3D& asset, const ViewAngle& view);
+
+ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options);
+// All views, in parallel; result i belongs to views[i].
+std::vector<ViewRender> RenderViews(const Asset3D& asset, const std::vector<ViewAngle>& views,
+                                    const RenderOptions& options);
+
+// All views in a labelled grid (thumbnails over white), for a person to look at.
+cv::Mat ContactSheet(const std::vector<cv::Mat>& rgba_views, const std::vector<std::string>& captions,
+                     int thumb = 160, int columns = 12);
+
+}  // namespace svg360
