@@ -28,7 +28,7 @@ void AddInputOptions(CLI::App& cmd, InputOptions& input, std::string& parts) {
 
 Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   struct State {
-    std::string input, output, parts = "elements", back = "mirror", shading = "flat";
+    std::string input, output, parts = "elements", back = "mirror", shading = "flat", frame = "fit";
     std::string export_mesh, export_gaussians;
     RunOptions options;
   };
@@ -47,6 +47,8 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
       ->capture_default_str();
   cmd.add_option("--grid-px", o.lift.grid_px, "lift grid spacing in pixels, 0 = size/256")->capture_default_str();
   cmd.add_option("--back", state->back, "back of bodies: mirror | base")->capture_default_str();
+  cmd.add_option("--frame", state->frame, "view frame: fit (bounding sphere fits) | input (view 0 = input)")
+      ->capture_default_str();
   cmd.add_option("--supersample", o.render.supersample, "render samples per pixel side")->capture_default_str();
   cmd.add_option("--shading", state->shading, "flat | toon")->capture_default_str();
   cmd.add_flag("--keep-rasters", o.output.keep_rasters, "write rasters/NNN_yawYYY_pitch+PP.png for every view");
@@ -56,6 +58,7 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
     state->options.input.parts = ParsePartMode(state->parts);
     state->options.lift.back = ParseBackMode(state->back);
     state->options.render.shading = ParseShading(state->shading);
+    state->options.frame = ParseFrameMode(state->frame);
     state->options.output.export_mesh = state->export_mesh;
     state->options.output.export_gaussians = state->export_gaussians;
     state->options.threads = global.threads;

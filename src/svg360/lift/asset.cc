@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <unordered_map>
 
+#include "svg360/util/error.h"
+
 namespace svg360 {
 
 int64_t Mesh::CountNonManifoldEdges() const {
@@ -16,6 +18,34 @@ int64_t Mesh::CountNonManifoldEdges() const {
     }
   }
   return std::count_if(uses.begin(), uses.end(), [](const auto& kv) { return kv.second != 2; });
+}
+
+FrameMode ParseFrameMode(const std::string& text) {
+  if (text == "fit") return FrameMode::kFit;
+  if (text == "input") return FrameMode::kInput;
+  throw InputError("--frame: expected 'fit' or 'input', got '" + text + "'");
+}
+std::string ToString(FrameMode mode) { return mode == FrameMode::kFit ? "fit" : "input"; }
+
+CanvasTransform ViewFrameTransform(const CanvasTransform& input, const Asset3D& asset) {
+  // view pixel = center + k (input pixel - input_center), with k = scale / size.
+  const double k = asset.scale / asset.size;
+  CanvasTransform out = input;
+  out.scale = input.scale * k;
+  out.offset_x = asset.center.x() + k * (input.offset_x - asset.input_center.x());
+  out.offset_y = asset.center.y() + k * (input.offset_y - asset.input_center.y());
+  return out;
+}
+
+void FitFrame(Asset3D& asset, FrameMode mode) {
+  asset.scale = asset.size;
+  asset.center = asset.input_center;
+  if (mode == FrameMode::kInput) return;
+  // Centred frame; the bounding sphere (radius R about the origin) must fit in half the side,
+  // with one pixel to spare for antialiasing.
+  asset.center = {asset.size / 2.0, asset.size / 2.0};
+  const double half = 0.5 - 1.0 / asset.size;
+  if (asset.bounding_radius > half) asset.scale = asset.size * half / asset.bounding_radius;
 }
 
 }  // namespace svg360

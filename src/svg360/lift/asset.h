@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "svg360/svg/renderer.h"
+
 namespace svg360 {
 
 struct BodyTexture {
@@ -34,11 +36,29 @@ struct Mesh {
 struct Asset3D {
   Mesh mesh;
   std::vector<BodyTexture> bodies;
-  int size = 0;              // input raster side (pixels): the frame of every view
-  double scale = 0;          // pixels per object unit (== size)
-  Eigen::Vector2d center{0, 0};  // input-raster position of the object origin (drawing bbox centre)
+  int size = 0;              // input raster side (pixels): every view is size x size
+  // The view frame, one for all views: pixels per object unit and the image position of the
+  // object origin. FitFrame() sets it; initially it overlays the input raster exactly.
+  double scale = 0;
+  Eigen::Vector2d center{0, 0};
+  // Input-raster position of the object origin (the drawing's bounding-box centre).
+  Eigen::Vector2d input_center{0, 0};
   bool has_labels = true;    // texels carry true part ids (false for imported assets)
   double bounding_radius = 0;  // max distance of a vertex from the origin, object units
 };
+
+enum class FrameMode {
+  kFit,    // shrink (never enlarge) so the asset's bounding sphere fits every view, centred
+  kInput,  // the input raster's scale and position: view (0, 0) overlays the input exactly
+};
+FrameMode ParseFrameMode(const std::string& text);  // "fit" | "input"
+std::string ToString(FrameMode mode);
+
+// The input's canvas mapping moved into the asset's view frame: rendering the input SVG with it
+// gives the reference that view (0, 0) must reproduce.
+CanvasTransform ViewFrameTransform(const CanvasTransform& input, const Asset3D& asset);
+
+// Sets asset.scale and asset.center for `mode`.
+void FitFrame(Asset3D& asset, FrameMode mode);
 
 }  // namespace svg360

@@ -24,6 +24,7 @@ nlohmann::json RunOptions::ToJson() const {
           {"grid", grid},
           {"max_views", max_views},
           {"lift", lift.ToJson()},
+          {"frame", ToString(frame)},
           {"render",
            {{"supersample", render.supersample},
             {"shading", ToString(render.shading)}}},

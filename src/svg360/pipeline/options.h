@@ -29,6 +29,9 @@ struct RunOptions {
   // Most views a grid may have (default 1000).
   int max_views = 1000;
   InflateOptions lift;
+  // View frame: fit (the asset's bounding sphere fits every view) or input (view 0 overlays
+  // the input raster exactly; other views may be cut at the border). Default fit.
+  FrameMode frame = FrameMode::kFit;
   RenderOptions render;
   OutputOptions output;
   // Worker threads; 0 = all cores. Outputs are byte-identical whatever the count.

@@ -60,7 +60,8 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   // Stage 2 — lift: layered inflation into a closed, labelled asset.
   t = Clock::now();
   LiftReport lift_report;
-  const Asset3D asset = InflateDrawing(drawing, options.lift, &lift_report);
+  Asset3D asset = InflateDrawing(drawing, options.lift, &lift_report);
+  FitFrame(asset, options.frame);
   summary.seconds_lift = Since(t);
   if (!options.output.export_mesh.empty()) ExportMesh(asset, drawing, options.output.export_mesh);
   if (!options.output.export_gaussians.empty()) ExportGaussiansPly(asset, options.output.export_gaussians);
@@ -70,6 +71,9 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   t = Clock::now();
   const std::vector<ViewRender> renders = RenderViews(asset, views, options.render);
   summary.seconds_render = Since(t);
+  // The input as seen in the views' frame: what view (0, 0) reproduces.
+  const cv::Mat reference = SvgRenderer(drawing.doc, ViewFrameTransform(drawing.canvas, asset)).RenderDocument();
+  WritePng(out.path() / "reference.png", reference);
   std::vector<cv::Mat> view_images;
   std::vector<std::string> captions;
   if (options.output.keep_rasters) fs::create_directories(out.path() / "rasters");

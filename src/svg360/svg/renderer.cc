@@ -31,8 +31,14 @@ SvgRenderer::SvgRenderer(const Document& doc, int size) : source_(doc.source) {
   transform_.offset_y = (size - doc.view_height * transform_.scale) / 2.0;
   transform_.view_x = doc.view_x;
   transform_.view_y = doc.view_y;
+  view_width_ = doc.view_width;
+  view_height_ = doc.view_height;
   // Render against the canvas we computed, whatever width/height the file declares.
   rsvg_handle_set_dpi(handle, 96.0);
+}
+
+SvgRenderer::SvgRenderer(const Document& doc, const CanvasTransform& transform) : SvgRenderer(doc, transform.size) {
+  transform_ = transform;
 }
 
 SvgRenderer::~SvgRenderer() {
@@ -50,8 +56,8 @@ cv::Mat SvgRenderer::Render(const char* id) const {
   const int size = transform_.size;
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, size, size);
   cairo_t* cr = cairo_create(surface);
-  const RsvgRectangle viewport{transform_.offset_x, transform_.offset_y,
-                               size - 2 * transform_.offset_x, size - 2 * transform_.offset_y};
+  const RsvgRectangle viewport{transform_.offset_x, transform_.offset_y, view_width_ * transform_.scale,
+                               view_height_ * transform_.scale};
   GError* error = nullptr;
   const gboolean ok = id ? rsvg_handle_render_layer(AsHandle(handle_), cr, id, &viewport, &error)
                          : rsvg_handle_render_document(AsHandle(handle_), cr, &viewport, &error);

@@ -26,6 +26,8 @@ class SvgRenderer {
   // Loads the sanitized document into librsvg. Throws InputError naming the file when librsvg
   // refuses it.
   SvgRenderer(const Document& doc, int size);
+  // Renders with an explicit canvas mapping (e.g. the input seen in a view's frame).
+  SvgRenderer(const Document& doc, const CanvasTransform& transform);
   ~SvgRenderer();
   SvgRenderer(const SvgRenderer&) = delete;
   SvgRenderer& operator=(const SvgRenderer&) = delete;
@@ -42,6 +44,7 @@ class SvgRenderer {
   std::string source_;
   void* handle_ = nullptr;  // RsvgHandle*
   CanvasTransform transform_;
+  double view_width_ = 0, view_height_ = 0;
 };
 
 // Converts a cairo ARGB32 (premultiplied, native endian) buffer into straight RGBA, rounding as

@@ -125,7 +125,8 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
   cv::Mat alpha;
   cv::extractChannel(drawing.raster, alpha, 3);
   const cv::Rect bbox = cv::boundingRect(alpha);
-  asset.center = {bbox.x + bbox.width / 2.0, bbox.y + bbox.height / 2.0};
+  asset.input_center = {bbox.x + bbox.width / 2.0, bbox.y + bbox.height / 2.0};
+  asset.center = asset.input_center;
   const float cap = static_cast<float>(options.max_half_thickness * std::max(bbox.width, bbox.height) / size);
   const float lift_eps = 1.0f / size;  // a later body floats one pixel above the surface it sits on
 
@@ -152,7 +153,7 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
   std::vector<float> front_so_far(size_t(grid_n) * grid_n, kNoSurface);
   Mesh& mesh = asset.mesh;
   auto to_object = [&](double u, double v) {
-    return Eigen::Vector2f(float((u - asset.center.x()) / size), float((asset.center.y() - v) / size));
+    return Eigen::Vector2f(float((u - asset.input_center.x()) / size), float((asset.input_center.y() - v) / size));
   };
 
   Progress progress("lift: inflate bodies", n);

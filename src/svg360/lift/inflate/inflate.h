@@ -30,12 +30,13 @@ BackMode ParseBackMode(const std::string& text);  // "mirror" | "base"
 std::string ToString(BackMode mode);
 
 struct InflateOptions {
-  // kappa in z = kappa * sqrt(h): 1 turns a disk into a hemisphere. Default 0.6, chosen on the
-  // dev set so that profiles (animals, vehicles) look round but not balloon-like from the side.
-  double depth = 0.6;
+  // kappa in z = kappa * sqrt(h): 1 turns a disk into a hemisphere. Default 1.0: on the dev set
+  // it raised the mean 5-degree silhouette IoU from 0.89 (kappa 0.6, cap 0.18) to 0.93 while
+  // the side views of dolphin and automobile still read as round toys, not balloons.
+  double depth = 1.0;
   // Soft cap of a body's half thickness, as a fraction of the drawing's longest side
-  // (z -> cap * tanh(z / cap)). Default 0.18.
-  double max_half_thickness = 0.18;
+  // (z -> cap * tanh(z / cap)). Default 0.25: a wide body (a car) does not become a barrel.
+  double max_half_thickness = 0.25;
   // A part whose mask lies at least this much inside one earlier part is a decal. Default 0.95.
   double decal_inside = 0.95;
   // Grid spacing for the Poisson solve and the mesh, in raster pixels; 0 = automatic

@@ -62,18 +62,18 @@ std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction) 
   for (int i = 0; i < n; ++i) {
     if (areas[i] == 0) continue;
     const cv::Rect ri = drawing.layers[i].roi;
-    int best = -1, best_overlap = 0;
-    for (int j = 0; j < i; ++j) {
+    // Of the earlier parts that contain it, the decal is painted on the latest one: that is the
+    // surface directly beneath it in the input (a part with the largest overlap may be hidden
+    // behind later bodies, e.g. a guitar's white underlay beneath its red body).
+    for (int j = i - 1; j >= 0; --j) {
       const cv::Rect both = ri & drawing.layers[j].roi;
       if (both.area() == 0 || areas[j] == 0) continue;
       const cv::Mat a = masks[i](both - ri.tl()), b = masks[j](both - drawing.layers[j].roi.tl());
-      const int overlap = cv::countNonZero(a & b);
-      if (overlap > best_overlap) {
-        best_overlap = overlap;
-        best = j;
+      if (cv::countNonZero(a & b) >= inside_fraction * areas[i]) {
+        parent[i] = j + 1;
+        break;
       }
     }
-    if (best >= 0 && best_overlap >= inside_fraction * areas[i]) parent[i] = best + 1;
   }
   // Chains resolve to the root body.
   std::vector<int> root(n, 0);
