@@ -51,6 +51,18 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
       ->capture_default_str();
   cmd.add_option("--supersample", o.render.supersample, "render samples per pixel side")->capture_default_str();
   cmd.add_option("--shading", state->shading, "flat | toon")->capture_default_str();
+  cmd.add_option("--turdsize", o.vectorize.trace.turdsize, "potrace: drop speckles up to this many pixels")
+      ->capture_default_str();
+  cmd.add_option("--alphamax", o.vectorize.trace.alphamax, "potrace corner threshold (0 = polygons)")->capture_default_str();
+  cmd.add_option("--opttolerance", o.vectorize.trace.opttolerance, "potrace curve optimisation tolerance")
+      ->capture_default_str();
+  cmd.add_option("--precision", o.vectorize.trace.precision, "decimals of output coordinates")->capture_default_str();
+  cmd.add_option("--max-layers", o.vectorize.max_layers, "most colour layers per part")->capture_default_str();
+  cmd.add_option("--layer-delta-e", o.vectorize.layer_delta_e, "CIEDE2000 a pixel may be from its layer colour")
+      ->capture_default_str();
+  cmd.add_option("--min-area", o.refine.min_area, "drop subpaths below this many pixels (0 = auto)")->capture_default_str();
+  cmd.add_option("--palette-delta-e", o.refine.palette_delta_e, "snap colours closer than this to the input palette")
+      ->capture_default_str();
   cmd.add_flag("--keep-rasters", o.output.keep_rasters, "write rasters/NNN_yawYYY_pitch+PP.png for every view");
   cmd.add_option("--export-mesh", state->export_mesh, "also write the lifted asset as FILE.obj (+ .mtl)");
   cmd.add_option("--export-gaussians", state->export_gaussians, "also write it as a 3D Gaussian PLY (INRIA layout + part)");
@@ -64,9 +76,11 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
     state->options.threads = global.threads;
     state->options.debug_dir = global.debug_dir;
     const RunSummary summary = RunPipeline(state->input, state->output, state->options);
-    spdlog::info("wrote {}: {} parts, {} views, {} triangles in {:.2f} s (input {:.2f}, lift {:.2f}, render {:.2f})",
-                 state->output, summary.parts, summary.views, summary.triangles, summary.seconds,
-                 summary.seconds_input, summary.seconds_lift, summary.seconds_render);
+    spdlog::info(
+        "wrote {}: {} parts, {} views, {} triangles, {} paths in {:.2f} s (input {:.2f}, lift {:.2f}, render {:.2f}, "
+        "vectorize {:.2f})",
+        state->output, summary.parts, summary.views, summary.triangles, summary.paths, summary.seconds,
+        summary.seconds_input, summary.seconds_lift, summary.seconds_render, summary.seconds_vectorize);
     return 0;
   };
 }

@@ -8,7 +8,9 @@
 
 #include "svg360/camera/camera.h"
 #include "svg360/lift/inflate/inflate.h"
+#include "svg360/refine/refine.h"
 #include "svg360/render/rasterizer.h"
+#include "svg360/vectorize/vectorize.h"
 #include "svg360/svg/drawing.h"
 
 namespace svg360 {
@@ -33,6 +35,8 @@ struct RunOptions {
   // the input raster exactly; other views may be cut at the border). Default fit.
   FrameMode frame = FrameMode::kFit;
   RenderOptions render;
+  VectorizeOptions vectorize;
+  RefineOptions refine;
   OutputOptions output;
   // Worker threads; 0 = all cores. Outputs are byte-identical whatever the count.
   int threads = 0;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include <chrono>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include "svg360/lift/export.h"
 #include "svg360/util/image.h"
 #include "svg360/util/output_dir.h"
+#include "svg360/util/progress.h"
 
 namespace fs = std::filesystem;
 
@@ -90,6 +92,60 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
     captions.push_back(caption);
   }
   WritePng(out.path() / "contact.png", ContactSheet(view_images, captions));
+
+  // Stage 4 — vectorize every view part by part, then refine (palette, micro paths, merges).
+  t = Clock::now();
+  std::vector<VectorView> vectors(renders.size());
+  std::vector<RefineStats> refine_stats(renders.size());
+  {
+    Progress progress("vectorize + refine: views", static_cast<int>(renders.size()));
+    tbb::parallel_for(size_t(0), renders.size(), [&](size_t i) {
+      vectors[i] = VectorizeView(renders[i], drawing.parts, options.vectorize);
+      refine_stats[i] = RefineView(vectors[i], drawing.palette, options.refine);
+      progress.Tick();
+    });
+  }
+  summary.seconds_vectorize = Since(t);
+
+  // Output: views/*.svg and the manifest.
+  fs::create_directories(out.path() / "views");
+  nlohmann::json manifest_views = nlohmann::json::array();
+  for (size_t i = 0; i < vectors.size(); ++i) {
+    const std::string stem = ViewStem(int(i), renders[i].view);
+    const std::string file = "views/" + stem + ".svg";
+    std::ofstream(out.path() / file) << WriteViewSvg(vectors[i], drawing.parts);
+    nlohmann::json parts_visible = nlohmann::json::array();
+    for (const PartVector& p : vectors[i].parts) parts_visible.push_back(drawing.parts[p.label - 1].id);
+    nlohmann::json v = {{"index", i},
+                        {"yaw", renders[i].view.yaw},
+                        {"pitch", renders[i].view.pitch},
+                        {"file", file},
+                        {"paths", vectors[i].PathCount()},
+                        {"parts_visible", parts_visible}};
+    if (options.output.keep_rasters) v["raster"] = "rasters/" + stem + ".png";
+    manifest_views.push_back(v);
+    summary.paths += vectors[i].PathCount();
+  }
+  nlohmann::json manifest_parts = nlohmann::json::array();
+  for (const Part& p : drawing.parts) {
+    manifest_parts.push_back({{"id", p.id},
+                              {"element", PartElementId(p.id)},
+                              {"name", p.id},
+                              {"tag", p.tag},
+                              {"color", ToHex(AlignToPalette(p.color, drawing.palette, options.refine))},
+                              {"opacity", p.opacity},
+                              {"role", lift_report.parts[p.label - 1].role}});
+  }
+  nlohmann::json grid = nlohmann::json::array();
+  for (const ViewAngle& v : views) grid.push_back({v.yaw, v.pitch});
+  WriteJson(out.path() / "manifest.json", {{"input", input.filename().string()},
+                                           {"size", drawing.size()},
+                                           {"frame", {{"mode", ToString(options.frame)}, {"scale", asset.scale},
+                                                      {"center", {asset.center.x(), asset.center.y()}}}},
+                                           {"grid", grid},
+                                           {"parts", manifest_parts},
+                                           {"palette", PaletteToJson(drawing)},
+                                           {"views", manifest_views}});
 
   nlohmann::json resolved = options.ToJson();
   resolved["input_file"] = input.string();

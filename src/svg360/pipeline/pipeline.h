@@ -11,7 +11,8 @@ struct RunSummary {
   int parts = 0, views = 0;
   int64_t triangles = 0;
   double seconds = 0;  // whole run
-  double seconds_input = 0, seconds_lift = 0, seconds_render = 0;
+  double seconds_input = 0, seconds_lift = 0, seconds_render = 0, seconds_vectorize = 0;
+  int64_t paths = 0;  // over all views
 };
 
 // Runs the whole pipeline on `input` and writes the output folder `output` atomically.

@@ -1,0 +1,52 @@
+#include <cctype>
+#include <sstream>
+
+#include "svg360/refine/refine.h"
+#include "svg360/vectorize/trace.h"
+
+namespace svg360 {
+
+namespace {
+std::string XmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+}  // namespace
+
+std::string PartElementId(const std::string& part_id) {
+  std::string out = "part-";
+  for (char c : part_id) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return out;
+}
+
+std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts) {
+  std::ostringstream out;
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << view.size << " " << view.size << "\" width=\""
+      << view.size << "\" height=\"" << view.size << "\">\n";
+  for (const PartVector& part : view.parts) {
+    const Part& p = parts.at(part.label - 1);
+    out << "  <g id=\"" << PartElementId(p.id) << "\" data-part=\"" << XmlEscape(p.id) << "\" data-name=\""
+        << XmlEscape(p.id) << "\">\n";
+    for (const ColorLayer& layer : part.layers) {
+      out << "    <path d=\"";
+      for (const Subpath& s : layer.subpaths) out << s.d;
+      out << "\" fill=\"" << ToHex(layer.color) << "\" fill-rule=\"evenodd\"";
+      if (part.opacity < 0.999) out << " fill-opacity=\"" << FormatNumber(part.opacity, 3) << "\"";
+      out << "/>\n";
+    }
+    out << "  </g>\n";
+  }
+  out << "</svg>\n";
+  return out.str();
+}
+
+}  // namespace svg360

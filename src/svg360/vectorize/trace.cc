@@ -1,0 +1,81 @@
+#include "svg360/vectorize/trace.h"
+
+#include <potracelib.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "svg360/util/error.h"
+
+namespace svg360 {
+
+void TraceOptions::Check() const {
+  CheckOption(turdsize >= 0 && turdsize <= 10000, "--turdsize", "must be 0 to 10000");
+  CheckOption(alphamax >= 0 && alphamax <= 1.3334, "--alphamax", "must be 0 to 1.3334");
+  CheckOption(opttolerance >= 0 && opttolerance <= 10, "--opttolerance", "must be 0 to 10");
+  CheckOption(precision >= 0 && precision <= 6, "--precision", "must be 0 to 6 decimals");
+}
+
+std::string FormatNumber(double value, int precision) {
+  const double scale = std::pow(10.0, precision);
+  double rounded = std::round(value * scale) / scale;
+  if (rounded == 0) rounded = 0;  // no "-0"
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*f", precision, rounded);
+  std::string s = buffer;
+  if (s.find('.') != std::string::npos) {
+    while (!s.empty() && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+  }
+  return s;
+}
+
+std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const TraceOptions& options) {
+  CheckInvariant(mask.type() == CV_8UC1, "TraceMask expects CV_8UC1");
+  std::vector<Subpath> out;
+  if (mask.empty() || cv::countNonZero(mask) == 0) return out;
+  constexpr int kBits = 8 * sizeof(potrace_word);
+  const int w = mask.cols, h = mask.rows, dy = (w + kBits - 1) / kBits;
+  std::vector<potrace_word> words(size_t(dy) * h, 0);
+  for (int y = 0; y < h; ++y) {
+    const uint8_t* row = mask.ptr<uint8_t>(y);
+    potrace_word* line = words.data() + size_t(y) * dy;
+    for (int x = 0; x < w; ++x) {
+      if (row[x]) line[x / kBits] |= potrace_word(1) << (kBits - 1 - x % kBits);
+    }
+  }
+  potrace_bitmap_t bitmap{w, h, dy, words.data()};
+  std::unique_ptr<potrace_param_t, decltype(&potrace_param_free)> param(potrace_param_default(), potrace_param_free);
+  CheckInvariant(param != nullptr, "potrace_param_default failed");
+  param->turdsize = options.turdsize;
+  param->alphamax = options.alphamax;
+  param->opttolerance = options.opttolerance;
+  param->opticurve = options.opttolerance > 0 ? 1 : 0;
+  std::unique_ptr<potrace_state_t, decltype(&potrace_state_free)> state(potrace_trace(param.get(), &bitmap),
+                                                                         potrace_state_free);
+  CheckInvariant(state && state->status == POTRACE_STATUS_OK, "potrace_trace failed");
+  const int p = options.precision;
+  // Potrace's y runs along our rows, so coordinates map directly (orientation of outer
+  // boundaries and holes is mirrored, which even-odd filling does not care about).
+  auto point = [&](const potrace_dpoint_t& q) {
+    return FormatNumber(q.x + offset.x, p) + " " + FormatNumber(q.y + offset.y, p);
+  };
+  for (const potrace_path_t* path = state->plist; path; path = path->next) {
+    const potrace_curve_t& curve = path->curve;
+    if (curve.n == 0) continue;
+    std::string d = "M" + point(curve.c[curve.n - 1][2]);
+    for (int i = 0; i < curve.n; ++i) {
+      if (curve.tag[i] == POTRACE_CURVETO) {
+        d += "C" + point(curve.c[i][0]) + " " + point(curve.c[i][1]) + " " + point(curve.c[i][2]);
+      } else {
+        d += "L" + point(curve.c[i][1]) + "L" + point(curve.c[i][2]);
+      }
+    }
+    d += "Z";
+    out.push_back({std::move(d), double(path->sign == '+' ? path->area : -path->area)});
+  }
+  return out;
+}
+
+}  // namespace svg360

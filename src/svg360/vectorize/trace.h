@@ -1,0 +1,37 @@
+// Binary-mask tracing with libpotrace (Selinger, "Potrace: a polygon-based tracing algorithm").
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace svg360 {
+
+struct TraceOptions {
+  // Speckles of at most this many pixels are dropped by potrace (its turdsize). Default 2.
+  int turdsize = 2;
+  // Corner threshold: smaller keeps more corners, 1.0 is potrace's default; 0 = polygons.
+  double alphamax = 1.0;
+  // Curve optimisation tolerance (potrace's opttolerance); 0.2 by default.
+  double opttolerance = 0.2;
+  // Decimals of every coordinate written (default 2).
+  int precision = 2;
+
+  void Check() const;
+};
+
+// One closed subpath: SVG path data ("M ... Z") and its signed pixel area (potrace's area with
+// '+' for outer boundaries, '-' for holes).
+struct Subpath {
+  std::string d;
+  double area = 0;
+};
+
+// Traces the non-zero pixels of `mask` (CV_8U). Coordinates are in the mask's pixel space
+// (pixel (x, y) covers [x, x+1] x [y, y+1]) shifted by `offset`. Thread-safe.
+std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const TraceOptions& options);
+
+// Formats a number with at most `precision` decimals and no trailing zeros ("12.5", "-3", "0.25").
+std::string FormatNumber(double value, int precision);
+
+}  // namespace svg360

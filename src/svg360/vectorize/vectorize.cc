@@ -1,0 +1,258 @@
+#include "svg360/vectorize/vectorize.h"
+
+#include <algorithm>
+#include <map>
+#include <opencv2/imgproc.hpp>
+#include <set>
+
+#include "svg360/util/error.h"
+
+namespace svg360 {
+
+namespace {
+
+double LabDistanceSquared(const Lab& a, const Lab& b) {
+  return (a.L - b.L) * (a.L - b.L) + (a.a - b.a) * (a.a - b.a) + (a.b - b.b) * (a.b - b.b);
+}
+
+struct Cluster {
+  Lab center;
+  double weight = 0;
+};
+
+// Deterministic weighted k-means in CIELAB over distinct colours: farthest-point start, ten
+// Lloyd iterations.
+std::vector<Cluster> KMeans(const std::vector<Lab>& colors, const std::vector<double>& weights, int k) {
+  std::vector<Cluster> centers;
+  CheckInvariant(!colors.empty() && colors.size() == weights.size(), "KMeans needs colours");
+  const size_t heaviest = std::max_element(weights.begin(), weights.end()) - weights.begin();
+  centers.push_back({colors[heaviest], 0});
+  while (int(centers.size()) < k) {
+    double best = -1;
+    size_t pick = 0;
+    for (size_t i = 0; i < colors.size(); ++i) {
+      double nearest = 1e300;
+      for (const Cluster& c : centers) nearest = std::min(nearest, LabDistanceSquared(colors[i], c.center));
+      if (nearest * weights[i] > best) {
+        best = nearest * weights[i];
+        pick = i;
+      }
+    }
+    if (best <= 0) break;
+    centers.push_back({colors[pick], 0});
+  }
+  std::vector<int> assign(colors.size(), 0);
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    for (size_t i = 0; i < colors.size(); ++i) {
+      double best = 1e300;
+      for (size_t c = 0; c < centers.size(); ++c) {
+        const double d = LabDistanceSquared(colors[i], centers[c].center);
+        if (d < best) {
+          best = d;
+          assign[i] = int(c);
+        }
+      }
+    }
+    std::vector<Lab> sum(centers.size());
+    std::vector<double> w(centers.size(), 0);
+    for (size_t i = 0; i < colors.size(); ++i) {
+      Lab& s = sum[assign[i]];
+      s.L += colors[i].L * weights[i];
+      s.a += colors[i].a * weights[i];
+      s.b += colors[i].b * weights[i];
+      w[assign[i]] += weights[i];
+    }
+    for (size_t c = 0; c < centers.size(); ++c) {
+      if (w[c] > 0) centers[c].center = {sum[c].L / w[c], sum[c].a / w[c], sum[c].b / w[c]};
+      centers[c].weight = w[c];
+    }
+  }
+  return centers;
+}
+
+int Nearest(const std::vector<Cluster>& centers, const Lab& lab) {
+  int best = 0;
+  double d = 1e300;
+  for (size_t c = 0; c < centers.size(); ++c) {
+    const double e = LabDistanceSquared(lab, centers[c].center);
+    if (e < d) {
+      d = e;
+      best = int(c);
+    }
+  }
+  return best;
+}
+
+uint32_t Pack(const cv::Vec4b& p) { return (uint32_t(p[0]) << 16) | (uint32_t(p[1]) << 8) | p[2]; }
+Rgb Unpack(uint32_t v) { return {uint8_t(v >> 16), uint8_t((v >> 8) & 255), uint8_t(v & 255)}; }
+
+void TraceInto(const cv::Mat& mask, const TraceOptions& options, std::vector<Subpath>& out) {
+  const cv::Rect box = cv::boundingRect(mask);
+  if (box.area() == 0) return;
+  const cv::Rect padded = (box + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, mask.cols, mask.rows);
+  auto paths = TraceMask(mask(padded), cv::Point2d(padded.x, padded.y), options);
+  for (auto& p : paths) out.push_back(std::move(p));
+}
+
+}  // namespace
+
+void VectorizeOptions::Check() const {
+  trace.Check();
+  CheckOption(max_layers >= 1 && max_layers <= 16, "--max-layers", "must be 1 to 16");
+  CheckOption(layer_delta_e > 0 && layer_delta_e <= 100, "--layer-delta-e", "must be in (0, 100]");
+  CheckOption(overlap_px >= 0 && overlap_px <= 16, "--overlap-px", "must be 0 to 16");
+}
+
+int VectorView::PathCount() const {
+  int n = 0;
+  for (const PartVector& p : parts) n += static_cast<int>(p.layers.size());
+  return n;
+}
+
+std::vector<int> PartOrder(const ViewRender& view) {
+  const cv::Mat& labels = view.labels;
+  const cv::Mat& depth = view.depth;
+  const float tolerance = 3.0f / view.rgba.cols;  // object units: a few pixels of surface slope
+  std::set<int> present;
+  std::map<std::pair<int, int>, std::pair<double, int>> boundary;  // (a<b) -> sum(depth_a - depth_b), count
+  for (int y = 0; y < labels.rows; ++y) {
+    for (int x = 0; x < labels.cols; ++x) {
+      const int a = labels.at<uint16_t>(y, x);
+      if (a == 0) continue;
+      present.insert(a);
+      for (const cv::Point step : {cv::Point(1, 0), cv::Point(0, 1)}) {
+        const int nx = x + step.x, ny = y + step.y;
+        if (nx >= labels.cols || ny >= labels.rows) continue;
+        const int b = labels.at<uint16_t>(ny, nx);
+        if (b == 0 || b == a) continue;
+        const double diff = double(depth.at<float>(y, x)) - depth.at<float>(ny, nx);
+        auto& entry = boundary[{std::min(a, b), std::max(a, b)}];
+        entry.first += a < b ? diff : -diff;
+        entry.second += 1;
+      }
+    }
+  }
+  // Edges behind -> front.
+  std::map<int, std::vector<int>> front_of;
+  std::map<int, int> indegree;
+  for (int p : present) indegree[p] = 0;
+  for (const auto& [pair, stat] : boundary) {
+    const double mean = stat.first / stat.second;  // depth(low label) - depth(high label)
+    int behind = pair.first, front = pair.second;  // same surface: later paint in front
+    if (mean < -tolerance) std::swap(behind, front);  // the low label is closer
+    front_of[behind].push_back(front);
+    indegree[front]++;
+  }
+  std::vector<int> order;
+  std::set<int> ready, done;
+  for (const auto& [p, d] : indegree)
+    if (d == 0) ready.insert(p);
+  while (order.size() < present.size()) {
+    int next;
+    if (!ready.empty()) {
+      next = *ready.begin();
+      ready.erase(ready.begin());
+    } else {  // a cycle: take the earliest-painted part left
+      next = *std::find_if(present.begin(), present.end(), [&](int p) { return !done.count(p); });
+    }
+    if (done.count(next)) continue;
+    done.insert(next);
+    order.push_back(next);
+    for (int f : front_of[next]) {
+      if (--indegree[f] == 0 && !done.count(f)) ready.insert(f);
+    }
+  }
+  return order;
+}
+
+VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts, const VectorizeOptions& options) {
+  options.Check();
+  VectorView out;
+  out.size = view.rgba.cols;
+  const std::vector<int> order = PartOrder(view);
+  const cv::Mat solid = [&] {
+    cv::Mat a;
+    cv::extractChannel(view.rgba, a, 3);
+    return a >= 128;  // antialiased silhouette pixels belong to the shape at coverage >= 0.5
+  }();
+  // Union of the parts in front of the current one, built from the front.
+  cv::Mat in_front = cv::Mat::zeros(view.labels.size(), CV_8U);
+  std::vector<PartVector> reversed;
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * options.overlap_px + 1, 2 * options.overlap_px + 1});
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    const int label = *it;
+    if (label < 1 || label > static_cast<int>(parts.size())) continue;
+    const cv::Mat visible = (view.labels == label) & solid;
+    const int64_t count = cv::countNonZero(visible);
+    if (count == 0) continue;
+    PartVector part;
+    part.label = label;
+    part.opacity = parts[label - 1].opacity;
+    part.visible_pixels = count;
+
+    // Colour layers from the interior (antialiased edges mix colours and would ask for layers).
+    cv::Mat interior;
+    cv::erode(visible, interior, cv::Mat(), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+    if (cv::countNonZero(interior) == 0 || cv::countNonZero(interior) < count / 4) interior = visible;
+    std::map<uint32_t, double> histogram;
+    for (int y = 0; y < visible.rows; ++y)
+      for (int x = 0; x < visible.cols; ++x)
+        if (interior.at<uint8_t>(y, x)) histogram[Pack(view.rgba.at<cv::Vec4b>(y, x))] += 1;
+    std::vector<Rgb> rgb;
+    std::vector<double> weights;
+    for (const auto& [packed, w] : histogram) {
+      rgb.push_back(Unpack(packed));
+      weights.push_back(w);
+    }
+    const std::vector<Lab> lab = ToLab(rgb);
+    std::vector<Cluster> clusters;
+    for (int k = 1; k <= options.max_layers; ++k) {
+      clusters = KMeans(lab, weights, k);
+      double within = 0, total = 0;
+      for (size_t i = 0; i < lab.size(); ++i) {
+        total += weights[i];
+        if (DeltaE2000(lab[i], clusters[Nearest(clusters, lab[i])].center) <= options.layer_delta_e) within += weights[i];
+      }
+      if (within >= 0.98 * total || int(clusters.size()) < k) break;
+    }
+    // Largest cluster at the bottom (it covers the whole part), then by decreasing size.
+    std::vector<int> rank(clusters.size());
+    for (size_t c = 0; c < rank.size(); ++c) rank[c] = int(c);
+    std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) { return clusters[a].weight > clusters[b].weight; });
+    std::vector<int> position(clusters.size());
+    for (size_t r = 0; r < rank.size(); ++r) position[rank[r]] = int(r);
+    cv::Mat layer_of(visible.size(), CV_8U, cv::Scalar(255));
+    std::map<uint32_t, int> lookup;
+    for (int y = 0; y < visible.rows; ++y) {
+      for (int x = 0; x < visible.cols; ++x) {
+        if (!visible.at<uint8_t>(y, x)) continue;
+        const uint32_t packed = Pack(view.rgba.at<cv::Vec4b>(y, x));
+        auto found = lookup.find(packed);
+        if (found == lookup.end()) found = lookup.emplace(packed, position[Nearest(clusters, ToLab(Unpack(packed)))]).first;
+        layer_of.at<uint8_t>(y, x) = uint8_t(found->second);
+      }
+    }
+    for (size_t r = 0; r < rank.size(); ++r) {
+      ColorLayer layer;
+      layer.color = ToRgb(clusters[rank[r]].center);
+      cv::Mat mask;
+      if (r == 0) {
+        // Bottom layer: the whole part, extended under the parts in front of it.
+        cv::Mat grown;
+        cv::dilate(visible, grown, kernel);
+        mask = visible | (grown & in_front);
+      } else {
+        mask = (layer_of >= uint8_t(r)) & (layer_of != 255);
+      }
+      layer.pixels = cv::countNonZero(layer_of == uint8_t(r));
+      TraceInto(mask, options.trace, layer.subpaths);
+      if (!layer.subpaths.empty()) part.layers.push_back(std::move(layer));
+    }
+    in_front |= visible;
+    if (!part.layers.empty()) reversed.push_back(std::move(part));
+  }
+  out.parts.assign(reversed.rbegin(), reversed.rend());
+  return out;
+}
+
+}  // namespace svg360

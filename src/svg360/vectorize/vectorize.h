@@ -1,0 +1,55 @@
+// Part-wise vectorization of one rendered view (SVG360 §3.3, with potrace in VTracer's role):
+// every part is traced on its own so no path crosses a part boundary; parts are stacked back to
+// front and each extends a little under the parts in front of it, so no cracks show; a part
+// with shading or a gradient becomes at most `max_layers` stacked colour layers.
+#pragma once
+
+#include <vector>
+
+#include "svg360/color/color.h"
+#include "svg360/render/rasterizer.h"
+#include "svg360/svg/drawing.h"
+#include "svg360/vectorize/trace.h"
+
+namespace svg360 {
+
+struct VectorizeOptions {
+  TraceOptions trace;
+  // Most colour layers per part (default 4).
+  int max_layers = 4;
+  // A part needs another layer until 98 % of its interior pixels are within this CIEDE2000 of
+  // their layer's colour (default 6).
+  double layer_delta_e = 6.0;
+  // How far (pixels) a part's traced region extends under the parts in front of it (default 2).
+  int overlap_px = 2;
+
+  void Check() const;
+};
+
+struct ColorLayer {
+  Rgb color;
+  std::vector<Subpath> subpaths;  // one <path>, even-odd filled
+  int64_t pixels = 0;             // pixels of the view this layer shows (not counting layers on top)
+};
+
+struct PartVector {
+  int label = 0;                  // part label (1-based, as in the part table)
+  double opacity = 1.0;           // from the part table
+  std::vector<ColorLayer> layers;  // bottom to top; each covers the ones above it
+  int64_t visible_pixels = 0;
+};
+
+struct VectorView {
+  int size = 0;
+  std::vector<PartVector> parts;  // back to front
+  int PathCount() const;
+};
+
+// Back-to-front order of the parts visible in `view` (labels): across each boundary between two
+// parts the one with the smaller depth is in front; where depths agree (a decal on its body) the
+// part painted later in the input is in front. Cycles break towards paint order.
+std::vector<int> PartOrder(const ViewRender& view);
+
+VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts, const VectorizeOptions& options);
+
+}  // namespace svg360
