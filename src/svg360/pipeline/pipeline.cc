@@ -100,7 +100,9 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   {
     Progress progress("vectorize + refine: views", static_cast<int>(renders.size()));
     tbb::parallel_for(size_t(0), renders.size(), [&](size_t i) {
-      vectors[i] = VectorizeView(renders[i], drawing.parts, options.vectorize);
+      VectorizeOptions vectorize = options.vectorize;
+      vectorize.trust_part_colors = options.render.shading == Shading::kFlat;
+      vectors[i] = VectorizeView(renders[i], drawing.parts, vectorize);
       refine_stats[i] = RefineView(vectors[i], drawing.palette, options.refine);
       progress.Tick();
     });

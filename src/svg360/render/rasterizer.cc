@@ -194,6 +194,8 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
   out.rgba = cv::Mat(size, size, CV_8UC4, cv::Scalar::all(0));
   out.labels = cv::Mat(size, size, CV_16U, cv::Scalar(0));
   out.depth = cv::Mat(size, size, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
+  out.supersample = ss;
+  if (options.keep_samples) out.sample_labels = cv::Mat(n, n, CV_16U, cv::Scalar(0));
   const float samples = float(ss * ss);
   std::vector<std::pair<int, float>> votes;
   for (int y = 0; y < size; ++y) {
@@ -221,20 +223,23 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
             color = r.color;
             alpha = 1;
             min_depth = std::min(min_depth, opaque.depth[idx]);
-            if (fc < 0) vote(r.label, 1);
-            else {
+            int label = r.label;
+            if (fc >= 0) {
               const TexelRead t = read(fc, sx, sy);
               const float a = asset.bodies[mesh.face_body[fc]].opacity;
               color = t.color * a + color * (1 - a);
-              vote(a > 0.5f ? t.label : r.label, 1);
+              if (a > 0.5f) label = t.label;
               min_depth = std::min(min_depth, clear.depth[idx]);
             }
+            vote(label, 1);
+            if (options.keep_samples) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(label);
           } else {
             const TexelRead t = read(fc, sx, sy);
             const float a = asset.bodies[mesh.face_body[fc]].opacity;
             color = t.color;  // straight colour; coverage carries the opacity
             alpha = a;
             vote(t.label, 1);
+            if (options.keep_samples && a > 0.5f) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(t.label);
             min_depth = std::min(min_depth, clear.depth[idx]);
           }
           sum += color * alpha;

@@ -23,6 +23,9 @@ struct RenderOptions {
   // Samples per pixel side (antialiasing by supersampling). Default 3 (9 samples per pixel).
   int supersample = 3;
   Shading shading = Shading::kFlat;
+  // Also return the part id of every sample (ViewRender::sample_labels), so that tracing can
+  // place part boundaries with sub-pixel accuracy. Default on (the vectorizer uses it).
+  bool keep_samples = true;
   // Toon: surfaces whose normal makes cos < this with the view direction are darkened.
   double toon_threshold = 0.3;
   double toon_darken = 0.82;
@@ -35,6 +38,10 @@ struct ViewRender {
   cv::Mat rgba;    // CV_8UC4 straight alpha
   cv::Mat labels;  // CV_16UC1, 0 = background
   cv::Mat depth;   // CV_32FC1, +inf = background; smaller = closer
+  // With RenderOptions::keep_samples: CV_16UC1 of (size * supersample)^2, the part id of the
+  // surface at every sample (0 = background; see-through surfaces count when opacity > 0.5).
+  cv::Mat sample_labels;
+  int supersample = 1;
 };
 
 // The camera of `view` for `asset`: the input raster's scale and frame for every view, the

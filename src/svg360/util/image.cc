@@ -112,4 +112,28 @@ cv::Mat AlphaMask(const cv::Mat& rgba, int threshold) {
   return alpha >= threshold;
 }
 
+double Ssim(const cv::Mat& rgba_a, const cv::Mat& rgba_b) {
+  CheckInvariant(rgba_a.size() == rgba_b.size(), "Ssim: size mismatch");
+  auto gray = [](const cv::Mat& rgba) {
+    cv::Mat g, f;
+    cv::cvtColor(CompositeOver(rgba, {255, 255, 255}), g, cv::COLOR_RGB2GRAY);
+    g.convertTo(f, CV_64F);
+    return f;
+  };
+  const cv::Mat x = gray(rgba_a), y = gray(rgba_b);
+  const double c1 = std::pow(0.01 * 255, 2), c2 = std::pow(0.03 * 255, 2);
+  auto blur = [](const cv::Mat& m) {
+    cv::Mat out;
+    cv::GaussianBlur(m, out, cv::Size(11, 11), 1.5);
+    return out;
+  };
+  const cv::Mat mx = blur(x), my = blur(y);
+  const cv::Mat sxx = blur(x.mul(x)) - mx.mul(mx), syy = blur(y.mul(y)) - my.mul(my), sxy = blur(x.mul(y)) - mx.mul(my);
+  cv::Mat num = (2 * mx.mul(my) + c1).mul(2 * sxy + c2);
+  cv::Mat den = (mx.mul(mx) + my.mul(my) + c1).mul(sxx + syy + c2);
+  cv::Mat map;
+  cv::divide(num, den, map);
+  return cv::mean(map)[0];
+}
+
 }  // namespace svg360

@@ -37,4 +37,8 @@ double MaskIou(const cv::Mat& a, const cv::Mat& b);
 // Alpha >= threshold (0..255) as a CV_8U 0/255 mask.
 cv::Mat AlphaMask(const cv::Mat& rgba, int threshold = 128);
 
+// Mean SSIM (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01, K2 0.03) of the
+// luminance of two RGBA images composited over white.
+double Ssim(const cv::Mat& rgba_a, const cv::Mat& rgba_b);
+
 }  // namespace svg360

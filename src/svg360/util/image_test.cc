@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgproc.hpp>
+
 #include "svg360/util/testing.h"
 
 namespace svg360 {
@@ -32,5 +34,20 @@ TEST(Image, LabelColorsAreStableAndDistinct) {
   EXPECT_NE(LabelColor(1), LabelColor(2));
 }
 
+}  // namespace
+}  // namespace svg360
+
+namespace svg360 {
+namespace {
+TEST(Image, SsimIsOneForEqualImagesAndLowerForNoise) {
+  cv::Mat a(64, 64, CV_8UC4, cv::Scalar(200, 100, 50, 255));
+  cv::circle(a, {32, 32}, 15, cv::Scalar(10, 20, 30, 255), -1);
+  EXPECT_NEAR(Ssim(a, a), 1.0, 1e-12);
+  cv::Mat b = a.clone();
+  cv::Mat noise(64, 64, CV_8UC4);
+  cv::randu(noise, cv::Scalar::all(0), cv::Scalar(60, 60, 60, 0));
+  b += noise;
+  EXPECT_LT(Ssim(a, b), 0.9);
+}
 }  // namespace
 }  // namespace svg360

@@ -31,7 +31,7 @@ std::string FormatNumber(double value, int precision) {
   return s;
 }
 
-std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const TraceOptions& options) {
+std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const TraceOptions& options, double scale) {
   CheckInvariant(mask.type() == CV_8UC1, "TraceMask expects CV_8UC1");
   std::vector<Subpath> out;
   if (mask.empty() || cv::countNonZero(mask) == 0) return out;
@@ -48,7 +48,7 @@ std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const Tr
   potrace_bitmap_t bitmap{w, h, dy, words.data()};
   std::unique_ptr<potrace_param_t, decltype(&potrace_param_free)> param(potrace_param_default(), potrace_param_free);
   CheckInvariant(param != nullptr, "potrace_param_default failed");
-  param->turdsize = options.turdsize;
+  param->turdsize = static_cast<int>(std::lround(options.turdsize * scale * scale));
   param->alphamax = options.alphamax;
   param->opttolerance = options.opttolerance;
   param->opticurve = options.opttolerance > 0 ? 1 : 0;
@@ -59,7 +59,7 @@ std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const Tr
   // Potrace's y runs along our rows, so coordinates map directly (orientation of outer
   // boundaries and holes is mirrored, which even-odd filling does not care about).
   auto point = [&](const potrace_dpoint_t& q) {
-    return FormatNumber(q.x + offset.x, p) + " " + FormatNumber(q.y + offset.y, p);
+    return FormatNumber((q.x + offset.x) / scale, p) + " " + FormatNumber((q.y + offset.y) / scale, p);
   };
   for (const potrace_path_t* path = state->plist; path; path = path->next) {
     const potrace_curve_t& curve = path->curve;
@@ -73,7 +73,7 @@ std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const Tr
       }
     }
     d += "Z";
-    out.push_back({std::move(d), double(path->sign == '+' ? path->area : -path->area)});
+    out.push_back({std::move(d), double(path->sign == '+' ? path->area : -path->area) / (scale * scale)});
   }
   return out;
 }

@@ -29,7 +29,10 @@ struct Subpath {
 
 // Traces the non-zero pixels of `mask` (CV_8U). Coordinates are in the mask's pixel space
 // (pixel (x, y) covers [x, x+1] x [y, y+1]) shifted by `offset`. Thread-safe.
-std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const TraceOptions& options);
+// With `scale` != 1 the mask is a supersampled one: coordinates are divided by `scale` after
+// the offset is added, and areas are in output pixels.
+std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const TraceOptions& options,
+                               double scale = 1.0);
 
 // Formats a number with at most `precision` decimals and no trailing zeros ("12.5", "-3", "0.25").
 std::string FormatNumber(double value, int precision);

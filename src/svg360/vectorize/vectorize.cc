@@ -86,14 +86,6 @@ int Nearest(const std::vector<Cluster>& centers, const Lab& lab) {
 uint32_t Pack(const cv::Vec4b& p) { return (uint32_t(p[0]) << 16) | (uint32_t(p[1]) << 8) | p[2]; }
 Rgb Unpack(uint32_t v) { return {uint8_t(v >> 16), uint8_t((v >> 8) & 255), uint8_t(v & 255)}; }
 
-void TraceInto(const cv::Mat& mask, const TraceOptions& options, std::vector<Subpath>& out) {
-  const cv::Rect box = cv::boundingRect(mask);
-  if (box.area() == 0) return;
-  const cv::Rect padded = (box + cv::Size(2, 2) - cv::Point(1, 1)) & cv::Rect(0, 0, mask.cols, mask.rows);
-  auto paths = TraceMask(mask(padded), cv::Point2d(padded.x, padded.y), options);
-  for (auto& p : paths) out.push_back(std::move(p));
-}
-
 }  // namespace
 
 void VectorizeOptions::Check() const {
@@ -170,15 +162,20 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
   VectorView out;
   out.size = view.rgba.cols;
   const std::vector<int> order = PartOrder(view);
+  // Sub-pixel boundaries: trace the renderer's per-sample part ids when it kept them.
+  const bool hires = !view.sample_labels.empty() && view.supersample > 1;
+  const int ss = hires ? view.supersample : 1;
   const cv::Mat solid = [&] {
     cv::Mat a;
     cv::extractChannel(view.rgba, a, 3);
     return a >= 128;  // antialiased silhouette pixels belong to the shape at coverage >= 0.5
   }();
-  // Union of the parts in front of the current one, built from the front.
-  cv::Mat in_front = cv::Mat::zeros(view.labels.size(), CV_8U);
+  // Union of the parts in front of the current one (at tracing resolution), built from the front.
+  cv::Mat in_front = cv::Mat::zeros(view.labels.size() * ss, CV_8U);
+  const int radius = options.overlap_px * ss;
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1});
+  const cv::Rect frame(0, 0, view.labels.cols, view.labels.rows);
   std::vector<PartVector> reversed;
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * options.overlap_px + 1, 2 * options.overlap_px + 1});
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     const int label = *it;
     if (label < 1 || label > static_cast<int>(parts.size())) continue;
@@ -189,66 +186,85 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
     part.label = label;
     part.opacity = parts[label - 1].opacity;
     part.visible_pixels = count;
+    const cv::Rect box = (cv::boundingRect(visible) - cv::Point(options.overlap_px + 2, options.overlap_px + 2) +
+                          cv::Size(2 * options.overlap_px + 4, 2 * options.overlap_px + 4)) & frame;
+    const cv::Rect box_hi(box.x * ss, box.y * ss, box.width * ss, box.height * ss);
+    const cv::Mat shape = hires ? cv::Mat(view.sample_labels(box_hi) == label) : cv::Mat(visible(box));
 
-    // Colour layers from the interior (antialiased edges mix colours and would ask for layers).
-    cv::Mat interior;
-    cv::erode(visible, interior, cv::Mat(), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
-    if (cv::countNonZero(interior) == 0 || cv::countNonZero(interior) < count / 4) interior = visible;
-    std::map<uint32_t, double> histogram;
-    for (int y = 0; y < visible.rows; ++y)
-      for (int x = 0; x < visible.cols; ++x)
-        if (interior.at<uint8_t>(y, x)) histogram[Pack(view.rgba.at<cv::Vec4b>(y, x))] += 1;
-    std::vector<Rgb> rgb;
-    std::vector<double> weights;
-    for (const auto& [packed, w] : histogram) {
-      rgb.push_back(Unpack(packed));
-      weights.push_back(w);
-    }
-    const std::vector<Lab> lab = ToLab(rgb);
+    // Colour layers. A part painted with one solid colour renders with exactly that colour
+    // (flat shading), so it is one layer; otherwise cluster the interior colours (antialiased
+    // edges mix colours and would ask for layers of their own).
     std::vector<Cluster> clusters;
-    for (int k = 1; k <= options.max_layers; ++k) {
-      clusters = KMeans(lab, weights, k);
-      double within = 0, total = 0;
-      for (size_t i = 0; i < lab.size(); ++i) {
-        total += weights[i];
-        if (DeltaE2000(lab[i], clusters[Nearest(clusters, lab[i])].center) <= options.layer_delta_e) within += weights[i];
-      }
-      if (within >= 0.98 * total || int(clusters.size()) < k) break;
-    }
-    // Largest cluster at the bottom (it covers the whole part), then by decreasing size.
-    std::vector<int> rank(clusters.size());
-    for (size_t c = 0; c < rank.size(); ++c) rank[c] = int(c);
-    std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) { return clusters[a].weight > clusters[b].weight; });
-    std::vector<int> position(clusters.size());
-    for (size_t r = 0; r < rank.size(); ++r) position[rank[r]] = int(r);
     cv::Mat layer_of(visible.size(), CV_8U, cv::Scalar(255));
-    std::map<uint32_t, int> lookup;
-    for (int y = 0; y < visible.rows; ++y) {
-      for (int x = 0; x < visible.cols; ++x) {
-        if (!visible.at<uint8_t>(y, x)) continue;
-        const uint32_t packed = Pack(view.rgba.at<cv::Vec4b>(y, x));
-        auto found = lookup.find(packed);
-        if (found == lookup.end()) found = lookup.emplace(packed, position[Nearest(clusters, ToLab(Unpack(packed)))]).first;
-        layer_of.at<uint8_t>(y, x) = uint8_t(found->second);
+    if (options.trust_part_colors && parts[label - 1].fill.kind == Paint::Kind::kColor) {
+      clusters.push_back({ToLab(parts[label - 1].color), double(count)});
+      layer_of.setTo(0, visible);
+    } else {
+      cv::Mat interior;
+      cv::erode(visible, interior, cv::Mat(), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+      if (cv::countNonZero(interior) == 0 || cv::countNonZero(interior) < count / 4) interior = visible;
+      std::map<uint32_t, double> histogram;
+      for (int y = box.y; y < box.y + box.height; ++y)
+        for (int x = box.x; x < box.x + box.width; ++x)
+          if (interior.at<uint8_t>(y, x)) histogram[Pack(view.rgba.at<cv::Vec4b>(y, x))] += 1;
+      std::vector<Rgb> rgb;
+      std::vector<double> weights;
+      for (const auto& [packed, w] : histogram) {
+        rgb.push_back(Unpack(packed));
+        weights.push_back(w);
+      }
+      const std::vector<Lab> lab = ToLab(rgb);
+      for (int k = 1; k <= options.max_layers; ++k) {
+        clusters = KMeans(lab, weights, k);
+        double within = 0, total = 0;
+        for (size_t i = 0; i < lab.size(); ++i) {
+          total += weights[i];
+          if (DeltaE2000(lab[i], clusters[Nearest(clusters, lab[i])].center) <= options.layer_delta_e) within += weights[i];
+        }
+        if (within >= 0.98 * total || int(clusters.size()) < k) break;
+      }
+      // Largest cluster at the bottom (it covers the whole part), then by decreasing size.
+      std::vector<int> rank(clusters.size());
+      for (size_t c = 0; c < rank.size(); ++c) rank[c] = int(c);
+      std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) { return clusters[a].weight > clusters[b].weight; });
+      std::vector<Cluster> sorted;
+      for (int r : rank) sorted.push_back(clusters[r]);
+      clusters = sorted;
+      std::map<uint32_t, int> lookup;
+      for (int y = box.y; y < box.y + box.height; ++y) {
+        for (int x = box.x; x < box.x + box.width; ++x) {
+          if (!visible.at<uint8_t>(y, x)) continue;
+          const uint32_t packed = Pack(view.rgba.at<cv::Vec4b>(y, x));
+          auto found = lookup.find(packed);
+          if (found == lookup.end()) found = lookup.emplace(packed, Nearest(clusters, ToLab(Unpack(packed)))).first;
+          layer_of.at<uint8_t>(y, x) = uint8_t(found->second);
+        }
       }
     }
-    for (size_t r = 0; r < rank.size(); ++r) {
+    cv::Mat layer_of_box = layer_of(box);
+    if (hires) cv::resize(layer_of_box, layer_of_box, box_hi.size(), 0, 0, cv::INTER_NEAREST);
+    cv::Mat front_box = in_front(box_hi);
+    for (size_t r = 0; r < clusters.size(); ++r) {
       ColorLayer layer;
-      layer.color = ToRgb(clusters[rank[r]].center);
+      layer.color = ToRgb(clusters[r].center);
       cv::Mat mask;
       if (r == 0) {
         // Bottom layer: the whole part, extended under the parts in front of it.
         cv::Mat grown;
-        cv::dilate(visible, grown, kernel);
-        mask = visible | (grown & in_front);
+        cv::dilate(shape, grown, kernel);
+        mask = shape | (grown & front_box);
       } else {
-        mask = (layer_of >= uint8_t(r)) & (layer_of != 255);
+        mask = shape & (layer_of_box >= uint8_t(r)) & (layer_of_box != 255);
       }
-      layer.pixels = cv::countNonZero(layer_of == uint8_t(r));
-      TraceInto(mask, options.trace, layer.subpaths);
+      layer.pixels = cv::countNonZero(layer_of(box) == uint8_t(r));
+      const cv::Rect tight = cv::boundingRect(mask);
+      if (tight.area() > 0) {
+        const cv::Rect padded = (tight - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
+        layer.subpaths = TraceMask(mask(padded), cv::Point2d(box_hi.x + padded.x, box_hi.y + padded.y), options.trace, ss);
+      }
       if (!layer.subpaths.empty()) part.layers.push_back(std::move(layer));
     }
-    in_front |= visible;
+    front_box |= shape;
     if (!part.layers.empty()) reversed.push_back(std::move(part));
   }
   out.parts.assign(reversed.rbegin(), reversed.rend());

@@ -22,6 +22,9 @@ struct VectorizeOptions {
   double layer_delta_e = 6.0;
   // How far (pixels) a part's traced region extends under the parts in front of it (default 2).
   int overlap_px = 2;
+  // Parts with a solid fill keep exactly their fill colour as one layer (right for flat
+  // shading); false clusters every part's colours (toon shading, imported views).
+  bool trust_part_colors = true;
 
   void Check() const;
 };
