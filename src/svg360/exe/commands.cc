@@ -76,11 +76,12 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
     state->options.threads = global.threads;
     state->options.debug_dir = global.debug_dir;
     const RunSummary summary = RunPipeline(state->input, state->output, state->options);
+    const StageTimes& s = summary.seconds;
     spdlog::info(
-        "wrote {}: {} parts, {} views, {} triangles, {} paths in {:.2f} s (input {:.2f}, lift {:.2f}, render {:.2f}, "
-        "vectorize {:.2f})",
-        state->output, summary.parts, summary.views, summary.triangles, summary.paths, summary.seconds,
-        summary.seconds_input, summary.seconds_lift, summary.seconds_render, summary.seconds_vectorize);
+        "wrote {}: {} parts, {} views, {} triangles, {} paths; stages took {:.2f} s (input {:.2f}, lift {:.2f}, "
+        "views {:.2f} wall: render {:.2f} + vectorize {:.2f} CPU s)",
+        state->output, summary.parts, summary.views, summary.triangles, summary.paths, s.total, s.input, s.lift,
+        s.views, s.render_cpu, s.vectorize_cpu);
     return 0;
   };
 }

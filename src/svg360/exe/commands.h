@@ -18,5 +18,6 @@ using Action = std::function<int()>;
 // Each Add* registers one subcommand and returns what to run when it is chosen.
 Action AddRunCommand(CLI::App& app, const GlobalOptions& global);
 Action AddInspectCommand(CLI::App& app, const GlobalOptions& global);
+Action AddBenchCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace svg360::cli

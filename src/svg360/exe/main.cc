@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   };
   add("run", "lift, render, segment, vectorize and refine one SVG into a view family", cli::AddRunCommand);
   add("inspect", "print the canvas, part table and palette of one SVG", cli::AddInspectCommand);
+  add("bench", "time every stage over a folder of SVGs (medians, max, peak memory)", cli::AddBenchCommand);
 
   try {
     app.parse(argc, argv);

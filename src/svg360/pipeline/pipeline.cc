@@ -39,95 +39,121 @@ void WriteJson(const fs::path& path, const nlohmann::json& j) {
 
 }  // namespace
 
-RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunOptions& options) {
+int64_t StageResults::PathCount() const {
+  int64_t n = 0;
+  for (const VectorView& v : vectors) n += v.PathCount();
+  return n;
+}
+
+StageResults RunStages(const fs::path& input, const RunOptions& options) {
   options.Check();
   const auto start = Clock::now();
-  ThreadScope threads(options.threads);
-  const std::vector<ViewAngle> views = ParseGrid(options.grid, options.max_views);
-  AtomicOutputDir out(output, options.output.force);
-  RunSummary summary;
-  const fs::path debug = options.debug_dir;
+  StageResults r;
+  r.views = ParseGrid(options.grid, options.max_views);
 
   // Stage 1 — input: parse, sanitize, rasterize, parts, part map, palette.
   auto t = Clock::now();
-  const Drawing drawing = LoadDrawing(input, options.input);
-  summary.seconds_input = Since(t);
-  spdlog::info("input: {} parts, {} palette colours, canvas {}x{}", drawing.parts.size(), drawing.palette.size(),
-               drawing.size(), drawing.size());
-  WritePng(out.path() / "input.png", drawing.raster);
-  WritePng(out.path() / "partmap.png", ColorizeLabels(drawing.part_map));
-  WriteJson(out.path() / "parts.json", {{"parts", PartsToJson(drawing)}, {"palette", PaletteToJson(drawing)}});
-  if (!debug.empty()) WriteInputDebug(drawing, debug / "input");
+  r.drawing = LoadDrawing(input, options.input);
+  r.seconds.input = Since(t);
+  spdlog::info("input: {} parts, {} palette colours, canvas {}x{}", r.drawing.parts.size(), r.drawing.palette.size(),
+               r.drawing.size(), r.drawing.size());
 
-  // Stage 2 — lift: layered inflation into a closed, labelled asset.
+  // Stage 2 — lift: layered inflation into a closed, labelled asset, framed for every view.
   t = Clock::now();
-  LiftReport lift_report;
-  Asset3D asset = InflateDrawing(drawing, options.lift, &lift_report);
-  FitFrame(asset, options.frame);
-  summary.seconds_lift = Since(t);
-  if (!options.output.export_mesh.empty()) ExportMesh(asset, drawing, options.output.export_mesh);
-  if (!options.output.export_gaussians.empty()) ExportGaussiansPly(asset, options.output.export_gaussians);
-  if (!debug.empty()) WriteJson(debug / "lift.json", lift_report.ToJson());
+  r.asset = InflateDrawing(r.drawing, options.lift, &r.lift_report);
+  FitFrame(r.asset, options.frame);
+  r.seconds.lift = Since(t);
 
-  // Stage 3 — render every view of the grid.
+  // Stages 3-5 per view, in parallel: render, vectorize part by part, refine.
   t = Clock::now();
-  const std::vector<ViewRender> renders = RenderViews(asset, views, options.render);
-  summary.seconds_render = Since(t);
-  // The input as seen in the views' frame: what view (0, 0) reproduces.
-  const cv::Mat reference = SvgRenderer(drawing.doc, ViewFrameTransform(drawing.canvas, asset)).RenderDocument();
-  WritePng(out.path() / "reference.png", reference);
-  std::vector<cv::Mat> view_images;
-  std::vector<std::string> captions;
-  if (options.output.keep_rasters) fs::create_directories(out.path() / "rasters");
-  for (size_t i = 0; i < renders.size(); ++i) {
-    const std::string stem = ViewStem(int(i), renders[i].view);
-    if (options.output.keep_rasters) WritePng(out.path() / "rasters" / (stem + ".png"), renders[i].rgba);
-    if (!debug.empty()) {
-      fs::create_directories(debug / "render");
-      WritePng(debug / "render" / (stem + "_parts.png"), ColorizeLabels(renders[i].labels));
-    }
-    view_images.push_back(renders[i].rgba);
-    char caption[48];
-    std::snprintf(caption, sizeof caption, "%d: %+.0f/%+.0f", int(i), renders[i].view.yaw, renders[i].view.pitch);
-    captions.push_back(caption);
-  }
-  WritePng(out.path() / "contact.png", ContactSheet(view_images, captions));
-
-  // Stage 4 — vectorize every view part by part, then refine (palette, micro paths, merges).
-  t = Clock::now();
-  std::vector<VectorView> vectors(renders.size());
-  std::vector<RefineStats> refine_stats(renders.size());
+  const size_t n = r.views.size();
+  r.renders.resize(n);
+  r.vectors.resize(n);
+  r.refine_stats.resize(n);
+  std::vector<double> render_seconds(n), vectorize_seconds(n);
+  VectorizeOptions vectorize = options.vectorize;
+  vectorize.trust_part_colors = options.render.shading == Shading::kFlat;
   {
-    Progress progress("vectorize + refine: views", static_cast<int>(renders.size()));
-    tbb::parallel_for(size_t(0), renders.size(), [&](size_t i) {
-      VectorizeOptions vectorize = options.vectorize;
-      vectorize.trust_part_colors = options.render.shading == Shading::kFlat;
-      vectors[i] = VectorizeView(renders[i], drawing.parts, vectorize);
-      refine_stats[i] = RefineView(vectors[i], drawing.palette, options.refine);
+    Progress progress("render + vectorize + refine: views", static_cast<int>(n));
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+      auto tv = Clock::now();
+      r.renders[i] = RenderView(r.asset, CameraFor(r.asset, r.views[i]), options.render);
+      render_seconds[i] = Since(tv);
+      tv = Clock::now();
+      r.vectors[i] = VectorizeView(r.renders[i], r.drawing.parts, vectorize);
+      r.refine_stats[i] = RefineView(r.vectors[i], r.drawing.palette, options.refine);
+      r.renders[i].sample_labels.release();
+      vectorize_seconds[i] = Since(tv);
       progress.Tick();
     });
   }
-  summary.seconds_vectorize = Since(t);
+  r.seconds.views = Since(t);
+  for (size_t i = 0; i < n; ++i) {
+    r.seconds.render_cpu += render_seconds[i];
+    r.seconds.vectorize_cpu += vectorize_seconds[i];
+  }
+  r.seconds.total = Since(start);
+  return r;
+}
 
-  // Output: views/*.svg and the manifest.
+RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunOptions& options) {
+  options.Check();
+  ThreadScope threads(options.threads);
+  AtomicOutputDir out(output, options.output.force);
+  const fs::path debug = options.debug_dir;
+  const StageResults r = RunStages(input, options);
+  const Drawing& drawing = r.drawing;
+  const Asset3D& asset = r.asset;
+
+  // Input stage outputs.
+  WritePng(out.path() / "input.png", drawing.raster);
+  WritePng(out.path() / "partmap.png", ColorizeLabels(drawing.part_map));
+  WriteJson(out.path() / "parts.json", {{"parts", PartsToJson(drawing)}, {"palette", PaletteToJson(drawing)}});
+  if (!debug.empty()) {
+    WriteInputDebug(drawing, debug / "input");
+    WriteJson(debug / "lift.json", r.lift_report.ToJson());
+  }
+  if (!options.output.export_mesh.empty()) ExportMesh(asset, drawing, options.output.export_mesh);
+  if (!options.output.export_gaussians.empty()) ExportGaussiansPly(asset, options.output.export_gaussians);
+
+  // The input as seen in the views' frame: what view (0, 0) reproduces.
+  WritePng(out.path() / "reference.png",
+           SvgRenderer(drawing.doc, ViewFrameTransform(drawing.canvas, asset)).RenderDocument());
+
+  // Rasters, contact sheet, view SVGs and the manifest.
+  std::vector<cv::Mat> view_images;
+  std::vector<std::string> captions;
+  if (options.output.keep_rasters) fs::create_directories(out.path() / "rasters");
   fs::create_directories(out.path() / "views");
   nlohmann::json manifest_views = nlohmann::json::array();
-  for (size_t i = 0; i < vectors.size(); ++i) {
-    const std::string stem = ViewStem(int(i), renders[i].view);
+  for (size_t i = 0; i < r.renders.size(); ++i) {
+    const ViewRender& render = r.renders[i];
+    const std::string stem = ViewStem(int(i), render.view);
+    if (options.output.keep_rasters) WritePng(out.path() / "rasters" / (stem + ".png"), render.rgba);
+    if (!debug.empty()) {
+      fs::create_directories(debug / "render");
+      WritePng(debug / "render" / (stem + "_parts.png"), ColorizeLabels(render.labels));
+    }
+    view_images.push_back(render.rgba);
+    char caption[48];
+    std::snprintf(caption, sizeof caption, "%d: %+.0f/%+.0f", int(i), render.view.yaw, render.view.pitch);
+    captions.push_back(caption);
+
     const std::string file = "views/" + stem + ".svg";
-    std::ofstream(out.path() / file) << WriteViewSvg(vectors[i], drawing.parts);
+    std::ofstream(out.path() / file) << WriteViewSvg(r.vectors[i], drawing.parts);
     nlohmann::json parts_visible = nlohmann::json::array();
-    for (const PartVector& p : vectors[i].parts) parts_visible.push_back(drawing.parts[p.label - 1].id);
+    for (const PartVector& p : r.vectors[i].parts) parts_visible.push_back(drawing.parts[p.label - 1].id);
     nlohmann::json v = {{"index", i},
-                        {"yaw", renders[i].view.yaw},
-                        {"pitch", renders[i].view.pitch},
+                        {"yaw", render.view.yaw},
+                        {"pitch", render.view.pitch},
                         {"file", file},
-                        {"paths", vectors[i].PathCount()},
+                        {"paths", r.vectors[i].PathCount()},
                         {"parts_visible", parts_visible}};
     if (options.output.keep_rasters) v["raster"] = "rasters/" + stem + ".png";
     manifest_views.push_back(v);
-    summary.paths += vectors[i].PathCount();
   }
+  WritePng(out.path() / "contact.png", ContactSheet(view_images, captions));
+
   nlohmann::json manifest_parts = nlohmann::json::array();
   for (const Part& p : drawing.parts) {
     manifest_parts.push_back({{"id", p.id},
@@ -136,28 +162,30 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
                               {"tag", p.tag},
                               {"color", ToHex(AlignToPalette(p.color, drawing.palette, options.refine))},
                               {"opacity", p.opacity},
-                              {"role", lift_report.parts[p.label - 1].role}});
+                              {"role", r.lift_report.parts[p.label - 1].role}});
   }
   nlohmann::json grid = nlohmann::json::array();
-  for (const ViewAngle& v : views) grid.push_back({v.yaw, v.pitch});
-  WriteJson(out.path() / "manifest.json", {{"input", input.filename().string()},
-                                           {"size", drawing.size()},
-                                           {"frame", {{"mode", ToString(options.frame)}, {"scale", asset.scale},
-                                                      {"center", {asset.center.x(), asset.center.y()}}}},
-                                           {"grid", grid},
-                                           {"parts", manifest_parts},
-                                           {"palette", PaletteToJson(drawing)},
-                                           {"views", manifest_views}});
-
+  for (const ViewAngle& v : r.views) grid.push_back({v.yaw, v.pitch});
+  WriteJson(out.path() / "manifest.json",
+            {{"input", input.filename().string()},
+             {"size", drawing.size()},
+             {"frame",
+              {{"mode", ToString(options.frame)}, {"scale", asset.scale}, {"center", {asset.center.x(), asset.center.y()}}}},
+             {"grid", grid},
+             {"parts", manifest_parts},
+             {"palette", PaletteToJson(drawing)},
+             {"views", manifest_views}});
   nlohmann::json resolved = options.ToJson();
   resolved["input_file"] = input.string();
   WriteJson(out.path() / "options.json", resolved);
   out.Commit();
 
+  RunSummary summary;
   summary.parts = static_cast<int>(drawing.parts.size());
-  summary.views = static_cast<int>(views.size());
+  summary.views = static_cast<int>(r.views.size());
   summary.triangles = static_cast<int64_t>(asset.mesh.faces.size());
-  summary.seconds = Since(start);
+  summary.paths = r.PathCount();
+  summary.seconds = r.seconds;
   return summary;
 }
 

@@ -2,3 +2,6 @@ svg360_library(refine
   SOURCES refine.cc svg_writer.cc
   DEPS svg360_vectorize
   TESTS refine_test.cc)
+if(SVG360_BUILD_TESTS)
+  target_link_libraries(svg360_refine_test PRIVATE svg360_eval)
+endif()

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <pugixml.hpp>
 
+#include "svg360/eval/roundtrip.h"
 #include "svg360/lift/inflate/inflate.h"
 #include "svg360/util/image.h"
 #include "svg360/util/testing.h"
@@ -42,73 +43,10 @@ TEST(Refine, DropsMicroPathsAndMergesSameColourLayers) {
   EXPECT_EQ(view.parts[0].layers[0].subpaths.size(), 1u);
 }
 
-struct RoundTrip {
-  double min_part_iou = 1;       // over parts of >= 200 px
-  double weighted_part_iou = 0;  // the same, weighted by part area
-  double mean_delta_e = 0;
-  double crack_fraction = 0;
-  int paths = 0, parts = 0;
-};
-
-// Renders `svg` (a view SVG) back and compares it with the view it was traced from.
-RoundTrip Compare(const std::string& svg, const ViewRender& source, const std::vector<Part>& parts) {
-  InputOptions options;
-  options.size = source.rgba.cols;
-  options.parts = PartMode::kGroups;
-  const Drawing back = BuildDrawing(ParseSvg(svg, "view.svg", options.load), options);
-  RoundTrip r;
-  // Per-part IoU: the re-rendered part map (by <g>) against the source labels.
-  std::map<std::string, int> source_label;
-  for (const Part& p : parts) source_label[PartElementId(p.id)] = p.label;
-  const cv::Mat solid = AlphaMask(source.rgba);
-  double weight = 0;
-  for (const Part& g : back.parts) {
-    const int label = source_label.at(g.id);
-    const cv::Mat want = (source.labels == label) & solid, got = back.part_map == g.label;
-    if (cv::countNonZero(want) >= 200) {
-      const double iou = MaskIou(want, got);
-      r.weighted_part_iou += iou * cv::countNonZero(want);
-      weight += cv::countNonZero(want);
-      if (iou < 0.8 && std::getenv("SVG360_DUMP")) {
-        cv::Mat vis;
-        cv::merge(std::vector<cv::Mat>{want, got, cv::Mat::zeros(want.size(), CV_8U)}, vis);
-        WritePng(std::string(std::getenv("SVG360_DUMP")) + "/" + g.id + ".png", vis);
-        std::ofstream(std::string(std::getenv("SVG360_DUMP")) + "/" + g.id + ".svg") << svg;
-      }
-      r.min_part_iou = std::min(r.min_part_iou, iou);
-    }
-  }
-  r.parts = int(back.parts.size());
-  if (weight > 0) r.weighted_part_iou /= weight;
-  // Colour on the foreground, cracks inside the (eroded) silhouette.
-  cv::Mat inner;
-  cv::erode(solid, inner, cv::Mat(), {-1, -1}, 1);
-  std::vector<Rgb> a, b;
-  int64_t cracks = 0, inside = 0;
-  for (int y = 0; y < solid.rows; ++y) {
-    for (int x = 0; x < solid.cols; ++x) {
-      if (!solid.at<uint8_t>(y, x)) continue;
-      const cv::Vec4b p = source.rgba.at<cv::Vec4b>(y, x), q = back.raster.at<cv::Vec4b>(y, x);
-      a.push_back({p[0], p[1], p[2]});
-      b.push_back({q[0], q[1], q[2]});
-      if (inner.at<uint8_t>(y, x)) {
-        ++inside;
-        cracks += q[3] < 128;
-      }
-    }
-  }
-  const auto la = ToLab(a), lb = ToLab(b);
-  double sum = 0;
-  for (size_t i = 0; i < la.size(); ++i) sum += DeltaE2000(la[i], lb[i]);
-  r.mean_delta_e = la.empty() ? 0 : sum / la.size();
-  r.crack_fraction = inside ? double(cracks) / inside : 0;
-  return r;
-}
-
 TEST(Refine, RoundTripMatchesTheRenderedViews) {
   const std::vector<ViewAngle> views = ParseGrid("0/0;45/0;90/0;180/0;30/45;135/45;0/90;0/-45");
   int checked = 0;
-  double worst_min = 1, worst_weighted = 1, worst_delta = 0, worst_cracks = 0;
+  double worst_min = 1, worst_weighted = 1, worst_delta = 0, worst_cracks = 0, worst_ssim = 1;
   for (const auto& path : testing::SharedSvgs("dev")) {
     const std::string name = path.filename().string();
     if (name.find("dolphin") == std::string::npos && name.find("motor-scooter") == std::string::npos &&
@@ -125,7 +63,7 @@ TEST(Refine, RoundTripMatchesTheRenderedViews) {
       VectorView vector = VectorizeView(renders[i], drawing.parts, VectorizeOptions{});
       RefineView(vector, drawing.palette, RefineOptions{});
       const std::string svg = WriteViewSvg(vector, drawing.parts);
-      const RoundTrip r = Compare(svg, renders[i], drawing.parts);
+      const RoundTrip r = CompareRoundTrip(svg, renders[i], drawing.parts);
       // Per-part IoU: 0.97 area-weighted holds; the thinnest parts (slivers and strips 1-4 px
       // wide, where nearly every pixel is a boundary pixel decided by coverage 0.5) reach only
       // 0.75-0.97 (dolphin's belly seen from behind: 0.75).
@@ -156,19 +94,17 @@ TEST(Refine, RoundTripMatchesTheRenderedViews) {
       }
       if (i == 0) {
         const cv::Mat reference = SvgRenderer(drawing.doc, ViewFrameTransform(drawing.canvas, asset)).RenderDocument();
-        EXPECT_GE(Ssim(Compare(svg, renders[0], drawing.parts).parts ? [&] {
-          InputOptions o;
-          o.size = renders[0].rgba.cols;
-          return BuildDrawing(ParseSvg(svg, "v.svg", o.load), o).raster;
-        }() : renders[0].rgba, reference), 0.95) << name;
+        const double ssim = Ssim(r.raster, reference);
+        EXPECT_GE(ssim, 0.95) << name;
+        worst_ssim = std::min(worst_ssim, ssim);
       }
     }
     ++checked;
   }
   EXPECT_EQ(checked, 5);
   std::printf("round trip over 5 SVGs x 8 views: worst part IoU %.3f, worst area-weighted part IoU %.3f, "
-              "worst mean dE00 %.3f, worst crack fraction %.5f\n",
-              worst_min, worst_weighted, worst_delta, worst_cracks);
+              "worst mean dE00 %.3f, worst crack fraction %.5f, worst front SSIM %.3f\n",
+              worst_min, worst_weighted, worst_delta, worst_cracks, worst_ssim);
 }
 
 }  // namespace

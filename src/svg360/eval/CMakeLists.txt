@@ -1,0 +1,3 @@
+svg360_library(eval
+  SOURCES roundtrip.cc
+  DEPS svg360_refine)
