@@ -67,5 +67,19 @@ expect 0 "" -- "$BIN" run "$T/good.svg" -o "$T/out"
 expect 2 "exists.*--force" -- "$BIN" run "$T/good.svg" -o "$T/out"
 expect 0 "" -- "$BIN" run "$T/good.svg" -o "$T/out" --force
 
+# The full family: 51 SVG views, a manifest, a contact sheet; byte-identical whatever the thread count.
+expect 0 "" -- "$BIN" --threads 1 run "$T/good.svg" -o "$T/t1" --size 128 --keep-rasters
+expect 0 "" -- "$BIN" --threads 2 run "$T/good.svg" -o "$T/t2" --size 128 --keep-rasters
+n=$(ls "$T/t1/views" | grep -c '\.svg$')
+[ "$n" -eq 51 ] || { echo "FAIL: $n views, want 51"; fail=$((fail+1)); }
+for f in manifest.json contact.png views/000_yaw000_pitch+00.svg rasters/050_yaw000_pitch-90.png; do
+  [ -f "$T/t1/$f" ] || { echo "FAIL: missing $f"; fail=$((fail+1)); }
+done
+if ! diff -r -x options.json "$T/t1" "$T/t2" >/dev/null; then
+  echo "FAIL: outputs differ between --threads 1 and --threads 2"; fail=$((fail+1))
+fi
+expect 2 "--grid" -- "$BIN" run "$T/good.svg" -o "$T/badgrid" --grid "yaw=0:360"
+[ -e "$T/badgrid" ] && { echo "FAIL: bad grid wrote output"; fail=$((fail+1)); }
+
 echo "cli: $passed passed, $fail failed"
 [ "$fail" -eq 0 ]

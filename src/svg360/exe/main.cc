@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
     CLI::App* sub = app.add_subcommand(name, help);
     actions[sub] = adder(*sub, global);
   };
-  add("run", "lift, render, segment, vectorize and refine one SVG into a view family", cli::AddRunCommand);
+  add("run", "lift, render, vectorize and refine one SVG into a family of view SVGs", cli::AddRunCommand);
   add("inspect", "print the canvas, part table and palette of one SVG", cli::AddInspectCommand);
   add("bench", "time every stage over a folder of SVGs (medians, max, peak memory)", cli::AddBenchCommand);
 
