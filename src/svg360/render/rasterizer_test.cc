@@ -102,6 +102,7 @@ TEST(Render, BackViewIsTheMirroredSilhouette) {
 
 TEST(Render, SideViewsHaveNoHoles) {
   const auto svgs = testing::SharedSvgs("dev");
+  ASSERT_FALSE(svgs.empty()) << "shared/data/dev not found";
   for (size_t i = 0; i < svgs.size(); i += 2) {
     const Lifted l = Lift(svgs[i]);
     EXPECT_EQ(CountHoles(Render(l, 90, 0).rgba), 0) << svgs[i];
@@ -114,6 +115,7 @@ TEST(Render, SideViewsHaveNoHoles) {
 // ~0.89) do not: their side views are a few pixels wide and move a lot in 5 degrees.
 TEST(Render, ViewsFiveDegreesApartAgree) {
   const auto svgs = testing::SharedSvgs("dev");
+  ASSERT_FALSE(svgs.empty()) << "shared/data/dev not found";
   double worst_mean = 1;
   std::vector<double> means;
   for (size_t i = 0; i < svgs.size(); ++i) {

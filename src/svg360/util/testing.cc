@@ -15,7 +15,10 @@ fs::path SourceDir() {
   return env ? fs::path(env) : fs::current_path();
 }
 
-fs::path SharedDataDir() { return SourceDir() / ".." / "shared" / "data"; }
+fs::path SharedDataDir() {
+  if (const char* env = std::getenv("SVG360_SHARED_DATA")) return env;
+  return SourceDir() / ".." / "shared" / "data";
+}
 
 std::vector<fs::path> SharedSvgs(const std::string& subset) {
   std::vector<fs::path> out;

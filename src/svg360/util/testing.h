@@ -9,7 +9,7 @@ namespace svg360::testing {
 
 // The project root (from $SVG360_SOURCE_DIR, set by ctest; else the current folder).
 std::filesystem::path SourceDir();
-// ../shared/data relative to the project root.
+// $SVG360_SHARED_DATA, else ../shared/data relative to the project root.
 std::filesystem::path SharedDataDir();
 // All *.svg files of shared/data/<subset> (dev or stress), sorted by name.
 std::vector<std::filesystem::path> SharedSvgs(const std::string& subset);
