@@ -10,10 +10,20 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(SVG360_BUILD_TESTS "Build the GoogleTest suites" ON)
-option(SVG360_BUILD_BENCH "Build the benchmarks" ON)
+option(SVG360_FUZZ "Build libFuzzer targets (clang)" OFF)
+option(SVG360_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 # -Wno-restrict: GCC 12 reports false positives in std::string concatenation (GCC bug 105329).
 add_compile_options(-Wall -Wextra -Wno-restrict)
+
+if(SVG360_SANITIZE OR SVG360_FUZZ)
+  # ASan + UBSan (leaks included) for everything; UBSan findings abort so tests fail on them.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SVG360_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
@@ -52,6 +62,4 @@ function(svg360_library name)
 endfunction()
 
 add_subdirectory(src/svg360)
-if(SVG360_BUILD_BENCH)
-  add_subdirectory(bench)
-endif()
+add_subdirectory(tests/fuzz)

@@ -2,11 +2,15 @@
 #   make demo    install deps, build Release, run svg360 on examples/dolphin.svg into out/demo/
 #   make test    install deps, build, run every test (ctest, output on failure)
 #   make bench   install deps, build, run the benchmarks over ../shared/data/dev
+#   make test-asan   build and run every test with AddressSanitizer + UndefinedBehaviorSanitizer
+#   make fuzz SECONDS=N   build the libFuzzer targets with clang and run each for N seconds
 JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build demo test bench clean
+.PHONY: deps configure build demo test bench test-asan fuzz clean
+SECONDS ?= 60
+FUZZ_TARGETS := svg grid
 
 deps:
 	@bash scripts/install-deps.sh
@@ -26,5 +30,27 @@ test: build
 bench: build
 	$(BUILD)/svg360 bench ../shared/data/dev
 
+test-asan: deps
+	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSVG360_SANITIZE=ON >/dev/null
+	@cmake --build build-asan -j $(JOBS)
+	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+
+fuzz: deps
+	@bash scripts/install-deps.sh --fuzz
+	@CXX=clang++ CC=clang cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSVG360_FUZZ=ON \
+	  -DSVG360_BUILD_TESTS=OFF >/dev/null
+	@cmake --build build-fuzz -j $(JOBS) --target $(addprefix svg360_fuzz_,$(FUZZ_TARGETS))
+	@for t in $(FUZZ_TARGETS); do \
+	  mkdir -p build-fuzz/corpus/$$t build-fuzz/crashes/$$t; \
+	  echo "fuzz: $$t for $(SECONDS) s"; \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp ./build-fuzz/tests/fuzz/svg360_fuzz_$$t \
+	    -max_total_time=$(SECONDS) -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
+	    -artifact_prefix=build-fuzz/crashes/$$t/ build-fuzz/corpus/$$t tests/fuzz/corpus/$$t \
+	    2>build-fuzz/$$t.log || { tail -40 build-fuzz/$$t.log; exit 1; }; \
+	  grep -E "stat::number_of_executed_units|stat::peak_rss_mb" build-fuzz/$$t.log; \
+	done
+
 clean:
-	rm -rf $(BUILD) out
+	rm -rf $(BUILD) build-asan build-fuzz out

@@ -19,6 +19,11 @@ PACKAGES=(
   libbenchmark-dev
 )
 
+# --fuzz: also clang and its runtime (libFuzzer, sanitizers) for `make fuzz`.
+if [ "${1:-}" = "--fuzz" ]; then
+  PACKAGES+=(clang libclang-rt-14-dev)
+fi
+
 missing=()
 for p in "${PACKAGES[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

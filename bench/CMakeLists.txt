@@ -1,1 +1,0 @@
-# benchmarks are added per stage
