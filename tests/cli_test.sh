@@ -81,5 +81,25 @@ fi
 expect 2 "--grid" -- "$BIN" run "$T/good.svg" -o "$T/badgrid" --grid "yaw=0:360"
 [ -e "$T/badgrid" ] && { echo "FAIL: bad grid wrote output"; fail=$((fail+1)); }
 
+# Limits refused with a clear message and no output.
+expect 2 "max-memory" -- "$BIN" run "$T/good.svg" -o "$T/mem" --size 4096 --max-memory 100000000
+expect 2 "max-views" -- "$BIN" run "$T/good.svg" -o "$T/views" --grid "yaw=0:360:1,pitch=-80:80:10" --max-views 500
+expect 2 "max-triangles" -- "$BIN" run "$T/good.svg" -o "$T/tris" --max-triangles 1000
+for d in mem views tris; do [ -e "$T/$d" ] && { echo "FAIL: refused run left $d"; fail=$((fail+1)); }; done
+
+# Ctrl-C / SIGTERM midway: exit 130, nothing half-written, an existing output folder intact.
+mkdir -p "$T/keep" && echo old >"$T/keep/marker"
+for sig in INT TERM; do
+  "$BIN" run examples/dolphin.svg -o "$T/keep" --force --size 1024 --supersample 4 >"$T/sig.out" 2>&1 &
+  pid=$!
+  sleep 1.5
+  kill -$sig $pid
+  wait $pid
+  rc=$?
+  if [ "$rc" -ne 130 ]; then echo "FAIL: SIG$sig run exited $rc, want 130"; fail=$((fail+1)); else passed=$((passed+1)); fi
+  [ -f "$T/keep/marker" ] || { echo "FAIL: SIG$sig damaged the existing output"; fail=$((fail+1)); }
+  if ls -a "$T" | grep -q '^\.keep\.tmp'; then echo "FAIL: SIG$sig left a temporary folder"; fail=$((fail+1)); fi
+done
+
 echo "cli: $passed passed, $fail failed"
 [ "$fail" -eq 0 ]

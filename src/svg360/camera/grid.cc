@@ -41,7 +41,7 @@ std::vector<double> Range(const std::string& text, bool inclusive, const std::st
   const double a = Number(parts[0], spec), b = Number(parts[1], spec), step = Number(parts[2], spec);
   if (step <= 0) throw InputError("--grid '" + spec + "': the step must be positive");
   if (b < a) throw InputError("--grid '" + spec + "': END is below START in '" + text + "'");
-  if ((b - a) / step > max_views) throw InputError("--grid '" + spec + "': too many views");
+  if ((b - a) / step > max_views) throw InputError("--grid '" + spec + "': more than " + std::to_string(max_views) + " views (limit --max-views)");
   std::vector<double> out;
   for (int i = 0;; ++i) {
     const double v = a + i * step;
@@ -74,7 +74,7 @@ std::vector<ViewAngle> ParseGrid(const std::string& spec, int max_views) {
         throw InputError("--grid '" + spec + "': unknown key '" + key + "' (use yaw= and pitch=)");
       }
     }
-    if (double(yaws.size()) * pitches.size() > max_views) throw InputError("--grid '" + spec + "': too many views");
+    if (double(yaws.size()) * pitches.size() > max_views) throw InputError("--grid '" + spec + "': more than " + std::to_string(max_views) + " views (limit --max-views)");
     for (double pitch : pitches) {
       // At the poles every yaw is the same view: keep one.
       if (std::abs(std::abs(pitch) - 90) < 1e-9) {
@@ -105,7 +105,7 @@ std::vector<ViewAngle> ParseGrid(const std::string& spec, int max_views) {
   std::rotate(unique.begin(), front, front + 1);
   if (static_cast<int>(unique.size()) > max_views) {
     throw InputError("--grid '" + spec + "': " + std::to_string(unique.size()) + " views, over the limit of " +
-                     std::to_string(max_views));
+                     std::to_string(max_views) + " (--max-views)");
   }
   return unique;
 }

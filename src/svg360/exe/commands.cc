@@ -40,6 +40,9 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   AddInputOptions(cmd, o.input, state->parts);
   cmd.add_option("--grid", o.grid, "views: default (51) | yaw=A:B:S,pitch=C:D:S | Y/P;Y/P;...")->capture_default_str();
   cmd.add_option("--max-views", o.max_views, "refuse grids with more views")->capture_default_str();
+  cmd.add_option("--max-memory", o.max_memory, "refuse runs that plan to use more bytes")->capture_default_str();
+  cmd.add_option("--max-triangles", o.lift.max_triangles, "refuse lifted meshes with more triangles")
+      ->capture_default_str();
   cmd.add_option("--depth", o.lift.depth, "inflation kappa (1 = disks become hemispheres)")->capture_default_str();
   cmd.add_option("--max-thickness", o.lift.max_half_thickness, "soft cap of half thickness / drawing size")
       ->capture_default_str();

@@ -4,6 +4,15 @@
 
 namespace svg360 {
 
+size_t RunOptions::PlannedViewBytes(int views, int workers) const {
+  const size_t size = static_cast<size_t>(input.size), n = size * render.supersample;
+  // Per worker: depth + face index for the opaque and the see-through pass, per-sample labels,
+  // plus the tracing masks (about one more byte per sample). Per view kept: RGBA, labels, depth.
+  const size_t per_worker = n * n * (4 + 4 + 4 + 4 + 2 + 1);
+  const size_t per_view = size * size * (4 + 2 + 4);
+  return per_worker * static_cast<size_t>(std::max(1, workers)) + per_view * static_cast<size_t>(views);
+}
+
 void RunOptions::Check() const {
   input.Check();
   lift.Check();
@@ -11,7 +20,14 @@ void RunOptions::Check() const {
   vectorize.Check();
   refine.Check();
   CheckOption(max_views >= 1 && max_views <= 100000, "--max-views", "must be 1 to 100000");
-  ParseGrid(grid, max_views);  // throws on a bad spec
+  const auto views = ParseGrid(grid, max_views);  // throws on a bad spec
+  CheckOption(max_memory >= (size_t{64} << 20), "--max-memory", "must be at least 64 MiB");
+  const size_t planned = PlannedViewBytes(static_cast<int>(views.size()), threads > 0 ? threads : 2);
+  if (planned > max_memory) {
+    throw InputError("--max-memory: " + std::to_string(views.size()) + " views at " + std::to_string(input.size) +
+                     " px need about " + std::to_string(planned >> 20) + " MiB, over the limit of " +
+                     std::to_string(max_memory >> 20) + " MiB");
+  }
   CheckOption(threads >= 0 && threads <= 1024, "--threads", "must be between 0 (all cores) and 1024");
 }
 
@@ -47,6 +63,7 @@ nlohmann::json RunOptions::ToJson() const {
            {{"keep_rasters", output.keep_rasters},
             {"export_mesh", output.export_mesh.string()},
             {"export_gaussians", output.export_gaussians.string()}}},
+          {"max_memory", max_memory},
           {"threads", threads}};
 }
 

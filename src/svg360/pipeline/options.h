@@ -38,6 +38,12 @@ struct RunOptions {
   VectorizeOptions vectorize;
   RefineOptions refine;
   OutputOptions output;
+  // Most memory the run may plan to use (layers, render buffers, kept views), in bytes; a run
+  // that would need more is refused before it starts the work. Default 8 GiB.
+  size_t max_memory = size_t{8} << 30;
+  // Bytes the per-view stage plans to hold with `threads` workers (see max_memory).
+  size_t PlannedViewBytes(int views, int threads) const;
+
   // Worker threads; 0 = all cores. Outputs are byte-identical whatever the count.
   int threads = 0;
   // Where every stage dumps its intermediates (PNG/JSON) for a person to look at; empty = none.

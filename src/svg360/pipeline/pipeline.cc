@@ -53,7 +53,9 @@ StageResults RunStages(const fs::path& input, const RunOptions& options) {
 
   // Stage 1 — input: parse, sanitize, rasterize, parts, part map, palette.
   auto t = Clock::now();
-  r.drawing = LoadDrawing(input, options.input);
+  InputOptions input_options = options.input;
+  input_options.max_layer_bytes = options.max_memory / 2;
+  r.drawing = LoadDrawing(input, input_options);
   r.seconds.input = Since(t);
   spdlog::info("input: {} parts, {} palette colours, canvas {}x{}", r.drawing.parts.size(), r.drawing.palette.size(),
                r.drawing.size(), r.drawing.size());
@@ -178,6 +180,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   nlohmann::json resolved = options.ToJson();
   resolved["input_file"] = input.string();
   WriteJson(out.path() / "options.json", resolved);
+  ThrowIfInterrupted();  // a signal during writing: keep nothing of this run
   out.Commit();
 
   RunSummary summary;

@@ -123,9 +123,15 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
   drawing.raster = renderer.RenderDocument();
 
   Progress progress("input: element layers", static_cast<int>(drawables.size()));
+  size_t layer_bytes = 0;
   for (const DrawableElement& element : drawables) {
     Layer layer = CropLayer(renderer.RenderElement(element.id));
     progress.Tick();
+    layer_bytes += layer.rgba.total() * layer.rgba.elemSize();
+    if (layer_bytes > options.max_layer_bytes) {
+      throw InputError(doc.source + ": its element layers need more than " +
+                       std::to_string(options.max_layer_bytes >> 20) + " MiB (limit --max-memory)");
+    }
     if (layer.roi.area() == 0) continue;  // paints nothing anywhere (empty, clipped away, ...)
     Part part;
     part.id = element.id;

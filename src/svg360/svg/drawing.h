@@ -22,6 +22,9 @@ struct InputOptions {
   // One part per drawable element, or per top-level group. Default: elements.
   PartMode parts = PartMode::kElements;
   LoadOptions load;
+  // Most bytes the per-element layers may hold (they are cropped to each element's coverage);
+  // a file that needs more is refused. Default 4 GiB (set from --max-memory).
+  size_t max_layer_bytes = size_t{4} << 30;
 
   void Check() const;
 };

@@ -87,6 +87,7 @@ void InflateOptions::Check() const {
   CheckOption(max_half_thickness > 0 && max_half_thickness <= 1, "--max-thickness", "must be in (0, 1]");
   CheckOption(decal_inside > 0.5 && decal_inside <= 1, "--decal-inside", "must be in (0.5, 1]");
   CheckOption(grid_px >= 0 && grid_px <= 16, "--grid-px", "must be 0 (auto) to 16");
+  CheckOption(max_triangles > 0, "--max-triangles", "must be positive");
 }
 
 nlohmann::json InflateOptions::ToJson() const {
@@ -358,6 +359,10 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
       }
     }
     mesh.face_body.resize(mesh.faces.size(), body_index);
+    if (static_cast<int64_t>(mesh.faces.size()) > options.max_triangles) {
+      throw InputError(drawing.doc.source + ": the lifted mesh needs more than " + std::to_string(options.max_triangles) +
+                       " triangles (limit --max-triangles; a coarser --grid-px or smaller --size helps)");
+    }
     rep.parts[i].triangles = static_cast<int>(mesh.faces.size()) - first_face;
     rep.parts[i].max_half_thickness = max_half;
 

@@ -43,6 +43,8 @@ struct InflateOptions {
   // (size / 256, at least 1: 2 px at 512). Smaller is smoother and slower.
   int grid_px = 0;
   BackMode back = BackMode::kMirror;
+  // Most triangles the lifted mesh may have; more is refused (default 5 000 000).
+  int64_t max_triangles = 5000000;
 
   void Check() const;
   nlohmann::json ToJson() const;
