@@ -19,5 +19,6 @@ using Action = std::function<int()>;
 Action AddRunCommand(CLI::App& app, const GlobalOptions& global);
 Action AddInspectCommand(CLI::App& app, const GlobalOptions& global);
 Action AddBenchCommand(CLI::App& app, const GlobalOptions& global);
+Action AddEditCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace svg360::cli

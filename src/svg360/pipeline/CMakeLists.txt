@@ -1,4 +1,10 @@
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/viewer_template.cc
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${PROJECT_SOURCE_DIR}/viewer/index.html
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/viewer_template.cc -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_viewer.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/viewer/index.html ${CMAKE_CURRENT_SOURCE_DIR}/embed_viewer.cmake
+  COMMENT "Embedding the turntable viewer")
 svg360_library(pipeline
-  SOURCES options.cc pipeline.cc
+  SOURCES options.cc pipeline.cc viewer.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_template.cc
   DEPS svg360_eval
   TESTS pipeline_test.cc)

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "svg360/lift/export.h"
+#include "svg360/pipeline/viewer.h"
 #include "svg360/util/image.h"
 #include "svg360/util/output_dir.h"
 #include "svg360/util/progress.h"
@@ -128,6 +129,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   if (options.output.keep_rasters) fs::create_directories(out.path() / "rasters");
   fs::create_directories(out.path() / "views");
   nlohmann::json manifest_views = nlohmann::json::array();
+  std::vector<std::string> view_svgs;
   for (size_t i = 0; i < r.renders.size(); ++i) {
     const ViewRender& render = r.renders[i];
     const std::string stem = ViewStem(int(i), render.view);
@@ -142,7 +144,8 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
     captions.push_back(caption);
 
     const std::string file = "views/" + stem + ".svg";
-    std::ofstream(out.path() / file) << WriteViewSvg(r.vectors[i], drawing.parts);
+    view_svgs.push_back(WriteViewSvg(r.vectors[i], drawing.parts));
+    std::ofstream(out.path() / file) << view_svgs.back();
     nlohmann::json parts_visible = nlohmann::json::array();
     for (const PartVector& p : r.vectors[i].parts) parts_visible.push_back(drawing.parts[p.label - 1].id);
     nlohmann::json v = {{"index", i},
@@ -168,15 +171,16 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   }
   nlohmann::json grid = nlohmann::json::array();
   for (const ViewAngle& v : r.views) grid.push_back({v.yaw, v.pitch});
-  WriteJson(out.path() / "manifest.json",
-            {{"input", input.filename().string()},
+  const nlohmann::json manifest = {{"input", input.filename().string()},
              {"size", drawing.size()},
              {"frame",
               {{"mode", ToString(options.frame)}, {"scale", asset.scale}, {"center", {asset.center.x(), asset.center.y()}}}},
              {"grid", grid},
              {"parts", manifest_parts},
              {"palette", PaletteToJson(drawing)},
-             {"views", manifest_views}});
+             {"views", manifest_views}};
+  WriteJson(out.path() / "manifest.json", manifest);
+  WriteFamilyPages(out.path(), manifest, view_svgs);
   nlohmann::json resolved = options.ToJson();
   resolved["input_file"] = input.string();
   WriteJson(out.path() / "options.json", resolved);

@@ -1,0 +1,151 @@
+#include "svg360/edit/edit.h"
+
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <pugixml.hpp>
+#include <set>
+#include <sstream>
+
+#include "svg360/color/color.h"
+#include "svg360/pipeline/viewer.h"
+#include "svg360/refine/refine.h"
+#include "svg360/util/error.h"
+#include "svg360/util/output_dir.h"
+
+namespace fs = std::filesystem;
+
+namespace svg360 {
+
+namespace {
+
+Rgb ParseFill(const std::string& text, const std::string& what) {
+  const auto c = ParseCssColor(text);
+  if (!c || c->alpha < 1.0) throw InputError(what + ": '" + text + "' is not an opaque CSS colour");
+  return c->rgb;
+}
+
+// The new colour of a path whose colour was `old`, when the part's colour goes from `from` to
+// `to`: the same CIELAB offset, so a shaded part keeps its shading.
+Rgb Recolor(Rgb old, Rgb from, Rgb to) {
+  if (old == from) return to;
+  const Lab o = ToLab(old), f = ToLab(from), t = ToLab(to);
+  return ToRgb({std::clamp(o.L + t.L - f.L, 0.0, 100.0), o.a + t.a - f.a, o.b + t.b - f.b});
+}
+
+}  // namespace
+
+PartEdit ParsePartEdit(const std::string& text) {
+  const size_t colon = text.rfind(':', text.find('=') == std::string::npos ? std::string::npos : text.find('='));
+  if (colon == std::string::npos || colon == 0) {
+    throw InputError("--edit '" + text + "': expected ID:fill=COLOR, ID:remove or ID:rename=NAME");
+  }
+  PartEdit edit;
+  edit.part = text.substr(0, colon);
+  const std::string rest = text.substr(colon + 1);
+  if (rest == "remove") {
+    edit.action = PartEdit::Action::kRemove;
+  } else if (rest.rfind("fill=", 0) == 0) {
+    edit.action = PartEdit::Action::kFill;
+    edit.value = rest.substr(5);
+    ParseFill(edit.value, "--edit '" + text + "'");
+  } else if (rest.rfind("rename=", 0) == 0 && rest.size() > 7) {
+    edit.action = PartEdit::Action::kRename;
+    edit.value = rest.substr(7);
+  } else {
+    throw InputError("--edit '" + text + "': expected ID:fill=COLOR, ID:remove or ID:rename=NAME");
+  }
+  return edit;
+}
+
+EditSummary EditFamily(const fs::path& folder, const std::vector<PartEdit>& edits) {
+  const fs::path manifest_path = folder / "manifest.json";
+  if (!fs::exists(manifest_path)) throw InputError(folder.string() + ": no manifest.json (not an svg360 output)");
+  nlohmann::json manifest;
+  try {
+    manifest = nlohmann::json::parse(ReadFileLimited(manifest_path, size_t{64} << 20));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(manifest_path.string() + ": not valid JSON (" + e.what() + ")");
+  }
+  std::map<std::string, nlohmann::json*> parts;
+  for (auto& p : manifest["parts"]) parts[p["id"].get<std::string>()] = &p;
+  for (const PartEdit& e : edits) {
+    if (!parts.count(e.part)) throw InputError(folder.string() + ": no part '" + e.part + "' (see manifest.json)");
+  }
+
+  // Load every view, apply every edit in memory.
+  EditSummary summary;
+  std::map<std::string, std::string> new_files;  // relative path -> contents
+  for (auto& view : manifest["views"]) {
+    const std::string file = view["file"].get<std::string>();
+    pugi::xml_document doc;
+    if (!doc.load_file((folder / file).c_str())) throw InputError((folder / file).string() + ": cannot parse");
+    bool changed = false;
+    std::map<std::string, Rgb> current;  // each part's colour as the edits so far left it
+    for (const auto& [id, p] : parts) current[id] = ParseFill((*p)["color"].get<std::string>(), manifest_path.string());
+    for (const PartEdit& e : edits) {
+      const std::string element_id = (*parts[e.part])["element"].get<std::string>();
+      pugi::xml_node g = doc.find_node([&](const pugi::xml_node& n) { return element_id == n.attribute("id").value(); });
+      if (!g) continue;
+      changed = true;
+      switch (e.action) {
+        case PartEdit::Action::kRemove: {
+          view["paths"] = view["paths"].get<int>() - int(std::distance(g.children("path").begin(), g.children("path").end()));
+          g.parent().remove_child(g);
+          auto& visible = view["parts_visible"];
+          for (auto it = visible.begin(); it != visible.end(); ++it)
+            if (*it == e.part) {
+              visible.erase(it);
+              break;
+            }
+          break;
+        }
+        case PartEdit::Action::kRename: g.attribute("data-name").set_value(e.value.c_str()); break;
+        case PartEdit::Action::kFill: {
+          const Rgb from = current[e.part];
+          const Rgb to = ParseFill(e.value, "--fill");
+          current[e.part] = to;
+          for (pugi::xml_node path : g.children("path")) {
+            const auto old = ParseCssColor(path.attribute("fill").value());
+            path.attribute("fill").set_value(ToHex(Recolor(old ? old->rgb : from, from, to)).c_str());
+            ++summary.paths_changed;
+          }
+          break;
+        }
+      }
+    }
+    if (changed) {
+      std::ostringstream out;
+      doc.save(out, "  ", pugi::format_default | pugi::format_no_declaration);
+      new_files[file] = out.str();
+      ++summary.views_changed;
+    }
+  }
+  // Manifest.
+  for (const PartEdit& e : edits) {
+    nlohmann::json& p = *parts[e.part];
+    if (e.action == PartEdit::Action::kFill) p["color"] = ToHex(ParseFill(e.value, "--fill"));
+    if (e.action == PartEdit::Action::kRename) p["name"] = e.value;
+    if (e.action == PartEdit::Action::kRemove) p["removed"] = true;
+  }
+  new_files["manifest.json"] = manifest.dump(2) + "\n";
+  std::vector<std::string> all_views;
+  for (const auto& view : manifest["views"]) {
+    const std::string file = view["file"].get<std::string>();
+    all_views.push_back(new_files.count(file) ? new_files[file] : ReadFileLimited(folder / file, size_t{256} << 20));
+  }
+
+  // Atomic: a complete copy of the folder with the new files, swapped in at the end.
+  AtomicOutputDir out(folder, /*force=*/true);
+  fs::copy(folder, out.path(), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+  for (const auto& [file, contents] : new_files) {
+    std::ofstream f(out.path() / file, std::ios::binary | std::ios::trunc);
+    f << contents;
+    if (!f) throw std::runtime_error("cannot write " + (out.path() / file).string());
+  }
+  WriteFamilyPages(out.path(), manifest, all_views);  // the viewer and turntable embed the views
+  out.Commit();
+  return summary;
+}
+
+}  // namespace svg360

@@ -1,0 +1,31 @@
+// Edit a whole view family at once through its shared part ids: recolour, remove or rename a
+// part in every view SVG and in the manifest, atomically (all files or none).
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace svg360 {
+
+struct PartEdit {
+  enum class Action { kFill, kRemove, kRename };
+  std::string part;  // part id (as in manifest.json "parts"[].id)
+  Action action = Action::kFill;
+  std::string value;  // kFill: a CSS colour; kRename: the new name
+};
+
+// Parses "ID:fill=COLOR", "ID:remove" or "ID:rename=NAME". Throws InputError.
+PartEdit ParsePartEdit(const std::string& text);
+
+struct EditSummary {
+  int views_changed = 0;
+  int paths_changed = 0;
+};
+
+// Applies `edits` in order to the family in `folder` (an output of `svg360 run`). Unknown part
+// ids, bad colours and a folder without manifest.json are InputErrors and change nothing. The
+// new files are written beside the folder and swapped in only when all of them are ready.
+EditSummary EditFamily(const std::filesystem::path& folder, const std::vector<PartEdit>& edits);
+
+}  // namespace svg360

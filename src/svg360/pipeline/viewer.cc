@@ -1,0 +1,89 @@
+#include "svg360/pipeline/viewer.h"
+
+#include <algorithm>
+#include <pugixml.hpp>
+#include <fstream>
+#include <sstream>
+
+#include "svg360/util/error.h"
+#include "svg360/util/output_dir.h"
+#include "svg360/vectorize/trace.h"
+
+namespace svg360 {
+
+extern const char* const kViewerTemplate;
+
+std::string Base64(const std::vector<uint8_t>& bytes) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const uint32_t n = (uint32_t(bytes[i]) << 16) | (i + 1 < bytes.size() ? uint32_t(bytes[i + 1]) << 8 : 0) |
+                       (i + 2 < bytes.size() ? bytes[i + 2] : 0);
+    out += kAlphabet[(n >> 18) & 63];
+    out += kAlphabet[(n >> 12) & 63];
+    out += i + 1 < bytes.size() ? kAlphabet[(n >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kAlphabet[n & 63] : '=';
+  }
+  return out;
+}
+
+std::string ViewerHtml(const nlohmann::json& manifest, const std::vector<std::string>& views,
+                       const std::vector<uint8_t>& input_png) {
+  nlohmann::json data = {{"manifest", manifest}, {"views", views},
+                         {"input_png", "data:image/png;base64," + Base64(input_png)}};
+  std::string json = data.dump();
+  // Inside <script>, "</" would end the element early; "<\/" is the same JSON string.
+  for (size_t pos = 0; (pos = json.find("</", pos)) != std::string::npos; pos += 3) json.replace(pos, 2, "<\\/");
+  std::string html = kViewerTemplate;
+  const std::string marker = "/*SVG360_DATA*/";
+  const size_t at = html.find(marker);
+  CheckInvariant(at != std::string::npos, "viewer template has no data marker");
+  html.replace(at, marker.size(), json);
+  return html;
+}
+
+std::string TurntableSvg(const std::vector<std::string>& frames, int size, double seconds_per_frame) {
+  std::ostringstream out;
+  const double total = seconds_per_frame * std::max<size_t>(1, frames.size());
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << size << " " << size << "\" width=\"" << size
+      << "\" height=\"" << size << "\">\n";
+  for (size_t i = 0; i < frames.size(); ++i) {
+    pugi::xml_document doc;
+    if (!doc.load_string(frames[i].c_str())) continue;
+    out << "  <g visibility=\"" << (i == 0 ? "visible" : "hidden") << "\">\n";
+    // Discrete visibility animation: frame i is visible during [i, i+1) / N of the cycle.
+    const double a = double(i) / frames.size(), b = double(i + 1) / frames.size();
+    out << "    <animate attributeName=\"visibility\" calcMode=\"discrete\" dur=\"" << FormatNumber(total, 3)
+        << "s\" repeatCount=\"indefinite\" values=\"" << (i == 0 ? "visible;hidden" : "hidden;visible;hidden")
+        << "\" keyTimes=\"" << (i == 0 ? "0;" + FormatNumber(b, 4) : "0;" + FormatNumber(a, 4) + ";" + FormatNumber(b, 4))
+        << "\"/>\n";
+    for (pugi::xml_node g : doc.document_element().children("g")) {
+      const std::string id = g.attribute("id").value();
+      g.remove_attribute("id");
+      g.prepend_attribute("class").set_value(id.c_str());
+      std::ostringstream part;
+      g.print(part, "", pugi::format_raw);
+      out << "    " << part.str() << "\n";
+    }
+    out << "  </g>\n";
+  }
+  out << "</svg>\n";
+  return out.str();
+}
+
+void WriteFamilyPages(const std::filesystem::path& folder, const nlohmann::json& manifest,
+                      const std::vector<std::string>& views) {
+  const std::string png = ReadFileLimited(folder / "input.png", size_t{256} << 20);
+  std::ofstream(folder / "index.html") << ViewerHtml(manifest, views, std::vector<uint8_t>(png.begin(), png.end()));
+  std::vector<std::string> ring;
+  std::vector<std::pair<double, size_t>> order;
+  for (size_t i = 0; i < views.size(); ++i) {
+    if (manifest["views"][i]["pitch"].get<double>() == 0) order.push_back({manifest["views"][i]["yaw"].get<double>(), i});
+  }
+  std::sort(order.begin(), order.end());
+  for (const auto& [yaw, i] : order) ring.push_back(views[i]);
+  std::ofstream(folder / "turntable.svg") << TurntableSvg(ring, manifest["size"].get<int>());
+}
+
+}  // namespace svg360
