@@ -4,11 +4,12 @@
 #   make bench   install deps, build, run the benchmarks over ../shared/data/dev
 #   make test-asan   build and run every test with AddressSanitizer + UndefinedBehaviorSanitizer
 #   make fuzz SECONDS=N   build the libFuzzer targets with clang and run each for N seconds
+#   make test-browser     drive OUT/index.html in headless Chromium (playwright-core from npm)
 JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build demo test bench test-asan fuzz clean
+.PHONY: deps configure build demo test bench test-asan test-browser fuzz clean
 SECONDS ?= 60
 FUZZ_TARGETS := svg grid
 
@@ -29,6 +30,13 @@ test: build
 
 bench: build
 	$(BUILD)/svg360 bench ../shared/data/dev
+
+test-browser: build
+	@bash scripts/install-deps.sh --browser
+	@mkdir -p $(BUILD)/browser && cp tests/browser/package.json tests/browser/viewer_test.mjs $(BUILD)/browser/
+	@cd $(BUILD)/browser && [ -d node_modules/playwright-core ] || npm install --no-audit --no-fund --silent
+	$(BUILD)/svg360 run examples/dolphin.svg -o $(BUILD)/browser/family --force --size 256
+	node $(BUILD)/browser/viewer_test.mjs $(BUILD)/browser/family $(BUILD)/browser/shots
 
 test-asan: deps
 	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSVG360_SANITIZE=ON >/dev/null

@@ -23,6 +23,11 @@ PACKAGES=(
 if [ "${1:-}" = "--fuzz" ]; then
   PACKAGES+=(clang libclang-rt-14-dev)
 fi
+# --browser: Debian's Chromium and Node.js/npm for the viewer's browser test.
+if [ "${1:-}" = "--browser" ]; then
+  PACKAGES+=(chromium)
+  command -v npm >/dev/null 2>&1 || PACKAGES+=(nodejs npm)
+fi
 
 missing=()
 for p in "${PACKAGES[@]}"; do
