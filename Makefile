@@ -9,7 +9,7 @@ JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build demo test bench test-asan test-browser fuzz clean
+.PHONY: deps configure build demo test bench test-asan test-asan-ci test-browser fuzz clean
 SECONDS ?= 60
 FUZZ_TARGETS := svg grid
 
@@ -43,7 +43,12 @@ test-asan: deps
 	@cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
-	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS)
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) $(ASAN_CTEST_ARGS)
+
+# CI's representative subset under the sanitizers: everything but the sweeps over the whole dev
+# set (they run unsanitized in `make test`; the full sanitized suite takes ~6.5 min more).
+test-asan-ci:
+	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewsFiveDegreesApartAgree|SideViewsHaveNoHoles|EveryStressSvg|cli_contract"'
 
 fuzz: deps
 	@bash scripts/install-deps.sh --fuzz

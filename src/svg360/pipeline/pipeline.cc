@@ -157,7 +157,15 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
     if (options.output.keep_rasters) v["raster"] = "rasters/" + stem + ".png";
     manifest_views.push_back(v);
   }
-  WritePng(out.path() / "contact.png", ContactSheet(view_images, captions));
+  // Contact sheet: each rendered view with the path visualization of its SVG under it.
+  std::vector<cv::Mat> outlines(r.vectors.size());
+  tbb::parallel_for(size_t(0), r.vectors.size(), [&](size_t i) {
+    InputOptions thumb;
+    thumb.size = 320;
+    const Document doc = ParseSvg(WriteViewSvg(r.vectors[i], drawing.parts, /*outline=*/true), "outline.svg", thumb.load);
+    outlines[i] = SvgRenderer(doc, thumb.size).RenderDocument();
+  });
+  WritePng(out.path() / "contact.png", ContactSheet(view_images, captions, 160, 12, &outlines));
 
   nlohmann::json manifest_parts = nlohmann::json::array();
   for (const Part& p : drawing.parts) {

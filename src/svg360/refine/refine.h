@@ -44,7 +44,9 @@ RefineStats RefineView(VectorView& view, const std::vector<PaletteEntry>& palett
 
 // The view as a standalone SVG document: one <g id="part-ID" data-part="ID" data-name="NAME">
 // per visible part, back to front, holding <path d fill fill-rule [fill-opacity]/> layers.
-std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts);
+// With `outline`, every path is drawn as a thin black outline without fill: the path
+// visualization of the paper's figures.
+std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts, bool outline = false);
 
 // "part-" + a part id made safe for XML ids and CSS selectors.
 std::string PartElementId(const std::string& part_id);

@@ -28,7 +28,7 @@ std::string PartElementId(const std::string& part_id) {
   return out;
 }
 
-std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts) {
+std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts, bool outline) {
   std::ostringstream out;
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << view.size << " " << view.size << "\" width=\""
       << view.size << "\" height=\"" << view.size << "\">\n";
@@ -39,8 +39,12 @@ std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts)
     for (const ColorLayer& layer : part.layers) {
       out << "    <path d=\"";
       for (const Subpath& s : layer.subpaths) out << s.d;
-      out << "\" fill=\"" << ToHex(layer.color) << "\" fill-rule=\"evenodd\"";
-      if (part.opacity < 0.999) out << " fill-opacity=\"" << FormatNumber(part.opacity, 3) << "\"";
+      if (outline) {
+        out << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\"" << FormatNumber(view.size / 256.0, 2) << "\"";
+      } else {
+        out << "\" fill=\"" << ToHex(layer.color) << "\" fill-rule=\"evenodd\"";
+        if (part.opacity < 0.999) out << " fill-opacity=\"" << FormatNumber(part.opacity, 3) << "\"";
+      }
       out << "/>\n";
     }
     out << "  </g>\n";

@@ -54,7 +54,9 @@ std::vector<ViewRender> RenderViews(const Asset3D& asset, const std::vector<View
                                     const RenderOptions& options);
 
 // All views in a labelled grid (thumbnails over white), for a person to look at.
+// With `below` (one image per view), each thumbnail gets a second one under it (e.g. the path
+// visualization of the traced SVG).
 cv::Mat ContactSheet(const std::vector<cv::Mat>& rgba_views, const std::vector<std::string>& captions,
-                     int thumb = 160, int columns = 12);
+                     int thumb = 160, int columns = 12, const std::vector<cv::Mat>* below = nullptr);
 
 }  // namespace svg360
