@@ -5,11 +5,12 @@
 #   make test-asan   build and run every test with AddressSanitizer + UndefinedBehaviorSanitizer
 #   make fuzz SECONDS=N   build the libFuzzer targets with clang and run each for N seconds
 #   make test-browser     drive OUT/index.html in headless Chromium (playwright-core from npm)
+#   make test-editors     views converted by Inkscape match librsvg's rendering
 JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build demo test bench test-asan test-asan-ci test-browser fuzz clean
+.PHONY: deps configure build demo test bench test-asan test-asan-ci test-browser test-editors fuzz clean
 SECONDS ?= 60
 FUZZ_TARGETS := svg grid
 
@@ -37,6 +38,10 @@ test-browser: build
 	@cd $(BUILD)/browser && [ -d node_modules/playwright-core ] || npm install --no-audit --no-fund --silent
 	$(BUILD)/svg360 run examples/dolphin.svg -o $(BUILD)/browser/family --force --size 256
 	node $(BUILD)/browser/viewer_test.mjs $(BUILD)/browser/family $(BUILD)/browser/shots
+
+test-editors: build
+	@bash scripts/install-deps.sh --editors
+	bash tests/inkscape_test.sh $(BUILD)/svg360
 
 test-asan: deps
 	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSVG360_SANITIZE=ON >/dev/null

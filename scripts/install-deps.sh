@@ -23,6 +23,10 @@ PACKAGES=(
 if [ "${1:-}" = "--fuzz" ]; then
   PACKAGES+=(clang libclang-rt-14-dev)
 fi
+# --editors: Inkscape, to check that other editors render our SVGs as librsvg does.
+if [ "${1:-}" = "--editors" ]; then
+  PACKAGES+=(inkscape)
+fi
 # --browser: Debian's Chromium and Node.js/npm for the viewer's browser test.
 if [ "${1:-}" = "--browser" ]; then
   PACKAGES+=(chromium)
@@ -46,4 +50,4 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 # apt lists may be absent on a fresh machine; update before installing.
 $SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

@@ -20,5 +20,6 @@ Action AddRunCommand(CLI::App& app, const GlobalOptions& global);
 Action AddInspectCommand(CLI::App& app, const GlobalOptions& global);
 Action AddBenchCommand(CLI::App& app, const GlobalOptions& global);
 Action AddEditCommand(CLI::App& app, const GlobalOptions& global);
+Action AddCompareCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace svg360::cli
