@@ -1,6 +1,7 @@
 # svg360 — top-level entry points. Every target installs what it needs first.
 #   make demo    install deps, build Release, run svg360 on examples/dolphin.svg into out/demo/
-#   make test    install deps, build, run every test (ctest, output on failure)
+#   make test    install deps (with chromium + playwright-core for the viewer test), build, run
+#                every test (ctest, output on failure)
 #   make bench   install deps, build, run the benchmarks over ../shared/data/dev
 #   make test-asan   build and run every test with AddressSanitizer + UndefinedBehaviorSanitizer
 #   make fuzz SECONDS=N   build the libFuzzer targets with clang and run each for N seconds
@@ -10,7 +11,7 @@ JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps configure build demo test bench test-asan test-asan-ci test-browser test-editors fuzz clean
+.PHONY: deps browser-deps configure build demo test bench test-asan test-asan-ci test-browser test-editors fuzz clean
 SECONDS ?= 60
 FUZZ_TARGETS := svg grid
 
@@ -26,18 +27,20 @@ build: configure
 demo: build
 	$(BUILD)/svg360 run examples/dolphin.svg -o out/demo --force -v
 
-test: build
+# The browser test's set-up: Debian's chromium and playwright-core from npm (no browser download).
+browser-deps:
+	@bash scripts/install-deps.sh --browser
+	@mkdir -p $(BUILD)/browser && cp tests/browser/package.json $(BUILD)/browser/
+	@cd $(BUILD)/browser && [ -d node_modules/playwright-core ] || npm install --no-audit --no-fund --silent
+
+test: build browser-deps
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: build
 	$(BUILD)/svg360 bench ../shared/data/dev
 
-test-browser: build
-	@bash scripts/install-deps.sh --browser
-	@mkdir -p $(BUILD)/browser && cp tests/browser/package.json tests/browser/viewer_test.mjs $(BUILD)/browser/
-	@cd $(BUILD)/browser && [ -d node_modules/playwright-core ] || npm install --no-audit --no-fund --silent
-	$(BUILD)/svg360 run examples/dolphin.svg -o $(BUILD)/browser/family --force --size 256
-	node $(BUILD)/browser/viewer_test.mjs $(BUILD)/browser/family $(BUILD)/browser/shots
+test-browser: build browser-deps
+	bash tests/browser/run.sh $(BUILD)/svg360 $(CURDIR)/$(BUILD)/browser
 
 test-editors: build
 	@bash scripts/install-deps.sh --editors
@@ -45,6 +48,8 @@ test-editors: build
 
 test-asan: deps
 	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSVG360_SANITIZE=ON >/dev/null
+	@mkdir -p build-asan/browser && cp tests/browser/package.json build-asan/browser/
+	@cd build-asan/browser && [ -d node_modules/playwright-core ] || cp -r ../../$(BUILD)/browser/node_modules . 2>/dev/null || npm install --no-audit --no-fund --silent
 	@cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
@@ -53,7 +58,7 @@ test-asan: deps
 # CI's representative subset under the sanitizers: everything but the sweeps over the whole dev
 # set (they run unsanitized in `make test`; the full sanitized suite takes ~6.5 min more).
 test-asan-ci:
-	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewsFiveDegreesApartAgree|SideViewsHaveNoHoles|EveryStressSvg|cli_contract"'
+	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewsFiveDegreesApartAgree|SideViewsHaveNoHoles|EveryStressSvg|cli_contract|browser_viewer"'
 
 fuzz: deps
 	@bash scripts/install-deps.sh --fuzz

@@ -19,11 +19,32 @@ try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 800 } });
   const errors = [];
   page.on("pageerror", (e) => errors.push(String(e)));
+  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
   await page.goto("file://" + outDir + "/index.html");
   const manifest = JSON.parse(readFileSync(outDir + "/manifest.json", "utf8"));
   const stats = () => page.textContent("#stats");
+  // Page-side helper: rasterize a view SVG (as the page holds it) into RGBA pixels.
+  await page.evaluate(() => {
+    window.rasterize = async (svg) => {
+      const img = new Image();
+      img.src = "data:image/svg+xml;charset=utf-8," + encodeURIComponent(new XMLSerializer().serializeToString(svg));
+      await img.decode();
+      const c = document.createElement("canvas");
+      c.width = c.height = manifest.size;
+      const ctx = c.getContext("2d");
+      ctx.drawImage(img, 0, 0, c.width, c.height);
+      return ctx.getImageData(0, 0, c.width, c.height).data;
+    };
+  });
   check((await stats()).startsWith("view 0:"), "starts on view 0");
   check(await page.locator("#view svg path").count() === manifest.views[0].paths, "view 0 shows its paths");
+  const drawn = await page.evaluate(async () => {
+    const px = await rasterize(document.querySelector("#view svg"));
+    let n = 0;
+    for (let k = 3; k < px.length; k += 4) n += px[k] > 0;
+    return n;
+  });
+  check(drawn > 1000, "the first view draws non-blank pixels (" + drawn + ")");
   await page.screenshot({ path: shotDir + "/viewer.png" });
 
   await page.keyboard.press("ArrowRight");
@@ -47,13 +68,55 @@ try {
   check(await page.locator("#view.outline").count() === 1, "paths toggle outlines the view");
   await page.uncheck("#paths");
 
-  // Recolour the first body in every view, hide the last part everywhere.
+  // Recolour the first body: in three views where it is visible its pixels, and only its
+  // pixels, change (antialiased pixels next to it may blend).
   const first = manifest.parts.find((p) => p.role === "body");
+  const seen = manifest.views.map((v, i) => v.parts_visible.includes(first.id) ? i : -1).filter((i) => i >= 0).slice(0, 3);
+  check(seen.length === 3, "the recoloured part is visible in three views");
+  await page.evaluate(async (ids) => { window.before = []; for (const i of ids) window.before[i] = await rasterize(views[i].doc.documentElement); }, seen);
   const row = page.locator(`#parts .row[data-part="${first.id}"]`);
   await row.locator("input[type=color]").fill("#00ff00");
   const fills = await page.evaluate((id) => views.map((v) => [...v.doc.querySelectorAll(`[data-part="${id}"] path`)]
     .every((p) => p.getAttribute("fill") === "#00ff00")), first.id);
   check(fills.every(Boolean), "recolouring a part reaches every view");
+  const diffs = await page.evaluate(async (ids) => {
+    const out = [];
+    for (const i of ids) {
+      const a = window.before[i], b = await rasterize(views[i].doc.documentElement), size = manifest.size;
+      const green = (k) => b[k] < 90 && b[k + 1] > 160 && b[k + 2] < 90;
+      let changed = 0, stray = 0;
+      for (let k = 0; k < a.length; k += 4) {
+        if (Math.abs(a[k] - b[k]) + Math.abs(a[k + 1] - b[k + 1]) + Math.abs(a[k + 2] - b[k + 2]) + Math.abs(a[k + 3] - b[k + 3]) < 6) continue;
+        changed++;
+        if (green(k)) continue;
+        // Partly covered pixels of the part (slivers, antialiasing) move towards the new colour.
+        const dist = (c, k) => Math.abs(c[k]) + Math.abs(c[k + 1] - 255) + Math.abs(c[k + 2]);
+        if (dist(b, k) < dist(a, k)) continue;
+        const p = k / 4, x = p % size, y = (p - x) / size;
+        let near = false;  // an antialiased pixel at the part's edge, or where it runs 2 px under a part in front
+        for (let dy = -3; dy <= 3 && !near; dy++) for (let dx = -3; dx <= 3 && !near; dx++) {
+          const xx = x + dx, yy = y + dy;
+          if (xx >= 0 && yy >= 0 && xx < size && yy < size && green((yy * size + xx) * 4)) near = true;
+        }
+        if (!near) stray++;
+      }
+      out.push({ view: i, changed, stray });
+    }
+    return out;
+  }, seen);
+  for (const d of diffs) {
+    check(d.changed > 50, `view ${d.view}: recolouring changes the part's pixels (${d.changed})`);
+    check(d.stray === 0, `view ${d.view}: recolouring changes nothing else (${d.stray} stray pixels)`);
+  }
+  // Hiding it removes it: no green pixel is left in those views.
+  await row.locator("input[type=checkbox]").uncheck();
+  const left = await page.evaluate(async (ids) => {
+    let n = 0;
+    for (const i of ids) { const b = await rasterize(views[i].doc.documentElement); for (let k = 0; k < b.length; k += 4) n += b[k] < 90 && b[k + 1] > 160 && b[k + 2] < 90 && b[k + 3] > 200; }
+    return n;
+  }, seen);
+  check(left === 0, "hiding the part removes its pixels (" + left + " left)");
+  await row.locator("input[type=checkbox]").check();
   const last = manifest.parts[manifest.parts.length - 1];
   await page.locator(`#parts .row[data-part="${last.id}"] input[type=checkbox]`).uncheck();
   const hidden = await page.evaluate((id) => views.every((v) => [...v.doc.querySelectorAll(`[data-part="${id}"]`)]
@@ -81,7 +144,14 @@ try {
   const phone = await page.locator("#view").boundingBox();
   check(phone.width > 300 && phone.x + phone.width <= 390, "view fits a phone screen");
   await page.screenshot({ path: shotDir + "/viewer-phone.png", fullPage: true });
-  check(errors.length === 0, "no page errors: " + errors.join("; "));
+  // turntable.svg plays: the visible frame changes over time.
+  await page.goto("file://" + outDir + "/turntable.svg");
+  const frame = () => page.evaluate(() => [...document.querySelectorAll("svg > g")].findIndex((g) => getComputedStyle(g).visibility === "visible"));
+  const f0 = await frame();
+  await page.waitForTimeout(450);
+  const f1 = await frame();
+  check(f0 >= 0 && f1 >= 0 && f0 !== f1, `turntable.svg animates (frame ${f0} -> ${f1})`);
+  check(errors.length === 0, "no page or console errors: " + errors.join("; "));
 } finally {
   await browser.close();
 }

@@ -7,4 +7,8 @@ if(SVG360_BUILD_TESTS)
   add_test(NAME cli_contract
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:svg360>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # The turntable viewer in headless Chromium (make test installs chromium and playwright-core
+  # into build/browser first).
+  add_test(NAME browser_viewer
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/run.sh $<TARGET_FILE:svg360> ${PROJECT_BINARY_DIR}/browser)
 endif()
