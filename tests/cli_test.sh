@@ -78,6 +78,9 @@ done
 if ! diff -r -x options.json "$T/t1" "$T/t2" >/dev/null; then
   echo "FAIL: outputs differ between --threads 1 and --threads 2"; fail=$((fail+1))
 fi
+expect 0 "rmse_path" -- "$BIN" eval "$T/t1"
+[ -f "$T/t1/metrics.json" ] || { echo "FAIL: eval wrote no metrics.json"; fail=$((fail+1)); }
+expect 2 "no manifest.json" -- "$BIN" eval "$T"
 expect 2 "--grid" -- "$BIN" run "$T/good.svg" -o "$T/badgrid" --grid "yaw=0:360"
 [ -e "$T/badgrid" ] && { echo "FAIL: bad grid wrote output"; fail=$((fail+1)); }
 

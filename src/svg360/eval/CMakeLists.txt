@@ -1,3 +1,4 @@
 svg360_library(eval
-  SOURCES roundtrip.cc
-  DEPS svg360_refine)
+  SOURCES roundtrip.cc metrics.cc
+  DEPS svg360_refine
+  TESTS metrics_test.cc)

@@ -21,5 +21,6 @@ Action AddInspectCommand(CLI::App& app, const GlobalOptions& global);
 Action AddBenchCommand(CLI::App& app, const GlobalOptions& global);
 Action AddEditCommand(CLI::App& app, const GlobalOptions& global);
 Action AddCompareCommand(CLI::App& app, const GlobalOptions& global);
+Action AddEvalCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace svg360::cli

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   add("run", "lift, render, vectorize and refine one SVG into a family of view SVGs", cli::AddRunCommand);
   add("inspect", "print the canvas, part table and palette of one SVG", cli::AddInspectCommand);
   add("edit", "recolour, remove or rename a part in every view of a family at once", cli::AddEditCommand);
+  add("eval", "family metrics (path/colour consistency, drift, front fidelity, continuity)", cli::AddEvalCommand);
   add("compare", "alpha IoU, SSIM and CIEDE2000 between two renderings (PNG or SVG)", cli::AddCompareCommand);
   add("bench", "time every stage over a folder of SVGs (medians, max, peak memory)", cli::AddBenchCommand);
 

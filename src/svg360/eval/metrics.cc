@@ -1,0 +1,189 @@
+#include "svg360/eval/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <pugixml.hpp>
+#include <set>
+
+#include "svg360/color/color.h"
+#include "svg360/eval/roundtrip.h"
+#include "svg360/svg/drawing.h"
+#include "svg360/util/error.h"
+#include "svg360/util/image.h"
+#include "svg360/util/output_dir.h"
+
+namespace fs = std::filesystem;
+
+namespace svg360 {
+
+namespace {
+
+struct ViewInfo {
+  double yaw = 0, pitch = 0;
+  int paths = 0;
+  std::set<Rgb> colors;
+  std::map<std::string, Rgb> part_color;  // bottom layer colour of each part
+  cv::Mat raster;
+};
+
+double SymmetricPaletteDistance(const std::set<Rgb>& a, const std::set<Rgb>& b) {
+  if (a.empty() || b.empty()) return 0;
+  auto one_way = [](const std::set<Rgb>& from, const std::set<Rgb>& to) {
+    double sum = 0;
+    for (const Rgb& c : from) {
+      double best = 1e9;
+      for (const Rgb& d : to) best = std::min(best, DeltaE2000(c, d));
+      sum += best;
+    }
+    return sum / from.size();
+  };
+  return 0.5 * (one_way(a, b) + one_way(b, a));
+}
+
+nlohmann::json Summary(const std::vector<double>& v) {
+  if (v.empty()) return {{"mean", nullptr}, {"min", nullptr}, {"max", nullptr}, {"n", 0}};
+  double sum = 0;
+  for (double x : v) sum += x;
+  return {{"mean", sum / v.size()},
+          {"min", *std::min_element(v.begin(), v.end())},
+          {"max", *std::max_element(v.begin(), v.end())},
+          {"n", v.size()}};
+}
+
+}  // namespace
+
+std::vector<std::pair<int, int>> AdjacentViews(const std::vector<std::pair<double, double>>& views) {
+  std::vector<std::pair<int, int>> pairs;
+  std::map<double, std::vector<int>> rings, columns;
+  for (int i = 0; i < int(views.size()); ++i) {
+    rings[views[i].second].push_back(i);
+    if (std::abs(std::abs(views[i].second) - 90) > 1e-9) columns[std::fmod(views[i].first + 360, 360)].push_back(i);
+  }
+  for (auto& [pitch, ring] : rings) {
+    if (ring.size() < 2) continue;
+    std::sort(ring.begin(), ring.end(), [&](int a, int b) { return views[a].first < views[b].first; });
+    for (size_t k = 0; k + 1 < ring.size(); ++k) pairs.push_back({ring[k], ring[k + 1]});
+    if (ring.size() > 2) pairs.push_back({ring.back(), ring.front()});
+  }
+  for (auto& [yaw, column] : columns) {
+    std::sort(column.begin(), column.end(), [&](int a, int b) { return views[a].second < views[b].second; });
+    for (size_t k = 0; k + 1 < column.size(); ++k) pairs.push_back({column[k], column[k + 1]});
+  }
+  return pairs;
+}
+
+nlohmann::json EvaluateFamily(const fs::path& folder) {
+  const fs::path manifest_path = folder / "manifest.json";
+  if (!fs::exists(manifest_path)) throw InputError(folder.string() + ": no manifest.json (not an svg360 output)");
+  nlohmann::json manifest;
+  try {
+    manifest = nlohmann::json::parse(ReadFileLimited(manifest_path, size_t{64} << 20));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(manifest_path.string() + ": not valid JSON (" + e.what() + ")");
+  }
+  const int size = manifest["size"].get<int>();
+  std::map<std::string, Rgb> input_color;
+  int input_elements = 0;
+  for (const auto& p : manifest["parts"]) {
+    if (p.value("removed", false)) continue;
+    input_color[p["id"].get<std::string>()] = ParseCssColor(p["color"].get<std::string>())->rgb;
+    ++input_elements;
+  }
+
+  std::vector<ViewInfo> views;
+  for (const auto& v : manifest["views"]) {
+    ViewInfo info;
+    info.yaw = v["yaw"].get<double>();
+    info.pitch = v["pitch"].get<double>();
+    const fs::path file = folder / v["file"].get<std::string>();
+    const std::string text = ReadFileLimited(file, size_t{256} << 20);
+    pugi::xml_document doc;
+    if (!doc.load_string(text.c_str())) throw InputError(file.string() + ": not valid XML");
+    for (pugi::xml_node g : doc.document_element().children("g")) {
+      bool first = true;
+      for (pugi::xml_node path : g.children("path")) {
+        const auto c = ParseCssColor(path.attribute("fill").value());
+        if (!c) continue;
+        ++info.paths;
+        info.colors.insert(c->rgb);
+        if (first) info.part_color[g.attribute("data-part").value()] = c->rgb;
+        first = false;
+      }
+    }
+    InputOptions options;
+    options.size = size;
+    info.raster = SvgRenderer(ParseSvg(text, file.string(), options.load), size).RenderDocument();
+    views.push_back(std::move(info));
+  }
+  if (views.empty()) throw InputError(manifest_path.string() + ": no views");
+
+  // RMSE_path: spread of per-view path counts around the family mean (the headline: a family
+  // whose views all have the same number of paths edits alike), and against the input's count.
+  double mean_paths = 0;
+  for (const ViewInfo& v : views) mean_paths += v.paths;
+  mean_paths /= views.size();
+  double spread = 0, vs_input = 0;
+  for (const ViewInfo& v : views) {
+    spread += std::pow(v.paths - mean_paths, 2);
+    vs_input += std::pow(v.paths - input_elements, 2);
+  }
+  spread = std::sqrt(spread / views.size());
+  vs_input = std::sqrt(vs_input / views.size());
+
+  std::vector<std::pair<double, double>> angles;
+  for (const ViewInfo& v : views) angles.push_back({v.yaw, v.pitch});
+  const auto pairs = AdjacentViews(angles);
+  std::vector<double> color_count_delta, palette_drift, silhouette_iou, ssim;
+  for (const auto& [a, b] : pairs) {
+    color_count_delta.push_back(std::abs(double(views[a].colors.size()) - double(views[b].colors.size())));
+    palette_drift.push_back(SymmetricPaletteDistance(views[a].colors, views[b].colors));
+    silhouette_iou.push_back(MaskIou(AlphaMask(views[a].raster), AlphaMask(views[b].raster)));
+    ssim.push_back(Ssim(views[a].raster, views[b].raster));
+  }
+  // Per part: its colour in every view against the input colour.
+  std::vector<double> part_drift;
+  for (const ViewInfo& v : views) {
+    for (const auto& [id, c] : v.part_color) {
+      if (input_color.count(id)) part_drift.push_back(DeltaE2000(c, input_color[id]));
+    }
+  }
+  // Part consistency: share of view 0's parts present with the same id in its neighbours.
+  std::vector<double> consistency;
+  for (const auto& [a, b] : pairs) {
+    if (a != 0 && b != 0) continue;
+    const ViewInfo& other = views[a == 0 ? b : a];
+    int kept = 0;
+    for (const auto& [id, c] : views[0].part_color) kept += other.part_color.count(id);
+    if (!views[0].part_color.empty()) consistency.push_back(double(kept) / views[0].part_color.size());
+  }
+  nlohmann::json out = {
+      {"views", views.size()},
+      {"adjacent_pairs", pairs.size()},
+      {"rmse_path",
+       {{"headline", "spread_around_family_mean"},
+        {"spread_around_family_mean", spread},
+        {"vs_input_elements", vs_input},
+        {"input_elements", input_elements},
+        {"mean_paths_per_view", mean_paths}}},
+      {"delta_n_color_nbr", Summary(color_count_delta)},
+      {"delta_e2000_palette_drift_nbr", Summary(palette_drift)},
+      {"delta_e2000_part_vs_input", Summary(part_drift)},
+      {"continuity", {{"silhouette_iou_nbr", Summary(silhouette_iou)}, {"ssim_nbr", Summary(ssim)}}},
+      {"part_consistency_view0_nbr", Summary(consistency)},
+      {"not_computed", "DINOv2 and DreamSim need model weights that cannot be downloaded here"}};
+  // Front view against the input as seen in the views' frame.
+  if (fs::exists(folder / "reference.png")) {
+    const cv::Mat reference = ReadPngRgba(folder / "reference.png");
+    if (reference.size() == views[0].raster.size()) {
+      const cv::Mat fa = AlphaMask(reference), fb = AlphaMask(views[0].raster);
+      out["front"] = {{"ssim", Ssim(reference, views[0].raster)},
+                      {"mean_delta_e2000_foreground", MeanDeltaE(reference, views[0].raster, fa)},
+                      {"alpha_iou", MaskIou(fa, fb)},
+                      {"paths", views[0].paths}};
+    }
+  }
+  return out;
+}
+
+}  // namespace svg360
