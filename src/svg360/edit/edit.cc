@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "svg360/color/color.h"
+#include "svg360/eval/metrics.h"
 #include "svg360/pipeline/viewer.h"
 #include "svg360/refine/refine.h"
 #include "svg360/util/error.h"
@@ -60,13 +61,7 @@ PartEdit ParsePartEdit(const std::string& text) {
 
 EditSummary EditFamily(const fs::path& folder, const std::vector<PartEdit>& edits) {
   const fs::path manifest_path = folder / "manifest.json";
-  if (!fs::exists(manifest_path)) throw InputError(folder.string() + ": no manifest.json (not an svg360 output)");
-  nlohmann::json manifest;
-  try {
-    manifest = nlohmann::json::parse(ReadFileLimited(manifest_path, size_t{64} << 20));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(manifest_path.string() + ": not valid JSON (" + e.what() + ")");
-  }
+  nlohmann::json manifest = ReadManifest(folder);
   std::map<std::string, nlohmann::json*> parts;
   for (auto& p : manifest["parts"]) parts[p["id"].get<std::string>()] = &p;
   for (const PartEdit& e : edits) {

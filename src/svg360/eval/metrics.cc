@@ -73,15 +73,19 @@ std::vector<std::pair<int, int>> AdjacentViews(const std::vector<std::pair<doubl
   return pairs;
 }
 
+nlohmann::json ReadManifest(const fs::path& folder) {
+  const fs::path path = folder / "manifest.json";
+  if (!fs::exists(path)) throw InputError(folder.string() + ": no manifest.json (not an svg360 output)");
+  try {
+    return nlohmann::json::parse(ReadFileLimited(path, size_t{64} << 20));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string() + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
 nlohmann::json EvaluateFamily(const fs::path& folder) {
   const fs::path manifest_path = folder / "manifest.json";
-  if (!fs::exists(manifest_path)) throw InputError(folder.string() + ": no manifest.json (not an svg360 output)");
-  nlohmann::json manifest;
-  try {
-    manifest = nlohmann::json::parse(ReadFileLimited(manifest_path, size_t{64} << 20));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(manifest_path.string() + ": not valid JSON (" + e.what() + ")");
-  }
+  const nlohmann::json manifest = ReadManifest(folder);
   const int size = manifest["size"].get<int>();
   std::map<std::string, Rgb> input_color;
   int input_elements = 0;
