@@ -38,6 +38,11 @@ Eigen::Vector3d Camera::Project(const Eigen::Vector3d& p) const {
   return {center_x_ + scale_ * q.x(), center_y_ - scale_ * q.y(), -q.z()};
 }
 
+Eigen::Vector3d Camera::Unproject(double x, double y, double depth) const {
+  const Eigen::Vector3d q((x - center_x_) / scale_, (center_y_ - y) / scale_, -depth);
+  return axes_ * q;
+}
+
 std::string ViewStem(int index, const ViewAngle& view) {
   char buffer[64];
   const long yaw = std::lround(view.yaw), pitch = std::lround(view.pitch);

@@ -41,6 +41,10 @@ class Camera {
   // Image position (x, y in continuous pixel coordinates) and depth (object units, smaller =
   // closer to the camera) of an object-space point.
   Eigen::Vector3d Project(const Eigen::Vector3d& p) const;
+  // The inverse of Project: the object-space point at image position (x, y) and `depth`.
+  Eigen::Vector3d Unproject(double x, double y, double depth) const;
+  double center_x() const { return center_x_; }
+  double center_y() const { return center_y_; }
 
  private:
   ViewAngle view_;

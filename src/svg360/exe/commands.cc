@@ -29,7 +29,7 @@ void AddInputOptions(CLI::App& cmd, InputOptions& input, std::string& parts) {
 Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   struct State {
     std::string input, output, parts = "elements", back = "mirror", shading = "flat", frame = "fit";
-    std::string export_mesh, export_gaussians;
+    std::string export_mesh, export_gaussians, segmentation = "labels", memory_read = "auto";
     RunOptions options;
   };
   auto state = std::make_shared<State>();
@@ -66,6 +66,14 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_option("--min-area", o.refine.min_area, "drop subpaths below this many pixels (0 = auto)")->capture_default_str();
   cmd.add_option("--palette-delta-e", o.refine.palette_delta_e, "snap colours closer than this to the input palette")
       ->capture_default_str();
+  cmd.add_option("--segmentation", state->segmentation,
+                 "part ids per view: labels (the asset's own) | spatial (propagated, SVG360 3.2) | tracking | auto | none")
+      ->capture_default_str();
+  cmd.add_option("--memory-read", state->memory_read, "propagation read: auto | geometric (depth) | appearance")
+      ->capture_default_str();
+  cmd.add_option("--memory-views", o.segment.memory_views, "memory views per target view (k)")->capture_default_str();
+  cmd.add_option("--memory-radius", o.segment.memory_radius_deg, "memory views lie within this angle (tau, degrees)")
+      ->capture_default_str();
   cmd.add_flag("--keep-rasters", o.output.keep_rasters, "write rasters/NNN_yawYYY_pitch+PP.png for every view");
   cmd.add_option("--export-mesh", state->export_mesh, "also write the lifted asset as FILE.obj (+ .mtl)");
   cmd.add_option("--export-gaussians", state->export_gaussians, "also write it as a 3D Gaussian PLY (INRIA layout + part)");
@@ -74,6 +82,8 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
     state->options.lift.back = ParseBackMode(state->back);
     state->options.render.shading = ParseShading(state->shading);
     state->options.frame = ParseFrameMode(state->frame);
+    state->options.segment.mode = ParseSegmentationMode(state->segmentation);
+    state->options.segment.read = ParseMemoryRead(state->memory_read);
     state->options.output.export_mesh = state->export_mesh;
     state->options.output.export_gaussians = state->export_gaussians;
     state->options.threads = global.threads;

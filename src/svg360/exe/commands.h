@@ -22,5 +22,6 @@ Action AddBenchCommand(CLI::App& app, const GlobalOptions& global);
 Action AddEditCommand(CLI::App& app, const GlobalOptions& global);
 Action AddCompareCommand(CLI::App& app, const GlobalOptions& global);
 Action AddEvalCommand(CLI::App& app, const GlobalOptions& global);
+Action AddAblationCommand(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace svg360::cli

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   add("edit", "recolour, remove or rename a part in every view of a family at once", cli::AddEditCommand);
   add("eval", "family metrics (path/colour consistency, drift, front fidelity, continuity)", cli::AddEvalCommand);
   add("compare", "alpha IoU, SSIM and CIEDE2000 between two renderings (PNG or SVG)", cli::AddCompareCommand);
+  add("ablation", "propagation modes (--segmentation) scored against the asset's own part ids", cli::AddAblationCommand);
   add("bench", "time every stage over a folder of SVGs (medians, max, peak memory)", cli::AddBenchCommand);
 
   try {

@@ -9,7 +9,9 @@ size_t RunOptions::PlannedViewBytes(int views, int workers) const {
   // Per worker: depth + face index for the opaque and the see-through pass, per-sample labels,
   // plus the tracing masks (about one more byte per sample). Per view kept: RGBA, labels, depth.
   const size_t per_worker = n * n * (4 + 4 + 4 + 4 + 2 + 1);
-  const size_t per_view = size * size * (4 + 2 + 4);
+  // Propagation keeps every view's per-sample coverage and label map until all are segmented.
+  const size_t per_view = size * size * (4 + 2 + 4) +
+                          (segment.mode == SegmentationMode::kLabels ? 0 : n * n + size * size * 2);
   return per_worker * static_cast<size_t>(std::max(1, workers)) + per_view * static_cast<size_t>(views);
 }
 
@@ -17,6 +19,7 @@ void RunOptions::Check() const {
   input.Check();
   lift.Check();
   render.Check();
+  segment.Check();
   vectorize.Check();
   refine.Check();
   CheckOption(max_views >= 1 && max_views <= 100000, "--max-views", "must be 1 to 100000");
@@ -46,6 +49,25 @@ nlohmann::json RunOptions::ToJson() const {
           {"render",
            {{"supersample", render.supersample},
             {"shading", ToString(render.shading)}}},
+          {"segment",
+           {{"mode", ToString(segment.mode)},
+            {"read", ToString(segment.read)},
+            {"memory_views", segment.memory_views},
+            {"memory_radius_deg", segment.memory_radius_deg},
+            {"angle_falloff_deg", segment.angle_falloff_deg},
+            {"depth_tolerance_px", segment.depth_tolerance_px},
+            {"depth_step_px", segment.depth_step_px},
+            {"color_tolerance", segment.color_tolerance},
+            {"min_vote_share", segment.min_vote_share},
+            {"superpixel_px", segment.superpixel_px},
+            {"position_weight", segment.position_weight},
+            {"appearance_top_k", segment.appearance_top_k},
+            {"appearance_temperature", segment.appearance_temperature},
+            {"small_region_share", segment.small_region_share},
+            {"extend_delta_e", segment.extend_delta_e},
+            {"merge_delta_e", segment.merge_delta_e},
+            {"felzenszwalb_k", segment.felzenszwalb_k},
+            {"auto_merge_delta_e", segment.auto_merge_delta_e}}},
           {"vectorize",
            {{"turdsize", vectorize.trace.turdsize},
             {"alphamax", vectorize.trace.alphamax},

@@ -10,6 +10,7 @@
 #include "svg360/lift/inflate/inflate.h"
 #include "svg360/refine/refine.h"
 #include "svg360/render/rasterizer.h"
+#include "svg360/segment/segment.h"
 #include "svg360/vectorize/vectorize.h"
 #include "svg360/svg/drawing.h"
 
@@ -35,6 +36,8 @@ struct RunOptions {
   // the input raster exactly; other views may be cut at the border). Default fit.
   FrameMode frame = FrameMode::kFit;
   RenderOptions render;
+  // Part ids per view: the asset's own labels (default), or propagated from view 0 (SVG360 §3.2).
+  SegmentOptions segment;
   VectorizeOptions vectorize;
   RefineOptions refine;
   OutputOptions output;

@@ -5,6 +5,8 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <opencv2/imgproc.hpp>
+#include <set>
 #include <fstream>
 #include <thread>
 
@@ -38,7 +40,193 @@ void WriteJson(const fs::path& path, const nlohmann::json& j) {
   if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
+
+// Stages 3-5 per view, in parallel: render, vectorize part by part, refine.
+void RenderAndVectorize(StageResults& r, const RunOptions& options, const VectorizeOptions& vectorize) {
+  const auto t = Clock::now();
+  const size_t n = r.views.size();
+  r.renders.resize(n);
+  r.vectors.resize(n);
+  r.refine_stats.resize(n);
+  std::vector<double> render_seconds(n), vectorize_seconds(n);
+  {
+    Progress progress("render + vectorize + refine: views", static_cast<int>(n));
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+      auto tv = Clock::now();
+      r.renders[i] = RenderView(r.asset, CameraFor(r.asset, r.views[i]), options.render);
+      render_seconds[i] = Since(tv);
+      tv = Clock::now();
+      r.vectors[i] = VectorizeView(r.renders[i], r.parts, vectorize);
+      r.refine_stats[i] = RefineView(r.vectors[i], r.drawing.palette, options.refine);
+      r.renders[i].sample_labels.release();
+      vectorize_seconds[i] = Since(tv);
+      progress.Tick();
+    });
+  }
+  r.seconds.views = Since(t);
+  for (size_t i = 0; i < n; ++i) {
+    r.seconds.render_cpu += render_seconds[i];
+    r.seconds.vectorize_cpu += vectorize_seconds[i];
+  }
+}
+
+// What propagation did, for the manifest: the schedule, each view's memory, the parts it found
+// and, since our own asset knows its part ids, how well it did against them.
+nlohmann::json SegmentationToJson(const StageResults& r) {
+  const FamilySegmentation& f = r.segmentation;
+  nlohmann::json memory = nlohmann::json::array();
+  for (const auto& m : f.memory) memory.push_back(m);
+  int discovered = 0;
+  for (const FamilyPart& p : f.parts) discovered += p.input_label == 0;
+  const SegmentationScore score = ScoreSegmentation(f.labels, r.true_labels);
+  return {{"mode", ToString(f.mode)},
+          {"read", ToString(f.read)},
+          {"schedule", f.schedule},
+          {"schedule_length_deg", TourLengthDeg(r.views, f.schedule)},
+          {"memory", memory},
+          {"parts", f.parts.size()},
+          {"discovered_parts", discovered},
+          {"merged_parts", f.merged_parts},
+          {"seconds", r.seconds.segment},
+          {"against_asset_labels",
+           {{"mean_iou", score.mean_iou}, {"mean_view_iou", score.mean_view_iou}, {"label_consistency", score.label_consistency}, {"true_parts", score.true_parts}}}};
+}
+
+// A part id not used by the input: "n001", "n002", ...
+std::string DiscoveredPartId(const std::set<std::string>& taken, int& counter) {
+  std::string id;
+  do {
+    char buffer[16];
+    std::snprintf(buffer, sizeof buffer, "n%03d", ++counter);
+    id = buffer;
+  } while (taken.count(id));
+  return id;
+}
+
+// Per-sample labels for tracing from a view's pixel labels: every covered sample takes its
+// pixel's label (or, on silhouette pixels the labels leave empty, the nearest label).
+cv::Mat SampleLabelsFrom(const cv::Mat& labels, const cv::Mat& coverage) {
+  cv::Mat filled = labels.clone();
+  cv::Mat any_coverage;
+  cv::resize(coverage, any_coverage, labels.size(), 0, 0, cv::INTER_AREA);
+  FillFromNearest(filled, any_coverage > 0);
+  cv::Mat samples;
+  cv::resize(filled, samples, coverage.size(), 0, 0, cv::INTER_NEAREST);
+  samples.setTo(0, coverage == 0);
+  return samples;
+}
+
+// The same stages when part ids are not taken from the asset: render every view (keeping only
+// colours, depth and per-sample coverage), propagate part ids from view 0 (SVG360 §3.2), then
+// vectorize and refine every view with the propagated ids.
+void PropagateAndVectorize(StageResults& r, const RunOptions& options, VectorizeOptions vectorize) {
+  auto t = Clock::now();
+  const size_t n = r.views.size();
+  r.renders.resize(n);
+  r.vectors.resize(n);
+  r.refine_stats.resize(n);
+  std::vector<cv::Mat> coverage(n);
+  std::vector<double> render_seconds(n), vectorize_seconds(n);
+  {
+    Progress progress("render: views", static_cast<int>(n));
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+      const auto tv = Clock::now();
+      r.renders[i] = RenderView(r.asset, CameraFor(r.asset, r.views[i]), options.render);
+      coverage[i] = r.renders[i].sample_labels != 0;
+      r.renders[i].sample_labels.release();
+      render_seconds[i] = Since(tv);
+      progress.Tick();
+    });
+  }
+  const double render_wall = Since(t);
+
+  // Propagation sees colours, depth and cameras; the rendered part ids stay aside as the truth.
+  t = Clock::now();
+  const std::vector<SegmentView> segment_views = SegmentViewsFor(r.asset, r.renders);
+  for (const ViewRender& render : r.renders) r.true_labels.push_back(render.labels);
+  const auto [key, key_parts] = KeyFrameFor(r.drawing, r.asset, r.renders[0].rgba, options.segment);
+  r.segmentation = SegmentFamily(segment_views, key, key_parts, options.segment);
+  r.seconds.segment = Since(t);
+
+  // The family's part table: input parts keep their ids; discovered ones get new ids and have
+  // their colours measured (traced as colour layers, not trusted as one fill).
+  std::set<std::string> taken;
+  for (const Part& p : r.drawing.parts) taken.insert(p.id);
+  int counter = 0;
+  std::vector<Part> parts;
+  std::vector<std::string> roles;
+  for (const FamilyPart& f : r.segmentation.parts) {
+    Part part;
+    std::string role = "discovered";
+    if (f.input_label > 0) {
+      part = r.drawing.parts[f.input_label - 1];
+      role = r.roles[f.input_label - 1];
+    } else {
+      part.id = options.segment.mode == SegmentationMode::kNone ? "body" : DiscoveredPartId(taken, counter);
+      part.tag = "g";
+      part.color = f.color;
+      part.fill.kind = Paint::Kind::kNone;
+      part.paint_order = int(r.drawing.parts.size()) + f.label;
+    }
+    part.label = f.label;
+    parts.push_back(part);
+    roles.push_back(role);
+  }
+  r.parts = parts;
+  r.roles = roles;
+  if (options.segment.mode == SegmentationMode::kNone) vectorize.max_layers = 16;  // colour only
+
+  t = Clock::now();
+  {
+    Progress progress("vectorize + refine: views", static_cast<int>(n));
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+      const auto tv = Clock::now();
+      ViewRender& view = r.renders[i];
+      view.labels = r.segmentation.labels[i];
+      view.sample_labels = SampleLabelsFrom(view.labels, coverage[i]);
+      r.vectors[i] = VectorizeView(view, r.parts, vectorize);
+      r.refine_stats[i] = RefineView(r.vectors[i], r.drawing.palette, options.refine);
+      view.sample_labels.release();
+      coverage[i].release();
+      vectorize_seconds[i] = Since(tv);
+      progress.Tick();
+    });
+  }
+  r.seconds.views = render_wall + Since(t);
+  for (size_t i = 0; i < n; ++i) {
+    r.seconds.render_cpu += render_seconds[i];
+    r.seconds.vectorize_cpu += vectorize_seconds[i];
+  }
+}
+
 }  // namespace
+
+std::vector<SegmentView> SegmentViewsFor(const Asset3D& asset, const std::vector<ViewRender>& renders) {
+  std::vector<SegmentView> views(renders.size());
+  for (size_t i = 0; i < renders.size(); ++i) {
+    views[i].view = renders[i].view;
+    views[i].camera = CameraFor(asset, renders[i].view);
+    views[i].rgba = renders[i].rgba;
+    views[i].depth = renders[i].depth;
+  }
+  return views;
+}
+
+std::pair<cv::Mat, std::vector<FamilyPart>> KeyFrameFor(const Drawing& drawing, const Asset3D& asset,
+                                                        const cv::Mat& view0_rgba, const SegmentOptions& options) {
+  // view pixel = center + k (input pixel - input_center), as ViewFrameTransform.
+  const double k = asset.scale / asset.size;
+  const cv::Point2d offset(asset.center.x() - k * asset.input_center.x(), asset.center.y() - k * asset.input_center.y());
+  std::vector<FamilyPart> parts;
+  for (const Part& p : drawing.parts) parts.push_back({p.label, p.label, p.color, -1});
+  const double covered = double(cv::countNonZero(cv::Mat(drawing.part_map != 0))) /
+                         std::max(1, cv::countNonZero(Foreground(drawing.raster)));
+  if (parts.empty() || covered < 0.9) {
+    spdlog::warn("input parts cover {:.0f} % of the drawing: key frame from colour segmentation", 100 * covered);
+    return {AutoSegment(view0_rgba, options), {}};
+  }
+  return {KeyFrameFromParts(drawing.part_map, k, offset, view0_rgba), parts};
+}
 
 int64_t StageResults::PathCount() const {
   int64_t n = 0;
@@ -67,33 +255,14 @@ StageResults RunStages(const fs::path& input, const RunOptions& options) {
   FitFrame(r.asset, options.frame);
   r.seconds.lift = Since(t);
 
-  // Stages 3-5 per view, in parallel: render, vectorize part by part, refine.
-  t = Clock::now();
-  const size_t n = r.views.size();
-  r.renders.resize(n);
-  r.vectors.resize(n);
-  r.refine_stats.resize(n);
-  std::vector<double> render_seconds(n), vectorize_seconds(n);
+  r.parts = r.drawing.parts;
+  for (const LiftReport::Entry& p : r.lift_report.parts) r.roles.push_back(p.role);
   VectorizeOptions vectorize = options.vectorize;
   vectorize.trust_part_colors = options.render.shading == Shading::kFlat;
-  {
-    Progress progress("render + vectorize + refine: views", static_cast<int>(n));
-    tbb::parallel_for(size_t(0), n, [&](size_t i) {
-      auto tv = Clock::now();
-      r.renders[i] = RenderView(r.asset, CameraFor(r.asset, r.views[i]), options.render);
-      render_seconds[i] = Since(tv);
-      tv = Clock::now();
-      r.vectors[i] = VectorizeView(r.renders[i], r.drawing.parts, vectorize);
-      r.refine_stats[i] = RefineView(r.vectors[i], r.drawing.palette, options.refine);
-      r.renders[i].sample_labels.release();
-      vectorize_seconds[i] = Since(tv);
-      progress.Tick();
-    });
-  }
-  r.seconds.views = Since(t);
-  for (size_t i = 0; i < n; ++i) {
-    r.seconds.render_cpu += render_seconds[i];
-    r.seconds.vectorize_cpu += vectorize_seconds[i];
+  if (options.segment.mode == SegmentationMode::kLabels) {
+    RenderAndVectorize(r, options, vectorize);
+  } else {
+    PropagateAndVectorize(r, options, vectorize);
   }
   r.seconds.total = Since(start);
   return r;
@@ -137,6 +306,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
     if (!debug.empty()) {
       fs::create_directories(debug / "render");
       WritePng(debug / "render" / (stem + "_parts.png"), ColorizeLabels(render.labels));
+      if (!r.true_labels.empty()) WritePng(debug / "render" / (stem + "_asset_parts.png"), ColorizeLabels(r.true_labels[i]));
     }
     view_images.push_back(render.rgba);
     char caption[48];
@@ -144,10 +314,10 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
     captions.push_back(caption);
 
     const std::string file = "views/" + stem + ".svg";
-    view_svgs.push_back(WriteViewSvg(r.vectors[i], drawing.parts));
+    view_svgs.push_back(WriteViewSvg(r.vectors[i], r.parts));
     std::ofstream(out.path() / file) << view_svgs.back();
     nlohmann::json parts_visible = nlohmann::json::array();
-    for (const PartVector& p : r.vectors[i].parts) parts_visible.push_back(drawing.parts[p.label - 1].id);
+    for (const PartVector& p : r.vectors[i].parts) parts_visible.push_back(r.parts[p.label - 1].id);
     nlohmann::json v = {{"index", i},
                         {"yaw", render.view.yaw},
                         {"pitch", render.view.pitch},
@@ -157,29 +327,44 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
     if (options.output.keep_rasters) v["raster"] = "rasters/" + stem + ".png";
     manifest_views.push_back(v);
   }
+  if (!debug.empty() && !r.true_labels.empty()) {
+    // Propagated part ids (top) over the asset's own ones (below), same colours for the same id
+    // where propagation kept the input's ids.
+    std::vector<cv::Mat> predicted, truth;
+    auto rgba = [](const cv::Mat& labels) {
+      cv::Mat out;
+      cv::cvtColor(ColorizeLabels(labels), out, cv::COLOR_RGB2RGBA);
+      return out;
+    };
+    for (size_t i = 0; i < r.renders.size(); ++i) {
+      predicted.push_back(rgba(r.renders[i].labels));
+      truth.push_back(rgba(r.true_labels[i]));
+    }
+    WritePng(debug / "segment_contact.png", ContactSheet(predicted, captions, 160, 12, &truth));
+  }
   // Contact sheet: each rendered view with the path visualization of its SVG under it.
   std::vector<cv::Mat> outlines(r.vectors.size());
   tbb::parallel_for(size_t(0), r.vectors.size(), [&](size_t i) {
     InputOptions thumb;
     thumb.size = 320;
-    const Document doc = ParseSvg(WriteViewSvg(r.vectors[i], drawing.parts, /*outline=*/true), "outline.svg", thumb.load);
+    const Document doc = ParseSvg(WriteViewSvg(r.vectors[i], r.parts, /*outline=*/true), "outline.svg", thumb.load);
     outlines[i] = SvgRenderer(doc, thumb.size).RenderDocument();
   });
   WritePng(out.path() / "contact.png", ContactSheet(view_images, captions, 160, 12, &outlines));
 
   nlohmann::json manifest_parts = nlohmann::json::array();
-  for (const Part& p : drawing.parts) {
+  for (const Part& p : r.parts) {
     manifest_parts.push_back({{"id", p.id},
                               {"element", PartElementId(p.id)},
                               {"name", p.id},
                               {"tag", p.tag},
                               {"color", ToHex(AlignToPalette(p.color, drawing.palette, options.refine))},
                               {"opacity", p.opacity},
-                              {"role", r.lift_report.parts[p.label - 1].role}});
+                              {"role", r.roles[p.label - 1]}});
   }
   nlohmann::json grid = nlohmann::json::array();
   for (const ViewAngle& v : r.views) grid.push_back({v.yaw, v.pitch});
-  const nlohmann::json manifest = {{"input", input.filename().string()},
+  nlohmann::json manifest = {{"input", input.filename().string()},
              {"size", drawing.size()},
              {"frame",
               {{"mode", ToString(options.frame)}, {"scale", asset.scale}, {"center", {asset.center.x(), asset.center.y()}}}},
@@ -187,6 +372,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
              {"parts", manifest_parts},
              {"palette", PaletteToJson(drawing)},
              {"views", manifest_views}};
+  if (options.segment.mode != SegmentationMode::kLabels) manifest["segmentation"] = SegmentationToJson(r);
   WriteJson(out.path() / "manifest.json", manifest);
   WriteFamilyPages(out.path(), manifest, view_svgs);
   nlohmann::json resolved = options.ToJson();
@@ -196,7 +382,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   out.Commit();
 
   RunSummary summary;
-  summary.parts = static_cast<int>(drawing.parts.size());
+  summary.parts = static_cast<int>(r.parts.size());
   summary.views = static_cast<int>(r.views.size());
   summary.triangles = static_cast<int64_t>(asset.mesh.faces.size());
   summary.paths = r.PathCount();

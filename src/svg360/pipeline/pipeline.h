@@ -14,6 +14,7 @@ namespace svg360 {
 // wall time of that loop.
 struct StageTimes {
   double input = 0, lift = 0, render_cpu = 0, vectorize_cpu = 0, views = 0, total = 0;
+  double segment = 0;  // wall seconds of propagation (0 with --segmentation labels)
 };
 
 // Everything the stages made for one input.
@@ -22,12 +23,27 @@ struct StageResults {
   LiftReport lift_report;
   Asset3D asset;
   std::vector<ViewAngle> views;
-  std::vector<ViewRender> renders;  // per view, without the per-sample buffers
+  std::vector<ViewRender> renders;  // per view, without the per-sample buffers; labels as vectorized
+  // The family's part table (the input's parts, plus those propagation discovered) and each
+  // part's lift role ("discovered" for new ones).
+  std::vector<Part> parts;
+  std::vector<std::string> roles;
+  // With a propagating --segmentation: what it did, and the asset's own part ids per view (the
+  // ground truth it never saw).
+  FamilySegmentation segmentation;
+  std::vector<cv::Mat> true_labels;
   std::vector<VectorView> vectors;  // refined
   std::vector<RefineStats> refine_stats;
   StageTimes seconds;
   int64_t PathCount() const;
 };
+
+// Propagation inputs for rendered views: colours, depth and cameras (never the part ids).
+std::vector<SegmentView> SegmentViewsFor(const Asset3D& asset, const std::vector<ViewRender>& renders);
+// View 0's key frame: the input's own parts resampled into view 0 and the part table they index;
+// a colour segmentation (AutoSegment, empty table) where the parts cover < 90 % of the drawing.
+std::pair<cv::Mat, std::vector<FamilyPart>> KeyFrameFor(const Drawing& drawing, const Asset3D& asset,
+                                                        const cv::Mat& view0_rgba, const SegmentOptions& options);
 
 // Runs every stage in memory: input → lift → (render → vectorize → refine) per view.
 StageResults RunStages(const std::filesystem::path& input, const RunOptions& options);

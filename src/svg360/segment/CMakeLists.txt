@@ -1,0 +1,4 @@
+svg360_library(segment
+  SOURCES schedule.cc regions.cc memory_read.cc segment.cc
+  DEPS svg360_render
+  TESTS segment_test.cc)

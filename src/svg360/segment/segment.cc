@@ -1,0 +1,353 @@
+// The propagation driver (SVG360 §3.2): key frame, schedule, memory, read, residuals, merge.
+#include "svg360/segment/segment.h"
+
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+#include <set>
+#include <opencv2/imgproc.hpp>
+
+#include "svg360/segment/segment_internal.h"
+#include "svg360/util/error.h"
+#include "svg360/util/progress.h"
+
+namespace svg360 {
+
+using namespace segment_internal;
+
+SegmentationMode ParseSegmentationMode(const std::string& text) {
+  if (text == "labels") return SegmentationMode::kLabels;
+  if (text == "spatial") return SegmentationMode::kSpatial;
+  if (text == "tracking") return SegmentationMode::kTracking;
+  if (text == "auto") return SegmentationMode::kAuto;
+  if (text == "none") return SegmentationMode::kNone;
+  throw InputError("--segmentation: expected labels, spatial, tracking, auto or none, got '" + text + "'");
+}
+
+std::string ToString(SegmentationMode mode) {
+  switch (mode) {
+    case SegmentationMode::kLabels: return "labels";
+    case SegmentationMode::kSpatial: return "spatial";
+    case SegmentationMode::kTracking: return "tracking";
+    case SegmentationMode::kAuto: return "auto";
+    case SegmentationMode::kNone: return "none";
+  }
+  return "?";
+}
+
+MemoryRead ParseMemoryRead(const std::string& text) {
+  if (text == "auto") return MemoryRead::kAuto;
+  if (text == "geometric") return MemoryRead::kGeometric;
+  if (text == "appearance") return MemoryRead::kAppearance;
+  throw InputError("--memory-read: expected auto, geometric or appearance, got '" + text + "'");
+}
+
+std::string ToString(MemoryRead read) {
+  switch (read) {
+    case MemoryRead::kAuto: return "auto";
+    case MemoryRead::kGeometric: return "geometric";
+    case MemoryRead::kAppearance: return "appearance";
+  }
+  return "?";
+}
+
+void SegmentOptions::Check() const {
+  CheckOption(memory_views >= 1 && memory_views <= 16, "--memory-views", "must be 1 to 16");
+  CheckOption(memory_radius_deg > 0 && memory_radius_deg <= 180, "--memory-radius", "must be in (0, 180] degrees");
+  CheckOption(angle_falloff_deg > 0, "--angle-falloff", "must be positive");
+  CheckOption(depth_tolerance_px > 0 && depth_tolerance_px <= 100, "--depth-tolerance", "must be in (0, 100] pixels");
+  CheckOption(depth_step_px > 0 && depth_step_px <= 100, "--depth-step", "must be in (0, 100] pixels");
+  CheckOption(color_tolerance > 0, "--color-tolerance", "must be positive");
+  CheckOption(min_vote_share > 0 && min_vote_share <= 1, "--min-vote-share", "must be in (0, 1]");
+  CheckOption(superpixel_px >= 4 && superpixel_px <= 100, "--superpixel-px", "must be 4 to 100");
+  CheckOption(position_weight >= 0, "--position-weight", "must be >= 0");
+  CheckOption(appearance_top_k >= 1 && appearance_top_k <= 64, "--appearance-top-k", "must be 1 to 64");
+  CheckOption(appearance_temperature > 0, "--appearance-temperature", "must be positive");
+  CheckOption(small_region_share >= 0 && small_region_share < 0.5, "--small-region-share", "must be in [0, 0.5)");
+  CheckOption(extend_delta_e >= 0 && merge_delta_e >= 0 && auto_merge_delta_e >= 0, "--extend-delta-e",
+              "colour thresholds must be >= 0");
+  CheckOption(felzenszwalb_k > 0, "--felzenszwalb-k", "must be positive");
+}
+
+cv::Mat KeyFrameFromParts(const cv::Mat& input_part_map, double k, cv::Point2d offset, const cv::Mat& view_rgba) {
+  CheckInvariant(k > 0 && input_part_map.type() == CV_16U, "KeyFrameFromParts: bad frame or part map");
+  // Continuous coordinates (pixel i spans [i, i+1)) to OpenCV's pixel-centre convention.
+  const cv::Matx23d forward(k, 0, offset.x + 0.5 * k - 0.5, 0, k, offset.y + 0.5 * k - 0.5);
+  cv::Mat labels;
+  cv::warpAffine(input_part_map, labels, forward, view_rgba.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT, 0);
+  const cv::Mat foreground = Foreground(view_rgba);
+  labels.setTo(0, ~foreground);
+  FillFromNearest(labels, foreground);
+  return labels;
+}
+
+namespace {
+
+int SpeckleSize(const cv::Mat& labels) { return std::max(4, int(std::lround(12.0 * labels.total() / (512.0 * 512.0)))); }
+
+// Merges discovered parts that are one part seen twice: colours within merge_delta_e and never
+// both more than a sliver in one view. Relabels all views; returns how many parts went.
+int MergeDuplicates(FamilySegmentation& family, const SegmentOptions& options) {
+  const int n = static_cast<int>(family.parts.size());
+  std::vector<std::vector<int64_t>> area(family.labels.size(), std::vector<int64_t>(n + 1, 0));
+  for (size_t v = 0; v < family.labels.size(); ++v)
+    for (int y = 0; y < family.labels[v].rows; ++y)
+      for (int x = 0; x < family.labels[v].cols; ++x) area[v][family.labels[v].at<uint16_t>(y, x)]++;
+  std::vector<int> target(n + 1);
+  std::iota(target.begin(), target.end(), 0);
+  int merged = 0;
+  for (int b = 1; b <= n; ++b) {
+    if (family.parts[b - 1].input_label != 0) continue;
+    for (int a = 1; a < b; ++a) {
+      if (target[a] != a) continue;
+      if (DeltaE2000(family.parts[a - 1].color, family.parts[b - 1].color) >= options.merge_delta_e) continue;
+      bool together = false;
+      for (size_t v = 0; v < area.size() && !together; ++v) {
+        const int64_t sliver = std::max<int64_t>(SpeckleSize(family.labels[v]) * 4, 1);
+        int64_t area_a = 0;
+        for (int l = 1; l <= n; ++l)
+          if (target[l] == a) area_a += area[v][l];
+        together = area_a > sliver && area[v][b] > sliver;
+      }
+      if (!together) {
+        target[b] = a;
+        for (size_t v = 0; v < area.size(); ++v) area[v][a] += area[v][b], area[v][b] = 0;
+        ++merged;
+        break;
+      }
+    }
+  }
+  if (merged == 0) return 0;
+  // Renumber: surviving parts keep their order.
+  std::vector<uint16_t> renumber(n + 1, 0);
+  std::vector<FamilyPart> kept;
+  for (int l = 1; l <= n; ++l) {
+    if (target[l] != l) continue;
+    FamilyPart p = family.parts[l - 1];
+    p.label = int(kept.size()) + 1;
+    renumber[l] = uint16_t(p.label);
+    kept.push_back(p);
+  }
+  for (int l = 1; l <= n; ++l) renumber[l] = renumber[target[l]];
+  for (cv::Mat& labels : family.labels)
+    for (int y = 0; y < labels.rows; ++y)
+      for (int x = 0; x < labels.cols; ++x) {
+        uint16_t& l = labels.at<uint16_t>(y, x);
+        l = renumber[l];
+      }
+  family.parts = kept;
+  return merged;
+}
+
+}  // namespace
+
+FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, const cv::Mat& key_labels,
+                                 const std::vector<FamilyPart>& key_parts, const SegmentOptions& options) {
+  options.Check();
+  std::vector<SegmentView> views = input_views;  // shallow copies; each gets its CIELAB once
+  for (SegmentView& v : views)
+    if (v.lab.empty()) v.lab = LabOverWhite(v.rgba);
+  CheckInvariant(!views.empty() && views[0].view.yaw == 0 && views[0].view.pitch == 0,
+                 "SegmentFamily: view 0 must be the key view (yaw 0, pitch 0)");
+  const int n = static_cast<int>(views.size());
+  FamilySegmentation family;
+  family.mode = options.mode;
+  family.labels.resize(n);
+  family.memory.resize(n);
+  family.parts = key_parts;
+  const bool all_depth = std::all_of(views.begin(), views.end(), [](const SegmentView& v) { return !v.depth.empty(); });
+  family.read = options.read == MemoryRead::kAuto ? (all_depth ? MemoryRead::kGeometric : MemoryRead::kAppearance)
+                                                  : options.read;
+  if (family.read == MemoryRead::kGeometric && !all_depth)
+    throw InputError("--memory-read geometric: some views have no depth");
+
+  if (options.mode == SegmentationMode::kNone || options.mode == SegmentationMode::kLabels) {
+    // One region per view: the whole foreground (kLabels is resolved by the caller; treat it
+    // like none if it gets here without labels).
+    family.parts = {FamilyPart{1, 0, key_parts.empty() ? Rgb{} : key_parts[0].color, 0}};
+    for (int i = 0; i < n; ++i) {
+      family.labels[i] = cv::Mat(views[i].rgba.size(), CV_16U, cv::Scalar(0));
+      family.labels[i].setTo(1, Foreground(views[i].rgba));
+      family.schedule.push_back(i);
+    }
+    return family;
+  }
+
+  family.labels[0] = key_labels.clone();
+  {  // key labels without a part of their own (an automatic key frame): parts of their colour
+    double max_label = 0;
+    cv::minMaxLoc(key_labels, nullptr, &max_label);
+    for (int l = int(family.parts.size()) + 1; l <= int(max_label); ++l) {
+      const cv::Mat mask = key_labels == l;
+      family.parts.push_back({l, 0, cv::countNonZero(mask) ? MeanColor(views[0].rgba, mask) : Rgb{}, 0});
+    }
+  }
+  auto depth_step = [&](const SegmentView& v) { return v.depth.empty() ? 0.0 : options.depth_step_px / v.camera.scale(); };
+  DiscoverResiduals(views[0].rgba, family.labels[0], family.parts, 0, options, nullptr, views[0].depth, depth_step(views[0]));
+  Progress progress("segment (" + ToString(options.mode) + ", " + ToString(family.read) + "): views", n);
+  progress.Tick();
+
+  if (options.mode == SegmentationMode::kAuto) {
+    // Every view on its own; region r (by area) takes the id of view 0's r-th part by area.
+    std::vector<std::pair<int64_t, int>> key_by_area;
+    for (const FamilyPart& p : family.parts) key_by_area.push_back({-cv::countNonZero(family.labels[0] == p.label), p.label});
+    std::sort(key_by_area.begin(), key_by_area.end());
+    std::vector<int> id_of_rank;
+    for (const auto& [area, label] : key_by_area) id_of_rank.push_back(label);
+    family.schedule.push_back(0);
+    for (int i = 1; i < n; ++i) {
+      const cv::Mat regions = AutoSegment(views[i].rgba, options);
+      double max_region = 0;
+      cv::minMaxLoc(regions, nullptr, &max_region);
+      while (int(id_of_rank.size()) < int(max_region)) {  // more regions than parts: new ids, shared by rank
+        FamilyPart part;
+        part.label = int(family.parts.size()) + 1;
+        part.color = MeanColor(views[i].rgba, regions == int(id_of_rank.size()) + 1);
+        part.discovered_in = i;
+        family.parts.push_back(part);
+        id_of_rank.push_back(part.label);
+      }
+      family.labels[i] = cv::Mat(regions.size(), CV_16U, cv::Scalar(0));
+      for (int y = 0; y < regions.rows; ++y)
+        for (int x = 0; x < regions.cols; ++x) {
+          const int r = regions.at<uint16_t>(y, x);
+          if (r) family.labels[i].at<uint16_t>(y, x) = uint16_t(id_of_rank[r - 1]);
+        }
+      family.schedule.push_back(i);
+      progress.Tick();
+    }
+    return family;
+  }
+
+  std::vector<ViewAngle> angles;
+  for (const SegmentView& v : views) angles.push_back(v.view);
+  if (options.mode == SegmentationMode::kSpatial) {
+    family.schedule = SpatialSchedule(angles);
+  } else {
+    family.schedule.resize(n);
+    std::iota(family.schedule.begin(), family.schedule.end(), 0);
+  }
+  // Appearance keys depend only on each view's colours: compute them all at once, in parallel.
+  std::vector<SuperpixelKeys> keys(family.read == MemoryRead::kAppearance ? n : 0);
+  tbb::parallel_for(size_t(0), keys.size(), [&](size_t v) { keys[v] = ComputeSuperpixelKeys(views[v].rgba, options); });
+  auto keys_of = [&](int v) -> const SuperpixelKeys& { return keys[v]; };
+  // What later views read: the labels, less the provisional pieces.
+  std::vector<cv::Mat> remembered(n);
+  remembered[0] = family.labels[0];
+  std::vector<int> processed = {0};
+  for (int step = 1; step < n; ++step) {
+    ThrowIfInterrupted();
+    const int t = family.schedule[step];
+    std::vector<int> memory;
+    if (options.mode == SegmentationMode::kSpatial) {
+      memory = SelectMemory(angles, processed, t, options.memory_views, options.memory_radius_deg);
+    } else {  // tracking: the k views processed just before, whatever their angle
+      for (int back = step - 1; back >= 0 && int(memory.size()) < options.memory_views; --back)
+        memory.push_back(family.schedule[back]);
+    }
+    family.memory[t] = memory;
+    std::vector<const SegmentView*> memory_views;
+    std::vector<const cv::Mat*> memory_labels;
+    for (int m : memory) {
+      memory_views.push_back(&views[m]);
+      memory_labels.push_back(&remembered[m]);
+    }
+    cv::Mat labels;
+    if (family.read == MemoryRead::kGeometric) {
+      labels = GeometricRead(views[t], memory_views, memory_labels, options);
+    } else {
+      std::vector<const SuperpixelKeys*> memory_keys;
+      for (int m : memory) memory_keys.push_back(&keys_of(m));
+      labels = AppearanceRead(views[t], keys_of(t), memory_views, memory_keys, memory_labels, options);
+    }
+    RemoveSpeckles(labels, SpeckleSize(labels));
+    cv::Mat provisional;
+    DiscoverResiduals(views[t].rgba, labels, family.parts, t, options, &provisional, views[t].depth, depth_step(views[t]));
+    family.labels[t] = labels;
+    remembered[t] = labels.clone();
+    remembered[t].setTo(0, provisional);
+    processed.push_back(t);
+    progress.Tick();
+  }
+  family.merged_parts = MergeDuplicates(family, options);
+  int discovered = 0;
+  for (const FamilyPart& p : family.parts) discovered += p.input_label == 0;
+  spdlog::info("segment: {} parts ({} discovered, {} merged as duplicates)", family.parts.size(), discovered,
+               family.merged_parts);
+  return family;
+}
+
+SegmentationScore ScoreSegmentation(const std::vector<cv::Mat>& predicted, const std::vector<cv::Mat>& truth) {
+  CheckInvariant(predicted.size() == truth.size(), "ScoreSegmentation: one predicted map per true map");
+  // Overlap counts over the whole family, then each predicted id's true id.
+  std::map<std::pair<int, int>, int64_t> overlap;
+  std::set<int> predicted_ids, true_ids;
+  for (size_t v = 0; v < truth.size(); ++v) {
+    CheckInvariant(predicted[v].size() == truth[v].size(), "ScoreSegmentation: map sizes differ");
+    for (int y = 0; y < truth[v].rows; ++y)
+      for (int x = 0; x < truth[v].cols; ++x) {
+        const int p = predicted[v].at<uint16_t>(y, x), t = truth[v].at<uint16_t>(y, x);
+        if (p) predicted_ids.insert(p);
+        if (t) true_ids.insert(t);
+        if (p && t) overlap[{p, t}]++;
+      }
+  }
+  std::map<int, std::pair<int64_t, int>> best;  // predicted -> (overlap, true id)
+  for (const auto& [pair, count] : overlap) {
+    auto& b = best[pair.first];
+    if (count > b.first) b = {count, pair.second};
+  }
+  SegmentationScore score;
+  score.predicted_parts = int(predicted_ids.size());
+  score.true_parts = int(true_ids.size());
+  int64_t correct = 0, foreground = 0;
+  std::map<int, std::array<int64_t, 3>> family_counts;
+  double iou_sum = 0;
+  int iou_views = 0;
+  for (size_t v = 0; v < truth.size(); ++v) {
+    std::map<int, std::array<int64_t, 3>> counts;  // true id -> (intersection, predicted, true)
+    for (int y = 0; y < truth[v].rows; ++y)
+      for (int x = 0; x < truth[v].cols; ++x) {
+        const int p = predicted[v].at<uint16_t>(y, x), t = truth[v].at<uint16_t>(y, x);
+        const auto found = best.find(p);
+        const int mapped = p && found != best.end() ? found->second.second : 0;
+        if (t) {
+          ++foreground;
+          counts[t][2]++;
+          if (mapped == t) {
+            ++correct;
+            counts[t][0]++;
+          }
+        }
+        if (mapped) counts[mapped][1]++;
+      }
+    double sum = 0;
+    int parts = 0;
+    for (const auto& [id, c] : counts) {
+      for (int k = 0; k < 3; ++k) family_counts[id][k] += c[k];
+      if (c[2] == 0) continue;  // a part only predicted here counts against the parts it took from
+      sum += double(c[0]) / double(c[1] + c[2] - c[0]);
+      ++parts;
+    }
+    if (parts > 0) {
+      iou_sum += sum / parts;
+      ++iou_views;
+    }
+  }
+  score.mean_view_iou = iou_views ? iou_sum / iou_views : 1.0;
+  double part_sum = 0;
+  int part_count = 0;
+  for (const auto& [id, c] : family_counts) {
+    if (c[2] == 0) continue;
+    part_sum += double(c[0]) / double(c[1] + c[2] - c[0]);
+    ++part_count;
+  }
+  score.mean_iou = part_count ? part_sum / part_count : 1.0;
+  score.label_consistency = foreground ? double(correct) / double(foreground) : 1.0;
+  return score;
+}
+
+}  // namespace svg360

@@ -1,0 +1,227 @@
+// Cross-view part propagation (SVG360 §3.2, "Spatial SAM2", without neural weights): give the
+// same part the same id in every view of a family whose views carry no part ids (an imported
+// asset, a folder of renders), before each view is vectorized.
+//
+// The paper's method, stage by stage:
+//   key frame     view 0, aligned with the input SVG: its masks are the input's own parts
+//                 (KeyFrameFromParts), or an automatic colour segmentation (AutoSegment);
+//   schedule      spatially sequential: nearest unvisited view on the sphere, then 2-opt
+//                 (SpatialSchedule, eq. 1-2);
+//   memory        the k nearest processed views within tau degrees (SelectMemory);
+//   memory read   geometric (depth + cameras: back-project, project, occlusion test, vote) or
+//                 by appearance (superpixel keys, softmax affinity over the top matches);
+//   residual      newly visible foreground: small pieces join a neighbour, large ones extend a
+//                 bordering part of close colour or become new parts (DiscoverResiduals).
+// The ablations the paper compares against: `tracking` (memory = previous views in grid order,
+// SAM2's temporal tracking), `auto` (every view segmented on its own) and `none`.
+#pragma once
+
+#include <array>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "svg360/camera/camera.h"
+#include "svg360/color/color.h"
+
+namespace svg360 {
+
+enum class SegmentationMode {
+  kLabels,    // the part ids rendered with the asset (needs a labelled asset)
+  kSpatial,   // the paper's method
+  kTracking,  // memory = the previous views in grid order
+  kAuto,      // every view segmented on its own, ids matched by order only
+  kNone,      // no parts: one region per view, traced by colour only
+};
+SegmentationMode ParseSegmentationMode(const std::string& text);
+std::string ToString(SegmentationMode mode);
+
+enum class MemoryRead {
+  kAuto,        // geometric when every view has depth, else appearance
+  kGeometric,   // back-projection with depth and cameras
+  kAppearance,  // superpixel keys only (what a folder of views without depth allows)
+};
+MemoryRead ParseMemoryRead(const std::string& text);
+std::string ToString(MemoryRead read);
+
+struct SegmentOptions {
+  SegmentationMode mode = SegmentationMode::kLabels;
+  MemoryRead read = MemoryRead::kAuto;
+  // Memory views per target view (paper: k = 6) and the angular radius they are drawn from
+  // (paper: tau = 75 deg). With none processed inside tau, the nearest processed view is used.
+  int memory_views = 6;
+  double memory_radius_deg = 75;
+  // Votes fall with angular distance: weight = exp(-d / angle_falloff_deg). Default 30.
+  double angle_falloff_deg = 30;
+  // Geometric read: a memory view sees the same surface when its depth is within this many
+  // pixels (in object units: / camera scale) of the projected depth. Default 1.5.
+  double depth_tolerance_px = 1.5;
+  // Residual discovery with depth: neighbouring pixels whose depths differ by more than this
+  // many pixels (in object units: / camera scale) lie on different surfaces (default 1.5).
+  double depth_step_px = 1.5;
+  // Geometric read: a memory pixel votes only when its colour is within this CIELAB distance
+  // (Euclidean) of the target pixel's; the same surface point keeps its colour across views, so
+  // a larger difference means the target shows something the memory did not (default 15).
+  double color_tolerance = 15;
+  // A pixel's label is confident when the winning label has this share of the votes (default 0.5).
+  double min_vote_share = 0.5;
+  // Appearance read: SLICO superpixel side in pixels at 512 px (scaled with the view; default 10),
+  // weight of normalised position against CIELAB in the key (default 60: a shift of the whole
+  // silhouette's extent weighs as much as 60 units of Lab), and the top-k matches read (default 8).
+  int superpixel_px = 10;
+  double position_weight = 60;
+  int appearance_top_k = 8;
+  // Softmax temperature of the appearance affinity, in Lab units squared (default 100).
+  double appearance_temperature = 100;
+  // Residual discovery: regions smaller than this share of the view's foreground join the
+  // neighbour with the longest shared border (default 0.002); larger ones extend the bordering
+  // part whose colour is within extend_delta_e (CIEDE2000, default 12), else become new parts.
+  double small_region_share = 0.002;
+  double extend_delta_e = 12;
+  // Final pass: a discovered part closer than this in colour to an earlier part (input or
+  // discovered) that never shares a view with it, beyond a sliver each, is that part (default 8).
+  double merge_delta_e = 8;
+  // Key-frame automatic segmentation (Felzenszwalb's graph segmentation, then merging of
+  // adjacent regions closer than auto_merge_delta_e): scale parameter k (default 300) and the
+  // colour distance for merging (default 10).
+  double felzenszwalb_k = 300;
+  double auto_merge_delta_e = 10;
+
+  void Check() const;
+};
+
+// What the segmenter may see of a view: colours, optional depth and the camera — never part ids.
+struct SegmentView {
+  ViewAngle view;
+  Camera camera{{}, 1, 1, 0, 0};
+  cv::Mat rgba;   // CV_8UC4 straight alpha
+  cv::Mat depth;  // CV_32FC1, +inf = background (Camera::Project's depth); empty = unknown
+  cv::Mat lab;    // CV_32FC3 CIELAB over white (LabOverWhite); computed when empty
+};
+
+// CIELAB (OpenCV's float conversion, L 0..100) of straight-alpha RGBA composited over white.
+cv::Mat LabOverWhite(const cv::Mat& rgba);
+
+// One part of the family's part table: the input's parts first (their labels 1..N), then the
+// parts residual discovery found.
+struct FamilyPart {
+  int label = 0;             // 1-based
+  int input_label = 0;       // the input part it is (0 = discovered)
+  Rgb color;                 // input colour, or the mean colour where it was discovered
+  int discovered_in = -1;    // view index where it was found (-1 = from the input)
+};
+
+struct FamilySegmentation {
+  SegmentationMode mode = SegmentationMode::kLabels;
+  MemoryRead read = MemoryRead::kGeometric;
+  std::vector<cv::Mat> labels;          // per view, CV_16UC1, 0 = background
+  std::vector<FamilyPart> parts;        // label i + 1 = parts[i]
+  std::vector<int> schedule;            // order the views were processed in
+  std::vector<std::vector<int>> memory; // per view: the views it read its labels from
+  int merged_parts = 0;                 // discovered parts merged by the final pass
+};
+
+// The foreground a view's labels must cover: alpha > 0.
+cv::Mat Foreground(const cv::Mat& rgba);
+// Gives every foreground pixel of `labels` (CV_16U) that has label 0 the label of the nearest
+// labelled pixel.
+void FillFromNearest(cv::Mat& labels, const cv::Mat& foreground);
+
+// ---- schedule and memory selector ----
+
+// Sum of angular distances (degrees) between consecutive views of `order`.
+double TourLengthDeg(const std::vector<ViewAngle>& views, const std::vector<int>& order);
+// Nearest-neighbour tour from view 0 over angular distance (SVG360 eq. 1-2).
+std::vector<int> NearestNeighbourSchedule(const std::vector<ViewAngle>& views);
+// The nearest-neighbour tour improved by 2-opt segment reversals and Or-opt moves of runs of up
+// to three views (view 0 stays first); never longer than NearestNeighbourSchedule.
+std::vector<int> SpatialSchedule(const std::vector<ViewAngle>& views);
+// The k processed views nearest to `target` within `radius_deg`; if none is inside, the single
+// nearest processed view. Sorted by distance (ties by index).
+std::vector<int> SelectMemory(const std::vector<ViewAngle>& views, const std::vector<int>& processed, int target,
+                              int k, double radius_deg);
+
+// ---- key frame ----
+
+// View 0's labels from the input's part map (input raster pixels), given the affine map
+// view pixel = offset + k * input pixel; foreground pixels the map leaves empty take the nearest
+// labelled pixel.
+cv::Mat KeyFrameFromParts(const cv::Mat& input_part_map, double k, cv::Point2d offset, const cv::Mat& view_rgba);
+// Automatic colour segmentation of one view (labels 1..R, largest region first): Felzenszwalb
+// regions on the foreground, adjacent regions merged below options.auto_merge_delta_e, tiny
+// regions joined to a neighbour, morphological closing, and non-maximum suppression of masks
+// that overlap heavily after closing.
+cv::Mat AutoSegment(const cv::Mat& rgba, const SegmentOptions& options);
+
+// ---- memory reads (one target view) ----
+
+// Votes for the labels of `target` from the memory views: every foreground pixel is
+// back-projected with its depth, projected into each memory view and accepted where that
+// view's depth agrees (the occlusion test) and its colour does too; accepted labels vote with weight
+// exp(-angle / angle_falloff_deg). Returns labels (0 = no confident label) and fills
+// `confidence` (CV_32F, the winning label's share of the votes).
+cv::Mat GeometricRead(const SegmentView& target, const std::vector<const SegmentView*>& memory,
+                      const std::vector<const cv::Mat*>& memory_labels, const SegmentOptions& options,
+                      cv::Mat* confidence = nullptr);
+
+// Appearance keys of one view: SLICO superpixels over its foreground, each keyed by its mean
+// CIELAB colour and its centroid normalised to the silhouette's bounding box (x position_weight).
+struct SuperpixelKeys {
+  cv::Mat ids;                              // CV_32S, superpixel of every pixel, -1 = background
+  std::vector<std::array<float, 5>> keys;   // L, a, b, weighted x, weighted y
+  std::vector<int> pixels;                  // foreground pixels per superpixel
+};
+SuperpixelKeys ComputeSuperpixelKeys(const cv::Mat& rgba, const SegmentOptions& options);
+// Each target superpixel reads the labels of its top-k nearest memory superpixels (keys by
+// Euclidean distance) with softmax weights (the STCN/XMem memory read with hand-made keys),
+// times the angular weight of their view; a superpixel with no memory superpixel within
+// 2.5 x extend_delta_e Lab units, or without a majority, stays unlabelled.
+cv::Mat AppearanceRead(const SegmentView& target, const SuperpixelKeys& target_keys,
+                       const std::vector<const SegmentView*>& memory, const std::vector<const SuperpixelKeys*>& memory_keys,
+                       const std::vector<const cv::Mat*>& memory_labels, const SegmentOptions& options,
+                       cv::Mat* confidence = nullptr);
+
+// ---- residual discovery ----
+
+// Labels every foreground pixel of `labels` (in place). The unlabelled foreground is first split
+// into colour regions (AutoSegment), then: unlabelled connected pieces smaller than
+// options.small_region_share of the foreground join the neighbour with the longest border;
+// larger ones extend the bordering part of the closest colour within options.extend_delta_e or
+// become a new part (appended to `parts`, discovered in `view_index`).
+// A small piece whose colour is far (beyond extend_delta_e) from the neighbour it joins is only
+// provisional: it is marked in `provisional` (CV_8U, if given) so that it is not remembered for
+// later views, where it may show large enough to be decided on its own.
+// With `depth` (and `depth_step`, the largest depth difference between neighbouring pixels of
+// one smooth surface, in depth units), pieces are also cut where depth jumps, and a piece's
+// border counts only where depth continues across it: a newly visible back of a pot continues
+// the pot, not the handle of the same colour in front of it.
+void DiscoverResiduals(const cv::Mat& rgba, cv::Mat& labels, std::vector<FamilyPart>& parts, int view_index,
+                       const SegmentOptions& options, cv::Mat* provisional = nullptr, const cv::Mat& depth = cv::Mat(),
+                       double depth_step = 0);
+// Relabels connected pieces of any label smaller than `min_pixels` to the neighbour they share
+// the longest border with (removes the speckle of voting).
+void RemoveSpeckles(cv::Mat& labels, int min_pixels);
+
+// ---- the family ----
+
+// Segments every view. `key_labels`: view 0's labels (KeyFrameFromParts or AutoSegment),
+// `key_parts`: the part table they index. views[0] must be the key view (yaw 0, pitch 0).
+FamilySegmentation SegmentFamily(const std::vector<SegmentView>& views, const cv::Mat& key_labels,
+                                 const std::vector<FamilyPart>& key_parts, const SegmentOptions& options);
+
+// ---- measured against ground truth ----
+
+struct SegmentationScore {
+  double mean_iou = 0;           // per true part: IoU summed over the family (sum of intersections /
+                                 // sum of unions), then the mean over parts (standard mIoU)
+  double mean_view_iou = 0;      // stricter: per view the mean IoU over the true parts present
+                                 // (slivers count as much as whole parts), then the mean over views
+  double label_consistency = 0;  // share of foreground pixels whose id is the true id under one
+                                 // global id assignment for the whole family
+  int predicted_parts = 0, true_parts = 0;
+};
+// `predicted` and `truth`: per view label maps of the same sizes. The global assignment maps each
+// predicted id to the true id it overlaps most over the whole family.
+SegmentationScore ScoreSegmentation(const std::vector<cv::Mat>& predicted, const std::vector<cv::Mat>& truth);
+
+}  // namespace svg360

@@ -1,0 +1,307 @@
+#include "svg360/segment/segment.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+
+#include "svg360/lift/inflate/inflate.h"
+#include "svg360/render/rasterizer.h"
+#include "svg360/util/testing.h"
+
+namespace svg360 {
+namespace {
+
+// ---- schedule ----
+
+double BruteForceShortest(const std::vector<ViewAngle>& views) {
+  std::vector<int> rest(views.size() - 1);
+  std::iota(rest.begin(), rest.end(), 1);
+  double best = 1e300;
+  do {
+    std::vector<int> order = {0};
+    order.insert(order.end(), rest.begin(), rest.end());
+    best = std::min(best, TourLengthDeg(views, order));
+  } while (std::next_permutation(rest.begin(), rest.end()));
+  return best;
+}
+
+bool IsPermutationFromZero(const std::vector<int>& order, size_t n) {
+  if (order.size() != n || order[0] != 0) return false;
+  std::vector<int> sorted = order;
+  std::sort(sorted.begin(), sorted.end());
+  for (size_t i = 0; i < n; ++i)
+    if (sorted[i] != int(i)) return false;
+  return true;
+}
+
+TEST(Schedule, NeverLongerThanNearestNeighbourOnManyGrids) {
+  for (const std::string spec : {"default", "yaw=0:360:30,pitch=-30:30:30", "yaw=0:360:45,pitch=-60:60:30",
+                                 "0/0;170/0;10/0;180/10;90/80;270/-80;45/0", "yaw=0:360:10,pitch=0"}) {
+    const std::vector<ViewAngle> views = ParseGrid(spec);
+    const std::vector<int> nn = NearestNeighbourSchedule(views), spatial = SpatialSchedule(views);
+    ASSERT_TRUE(IsPermutationFromZero(spatial, views.size())) << spec;
+    EXPECT_LE(TourLengthDeg(views, spatial), TourLengthDeg(views, nn) + 1e-9) << spec;
+  }
+}
+
+TEST(Schedule, CloseToTheOptimumOnGridsSmallEnoughToBruteForce) {
+  // Grids of 8 views (7! = 5040 orders). Nearest neighbour alone is fooled by the zig-zag one.
+  double worst = 1;
+  for (const std::string spec : {"0/0;30/0;60/0;200/0;230/0;260/0;130/40;130/-40",
+                                 "0/0;15/0;-15/0;90/0;180/0;270/0;0/90;0/-90",
+                                 "0/0;40/0;20/30;60/30;80/0;100/30;120/0;140/30"}) {
+    const std::vector<ViewAngle> views = ParseGrid(spec);
+    const double optimum = BruteForceShortest(views);
+    const double spatial = TourLengthDeg(views, SpatialSchedule(views));
+    EXPECT_LE(spatial, 1.1 * optimum) << spec << ": " << spatial << " vs optimum " << optimum;
+    worst = std::max(worst, spatial / optimum);
+  }
+  RecordProperty("worst_ratio_to_optimum", std::to_string(worst));
+  std::printf("schedule: worst tour / optimum over the brute-forced grids = %.4f\n", worst);
+}
+
+TEST(Schedule, DefaultGridVisitsNeighboursFirst) {
+  const std::vector<ViewAngle> views = DefaultGrid();
+  const std::vector<int> order = SpatialSchedule(views);
+  ASSERT_TRUE(IsPermutationFromZero(order, views.size()));
+  // Every step of the schedule is short: no jump across the sphere.
+  int long_steps = 0;
+  for (size_t i = 1; i < order.size(); ++i) long_steps += AngularDistanceDeg(views[order[i - 1]], views[order[i]]) > 46;
+  EXPECT_LE(long_steps, 1);
+}
+
+// ---- memory selector ----
+
+TEST(Memory, View47RemembersItsRingNeighbours) {
+  const std::vector<ViewAngle> views = DefaultGrid();  // view 47 = yaw 345, pitch 45
+  std::vector<int> all;
+  for (int i = 0; i < int(views.size()); ++i) all.push_back(i);
+  // Pitch-45 ring neighbours 15 deg of yaw apart are 10.6 deg apart on the sphere, 30 deg -> 21.1,
+  // 45 deg -> 31.4; the pitch-0 view below (345, 0) and the top are 45 deg away.
+  EXPECT_EQ(SelectMemory(views, all, 47, 6, 75), (std::vector<int>{24, 46, 25, 45, 26, 44}));
+  // Only the key frame processed: it is 46.9 deg away, inside tau.
+  EXPECT_EQ(SelectMemory(views, {0}, 47, 6, 75), (std::vector<int>{0}));
+  // Nothing inside tau: the nearest processed view.
+  EXPECT_EQ(SelectMemory(views, {0, 1}, 12, 6, 75), (std::vector<int>{1}));
+  // tau limits the count.
+  EXPECT_EQ(SelectMemory(views, all, 47, 6, 15), (std::vector<int>{24, 46}));
+}
+
+// ---- geometric read and the occlusion test ----
+
+SegmentView FlatView(double yaw, int size, float depth_value) {
+  SegmentView v;
+  v.view = {yaw, 0};
+  v.camera = Camera(v.view, size, size, size / 2.0, size / 2.0);
+  v.rgba = cv::Mat(size, size, CV_8UC4, cv::Scalar(200, 50, 50, 255));
+  v.depth = cv::Mat(size, size, CV_32F, cv::Scalar(depth_value));
+  return v;
+}
+
+TEST(GeometricRead, CopiesLabelsOfTheSameSurfaceAndRejectsOccludedOnes) {
+  const int size = 64;
+  // Memory: the plane z = 0 seen from the front, left half label 3, right half label 5.
+  SegmentView memory = FlatView(0, size, 0.f);
+  cv::Mat memory_labels(size, size, CV_16U, cv::Scalar(3));
+  memory_labels(cv::Rect(size / 2, 0, size / 2, size)).setTo(5);
+  // Target: the same plane from yaw 30. Its depth is that of the plane along each ray.
+  SegmentView target = FlatView(30, size, 0.f);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      // Ray through pixel centre: p = axes * (qx, qy, -d); on the plane p.z = 0.
+      const Eigen::Matrix3d& a = target.camera.axes();
+      const double qx = (x + 0.5 - size / 2.0) / size, qy = (size / 2.0 - y - 0.5) / size;
+      target.depth.at<float>(y, x) = float((a(2, 0) * qx + a(2, 1) * qy) / a(2, 2));
+    }
+  SegmentOptions options;
+  cv::Mat confidence;
+  const cv::Mat labels = GeometricRead(target, {&memory}, {&memory_labels}, options, &confidence);
+  // Every target pixel lands on the plane where the memory shows it: labels by the side of x = 0.
+  int wrong = 0, unlabelled = 0;
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const Eigen::Vector3d p = target.camera.Unproject(x + 0.5, y + 0.5, target.depth.at<float>(y, x));
+      const Eigen::Vector3d q = memory.camera.Project(p);
+      if (q.x() < 1 || q.x() > size - 1 || std::abs(q.x() - size / 2) < 1.5) continue;  // borders
+      const int want = q.x() < size / 2 ? 3 : 5;
+      const int got = labels.at<uint16_t>(y, x);
+      unlabelled += got == 0;
+      wrong += got != 0 && got != want;
+    }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_EQ(unlabelled, 0);
+
+  // An occluder: the memory view saw a surface 0.2 units closer (label 7) over its top half,
+  // so the target's plane is hidden there and must not take label 7.
+  memory.depth(cv::Rect(0, 0, size, size / 2)).setTo(-0.2f);
+  memory_labels(cv::Rect(0, 0, size, size / 2)).setTo(7);
+  const cv::Mat occluded = GeometricRead(target, {&memory}, {&memory_labels}, options);
+  EXPECT_EQ(cv::countNonZero(occluded == 7), 0);
+  EXPECT_GT(cv::countNonZero(occluded(cv::Rect(0, size / 2 + 2, size, size / 2 - 2)) != 0), size * 20);
+}
+
+// ---- residual discovery ----
+
+TEST(Residuals, NewRegionsExtendCloseColoursOrBecomeParts) {
+  const int size = 100;
+  cv::Mat rgba(size, size, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+  rgba(cv::Rect(10, 10, 40, 80)).setTo(cv::Scalar(220, 30, 30, 255));  // red, labelled
+  rgba(cv::Rect(50, 10, 10, 80)).setTo(cv::Scalar(214, 36, 32, 255));  // newly visible red side
+  rgba(cv::Rect(60, 10, 30, 80)).setTo(cv::Scalar(30, 60, 220, 255));  // newly visible blue part
+  rgba(cv::Rect(90, 40, 1, 2)).setTo(cv::Scalar(30, 200, 30, 255));    // a 2-pixel green sliver
+  cv::Mat labels(size, size, CV_16U, cv::Scalar(0));
+  labels(cv::Rect(10, 10, 40, 80)).setTo(1);
+  std::vector<FamilyPart> parts = {{1, 1, Rgb{220, 30, 30}, -1}};
+  DiscoverResiduals(rgba, labels, parts, 4, SegmentOptions{});
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_EQ(parts[1].label, 2);
+  EXPECT_EQ(parts[1].discovered_in, 4);
+  EXPECT_LT(DeltaE2000(parts[1].color, Rgb{30, 60, 220}), 1.0);
+  EXPECT_EQ(cv::countNonZero(labels(cv::Rect(50, 10, 10, 80)) == 1), 800);  // extended
+  EXPECT_EQ(cv::countNonZero(labels(cv::Rect(60, 10, 30, 80)) == 2), 2400);  // new part
+  EXPECT_EQ(labels.at<uint16_t>(40, 90), 2);  // the sliver joined its only neighbour
+  EXPECT_EQ(cv::countNonZero((labels == 0) & Foreground(rgba)), 0);
+}
+
+TEST(Residuals, SpecklesJoinTheirSurroundings) {
+  cv::Mat labels(50, 50, CV_16U, cv::Scalar(1));
+  labels(cv::Rect(20, 20, 2, 2)).setTo(2);
+  labels(cv::Rect(0, 0, 25, 50)).setTo(3);
+  labels(cv::Rect(30, 30, 2, 2)).setTo(3);
+  RemoveSpeckles(labels, 8);
+  EXPECT_EQ(labels.at<uint16_t>(20, 21), 3);  // the 2x2 of label 2 sat on the 3|1 border... mostly in 3
+  EXPECT_EQ(labels.at<uint16_t>(30, 30), 1);
+  EXPECT_EQ(cv::countNonZero(labels == 2), 0);
+}
+
+// ---- key frame and automatic segmentation ----
+
+TEST(KeyFrame, PartMapIsResampledIntoTheViewFrame) {
+  cv::Mat part_map(100, 100, CV_16U, cv::Scalar(0));
+  part_map(cv::Rect(20, 20, 40, 40)).setTo(1);
+  part_map(cv::Rect(60, 20, 20, 40)).setTo(2);
+  cv::Mat view(100, 100, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+  // Half scale, centred: view = 25 + 0.5 * input.
+  view(cv::Rect(35, 35, 30, 20)).setTo(cv::Scalar(9, 9, 9, 255));
+  const cv::Mat key = KeyFrameFromParts(part_map, 0.5, {25, 25}, view);
+  EXPECT_EQ(key.at<uint16_t>(40, 40), 1);
+  EXPECT_EQ(key.at<uint16_t>(40, 60), 2);
+  EXPECT_EQ(key.at<uint16_t>(10, 10), 0);  // background stays background
+  EXPECT_EQ(cv::countNonZero(key == 1), 20 * 20);
+  EXPECT_EQ(cv::countNonZero(key == 2), 10 * 20);
+}
+
+TEST(AutoSegment, FindsTheColourRegionsAndMergesNearDuplicates) {
+  cv::Mat rgba(120, 120, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+  rgba(cv::Rect(10, 10, 100, 100)).setTo(cv::Scalar(240, 200, 40, 255));
+  rgba(cv::Rect(10, 10, 50, 100)).setTo(cv::Scalar(238, 202, 42, 255));  // a near-identical half
+  rgba(cv::Rect(40, 40, 30, 30)).setTo(cv::Scalar(20, 20, 160, 255));
+  const cv::Mat labels = AutoSegment(rgba, SegmentOptions{});
+  double max_label = 0;
+  cv::minMaxLoc(labels, nullptr, &max_label);
+  EXPECT_EQ(max_label, 2);  // yellow (both halves) and blue
+  EXPECT_EQ(labels.at<uint16_t>(20, 20), 1);  // largest first
+  EXPECT_EQ(labels.at<uint16_t>(20, 100), 1);
+  EXPECT_EQ(labels.at<uint16_t>(55, 55), 2);
+  EXPECT_EQ(labels.at<uint16_t>(0, 0), 0);
+}
+
+// ---- scoring ----
+
+TEST(Score, PerfectUpToRenamingAndPenalisesSwaps) {
+  cv::Mat truth(10, 10, CV_16U, cv::Scalar(0));
+  truth(cv::Rect(0, 0, 5, 10)).setTo(1);
+  truth(cv::Rect(5, 0, 5, 10)).setTo(2);
+  cv::Mat renamed = truth.clone();
+  renamed.setTo(7, truth == 1);
+  renamed.setTo(9, truth == 2);
+  SegmentationScore s = ScoreSegmentation({renamed, renamed}, {truth, truth});
+  EXPECT_DOUBLE_EQ(s.mean_iou, 1.0);
+  EXPECT_DOUBLE_EQ(s.mean_view_iou, 1.0);
+  EXPECT_DOUBLE_EQ(s.label_consistency, 1.0);
+  // The second view swaps the ids: one global assignment can satisfy only one of the views.
+  cv::Mat swapped = truth.clone();
+  swapped.setTo(9, truth == 1);
+  swapped.setTo(7, truth == 2);
+  s = ScoreSegmentation({renamed, swapped}, {truth, truth});
+  EXPECT_DOUBLE_EQ(s.label_consistency, 0.5);
+  EXPECT_LE(s.mean_iou, 0.5);
+  EXPECT_LE(s.mean_view_iou, 0.5);
+}
+
+// ---- whole families against the asset's own part ids ----
+
+struct Family {
+  std::vector<SegmentView> views;
+  std::vector<cv::Mat> truth;
+  cv::Mat key;
+  std::vector<FamilyPart> key_parts;
+};
+
+Family RenderFamily(const std::filesystem::path& svg, int size) {
+  InputOptions input;
+  input.size = size;
+  const Drawing drawing = LoadDrawing(svg, input);
+  Asset3D asset = InflateDrawing(drawing, InflateOptions{});
+  FitFrame(asset, FrameMode::kFit);
+  Family f;
+  RenderOptions render;
+  render.keep_samples = false;
+  const std::vector<ViewAngle> grid = DefaultGrid();
+  const std::vector<ViewRender> renders = RenderViews(asset, grid, render);
+  for (size_t i = 0; i < grid.size(); ++i) {
+    SegmentView v;
+    v.view = grid[i];
+    v.camera = CameraFor(asset, grid[i]);
+    v.rgba = renders[i].rgba;
+    v.depth = renders[i].depth;
+    f.views.push_back(v);
+    f.truth.push_back(renders[i].labels);
+  }
+  const double k = asset.scale / asset.size;
+  f.key = KeyFrameFromParts(drawing.part_map, k,
+                            {asset.center.x() - k * asset.input_center.x(), asset.center.y() - k * asset.input_center.y()},
+                            renders[0].rgba);
+  for (const Part& p : drawing.parts) f.key_parts.push_back({p.label, p.label, p.color, -1});
+  return f;
+}
+
+SegmentationScore Propagate(const Family& f, SegmentationMode mode, MemoryRead read) {
+  SegmentOptions options;
+  options.mode = mode;
+  options.read = read;
+  const FamilySegmentation s = SegmentFamily(f.views, f.key, f.key_parts, options);
+  for (size_t i = 0; i < s.labels.size(); ++i)
+    EXPECT_EQ(cv::countNonZero(Foreground(f.views[i].rgba) & (s.labels[i] == 0)), 0) << "view " << i << " has holes";
+  return ScoreSegmentation(s.labels, f.truth);
+}
+
+TEST(Family, KeyFrameMatchesTheRenderedPartIds) {
+  const Family f = RenderFamily(testing::SourceDir() / "examples/dolphin.svg", 256);
+  const SegmentationScore s = ScoreSegmentation({f.key}, {f.truth[0]});
+  EXPECT_GE(s.label_consistency, 0.98);
+}
+
+TEST(Family, SpatialPropagationRecoversThePartIds) {
+  for (const std::string name : {"dolphin", "fluent-emoji-flat__automobile", "noto__teapot"}) {
+    const std::filesystem::path path = name == "dolphin" ? testing::SourceDir() / "examples/dolphin.svg"
+                                                         : testing::SharedDataDir() / "dev" / (name + ".svg");
+    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing";
+    const Family f = RenderFamily(path, 256);
+    const SegmentationScore geometric = Propagate(f, SegmentationMode::kSpatial, MemoryRead::kGeometric);
+    const SegmentationScore appearance = Propagate(f, SegmentationMode::kSpatial, MemoryRead::kAppearance);
+    const SegmentationScore none = Propagate(f, SegmentationMode::kNone, MemoryRead::kGeometric);
+    std::printf("%s: geometric mIoU %.3f consistency %.3f; appearance %.3f / %.3f; none %.3f / %.3f\n", name.c_str(),
+                geometric.mean_iou, geometric.label_consistency, appearance.mean_iou, appearance.label_consistency,
+                none.mean_iou, none.label_consistency);
+    EXPECT_GE(geometric.mean_iou, 0.95) << name;
+    EXPECT_GE(geometric.label_consistency, 0.97) << name;
+    EXPECT_GE(appearance.label_consistency, 0.85) << name;
+    EXPECT_GT(geometric.label_consistency, none.label_consistency) << name;
+  }
+}
+
+}  // namespace
+}  // namespace svg360
