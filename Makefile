@@ -11,7 +11,7 @@ JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps browser-deps configure build demo test bench test-asan test-asan-ci test-browser test-editors fuzz clean
+.PHONY: deps browser-deps configure build demo test bench ablation test-asan test-asan-ci test-browser test-editors fuzz clean
 SECONDS ?= 60
 FUZZ_TARGETS := svg grid
 
@@ -38,6 +38,10 @@ test: build browser-deps
 
 bench: build
 	$(BUILD)/svg360 bench ../shared/data/dev
+
+# The propagation ablation over the dev set (docs/ablation.md, bench/ablation.json).
+ablation: build
+	$(BUILD)/svg360 ablation ../shared/data/dev --report docs/ablation.md --json bench/ablation.json
 
 test-browser: build browser-deps
 	bash tests/browser/run.sh $(BUILD)/svg360 $(CURDIR)/$(BUILD)/browser

@@ -54,6 +54,14 @@ expect 2 "cycle.svg: <use> reference cycle" -- "$BIN" inspect "$T/cycle.svg"
 expect 0 "removed external reference http://example.com" -- "$BIN" inspect "$T/external.svg"
 expect 0 "removed <script>" -- "$BIN" inspect "$T/script.svg"
 
+# Propagation modes: bad names are usage errors; a good one writes its record into the manifest.
+expect 2 "--segmentation: expected labels, spatial" -- "$BIN" run "$T/good.svg" -o "$T/out-seg" --segmentation magic
+expect 2 "--memory-read: expected auto" -- "$BIN" run "$T/good.svg" -o "$T/out-seg" --segmentation spatial --memory-read psychic
+expect 2 "--memory-views" -- "$BIN" run "$T/good.svg" -o "$T/out-seg" --segmentation spatial --memory-views 0
+[ -e "$T/out-seg" ] && { echo "FAIL: a refused run left $T/out-seg"; fail=$((fail+1)); }
+expect 0 "" -- "$BIN" run "$T/good.svg" -o "$T/out-seg" --size 96 --grid "yaw=0:360:90,pitch=0" --segmentation spatial
+if grep -q '"schedule"' "$T/out-seg/manifest.json"; then passed=$((passed+1)); else echo "FAIL: no schedule in the manifest"; fail=$((fail+1)); fi
+
 # Bad input through `run` writes nothing at all.
 for bad in empty notxml html truncated negative many deep cycle; do
   expect 2 "$bad.svg" -- "$BIN" run "$T/$bad.svg" -o "$T/out-$bad"
