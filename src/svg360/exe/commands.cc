@@ -8,6 +8,7 @@
 
 #include "svg360/pipeline/pipeline.h"
 #include "svg360/svg/drawing.h"
+#include "svg360/util/error.h"
 
 namespace svg360::cli {
 
@@ -29,7 +30,8 @@ void AddInputOptions(CLI::App& cmd, InputOptions& input, std::string& parts) {
 Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   struct State {
     std::string input, output, parts = "elements", back = "mirror", shading = "flat", frame = "fit";
-    std::string export_mesh, export_gaussians, segmentation = "labels", memory_read = "auto";
+    std::string export_mesh, export_gaussians, segmentation = "labels", memory_read = "auto", shape = "auto";
+    std::vector<std::string> part_shapes;
     RunOptions options;
   };
   auto state = std::make_shared<State>();
@@ -66,6 +68,11 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_option("--min-area", o.refine.min_area, "drop subpaths below this many pixels (0 = auto)")->capture_default_str();
   cmd.add_option("--palette-delta-e", o.refine.palette_delta_e, "snap colours closer than this to the input palette")
       ->capture_default_str();
+  cmd.add_option("--shape", state->shape, "shape prior: auto | inflate | revolve (round about the vertical axis) | extrude (slab)")
+      ->capture_default_str();
+  cmd.add_option("--part-shape", state->part_shapes, "per part: ID=inflate|revolve|extrude (repeatable)");
+  cmd.add_option("--thickness", o.lift.thickness, "extrude: slab thickness / drawing size")->capture_default_str();
+  cmd.add_option("--bevel", o.lift.bevel, "extrude: bevel width / thickness (0 = sharp)")->capture_default_str();
   cmd.add_option("--segmentation", state->segmentation,
                  "part ids per view: labels (the asset's own) | spatial (propagated, SVG360 3.2) | tracking | auto | none")
       ->capture_default_str();
@@ -83,6 +90,12 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
     state->options.render.shading = ParseShading(state->shading);
     state->options.frame = ParseFrameMode(state->frame);
     state->options.segment.mode = ParseSegmentationMode(state->segmentation);
+    state->options.lift.shape = ParseShapePrior(state->shape);
+    for (const std::string& spec : state->part_shapes) {
+      const size_t eq = spec.find('=');
+      if (eq == std::string::npos || eq == 0) throw InputError("--part-shape: expected ID=SHAPE, got '" + spec + "'");
+      state->options.lift.part_shapes.push_back({spec.substr(0, eq), ParseShapePrior(spec.substr(eq + 1))});
+    }
     state->options.segment.read = ParseMemoryRead(state->memory_read);
     state->options.output.export_mesh = state->export_mesh;
     state->options.output.export_gaussians = state->export_gaussians;

@@ -360,7 +360,8 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
                               {"tag", p.tag},
                               {"color", ToHex(AlignToPalette(p.color, drawing.palette, options.refine))},
                               {"opacity", p.opacity},
-                              {"role", r.roles[p.label - 1]}});
+                              {"role", r.roles[p.label - 1]},
+                              {"shape", r.roles[p.label - 1] == "body" ? ToString(r.lift_report.parts[p.label - 1].shape) : "-"}});
   }
   nlohmann::json grid = nlohmann::json::array();
   for (const ViewAngle& v : r.views) grid.push_back({v.yaw, v.pitch});
@@ -369,6 +370,10 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
              {"frame",
               {{"mode", ToString(options.frame)}, {"scale", asset.scale}, {"center", {asset.center.x(), asset.center.y()}}}},
              {"grid", grid},
+             {"lift",
+              {{"shape", ToString(r.lift_report.shape)},
+               {"shape_reason", r.lift_report.shape_reason},
+               {"cues", r.lift_report.cues.ToJson()}}},
              {"parts", manifest_parts},
              {"palette", PaletteToJson(drawing)},
              {"views", manifest_views}};

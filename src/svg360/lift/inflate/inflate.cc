@@ -7,6 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <algorithm>
+#include <array>
 #include <opencv2/imgproc.hpp>
 
 #include "svg360/util/error.h"
@@ -73,6 +76,83 @@ float EdgeCrossing(const LayerSampler& alpha, int px, int py, int d, int g) {
 
 float SoftCap(float z, float cap) { return cap > 0 ? cap * std::tanh(z / cap) : z; }
 
+// Step 3, inflate: 4h - sum(h_n) = 4 spacing^2 with h = 0 on the boundary. An outside neighbour
+// at fraction t contributes the linear extrapolation through h = 0 at the true contour (ghost
+// value h (1 - 1/t)), which keeps the matrix symmetric positive definite; z = kappa sqrt(h),
+// softly capped.
+std::vector<float> InflatedHalfThickness(const BodyGrid& grid, const std::vector<std::array<float, 4>>& crossing,
+                                         double spacing, double kappa, float cap) {
+  const int m = static_cast<int>(grid.inside_points.size());
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(size_t(m) * 5);
+  for (int u = 0; u < m; ++u) {
+    const int idx = grid.inside_points[u];
+    const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
+    double diag = 0;
+    for (int d = 0; d < 4; ++d) {
+      if (grid.Inside(gi + kDx[d], gj + kDy[d])) {
+        diag += 1;
+        triplets.emplace_back(u, grid.unknown[grid.Index(gi + kDx[d], gj + kDy[d])], -1.0);
+      } else {
+        diag += 1.0 / crossing[u][d];
+      }
+    }
+    triplets.emplace_back(u, u, diag);
+  }
+  Eigen::SparseMatrix<double> A(m, m);
+  A.setFromTriplets(triplets.begin(), triplets.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
+  CheckInvariant(solver.info() == Eigen::Success, "inflation matrix is not positive definite");
+  const Eigen::VectorXd h = solver.solve(Eigen::VectorXd::Constant(m, 4.0 * spacing * spacing));
+  std::vector<float> half(m);
+  for (int u = 0; u < m; ++u) half[u] = SoftCap(float(kappa * std::sqrt(std::max(0.0, h[u]))), cap);
+  return half;
+}
+
+// Step 3, revolve: every grid row of the body is the silhouette of a circle about the row's
+// centre, so a point at distance x from the centre of a row of half-width r is sqrt(r^2 - x^2)
+// deep. Row ends come from the sub-pixel contour crossings.
+std::vector<float> RevolvedHalfThickness(const BodyGrid& grid, const std::vector<std::array<float, 4>>& crossing, int g,
+                                         int size) {
+  const int m = static_cast<int>(grid.inside_points.size());
+  std::map<int, std::pair<double, double>> extent;  // grid row -> (left, right) in pixels
+  for (int u = 0; u < m; ++u) {
+    const int idx = grid.inside_points[u];
+    const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
+    const double x = gi * g + 0.5;
+    auto [it, fresh] = extent.emplace(gj, std::make_pair(1e300, -1e300));
+    it->second.first = std::min(it->second.first, x - (grid.Inside(gi - 1, gj) ? 0.0 : crossing[u][2] * g));
+    it->second.second = std::max(it->second.second, x + (grid.Inside(gi + 1, gj) ? 0.0 : crossing[u][0] * g));
+  }
+  std::vector<float> half(m);
+  for (int u = 0; u < m; ++u) {
+    const int idx = grid.inside_points[u];
+    const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
+    const auto [left, right] = extent[gj];
+    const double centre = 0.5 * (left + right), radius = 0.5 * (right - left), x = gi * g + 0.5 - centre;
+    half[u] = float(std::sqrt(std::max(0.0, radius * radius - x * x)) / size);
+  }
+  return half;
+}
+
+// Step 3, extrude: a slab of half thickness `slab_half`, rising to it over a bevel of
+// `bevel` x thickness from the contour (smoothstep), or at once with bevel 0.
+std::vector<float> ExtrudedHalfThickness(const BodyGrid& grid, double spacing, float slab_half, double bevel) {
+  cv::Mat inside(grid.h, grid.w, CV_8U, cv::Scalar(0));
+  for (int idx : grid.inside_points) inside.at<uint8_t>(idx / grid.w, idx % grid.w) = 255;
+  cv::Mat distance;  // grid cells to the nearest outside point
+  cv::distanceTransform(inside, distance, cv::DIST_L2, cv::DIST_MASK_5);
+  const double width = bevel * 2.0 * slab_half;
+  std::vector<float> half(grid.inside_points.size());
+  for (size_t u = 0; u < half.size(); ++u) {
+    const int idx = grid.inside_points[u];
+    const double d = std::max(0.0, (distance.at<float>(idx / grid.w, idx % grid.w) - 0.5) * spacing);
+    const double t = width > 0 ? std::min(1.0, d / width) : 1.0;
+    half[u] = float(slab_half * (width > 0 ? t * t * (3 - 2 * t) : 1.0));
+  }
+  return half;
+}
+
 }  // namespace
 
 BackMode ParseBackMode(const std::string& text) {
@@ -88,6 +168,10 @@ void InflateOptions::Check() const {
   CheckOption(decal_inside > 0.5 && decal_inside <= 1, "--decal-inside", "must be in (0.5, 1]");
   CheckOption(grid_px >= 0 && grid_px <= 16, "--grid-px", "must be 0 (auto) to 16");
   CheckOption(max_triangles > 0, "--max-triangles", "must be positive");
+  CheckOption(thickness > 0 && thickness <= 1, "--thickness", "must be in (0, 1]");
+  CheckOption(bevel >= 0 && bevel <= 1, "--bevel", "must be in [0, 1]");
+  for (const auto& [id, shape] : part_shapes)
+    CheckOption(shape != ShapePrior::kAuto, "--part-shape", "a part takes inflate, revolve or extrude, not auto (" + id + ")");
 }
 
 nlohmann::json InflateOptions::ToJson() const {
@@ -95,7 +179,15 @@ nlohmann::json InflateOptions::ToJson() const {
           {"max_half_thickness", max_half_thickness},
           {"decal_inside", decal_inside},
           {"grid_px", grid_px},
-          {"back", ToString(back)}};
+          {"back", ToString(back)},
+          {"shape", ToString(shape)},
+          {"part_shapes", [&] {
+             nlohmann::json j = nlohmann::json::object();
+             for (const auto& [id, s] : part_shapes) j[id] = ToString(s);
+             return j;
+           }()},
+          {"thickness", thickness},
+          {"bevel", bevel}};
 }
 
 nlohmann::json LiftReport::ToJson() const {
@@ -104,12 +196,16 @@ nlohmann::json LiftReport::ToJson() const {
     nlohmann::json j = {{"label", e.label}, {"role", e.role}};
     if (e.role == "decal") j["on"] = e.parent;
     if (e.role == "body") {
+      j["shape"] = ToString(e.shape);
       j["triangles"] = e.triangles;
       j["max_half_thickness"] = e.max_half_thickness;
     }
     parts_json.push_back(j);
   }
-  return {{"parts", parts_json},
+  return {{"shape", ToString(shape)},
+          {"shape_reason", shape_reason},
+          {"cues", cues.ToJson()},
+          {"parts", parts_json},
           {"seconds", {{"layers", seconds_layers}, {"solve", seconds_solve}, {"mesh", seconds_mesh}}}};
 }
 
@@ -149,6 +245,32 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
     rep.parts.push_back(e);
   }
   rep.seconds_layers = Since(t0);
+
+  // Shape priors: the drawing's (auto: from its cues, issue 10), then per body.
+  rep.cues = MeasureShapeCues(drawing, root);
+  if (options.shape == ShapePrior::kAuto) {
+    rep.shape = ChooseShape(rep.cues, &rep.shape_reason);
+  } else {
+    rep.shape = options.shape;
+    rep.shape_reason = "--shape " + ToString(options.shape);
+  }
+  for (const auto& [id, shape] : options.part_shapes) {
+    if (std::none_of(drawing.parts.begin(), drawing.parts.end(), [&](const Part& p) { return p.id == id; }))
+      throw InputError("--part-shape: " + drawing.doc.source + " has no part with id '" + id + "'");
+  }
+  const double axis_px = bbox.x + bbox.width / 2.0;
+  auto body_shape = [&](int i) {
+    for (const auto& [id, shape] : options.part_shapes)
+      if (id == drawing.parts[i].id) return shape;
+    // A revolved drawing revolves the bodies symmetric about its axis; the others (a teapot's
+    // spout and handle) keep inflation.
+    if (rep.shape == ShapePrior::kRevolve && options.shape == ShapePrior::kAuto &&
+        MirrorIou(LayerMaskOnRaster(drawing.layers[i], drawing.raster.size()), axis_px) < 0.8)
+      return ShapePrior::kInflate;
+    return rep.shape;
+  };
+  spdlog::info("lift: shape {} ({}); cues {}", ToString(rep.shape), rep.shape_reason, rep.cues.ToJson().dump());
+  const float slab_half = static_cast<float>(0.5 * options.thickness * std::max(bbox.width, bbox.height) / size);
 
   // The front surface of everything placed so far, on the global grid.
   std::vector<float> front_so_far(size_t(grid_n) * grid_n, kNoSurface);
@@ -199,36 +321,18 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
       }
     }
 
-    // --- Step 3: Poisson inflation, 4h - sum(h_n) = 4 spacing^2 with h = 0 on the boundary. An
-    // outside neighbour at fraction t contributes the linear extrapolation through h = 0 at the
-    // true contour (ghost value h (1 - 1/t)), which keeps the matrix symmetric positive definite.
-    std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(size_t(m) * 5);
-    for (int u = 0; u < m; ++u) {
-      const int idx = grid.inside_points[u];
-      const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
-      double diag = 0;
-      for (int d = 0; d < 4; ++d) {
-        if (grid.Inside(gi + kDx[d], gj + kDy[d])) {
-          diag += 1;
-          triplets.emplace_back(u, grid.unknown[grid.Index(gi + kDx[d], gj + kDy[d])], -1.0);
-        } else {
-          diag += 1.0 / crossing[u][d];
-        }
-      }
-      triplets.emplace_back(u, u, diag);
-    }
-    Eigen::SparseMatrix<double> A(m, m);
-    A.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-    CheckInvariant(solver.info() == Eigen::Success, "inflation matrix is not positive definite");
-    const Eigen::VectorXd h = solver.solve(Eigen::VectorXd::Constant(m, 4.0 * spacing * spacing));
+    const ShapePrior shape = body_shape(i);
+    rep.parts[i].shape = shape;
     std::vector<float> half(m);
-    float max_half = 0;
-    for (int u = 0; u < m; ++u) {
-      half[u] = SoftCap(float(options.depth * std::sqrt(std::max(0.0, h[u]))), cap);
-      max_half = std::max(max_half, half[u]);
+    if (shape == ShapePrior::kInflate) {
+      half = InflatedHalfThickness(grid, crossing, spacing, options.depth, cap);
+    } else if (shape == ShapePrior::kRevolve) {
+      half = RevolvedHalfThickness(grid, crossing, g, size);
+    } else {
+      half = ExtrudedHalfThickness(grid, spacing, slab_half, options.bevel);
     }
+    float max_half = 0;
+    for (float v : half) max_half = std::max(max_half, v);
 
     // --- Step 4: mid-surface attached to the front of earlier bodies where they overlap
     // (Dirichlet), harmonic elsewhere (Neumann at the contour); 0 when nothing is beneath.
@@ -240,14 +344,18 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
       const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
       const bool on_grid = gi >= 0 && gj >= 0 && gi < grid_n && gj < grid_n;
       const float beneath = on_grid ? front_so_far[size_t(gj) * grid_n + gi] : kNoSurface;
-      if (beneath != kNoSurface) {
+      if (shape == ShapePrior::kRevolve) {
+        // Coaxial with the drawing's axis (z = 0), pushed forward only where the drawing puts
+        // it in front of an earlier body, so the front view still shows it on top.
+        mid[u] = beneath == kNoSurface ? 0.f : std::max(0.f, beneath - half[u]);
+      } else if (beneath != kNoSurface) {
         mid[u] = beneath;
         ++constrained;
       } else {
         free_index[u] = free_count++;
       }
     }
-    if (constrained > 0 && free_count > 0) {
+    if (shape != ShapePrior::kRevolve && constrained > 0 && free_count > 0) {
       std::vector<Eigen::Triplet<double>> lt;
       Eigen::VectorXd rhs = Eigen::VectorXd::Zero(free_count);
       for (int u = 0; u < m; ++u) {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "svg360/lift/asset.h"
+#include "svg360/lift/inflate/shape.h"
 #include "svg360/svg/drawing.h"
 
 namespace svg360 {
@@ -43,6 +44,14 @@ struct InflateOptions {
   // (size / 256, at least 1: 2 px at 512). Smaller is smoother and slower.
   int grid_px = 0;
   BackMode back = BackMode::kMirror;
+  // Shape prior of every body (see shape.h). Default auto: chosen from the drawing's cues.
+  ShapePrior shape = ShapePrior::kAuto;
+  // Per-part overrides, by part id (--part-shape ID=revolve); they win over `shape`.
+  std::vector<std::pair<std::string, ShapePrior>> part_shapes;
+  // Extrude: slab thickness as a fraction of the drawing's longest side (default 0.12) and the
+  // bevel width as a fraction of the thickness (default 0.25; 0 = sharp edges).
+  double thickness = 0.12;
+  double bevel = 0.25;
   // Most triangles the lifted mesh may have; more is refused (default 5 000 000).
   int64_t max_triangles = 5000000;
 
@@ -58,8 +67,12 @@ struct LiftReport {
     int parent = 0;    // decal: the root body's label
     int triangles = 0;
     float max_half_thickness = 0;  // object units
+    ShapePrior shape = ShapePrior::kInflate;  // bodies: the prior that made them
   };
   std::vector<Entry> parts;
+  ShapePrior shape = ShapePrior::kInflate;  // the drawing's prior (auto resolved)
+  std::string shape_reason;                 // "--shape revolve" or the cue that decided
+  ShapeCues cues;
   double seconds_layers = 0, seconds_solve = 0, seconds_mesh = 0;
   nlohmann::json ToJson() const;
 };

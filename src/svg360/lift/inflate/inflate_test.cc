@@ -19,6 +19,7 @@ TEST(Inflate, DiskBecomesAHemisphereWithinTwoPercent) {
       <circle cx="50" cy="50" r="40" fill="#3366cc"/></svg>)SVG",
                              512);
   InflateOptions options;
+  options.shape = ShapePrior::kInflate;  // auto would revolve a disk (into a sphere)
   options.depth = 1.0;
   options.max_half_thickness = 1.0;  // the cap must not bend the profile here...
   const Asset3D asset = InflateDrawing(d, options);

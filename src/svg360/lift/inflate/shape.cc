@@ -1,0 +1,167 @@
+#include "svg360/lift/inflate/shape.h"
+
+#include <algorithm>
+#include <map>
+#include <opencv2/imgproc.hpp>
+
+#include "svg360/util/error.h"
+
+namespace svg360 {
+
+ShapePrior ParseShapePrior(const std::string& text) {
+  if (text == "auto") return ShapePrior::kAuto;
+  if (text == "inflate") return ShapePrior::kInflate;
+  if (text == "revolve") return ShapePrior::kRevolve;
+  if (text == "extrude") return ShapePrior::kExtrude;
+  throw InputError("--shape: expected auto, inflate, revolve or extrude, got '" + text + "'");
+}
+
+std::string ToString(ShapePrior shape) {
+  switch (shape) {
+    case ShapePrior::kAuto: return "auto";
+    case ShapePrior::kInflate: return "inflate";
+    case ShapePrior::kRevolve: return "revolve";
+    case ShapePrior::kExtrude: return "extrude";
+  }
+  return "?";
+}
+
+nlohmann::json ShapeCues::ToJson() const {
+  return {{"mirror_symmetry", mirror_symmetry},
+          {"symmetric_bands", symmetric_bands},
+          {"straight_outline", straight_outline},
+          {"dominant_color", dominant_color}};
+}
+
+double MirrorIou(const cv::Mat& mask, double axis) {
+  // Pixel x (centre x + 0.5) mirrors to 2 axis - x - 0.5 - 0.5 = 2 axis - 1 - x.
+  int64_t both = 0, either = 0;
+  for (int y = 0; y < mask.rows; ++y)
+    for (int x = 0; x < mask.cols; ++x) {
+      const int mx = int(std::lround(2 * axis - 1 - x));
+      const bool a = mask.at<uint8_t>(y, x) != 0;
+      const bool b = mx >= 0 && mx < mask.cols && mask.at<uint8_t>(y, mx) != 0;
+      both += a && b;
+      either += a || b;
+    }
+  return either ? double(both) / double(either) : 0.0;
+}
+
+cv::Mat LayerMaskOnRaster(const Layer& layer, cv::Size size) {
+  cv::Mat full = cv::Mat::zeros(size, CV_8U);
+  if (layer.roi.area() == 0) return full;
+  cv::Mat alpha;
+  cv::extractChannel(layer.rgba, alpha, 3);
+  full(layer.roi).setTo(255, alpha >= 128);
+  return full;
+}
+
+namespace {
+
+double StraightOutline(const cv::Mat& silhouette) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(silhouette.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  const cv::Rect box = cv::boundingRect(silhouette);
+  const double diagonal = std::hypot(box.width, box.height);
+  const double min_run = diagonal / 10.0, tolerance = std::max(0.75, 0.003 * diagonal);
+  double total = 0, straight = 0;
+  for (const auto& contour : contours) {
+    if (contour.size() < 8) continue;
+    total += cv::arcLength(contour, true);
+    std::vector<cv::Point> polygon;
+    cv::approxPolyDP(contour, polygon, tolerance, true);
+    for (size_t i = 0; i < polygon.size(); ++i) {
+      const cv::Point a = polygon[i], b = polygon[(i + 1) % polygon.size()];
+      const double length = std::hypot(b.x - a.x, b.y - a.y);
+      if (length >= min_run) straight += length;
+    }
+  }
+  return total > 0 ? std::min(1.0, straight / total) : 0.0;
+}
+
+}  // namespace
+
+ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal_root) {
+  ShapeCues cues;
+  cv::Mat alpha;
+  cv::extractChannel(drawing.raster, alpha, 3);
+  const cv::Mat silhouette = alpha >= 128;
+  const cv::Rect box = cv::boundingRect(silhouette);
+  if (box.area() == 0) return cues;
+  const double axis = box.x + box.width / 2.0;
+  cues.mirror_symmetry = MirrorIou(silhouette, axis);
+  // Silhouette extent of every row.
+  std::vector<int> row_left(silhouette.rows, -1), row_right(silhouette.rows, -1);
+  for (int y = 0; y < silhouette.rows; ++y)
+    for (int x = 0; x < silhouette.cols; ++x)
+      if (silhouette.at<uint8_t>(y, x)) {
+        if (row_left[y] < 0) row_left[y] = x;
+        row_right[y] = x;
+      }
+  double weight = 0, symmetric = 0;
+  for (size_t i = 0; i < drawing.parts.size(); ++i) {
+    if (i < decal_root.size() && decal_root[i] != 0) continue;
+    const cv::Mat mask = LayerMaskOnRaster(drawing.layers[i], silhouette.size());
+    const double area = cv::countNonZero(mask);
+    if (area == 0) continue;
+    weight += area;
+    if (MirrorIou(mask, axis) < 0.8) continue;
+    // A band spans its rows of the silhouette: mean of (its row extent / the silhouette's).
+    double spans = 0;
+    int rows = 0;
+    for (int y = 0; y < mask.rows; ++y) {
+      int left = -1, right = -1;
+      for (int x = 0; x < mask.cols; ++x)
+        if (mask.at<uint8_t>(y, x)) {
+          if (left < 0) left = x;
+          right = x;
+        }
+      if (left < 0 || row_left[y] < 0) continue;
+      spans += double(right - left + 1) / double(row_right[y] - row_left[y] + 1);
+      ++rows;
+    }
+    symmetric += area * (rows ? spans / rows : 0);
+  }
+  cues.symmetric_bands = weight > 0 ? symmetric / weight : 0;
+  cues.straight_outline = StraightOutline(silhouette);
+  std::map<uint32_t, int64_t> histogram;
+  int64_t foreground = 0;
+  for (int y = 0; y < drawing.raster.rows; ++y)
+    for (int x = 0; x < drawing.raster.cols; ++x) {
+      const cv::Vec4b p = drawing.raster.at<cv::Vec4b>(y, x);
+      if (p[3] < 128) continue;
+      ++foreground;
+      histogram[(uint32_t(p[0]) << 16) | (uint32_t(p[1]) << 8) | p[2]]++;
+    }
+  int64_t top = 0;
+  for (const auto& [color, count] : histogram) top = std::max(top, count);
+  cues.dominant_color = foreground ? double(top) / double(foreground) : 0;
+  return cues;
+}
+
+ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason) {
+  char text[200];
+  auto decide = [&](ShapePrior shape) {
+    if (reason) *reason = text;
+    return shape;
+  };
+  if (cues.straight_outline >= 0.7) {
+    std::snprintf(text, sizeof text, "straight outline %.2f >= 0.7", cues.straight_outline);
+    return decide(ShapePrior::kExtrude);
+  }
+  if (cues.mirror_symmetry >= 0.87 && cues.symmetric_bands >= 0.8) {
+    std::snprintf(text, sizeof text, "mirror symmetry %.2f >= 0.87 and symmetric bands %.2f >= 0.8",
+                  cues.mirror_symmetry, cues.symmetric_bands);
+    return decide(ShapePrior::kRevolve);
+  }
+  if (cues.straight_outline >= 0.4 && cues.mirror_symmetry >= 0.85) {
+    std::snprintf(text, sizeof text, "straight outline %.2f >= 0.4 and mirror symmetry %.2f >= 0.85",
+                  cues.straight_outline, cues.mirror_symmetry);
+    return decide(ShapePrior::kExtrude);
+  }
+  std::snprintf(text, sizeof text, "symmetry %.2f, bands %.2f, straight outline %.2f: no cue for revolve or extrude",
+                cues.mirror_symmetry, cues.symmetric_bands, cues.straight_outline);
+  return decide(ShapePrior::kInflate);
+}
+
+}  // namespace svg360

@@ -1,0 +1,51 @@
+// Shape priors for the lift (issue 10): how deep a body is, given its outline.
+//   inflate  depth follows local width (Poisson inflation): profiles of animals, vehicles;
+//   revolve  a surface of revolution about the drawing's vertical axis: each row's extent is a
+//            circle's diameter (cups, apples, burgers, bottles);
+//   extrude  a slab of constant thickness with an optional bevel (signs, logos, gates).
+// `auto` picks one per drawing from measurable cues (ChooseShape) and, for a revolved drawing,
+// revolves only the bodies that are symmetric about its axis (a teapot's spout stays inflated).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "svg360/svg/drawing.h"
+
+namespace svg360 {
+
+enum class ShapePrior { kAuto, kInflate, kRevolve, kExtrude };
+ShapePrior ParseShapePrior(const std::string& text);  // "auto" | "inflate" | "revolve" | "extrude"
+std::string ToString(ShapePrior shape);
+
+// What ChooseShape looks at, all in [0, 1].
+struct ShapeCues {
+  // IoU of the silhouette (alpha >= 0.5) with its mirror image about the vertical line through
+  // the centre of its bounding box.
+  double mirror_symmetry = 0;
+  // Horizontal bands, as in a burger or a cake: over the bodies (parts that are not decals),
+  // area-weighted, 0 for a body not mirror symmetric (IoU < 0.8) about that same axis, else the
+  // mean over its rows of its extent / the silhouette's extent in that row.
+  double symmetric_bands = 0;
+  // Share of the silhouette's outline on straight runs (polygon edges longer than 1/10 of the
+  // bounding box diagonal that the outline follows within 0.3 % of that diagonal).
+  double straight_outline = 0;
+  // Share of the foreground painted in the single most common colour.
+  double dominant_color = 0;
+  nlohmann::json ToJson() const;
+};
+ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal_root);
+
+// The rule, in order (thresholds set on the dev set's hand-made table, tests/data/dev_shapes.tsv):
+// straight_outline >= 0.7 -> extrude; mirror_symmetry >= 0.87 and symmetric_bands >= 0.8 ->
+// revolve; straight_outline >= 0.4 and mirror_symmetry >= 0.85 -> extrude; else inflate.
+// `reason` says which cue decided.
+ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason = nullptr);
+
+// A layer's mask (alpha >= 0.5) on the full raster of `size`.
+cv::Mat LayerMaskOnRaster(const Layer& layer, cv::Size size);
+
+// Mirror IoU of `mask` (CV_8U) about the vertical line x = axis (continuous pixel coordinates).
+double MirrorIou(const cv::Mat& mask, double axis);
+
+}  // namespace svg360
