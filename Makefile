@@ -11,7 +11,7 @@ JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps browser-deps configure build demo test bench ablation test-asan test-asan-ci test-browser test-editors fuzz clean
+.PHONY: deps browser-deps configure build demo test bench ablation compare-baselines test-asan test-asan-ci test-browser test-editors fuzz clean
 SECONDS ?= 60
 FUZZ_TARGETS := svg grid
 
@@ -36,12 +36,18 @@ browser-deps:
 test: build browser-deps
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The benchmark report: svg360 bench, the single-view comparison with VTracer, imagetracerjs and
+# potrace, the multiview comparison; regenerates docs/benchmarks.md (about 20 minutes).
 bench: build
-	$(BUILD)/svg360 bench ../shared/data/dev
+	bash scripts/benchmark-report.sh
 
 # The propagation ablation over the dev set (docs/ablation.md, bench/ablation.json).
 ablation: build
 	$(BUILD)/svg360 ablation ../shared/data/dev --report docs/ablation.md --json bench/ablation.json
+
+# Single-view comparison with VTracer, imagetracerjs and potrace (docs/single-view.md).
+compare-baselines: build
+	bash scripts/single-view-comparison.sh ../shared/data/dev docs/single-view.md
 
 test-browser: build browser-deps
 	bash tests/browser/run.sh $(BUILD)/svg360 $(CURDIR)/$(BUILD)/browser

@@ -27,6 +27,11 @@ fi
 if [ "${1:-}" = "--editors" ]; then
   PACKAGES+=(inkscape)
 fi
+# --baselines: potrace/netpbm and Node.js/npm for scripts/single-view-comparison.sh.
+if [ "${1:-}" = "--baselines" ]; then
+  PACKAGES+=(potrace netpbm bc python3)
+  command -v npm >/dev/null 2>&1 || PACKAGES+=(nodejs npm)
+fi
 # --browser: Debian's Chromium and Node.js/npm for the viewer's browser test.
 if [ "${1:-}" = "--browser" ]; then
   PACKAGES+=(chromium)

@@ -104,16 +104,17 @@ nlohmann::json EvaluateFamily(const fs::path& folder) {
     const std::string text = ReadFileLimited(file, size_t{256} << 20);
     pugi::xml_document doc;
     if (!doc.load_string(text.c_str())) throw InputError(file.string() + ": not valid XML");
-    for (pugi::xml_node g : doc.document_element().children("g")) {
-      bool first = true;
-      for (pugi::xml_node path : g.children("path")) {
-        const auto c = ParseCssColor(path.attribute("fill").value());
-        if (!c) continue;
-        ++info.paths;
-        info.colors.insert(c->rgb);
-        if (first) info.part_color[g.attribute("data-part").value()] = c->rgb;
-        first = false;
-      }
+    // Every filled <path> counts, wherever it is (our views group them by part in
+    // <g data-part>; other tracers' SVGs, as the baselines of the comparison, need not).
+    for (const pugi::xpath_node& node : doc.select_nodes("//path")) {
+      const pugi::xml_node path = node.node();
+      const auto c = ParseCssColor(path.attribute("fill").value());
+      if (!c) continue;
+      ++info.paths;
+      info.colors.insert(c->rgb);
+      const pugi::xml_node g = path.parent();
+      const char* part = g.attribute("data-part").value();
+      if (*part && g.child("path") == path) info.part_color[part] = c->rgb;
     }
     InputOptions options;
     options.size = size;

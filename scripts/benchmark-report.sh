@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# `make bench`: the whole benchmark report. Runs svg360 bench over the dev set, the single-view
+# comparison with the baselines over the dev set and the multiview comparison over a subset
+# (MULTIVIEW_SVGS, default 8 dev SVGs), then regenerates docs/benchmarks.md from what they wrote.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+DEV=../shared/data/dev
+mkdir -p bench
+build/svg360 bench "$DEV" --json bench/results.json
+bash scripts/single-view-comparison.sh "$DEV" docs/single-view.md >/dev/null
+MULTIVIEW_SVGS=${MULTIVIEW_SVGS:-"$DEV/twemoji-file__dolphin.svg $DEV/fluent-emoji-flat__automobile.svg $DEV/fluent-emoji-flat__hamburger.svg $DEV/noto__teapot.svg $DEV/twemoji-file__penguin.svg $DEV/fluent-emoji-flat__butterfly.svg $DEV/noto__guitar.svg $DEV/twemoji-file__trophy.svg"}
+# shellcheck disable=SC2086
+bash scripts/multiview-comparison.sh bench/multiview.json $MULTIVIEW_SVGS
+python3 scripts/benchmark_report.py
