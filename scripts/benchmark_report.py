@@ -113,24 +113,26 @@ out.append("DINOv2 and DreamSim (the paper's consistency scores) need model weig
 open(os.path.join(root, "docs/benchmarks.md"), "w").write("\n".join(out) + "\n")
 
 # Bar chart: SSIM (left) and mean ΔE00 (right) per tool, as an SVG a person can open.
-w, bar_h, gap, left = 720, 22, 10, 170
+w, bar_h, gap, left = 760, 22, 10, 170
 h = 60 + len(TOOLS) * (bar_h + gap)
 svg = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">',
        f'<rect width="{w}" height="{h}" fill="#fff"/>',
-       f'<text x="{left}" y="20" font-weight="bold">SSIM (higher is better)</text>',
-       f'<text x="{left + 270}" y="20" font-weight="bold">mean ΔE00 (lower is better)</text>']
-max_de = max([single[t]["de"] or 0 for t in TOOLS] + [1e-9])
+       f'<text x="{left}" y="20" font-weight="bold">SSIM, axis from 0.90 (higher is better)</text>',
+       f'<text x="{left + 270}" y="20" font-weight="bold">mean ΔE00, bars capped at 5 (lower is better)</text>']
+max_de = 5.0
 for i, tool in enumerate(TOOLS):
     y = 40 + i * (bar_h + gap)
     t = single[tool]
     colour = "#2e86de" if tool.startswith("svg360") else "#8395a7"
     svg.append(f'<text x="{left - 8}" y="{y + 15}" text-anchor="end">{tool}</text>')
     if t["ssim"] is not None:
-        svg.append(f'<rect x="{left}" y="{y}" width="{230 * t["ssim"]:.1f}" height="{bar_h}" fill="{colour}"/>')
-        svg.append(f'<text x="{left + 230 * t["ssim"] + 4:.1f}" y="{y + 15}">{t["ssim"]:.3f}</text>')
+        bar = 230 * max(0.0, t["ssim"] - 0.9) / 0.1
+        svg.append(f'<rect x="{left}" y="{y}" width="{bar:.1f}" height="{bar_h}" fill="{colour}"/>')
+        svg.append(f'<text x="{left + bar + 4:.1f}" y="{y + 15}">{t["ssim"]:.3f}</text>')
     if t["de"] is not None:
-        svg.append(f'<rect x="{left + 270}" y="{y}" width="{230 * t["de"] / max_de:.1f}" height="{bar_h}" fill="{colour}"/>')
-        svg.append(f'<text x="{left + 270 + 230 * t["de"] / max_de + 4:.1f}" y="{y + 15}">{t["de"]:.2f}</text>')
+        bar = 230 * min(t["de"], max_de) / max_de
+        svg.append(f'<rect x="{left + 270}" y="{y}" width="{bar:.1f}" height="{bar_h}" fill="{colour}"/>')
+        svg.append(f'<text x="{left + 270 + bar + 4:.1f}" y="{y + 15}">{t["de"]:.2f}</text>')
 svg.append("</svg>")
 open(os.path.join(root, "docs/benchmarks-chart.svg"), "w").write("\n".join(svg) + "\n")
 print("\n".join(out))
