@@ -60,23 +60,6 @@ double Mean(const std::vector<double>& v) {
 double Min(const std::vector<double>& v) { return v.empty() ? 0 : *std::min_element(v.begin(), v.end()); }
 double Max(const std::vector<double>& v) { return v.empty() ? 0 : *std::max_element(v.begin(), v.end()); }
 
-std::vector<fs::path> CollectSvgs(const std::vector<std::string>& inputs) {
-  std::vector<fs::path> files;
-  for (const std::string& in : inputs) {
-    if (fs::is_directory(in)) {
-      for (const auto& e : fs::directory_iterator(in))
-        if (e.path().extension() == ".svg") files.push_back(e.path());
-    } else if (fs::exists(in)) {
-      files.push_back(in);
-    } else {
-      throw InputError(in + ": no such file or folder");
-    }
-  }
-  std::sort(files.begin(), files.end());
-  if (files.empty()) throw InputError("ablation: no SVG files given");
-  return files;
-}
-
 std::string Machine() {
   utsname u{};
   uname(&u);
@@ -128,7 +111,7 @@ Action AddAblationCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_flag("--svg-metrics", state->svg_metrics, "also run the whole pipeline per mode and take eval's metrics");
   return [state, &global]() {
     ThreadScope threads(global.threads);
-    const std::vector<fs::path> files = CollectSvgs(state->inputs);
+    const std::vector<fs::path> files = CollectSvgFiles(state->inputs, "ablation");
     std::vector<ModeSpec> modes;
     for (const ModeSpec& m : AllModes())
       if (state->modes.empty() || std::count(state->modes.begin(), state->modes.end(), m.name)) modes.push_back(m);

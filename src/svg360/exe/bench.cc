@@ -24,6 +24,23 @@ namespace fs = std::filesystem;
 
 namespace svg360::cli {
 
+std::vector<fs::path> CollectSvgFiles(const std::vector<std::string>& inputs, const std::string& command) {
+  std::vector<fs::path> files;
+  for (const std::string& in : inputs) {
+    if (fs::is_directory(in)) {
+      for (const auto& e : fs::directory_iterator(in))
+        if (e.path().extension() == ".svg") files.push_back(e.path());
+    } else if (fs::exists(in)) {
+      files.push_back(in);
+    } else {
+      throw InputError(in + ": no such file or folder");
+    }
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw InputError(command + ": no SVG files given");
+  return files;
+}
+
 namespace {
 
 nlohmann::json MeasureOne(const fs::path& file, const RunOptions& options, int roundtrip_every) {
@@ -127,19 +144,7 @@ Action AddBenchCommand(CLI::App& cmd, const GlobalOptions& global) {
       ->capture_default_str();
   cmd.add_option("--json", state->json_out, "also write all figures to this JSON file");
   return [state, &global]() {
-    std::vector<fs::path> files;
-    for (const std::string& in : state->inputs) {
-      if (fs::is_directory(in)) {
-        for (const auto& e : fs::directory_iterator(in))
-          if (e.path().extension() == ".svg") files.push_back(e.path());
-      } else if (fs::exists(in)) {
-        files.push_back(in);
-      } else {
-        throw InputError(in + ": no such file or folder");
-      }
-    }
-    std::sort(files.begin(), files.end());
-    if (files.empty()) throw InputError("bench: no SVG files given");
+    const std::vector<fs::path> files = CollectSvgFiles(state->inputs, "bench");
     state->options.threads = global.threads;
     state->options.Check();
     std::printf("%-36s %5s %7s %6s %6s %6s %9s %7s %7s %6s %7s\n", "file", "parts", "tris", "paths", "input", "lift",

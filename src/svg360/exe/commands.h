@@ -3,7 +3,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace svg360::cli {
 
@@ -23,5 +26,9 @@ Action AddEditCommand(CLI::App& app, const GlobalOptions& global);
 Action AddCompareCommand(CLI::App& app, const GlobalOptions& global);
 Action AddEvalCommand(CLI::App& app, const GlobalOptions& global);
 Action AddAblationCommand(CLI::App& app, const GlobalOptions& global);
+
+// The SVG files named by `inputs` (files, or folders whose *.svg are taken), sorted; throws
+// InputError for a missing path or when there is none. `command` names the caller in messages.
+std::vector<std::filesystem::path> CollectSvgFiles(const std::vector<std::string>& inputs, const std::string& command);
 
 }  // namespace svg360::cli
