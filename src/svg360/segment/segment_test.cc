@@ -288,7 +288,7 @@ TEST(Family, SpatialPropagationRecoversThePartIds) {
   for (const std::string name : {"dolphin", "fluent-emoji-flat__automobile", "noto__teapot"}) {
     const std::filesystem::path path = name == "dolphin" ? testing::SourceDir() / "examples/dolphin.svg"
                                                          : testing::SharedDataDir() / "dev" / (name + ".svg");
-    if (!std::filesystem::exists(path)) GTEST_SKIP() << path << " missing";
+    ASSERT_TRUE(std::filesystem::exists(path)) << path << " missing";
     const Family f = RenderFamily(path, 256);
     const SegmentationScore geometric = Propagate(f, SegmentationMode::kSpatial, MemoryRead::kGeometric);
     const SegmentationScore appearance = Propagate(f, SegmentationMode::kSpatial, MemoryRead::kAppearance);

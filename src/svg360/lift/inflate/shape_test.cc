@@ -65,7 +65,7 @@ TEST(Shape, AutoChoiceMatchesTheHandMadeTableOnTheDevSet) {
       wrong << " " << file << " (" << ToString(chosen) << ", table: " << expected << ")";
     }
   }
-  if (total == 0) GTEST_SKIP() << "no dev SVGs";
+  ASSERT_EQ(total, 40) << "the dev SVGs of the table are missing from " << testing::SharedDataDir();
   const double accuracy = double(right) / total;
   std::printf("shape auto: %d / %d right (%.1f %%); wrong:%s\n", right, total, 100 * accuracy, wrong.str().c_str());
   RecordProperty("accuracy", std::to_string(accuracy));
