@@ -35,6 +35,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(TBB REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(tinyobjloader REQUIRED)
 find_library(POTRACE_LIBRARY potrace REQUIRED)
 find_path(POTRACE_INCLUDE_DIR potracelib.h REQUIRED)
 

@@ -17,6 +17,7 @@ PACKAGES=(
   libtbb-dev
   libgtest-dev libgmock-dev
   libbenchmark-dev
+  libtinyobjloader-dev libtinygltf-dev
 )
 
 # --fuzz: also clang and its runtime (libFuzzer, sanitizers) for `make fuzz`.

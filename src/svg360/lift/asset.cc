@@ -20,6 +20,27 @@ int64_t Mesh::CountNonManifoldEdges() const {
   return std::count_if(uses.begin(), uses.end(), [](const auto& kv) { return kv.second != 2; });
 }
 
+void GaussianCloud::Transform(const Eigen::Matrix3f& rotation, float scale, const Eigen::Vector3f& offset) {
+  const Eigen::Quaternionf q(rotation);
+  for (size_t i = 0; i < positions.size(); ++i) {
+    positions[i] = rotation * positions[i] * scale + offset;
+    scales[i] *= scale;
+    rotations[i] = (q * rotations[i]).normalized();
+  }
+  // A direction d in the new frame was rotation^T d in the old one.
+  sh_frame = sh_frame * rotation.transpose();
+}
+
+bool IsGaussianAsset(const Asset3D& asset) { return asset.gaussians.size() > 0; }
+
+double BoundingRadius(const Asset3D& asset) {
+  double r = 0;
+  for (const Eigen::Vector3f& p : asset.mesh.positions) r = std::max(r, double(p.norm()));
+  const GaussianCloud& g = asset.gaussians;
+  for (size_t i = 0; i < g.size(); ++i) r = std::max(r, double(g.positions[i].norm() + 3 * g.scales[i].maxCoeff()));
+  return r;
+}
+
 FrameMode ParseFrameMode(const std::string& text) {
   if (text == "fit") return FrameMode::kFit;
   if (text == "input") return FrameMode::kInput;

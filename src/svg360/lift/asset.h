@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
@@ -22,20 +23,61 @@ struct BodyTexture {
   float opacity = 1.f;  // < 1: the body is see-through (blended by the renderer)
 };
 
+// The material of an imported mesh (OBJ/glTF): base colour, optionally times a texture and the
+// vertex colours, and the part it belongs to when the file names one (0 = unknown).
+struct MeshMaterial {
+  std::string name;
+  cv::Vec4f base_color{1, 1, 1, 1};  // straight RGBA, 0..1
+  cv::Mat texture;                   // CV_8UC4 straight RGBA, or empty
+  bool nearest_filter = false;       // sample the texture nearest (else bilinear), wrapping
+  // glTF: base colour and vertex colours are linear light (the texture is sRGB), so they are
+  // multiplied in linear light; OBJ's Kd and vertex colours are taken as display (sRGB) values.
+  bool linear_factors = false;
+  int part_label = 0;
+};
+
 struct Mesh {
   std::vector<Eigen::Vector3f> positions;  // object units (../shared/DESIGN.md conventions)
   std::vector<Eigen::Vector2f> uvs;        // continuous input-raster pixel coordinates
   std::vector<Eigen::Vector3i> faces;      // counter-clockwise seen from outside
   std::vector<int> face_body;              // index into Asset3D::bodies
   std::vector<uint8_t> face_back;          // 1 = samples the back texture
+  // Imported meshes only (Asset3D::bodies empty): per face its material, and per vertex a
+  // texture coordinate (0..1, v down as in glTF) and an RGBA colour (empty = white).
+  std::vector<int> face_material;
+  std::vector<Eigen::Vector2f> texcoords;
+  std::vector<Eigen::Vector4f> colors;
 
   // Edges used by a number of faces other than two (0 for a closed, watertight mesh).
   int64_t CountNonManifoldEdges() const;
 };
 
+// 3D Gaussians (SVG360 §3.1's representation; the INRIA 3DGS parameterisation), in object units.
+struct GaussianCloud {
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<Eigen::Vector3f> scales;       // standard deviations along the local axes (exp of the PLY's log)
+  std::vector<Eigen::Quaternionf> rotations;  // unit quaternions, local -> object
+  std::vector<float> opacities;              // 0..1 (sigmoid of the PLY's logit)
+  // Spherical harmonics per Gaussian: (degree+1)^2 coefficients per channel, stored as
+  // coefficient-major RGB triples (sh[g * count + k] = the k-th coefficient's RGB).
+  int sh_degree = 0;
+  std::vector<Eigen::Vector3f> sh;
+  // The SH were fitted in another frame: direction_in_sh_frame = sh_frame * direction_in_object.
+  Eigen::Matrix3f sh_frame = Eigen::Matrix3f::Identity();
+  std::vector<uint16_t> labels;  // part label per Gaussian, or empty (no labels)
+
+  size_t size() const { return positions.size(); }
+  int ShCount() const { return (sh_degree + 1) * (sh_degree + 1); }
+  // Applies p -> rotation * p * scale + offset to every Gaussian (orientation, size and the
+  // SH frame follow).
+  void Transform(const Eigen::Matrix3f& rotation, float scale, const Eigen::Vector3f& offset);
+};
+
 struct Asset3D {
   Mesh mesh;
-  std::vector<BodyTexture> bodies;
+  std::vector<BodyTexture> bodies;  // the inflated lifter's textures; empty for imported meshes
+  std::vector<MeshMaterial> materials;  // imported meshes
+  GaussianCloud gaussians;  // an imported Gaussian asset (then the mesh is empty)
   int size = 0;              // input raster side (pixels): every view is size x size
   // The view frame, one for all views: pixels per object unit and the image position of the
   // object origin. FitFrame() sets it; initially it overlays the input raster exactly.
@@ -57,6 +99,11 @@ std::string ToString(FrameMode mode);
 // The input's canvas mapping moved into the asset's view frame: rendering the input SVG with it
 // gives the reference that view (0, 0) must reproduce.
 CanvasTransform ViewFrameTransform(const CanvasTransform& input, const Asset3D& asset);
+
+// What kind of geometry an asset holds.
+bool IsGaussianAsset(const Asset3D& asset);
+// Max distance of a vertex (or Gaussian centre plus 3 sigma) from the origin, object units.
+double BoundingRadius(const Asset3D& asset);
 
 // Sets asset.scale and asset.center for `mode`.
 void FitFrame(Asset3D& asset, FrameMode mode);

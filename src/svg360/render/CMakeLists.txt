@@ -1,4 +1,4 @@
 svg360_library(render
-  SOURCES rasterizer.cc contact_sheet.cc
+  SOURCES rasterizer.cc splat.cc contact_sheet.cc
   DEPS svg360_lift
-  TESTS rasterizer_test.cc shape_render_test.cc)
+  TESTS rasterizer_test.cc shape_render_test.cc splat_test.cc)

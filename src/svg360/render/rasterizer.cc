@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "svg360/render/splat.h"
 #include "svg360/util/error.h"
 #include "svg360/util/progress.h"
 
@@ -96,6 +97,27 @@ struct TexelRead {
   int label;
 };
 
+// Texture lookup at (u, v) in 0..1 (v down), wrapping as glTF's default sampler does.
+cv::Vec4f SampleMaterialTexture(const MeshMaterial& m, float u, float v) {
+  const cv::Mat& t = m.texture;
+  const auto wrap = [](int i, int n) { return ((i % n) + n) % n; };
+  const float fx = u * t.cols - 0.5f, fy = v * t.rows - 0.5f;
+  if (m.nearest_filter) {
+    const cv::Vec4b c = t.at<cv::Vec4b>(wrap(int(std::floor(fy + 0.5f)), t.rows), wrap(int(std::floor(fx + 0.5f)), t.cols));
+    return cv::Vec4f(c[0], c[1], c[2], c[3]) / 255.f;
+  }
+  const int x0 = int(std::floor(fx)), y0 = int(std::floor(fy));
+  const float ax = fx - x0, ay = fy - y0;
+  cv::Vec4f sum(0, 0, 0, 0);
+  for (int dy = 0; dy < 2; ++dy)
+    for (int dx = 0; dx < 2; ++dx) {
+      const cv::Vec4b c = t.at<cv::Vec4b>(wrap(y0 + dy, t.rows), wrap(x0 + dx, t.cols));
+      const float w = (dx ? ax : 1 - ax) * (dy ? ay : 1 - ay);
+      sum += cv::Vec4f(c[0], c[1], c[2], c[3]) * w;
+    }
+  return sum / 255.f;
+}
+
 }  // namespace
 
 Shading ParseShading(const std::string& text) {
@@ -117,6 +139,12 @@ Camera CameraFor(const Asset3D& asset, const ViewAngle& view) {
 
 ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options) {
   options.Check();
+  if (IsGaussianAsset(asset)) return SplatView(asset.gaussians, camera, options);
+  const bool imported = asset.bodies.empty();
+  // See-through surfaces: a body's opacity, or an imported material's alpha.
+  const auto face_opacity = [&](size_t f) {
+    return imported ? asset.materials[asset.mesh.face_material[f]].base_color[3] : asset.bodies[asset.mesh.face_body[f]].opacity;
+  };
   const int size = camera.size(), ss = options.supersample, n = size * ss;
   const Mesh& mesh = asset.mesh;
   std::vector<ScreenVertex> screen(mesh.positions.size());
@@ -138,7 +166,7 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
     // Back-face culling: faces are counter-clockwise from outside, which is positive area in
     // image coordinates (y down). The mesh is closed, so culled faces are hidden anyway.
     if (Edge(a, b, c.x, c.y) <= 0) continue;
-    if (asset.bodies[mesh.face_body[f]].opacity < 0.98f) {
+    if (face_opacity(f) < 0.98f) {
       any_clear = true;
       continue;
     }
@@ -146,7 +174,7 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
   }
   if (any_clear) {
     for (size_t f = 0; f < mesh.faces.size(); ++f) {
-      if (asset.bodies[mesh.face_body[f]].opacity >= 0.98f) continue;
+      if (face_opacity(f) >= 0.98f) continue;
       const Eigen::Vector3i& face = mesh.faces[f];
       const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
       if (Edge(a, b, c.x, c.y) <= 0) continue;
@@ -179,6 +207,29 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
     w1 = std::clamp(w1, 0.0, 1.0);
     w2 = std::clamp(w2, 0.0, 1.0 - w1);
     const double w0 = 1.0 - w1 - w2;
+    if (imported) {
+      const MeshMaterial& m = asset.materials[mesh.face_material[f]];
+      cv::Vec4f factor = m.base_color;
+      if (!mesh.colors.empty()) {
+        const Eigen::Vector4f vc = mesh.colors[face[0]] * float(w0) + mesh.colors[face[1]] * float(w1) + mesh.colors[face[2]] * float(w2);
+        factor = factor.mul(cv::Vec4f(vc.x(), vc.y(), vc.z(), vc.w()));
+      }
+      cv::Vec4f c(1, 1, 1, 1);
+      if (!m.texture.empty() && !mesh.texcoords.empty()) {
+        const Eigen::Vector2f tc = mesh.texcoords[face[0]] * float(w0) + mesh.texcoords[face[1]] * float(w1) +
+                                   mesh.texcoords[face[2]] * float(w2);
+        c = SampleMaterialTexture(m, tc.x(), tc.y());
+      }
+      if (m.linear_factors) {
+        // sRGB texture -> linear, times the linear factors, back to sRGB.
+        const auto to_linear = [](float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); };
+        const auto to_srgb = [](float v) { return v <= 0.0031308f ? v * 12.92f : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f; };
+        for (int k = 0; k < 3; ++k) c[k] = to_srgb(std::clamp(to_linear(c[k]) * factor[k], 0.f, 1.f));
+      } else {
+        for (int k = 0; k < 3; ++k) c[k] = std::clamp(c[k] * factor[k], 0.f, 1.f);
+      }
+      return {shade(f, cv::Vec3f(c[0], c[1], c[2]) * 255.f), m.part_label > 0 ? m.part_label : 1};
+    }
     const Eigen::Vector2f uv = (mesh.uvs[face[0]] * float(w0) + mesh.uvs[face[1]] * float(w1) + mesh.uvs[face[2]] * float(w2));
     const BodyTexture& tex = asset.bodies[mesh.face_body[f]];
     const int tx = std::clamp(int(std::floor(uv.x())) - tex.roi.x, 0, tex.roi.width - 1);
@@ -226,7 +277,7 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
             int label = r.label;
             if (fc >= 0) {
               const TexelRead t = read(fc, sx, sy);
-              const float a = asset.bodies[mesh.face_body[fc]].opacity;
+              const float a = face_opacity(fc);
               color = t.color * a + color * (1 - a);
               if (a > 0.5f) label = t.label;
               min_depth = std::min(min_depth, clear.depth[idx]);
@@ -235,7 +286,7 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
             if (options.keep_samples) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(label);
           } else {
             const TexelRead t = read(fc, sx, sy);
-            const float a = asset.bodies[mesh.face_body[fc]].opacity;
+            const float a = face_opacity(fc);
             color = t.color;  // straight colour; coverage carries the opacity
             alpha = a;
             vote(t.label, 1);

@@ -1,0 +1,194 @@
+#include "svg360/render/splat.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <bit>
+#include <cmath>
+#include <limits>
+
+namespace svg360 {
+
+namespace {
+
+constexpr int kTile = 16;
+constexpr float kLowPass = 0.3f;          // px^2 added to the 2D covariance
+constexpr float kMaxAlpha = 0.99f;        // the reference's cap
+constexpr float kMinAlpha = 1.f / 255.f;  // contributions below are skipped
+constexpr float kMinTransmittance = 1e-4f;
+
+struct Splat {
+  float x, y, depth;
+  float conic_a, conic_b, conic_c;  // inverse 2D covariance (symmetric: a b; b c)
+  float opacity;
+  cv::Vec3f color;  // 0..1
+  uint16_t label;
+};
+
+struct TileEntry {
+  uint64_t key;  // tile index << 32 | depth as an order-preserving uint32
+  uint32_t gaussian;
+  bool operator<(const TileEntry& o) const { return key != o.key ? key < o.key : gaussian < o.gaussian; }
+};
+
+// Order-preserving map of a float to uint32 (negative depths included).
+uint32_t SortableDepth(float depth) {
+  const uint32_t bits = std::bit_cast<uint32_t>(depth);
+  return (bits & 0x80000000u) ? ~bits : bits | 0x80000000u;
+}
+
+}  // namespace
+
+Eigen::Vector3f GaussianColor(const GaussianCloud& g, size_t index, const Eigen::Vector3f& direction) {
+  // Real SH basis constants of the reference (degree 0-3).
+  constexpr float C0 = 0.28209479177387814f, C1 = 0.4886025119029199f;
+  constexpr float C2[] = {1.0925484305920792f, -1.0925484305920792f, 0.31539156525252005f, -1.0925484305920792f,
+                          0.5462742152960396f};
+  constexpr float C3[] = {-0.5900435899266435f, 2.890611442640554f, -0.4570457994644658f, 0.3731763325901154f,
+                          -0.4570457994644658f, 1.445305721320277f, -0.5900435899266435f};
+  const Eigen::Vector3f* sh = &g.sh[index * g.ShCount()];
+  Eigen::Vector3f c = C0 * sh[0];
+  if (g.sh_degree > 0) {
+    const Eigen::Vector3f d = g.sh_frame * direction;
+    const float x = d.x(), y = d.y(), z = d.z();
+    c += -C1 * y * sh[1] + C1 * z * sh[2] - C1 * x * sh[3];
+    if (g.sh_degree > 1) {
+      const float xx = x * x, yy = y * y, zz = z * z, xy = x * y, yz = y * z, xz = x * z;
+      c += C2[0] * xy * sh[4] + C2[1] * yz * sh[5] + C2[2] * (2 * zz - xx - yy) * sh[6] + C2[3] * xz * sh[7] +
+           C2[4] * (xx - yy) * sh[8];
+      if (g.sh_degree > 2) {
+        c += C3[0] * y * (3 * xx - yy) * sh[9] + C3[1] * xy * z * sh[10] + C3[2] * y * (4 * zz - xx - yy) * sh[11] +
+             C3[3] * z * (2 * zz - 3 * xx - 3 * yy) * sh[12] + C3[4] * x * (4 * zz - xx - yy) * sh[13] +
+             C3[5] * z * (xx - yy) * sh[14] + C3[6] * x * (xx - 3 * yy) * sh[15];
+      }
+    }
+  }
+  return (c.array() + 0.5f).max(0.f).matrix();
+}
+
+ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderOptions& options, SplatStats* stats,
+                     uint16_t unlabelled_label) {
+  options.Check();
+  const int size = camera.size();
+  const int tiles_x = (size + kTile - 1) / kTile, tiles = tiles_x * tiles_x;
+  const size_t n = g.size();
+  const Eigen::Matrix3f axes = camera.axes().cast<float>();
+  const Eigen::Vector3f right = axes.col(0), up = axes.col(1), view_dir = -axes.col(2);
+  const float scale = float(camera.scale());
+  // Image-plane Jacobian of the orthographic projection (y down).
+  Eigen::Matrix<float, 2, 3> jacobian;
+  jacobian.row(0) = scale * right.transpose();
+  jacobian.row(1) = -scale * up.transpose();
+
+  // 1. Project every Gaussian; count the tiles it touches.
+  std::vector<Splat> splats(n);
+  std::vector<int> tile_rect(n * 4, 0);  // x0 y0 x1 y1 (exclusive), empty when x0 >= x1
+  std::vector<uint32_t> touched(n, 0);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t i = range.begin(); i < range.end(); ++i) {
+      if (g.opacities[i] < kMinAlpha) continue;
+      const Eigen::Vector3d p = camera.Project(g.positions[i].cast<double>());
+      const Eigen::Matrix3f rotation = g.rotations[i].toRotationMatrix();
+      const Eigen::Matrix3f m = rotation * g.scales[i].asDiagonal();
+      const Eigen::Matrix2f cov = jacobian * (m * m.transpose()) * jacobian.transpose() + kLowPass * Eigen::Matrix2f::Identity();
+      const float det = cov.determinant();
+      if (!(det > 0)) continue;
+      const float mid = 0.5f * (cov(0, 0) + cov(1, 1));
+      const float lambda = mid + std::sqrt(std::max(0.1f, mid * mid - det));
+      const float radius = std::ceil(3.f * std::sqrt(lambda));
+      const float x = float(p.x()), y = float(p.y());
+      const int x0 = std::clamp(int(std::floor((x - radius) / kTile)), 0, tiles_x);
+      const int x1 = std::clamp(int(std::floor((x + radius) / kTile)) + 1, 0, tiles_x);
+      const int y0 = std::clamp(int(std::floor((y - radius) / kTile)), 0, tiles_x);
+      const int y1 = std::clamp(int(std::floor((y + radius) / kTile)) + 1, 0, tiles_x);
+      if (x0 >= x1 || y0 >= y1) continue;
+      Splat& s = splats[i];
+      s.x = x, s.y = y, s.depth = float(p.z());
+      s.conic_a = cov(1, 1) / det, s.conic_b = -cov(0, 1) / det, s.conic_c = cov(0, 0) / det;
+      s.opacity = g.opacities[i];
+      const Eigen::Vector3f c = GaussianColor(g, i, view_dir);
+      s.color = {std::min(c.x(), 1.f), std::min(c.y(), 1.f), std::min(c.z(), 1.f)};
+      s.label = g.labels.empty() ? unlabelled_label : g.labels[i];
+      int* r = &tile_rect[i * 4];
+      r[0] = x0, r[1] = y0, r[2] = x1, r[3] = y1;
+      touched[i] = uint32_t((x1 - x0) * (y1 - y0));
+    }
+  });
+
+  // 2. (tile, depth) keys for every footprint, sorted: the per-tile front-to-back lists.
+  std::vector<size_t> offset(n + 1, 0);
+  for (size_t i = 0; i < n; ++i) offset[i + 1] = offset[i] + touched[i];
+  std::vector<TileEntry> entries(offset[n]);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t i = range.begin(); i < range.end(); ++i) {
+      if (!touched[i]) continue;
+      const int* r = &tile_rect[i * 4];
+      const uint64_t depth = SortableDepth(splats[i].depth);
+      size_t k = offset[i];
+      for (int ty = r[1]; ty < r[3]; ++ty)
+        for (int tx = r[0]; tx < r[2]; ++tx) entries[k++] = {(uint64_t(ty * tiles_x + tx) << 32) | depth, uint32_t(i)};
+    }
+  });
+  tbb::parallel_sort(entries.begin(), entries.end());
+  std::vector<size_t> tile_begin(tiles + 1, entries.size());
+  for (size_t k = entries.size(); k-- > 0;) tile_begin[entries[k].key >> 32] = k;
+  for (int t = tiles - 1; t >= 0; --t) tile_begin[t] = std::min(tile_begin[t], tile_begin[t + 1]);
+
+  // 3. Blend front to back, tile by tile.
+  ViewRender out;
+  out.view = camera.view();
+  out.rgba = cv::Mat(size, size, CV_8UC4, cv::Scalar::all(0));
+  out.labels = cv::Mat(size, size, CV_16U, cv::Scalar(0));
+  out.depth = cv::Mat(size, size, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
+  out.supersample = 1;
+  tbb::parallel_for(0, tiles, [&](int tile) {
+    const int tx = tile % tiles_x, ty = tile / tiles_x;
+    std::vector<std::pair<uint16_t, float>> votes;
+    for (int y = ty * kTile; y < std::min(size, (ty + 1) * kTile); ++y) {
+      for (int x = tx * kTile; x < std::min(size, (tx + 1) * kTile); ++x) {
+        const float px = x + 0.5f, py = y + 0.5f;
+        float transmittance = 1.f, median_depth = std::numeric_limits<float>::infinity();
+        cv::Vec3f color(0, 0, 0);
+        votes.clear();
+        for (size_t k = tile_begin[tile]; k < tile_begin[tile + 1]; ++k) {
+          const Splat& s = splats[entries[k].gaussian];
+          const float dx = s.x - px, dy = s.y - py;
+          const float power = -0.5f * (s.conic_a * dx * dx + s.conic_c * dy * dy) - s.conic_b * dx * dy;
+          if (power > 0) continue;
+          const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
+          if (alpha < kMinAlpha) continue;
+          const float next = transmittance * (1 - alpha);
+          if (next < kMinTransmittance) break;
+          const float weight = alpha * transmittance;
+          color += s.color * weight;
+          bool found = false;
+          for (auto& v : votes)
+            if (v.first == s.label) v.second += weight, found = true;
+          if (!found) votes.emplace_back(s.label, weight);
+          if (transmittance >= 0.5f && next < 0.5f) median_depth = s.depth;
+          transmittance = next;
+        }
+        const float coverage = 1 - transmittance;
+        if (coverage < kMinAlpha) continue;
+        const cv::Vec3f c = color / coverage * 255.f;
+        out.rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
+                                        cv::saturate_cast<uint8_t>(c[2]), cv::saturate_cast<uint8_t>(coverage * 255.f)};
+        if (coverage < 0.5f) continue;
+        out.depth.at<float>(y, x) = median_depth;
+        uint16_t best = 0;
+        float best_weight = -1;
+        for (const auto& v : votes)
+          if (v.second > best_weight) best_weight = v.second, best = v.first;
+        out.labels.at<uint16_t>(y, x) = best;
+      }
+    }
+  });
+  if (options.keep_samples) out.sample_labels = out.labels.clone();
+  if (stats) {
+    stats->tile_entries = entries.size();
+    stats->visible = size_t(std::count_if(touched.begin(), touched.end(), [](uint32_t t) { return t > 0; }));
+  }
+  return out;
+}
+
+}  // namespace svg360
