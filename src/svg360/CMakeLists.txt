@@ -1,11 +1,12 @@
 # Stage libraries, stacked in dependency order (each may use only those above it):
-# util → color → svg → camera → lift → render → segment → vectorize → refine → pipeline → exe
+# util → color → svg → camera → lift → render → import → segment → vectorize → refine → pipeline → exe
 add_subdirectory(util)
 add_subdirectory(color)
 add_subdirectory(svg)
 add_subdirectory(camera)
 add_subdirectory(lift)
 add_subdirectory(render)
+add_subdirectory(import)
 add_subdirectory(segment)
 add_subdirectory(vectorize)
 add_subdirectory(refine)

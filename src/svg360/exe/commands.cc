@@ -30,7 +30,9 @@ void AddInputOptions(CLI::App& cmd, InputOptions& input, std::string& parts) {
 Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   struct State {
     std::string input, output, parts = "elements", back = "mirror", shading = "flat", frame = "fit";
-    std::string export_mesh, export_gaussians, segmentation = "labels", memory_read = "auto", shape = "auto";
+    std::string export_mesh, export_gaussians, export_views, segmentation = "labels", memory_read = "auto", shape = "auto";
+    std::string axes = "detect", splat_filter = "auto";
+    bool keep_file_axes = false;
     std::vector<std::string> part_shapes;
     RunOptions options;
   };
@@ -43,6 +45,14 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_option("--grid", o.grid, "views: default (51) | yaw=A:B:S,pitch=C:D:S | Y/P;Y/P;...")->capture_default_str();
   cmd.add_option("--max-views", o.max_views, "refuse grids with more views")->capture_default_str();
   cmd.add_option("--max-memory", o.max_memory, "refuse runs that plan to use more bytes")->capture_default_str();
+  cmd.add_option("--lifter", o.lifter,
+                 "where the 3D comes from: inflate (built in) | ply:FILE (3D Gaussians, e.g. TRELLIS) | mesh:FILE "
+                 "(.obj/.gltf/.glb) | views:DIR (PNG views + cameras.json)")
+      ->capture_default_str();
+  cmd.add_option("--axes", state->axes, "ply: axes: detect (ours, else trellis) | trellis | inria (x right, y up, z to viewer)")
+      ->capture_default_str();
+  cmd.add_flag("--keep-file-axes", state->keep_file_axes,
+               "ply:/mesh: do not search the 24 axis rotations for the best match with the input");
   cmd.add_option("--max-triangles", o.lift.max_triangles, "refuse lifted meshes with more triangles")
       ->capture_default_str();
   cmd.add_option("--depth", o.lift.depth, "inflation kappa (1 = disks become hemispheres)")->capture_default_str();
@@ -56,6 +66,10 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
       ->capture_default_str();
   cmd.add_option("--supersample", o.render.supersample, "render samples per pixel side")->capture_default_str();
   cmd.add_option("--shading", state->shading, "flat | toon")->capture_default_str();
+  cmd.add_option("--splat-filter", state->splat_filter,
+                 "ply: 2D filter: auto (antialiased for our exports, else reference) | reference (0.3 px^2, as 3DGS) | "
+                 "antialiased (mass-preserving, Mip-Splatting)")
+      ->capture_default_str();
   cmd.add_option("--turdsize", o.vectorize.trace.turdsize, "potrace: drop speckles up to this many pixels")
       ->capture_default_str();
   cmd.add_option("--alphamax", o.vectorize.trace.alphamax, "potrace corner threshold (0 = polygons)")->capture_default_str();
@@ -73,8 +87,9 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_option("--part-shape", state->part_shapes, "per part: ID=inflate|revolve|extrude (repeatable)");
   cmd.add_option("--thickness", o.lift.thickness, "extrude: slab thickness / drawing size")->capture_default_str();
   cmd.add_option("--bevel", o.lift.bevel, "extrude: bevel width / thickness (0 = sharp)")->capture_default_str();
-  cmd.add_option("--segmentation", state->segmentation,
-                 "part ids per view: labels (the asset's own) | spatial (propagated, SVG360 3.2) | tracking | auto | none")
+  CLI::Option* segmentation = cmd.add_option("--segmentation", state->segmentation,
+                 "part ids per view: labels (the asset's own; an asset without labels switches to spatial) | spatial "
+                 "(propagated, SVG360 3.2) | tracking | auto | none")
       ->capture_default_str();
   cmd.add_option("--memory-read", state->memory_read, "propagation read: auto | geometric (depth) | appearance")
       ->capture_default_str();
@@ -84,10 +99,19 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_flag("--keep-rasters", o.output.keep_rasters, "write rasters/NNN_yawYYY_pitch+PP.png for every view");
   cmd.add_option("--export-mesh", state->export_mesh, "also write the lifted asset as FILE.obj (+ .mtl)");
   cmd.add_option("--export-gaussians", state->export_gaussians, "also write it as a 3D Gaussian PLY (INRIA layout + part)");
-  return [state, &global]() {
+  cmd.add_option("--export-gaussians-count", o.output.export_gaussians_count, "about this many Gaussians in that PLY")
+      ->capture_default_str();
+  cmd.add_option("--export-views", state->export_views,
+                 "also write every view as a views:DIR folder (RGBA + depth PNGs + cameras.json)");
+  return [state, segmentation, &global]() {
+    state->options.segmentation_chosen = segmentation->count() > 0;
+    state->options.import.axes = ParsePlyAxes(state->axes);
+    state->options.import.align = !state->keep_file_axes;
+    state->options.output.export_views = state->export_views;
     state->options.input.parts = ParsePartMode(state->parts);
     state->options.lift.back = ParseBackMode(state->back);
     state->options.render.shading = ParseShading(state->shading);
+    state->options.render.splat_filter = ParseSplatFilter(state->splat_filter);
     state->options.frame = ParseFrameMode(state->frame);
     state->options.segment.mode = ParseSegmentationMode(state->segmentation);
     state->options.lift.shape = ParseShapePrior(state->shape);

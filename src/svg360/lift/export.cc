@@ -243,7 +243,7 @@ GaussianCloud GaussiansFromAsset(const Asset3D& asset, size_t target_count) {
     const double area = 0.5 * area2;
     const int m = std::clamp(int(std::round(std::sqrt(area) / step)), 1, 512);
     // Disc size from the sub-triangle's area (A / m^2 each), so the discs overlap.
-    const float sigma = float(0.6 * std::sqrt(2.0 * area) / m);
+    const float sigma = float(0.4 * std::sqrt(2.0 * area) / m);
     const Eigen::Quaternionf q = Eigen::Quaternionf::FromTwoVectors(Eigen::Vector3f::UnitZ(), normal);
     const BodyTexture& tex = asset.bodies[mesh.face_body[f]];
     auto add = [&](double u, double v) {  // barycentric weights of b and c

@@ -15,7 +15,7 @@ namespace svg360 {
 void ExportMesh(const Asset3D& asset, const Drawing& drawing, const std::filesystem::path& path);
 
 // The lifted surface as 3D Gaussians: every triangle is covered by a barycentric lattice of
-// flat discs (in-plane sigma 0.6 of the lattice step, 0.1 of that along the normal, opacity
+// flat discs (in-plane sigma 0.4 of the lattice step, 0.1 of that along the normal, opacity
 // 0.99), about `target_count` in all; colour (SH degree 0: f_dc = (rgb - 0.5) / C0) and part
 // from the texture under each disc.
 GaussianCloud GaussiansFromAsset(const Asset3D& asset, size_t target_count);

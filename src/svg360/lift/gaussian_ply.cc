@@ -347,6 +347,7 @@ GaussianCloud ReadGaussianPly(const std::filesystem::path& path, PlyAxes axes, P
   r.gaussians = n;
   r.sh_degree = sh_degree;
   r.has_labels = c.part >= 0;
+  r.written_by_svg360 = h.ours;
   r.axes = axes;
   r.axes_reason = "--axes " + ToString(axes);
   if (axes == PlyAxes::kDetect) {

@@ -29,6 +29,7 @@ struct PlyReport {
   bool has_labels = false;
   PlyAxes axes = PlyAxes::kTrellis;  // as resolved
   std::string axes_reason;
+  bool written_by_svg360 = false;  // the header's `comment svg360`: our object units and axes
 };
 
 // Reads a Gaussian PLY into object axes. Throws InputError naming the file and the problem for

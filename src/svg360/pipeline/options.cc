@@ -17,6 +17,8 @@ size_t RunOptions::PlannedViewBytes(int views, int workers) const {
 
 void RunOptions::Check() const {
   input.Check();
+  ParseLifter(lifter);  // throws on a bad spec
+  import.Check();
   lift.Check();
   render.Check();
   segment.Check();
@@ -31,6 +33,8 @@ void RunOptions::Check() const {
                      " px need about " + std::to_string(planned >> 20) + " MiB, over the limit of " +
                      std::to_string(max_memory >> 20) + " MiB");
   }
+  CheckOption(output.export_gaussians_count >= 1 && output.export_gaussians_count <= (size_t{50} << 20),
+              "--export-gaussians-count", "must be 1 to 52428800");
   CheckOption(threads >= 0 && threads <= 1024, "--threads", "must be between 0 (all cores) and 1024");
 }
 
@@ -43,12 +47,16 @@ nlohmann::json RunOptions::ToJson() const {
             {"max_depth", input.load.max_depth},
             {"max_expanded_elements", input.load.max_expanded_elements}}},
           {"grid", grid},
+          {"lifter", lifter},
+          {"import", {{"axes", ToString(import.axes)}, {"align", import.align}, {"align_size", import.align_size},
+                      {"warn_iou", import.warn_iou}, {"trust_own_frame", import.trust_own_frame}}},
           {"max_views", max_views},
           {"lift", lift.ToJson()},
           {"frame", ToString(frame)},
           {"render",
            {{"supersample", render.supersample},
-            {"shading", ToString(render.shading)}}},
+            {"shading", ToString(render.shading)},
+            {"splat_filter", ToString(render.splat_filter)}}},
           {"segment",
            {{"mode", ToString(segment.mode)},
             {"read", ToString(segment.read)},
@@ -84,7 +92,9 @@ nlohmann::json RunOptions::ToJson() const {
           {"output",
            {{"keep_rasters", output.keep_rasters},
             {"export_mesh", output.export_mesh.string()},
-            {"export_gaussians", output.export_gaussians.string()}}},
+            {"export_gaussians", output.export_gaussians.string()},
+            {"export_gaussians_count", output.export_gaussians_count},
+            {"export_views", output.export_views.string()}}},
           {"max_memory", max_memory},
           {"threads", threads}};
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "svg360/camera/camera.h"
+#include "svg360/import/import.h"
 #include "svg360/lift/inflate/inflate.h"
 #include "svg360/refine/refine.h"
 #include "svg360/render/rasterizer.h"
@@ -21,6 +22,10 @@ struct OutputOptions {
   bool keep_rasters = false;
   // Also write the lifted asset: FILE.obj (+ .mtl) and/or an INRIA 3DGS PLY with a `part` field.
   std::filesystem::path export_mesh, export_gaussians;
+  // Gaussians in --export-gaussians (default 200000; spread over the surface).
+  size_t export_gaussians_count = 200000;
+  // Also write every view as a views:DIR folder (RGBA + depth PNGs + cameras.json).
+  std::filesystem::path export_views;
   // Replace an existing output folder.
   bool force = false;
 };
@@ -31,6 +36,10 @@ struct RunOptions {
   std::string grid = "default";
   // Most views a grid may have (default 1000).
   int max_views = 1000;
+  // Where the 3D comes from: "inflate" (the built-in lifter, default), "ply:FILE" (3D
+  // Gaussians), "mesh:FILE" (.obj/.gltf/.glb) or "views:DIR" (rendered views + cameras.json).
+  std::string lifter = "inflate";
+  ImportOptions import;
   InflateOptions lift;
   // View frame: fit (the asset's bounding sphere fits every view) or input (view 0 overlays
   // the input raster exactly; other views may be cut at the border). Default fit.
@@ -38,6 +47,9 @@ struct RunOptions {
   RenderOptions render;
   // Part ids per view: the asset's own labels (default), or propagated from view 0 (SVG360 §3.2).
   SegmentOptions segment;
+  // False: segment.mode is the default, so an asset without part labels switches it from
+  // labels to spatial; true (the user chose it): such an asset is refused with labels.
+  bool segmentation_chosen = false;
   VectorizeOptions vectorize;
   RefineOptions refine;
   OutputOptions output;

@@ -12,6 +12,7 @@
 
 #include "svg360/lift/export.h"
 #include "svg360/pipeline/viewer.h"
+#include "svg360/util/error.h"
 #include "svg360/util/image.h"
 #include "svg360/util/output_dir.h"
 #include "svg360/util/progress.h"
@@ -78,7 +79,12 @@ nlohmann::json SegmentationToJson(const StageResults& r) {
   for (const auto& m : f.memory) memory.push_back(m);
   int discovered = 0;
   for (const FamilyPart& p : f.parts) discovered += p.input_label == 0;
-  const SegmentationScore score = ScoreSegmentation(f.labels, r.true_labels);
+  nlohmann::json against = nullptr;  // no asset labels to score against
+  if (!r.true_labels.empty()) {
+    const SegmentationScore score = ScoreSegmentation(f.labels, r.true_labels);
+    against = {{"mean_iou", score.mean_iou}, {"mean_view_iou", score.mean_view_iou},
+               {"label_consistency", score.label_consistency}, {"true_parts", score.true_parts}};
+  }
   return {{"mode", ToString(f.mode)},
           {"read", ToString(f.read)},
           {"schedule", f.schedule},
@@ -88,8 +94,7 @@ nlohmann::json SegmentationToJson(const StageResults& r) {
           {"discovered_parts", discovered},
           {"merged_parts", f.merged_parts},
           {"seconds", r.seconds.segment},
-          {"against_asset_labels",
-           {{"mean_iou", score.mean_iou}, {"mean_view_iou", score.mean_view_iou}, {"label_consistency", score.label_consistency}, {"true_parts", score.true_parts}}}};
+          {"against_asset_labels", against}};
 }
 
 // A part id not used by the input: "n001", "n002", ...
@@ -127,7 +132,10 @@ void PropagateAndVectorize(StageResults& r, const RunOptions& options, Vectorize
   r.refine_stats.resize(n);
   std::vector<cv::Mat> coverage(n);
   std::vector<double> render_seconds(n), vectorize_seconds(n);
-  {
+  if (r.lifter.kind == LifterKind::kViews) {
+    // Nothing to render: the imported views, their coverage at pixel resolution.
+    for (size_t i = 0; i < n; ++i) coverage[i] = r.renders[i].labels != 0;
+  } else {
     Progress progress("render: views", static_cast<int>(n));
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
       const auto tv = Clock::now();
@@ -140,10 +148,14 @@ void PropagateAndVectorize(StageResults& r, const RunOptions& options, Vectorize
   }
   const double render_wall = Since(t);
 
-  // Propagation sees colours, depth and cameras; the rendered part ids stay aside as the truth.
+  // Propagation sees colours, depth and cameras; the rendered part ids stay aside as the truth
+  // (when the asset has any).
   t = Clock::now();
-  const std::vector<SegmentView> segment_views = SegmentViewsFor(r.asset, r.renders);
-  for (const ViewRender& render : r.renders) r.true_labels.push_back(render.labels);
+  std::vector<SegmentView> segment_views = SegmentViewsFor(r.asset, r.renders);
+  if (!r.views_have_depth)
+    for (SegmentView& v : segment_views) v.depth.release();
+  if (r.asset.has_labels)
+    for (const ViewRender& render : r.renders) r.true_labels.push_back(render.labels);
   const auto [key, key_parts] = KeyFrameFor(r.drawing, r.asset, r.renders[0].rgba, options.segment);
   r.segmentation = SegmentFamily(segment_views, key, key_parts, options.segment);
   r.seconds.segment = Since(t);
@@ -239,30 +251,76 @@ StageResults RunStages(const fs::path& input, const RunOptions& options) {
   const auto start = Clock::now();
   StageResults r;
   r.views = ParseGrid(options.grid, options.max_views);
+  r.lifter = ParseLifter(options.lifter);
+  if (r.lifter.kind != LifterKind::kInflate && !options.output.export_mesh.empty()) {
+    throw InputError("--export-mesh: only the built-in lifter's asset can be exported (--lifter " + ToString(r.lifter) + ")");
+  }
+  if (r.lifter.kind != LifterKind::kInflate && !options.output.export_gaussians.empty()) {
+    throw InputError("--export-gaussians: only the built-in lifter's asset can be exported (--lifter " + ToString(r.lifter) + ")");
+  }
+  InputOptions input_options = options.input;
+  ImportedViews imported_views;
+  auto t = Clock::now();
+  if (r.lifter.kind == LifterKind::kViews) {
+    // The views set the grid and the raster size.
+    imported_views = ReadViewsFolder(r.lifter.path);
+    if (options.grid != "default") spdlog::warn("--grid is ignored: {}'s cameras.json sets the views", r.lifter.path.string());
+    r.views = imported_views.views;
+    r.views_have_depth = imported_views.has_depth;
+    input_options.size = imported_views.size;
+  }
 
   // Stage 1 — input: parse, sanitize, rasterize, parts, part map, palette.
-  auto t = Clock::now();
-  InputOptions input_options = options.input;
   input_options.max_layer_bytes = options.max_memory / 2;
   r.drawing = LoadDrawing(input, input_options);
   r.seconds.input = Since(t);
   spdlog::info("input: {} parts, {} palette colours, canvas {}x{}", r.drawing.parts.size(), r.drawing.palette.size(),
                r.drawing.size(), r.drawing.size());
 
-  // Stage 2 — lift: layered inflation into a closed, labelled asset, framed for every view.
+  // Stage 2 — lift: layered inflation into a closed, labelled asset (or an imported asset,
+  // aligned with the input), framed for every view.
   t = Clock::now();
-  r.asset = InflateDrawing(r.drawing, options.lift, &r.lift_report);
-  FitFrame(r.asset, options.frame);
+  r.parts = r.drawing.parts;
+  if (r.lifter.kind == LifterKind::kInflate) {
+    r.asset = InflateDrawing(r.drawing, options.lift, &r.lift_report);
+    FitFrame(r.asset, options.frame);
+    for (const LiftReport::Entry& p : r.lift_report.parts) r.roles.push_back(p.role);
+  } else {
+    if (r.lifter.kind == LifterKind::kViews) {
+      r.asset = ViewsFrame(imported_views, r.drawing, &r.import_report.alignment);
+      r.import_report.lifter = r.lifter;
+      r.import_report.kind = "views";
+      r.import_report.labels_reason = "rendered views carry no part ids";
+      // Depth PNGs hold pixels; our cameras measure depth in object units.
+      for (ViewRender& v : imported_views.renders) v.depth /= r.asset.scale;
+      r.renders = std::move(imported_views.renders);
+    } else {
+      r.asset = ImportAsset(r.lifter, r.drawing, options.import, &r.import_report);
+      FitFrame(r.asset, options.frame);
+    }
+    r.roles.assign(r.parts.size(), "imported");
+  }
   r.seconds.lift = Since(t);
 
-  r.parts = r.drawing.parts;
-  for (const LiftReport::Entry& p : r.lift_report.parts) r.roles.push_back(p.role);
+  RunOptions resolved = options;
+  if (resolved.render.splat_filter == SplatFilter::kAuto) {
+    resolved.render.splat_filter = r.import_report.ply.written_by_svg360 ? SplatFilter::kAntialiased : SplatFilter::kReference;
+  }
+  if (resolved.segment.mode == SegmentationMode::kLabels && !r.asset.has_labels) {
+    const std::string& why = r.import_report.labels_reason;
+    if (options.segmentation_chosen) {
+      throw InputError("--segmentation labels: " + ToString(r.lifter) + " carries no part labels (" + why +
+                       "); use --segmentation spatial");
+    }
+    spdlog::info("segment: the asset carries no part labels ({}): propagating them (--segmentation spatial)", why);
+    resolved.segment.mode = SegmentationMode::kSpatial;
+  }
   VectorizeOptions vectorize = options.vectorize;
   vectorize.trust_part_colors = options.render.shading == Shading::kFlat;
-  if (options.segment.mode == SegmentationMode::kLabels) {
-    RenderAndVectorize(r, options, vectorize);
+  if (resolved.segment.mode == SegmentationMode::kLabels) {
+    RenderAndVectorize(r, resolved, vectorize);
   } else {
-    PropagateAndVectorize(r, options, vectorize);
+    PropagateAndVectorize(r, resolved, vectorize);
   }
   r.seconds.total = Since(start);
   return r;
@@ -286,7 +344,10 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
     WriteJson(debug / "lift.json", r.lift_report.ToJson());
   }
   if (!options.output.export_mesh.empty()) ExportMesh(asset, drawing, options.output.export_mesh);
-  if (!options.output.export_gaussians.empty()) ExportGaussiansPly(asset, options.output.export_gaussians);
+  if (!options.output.export_gaussians.empty()) {
+    ExportGaussiansPly(asset, options.output.export_gaussians, options.output.export_gaussians_count);
+  }
+  if (!options.output.export_views.empty()) WriteViewsFolder(options.output.export_views, r.renders, asset.scale, asset.center);
 
   // The input as seen in the views' frame: what view (0, 0) reproduces.
   WritePng(out.path() / "reference.png",
@@ -370,14 +431,18 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
              {"frame",
               {{"mode", ToString(options.frame)}, {"scale", asset.scale}, {"center", {asset.center.x(), asset.center.y()}}}},
              {"grid", grid},
-             {"lift",
-              {{"shape", ToString(r.lift_report.shape)},
-               {"shape_reason", r.lift_report.shape_reason},
-               {"cues", r.lift_report.cues.ToJson()}}},
+             {"lifter", ToString(r.lifter)},
              {"parts", manifest_parts},
              {"palette", PaletteToJson(drawing)},
              {"views", manifest_views}};
-  if (options.segment.mode != SegmentationMode::kLabels) manifest["segmentation"] = SegmentationToJson(r);
+  if (r.lifter.kind == LifterKind::kInflate) {
+    manifest["lift"] = {{"shape", ToString(r.lift_report.shape)},
+                        {"shape_reason", r.lift_report.shape_reason},
+                        {"cues", r.lift_report.cues.ToJson()}};
+  } else {
+    manifest["import"] = r.import_report.ToJson();
+  }
+  if (!r.segmentation.labels.empty()) manifest["segmentation"] = SegmentationToJson(r);
   WriteJson(out.path() / "manifest.json", manifest);
   WriteFamilyPages(out.path(), manifest, view_svgs);
   nlohmann::json resolved = options.ToJson();

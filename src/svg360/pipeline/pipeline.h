@@ -20,8 +20,11 @@ struct StageTimes {
 // Everything the stages made for one input.
 struct StageResults {
   Drawing drawing;
-  LiftReport lift_report;
-  Asset3D asset;
+  LifterSpec lifter;
+  LiftReport lift_report;      // the built-in lifter
+  ImportReport import_report;  // ply:, mesh: and views: lifters
+  Asset3D asset;               // for views:, only the frame (size, scale, centres)
+  bool views_have_depth = true;
   std::vector<ViewAngle> views;
   std::vector<ViewRender> renders;  // per view, without the per-sample buffers; labels as vectorized
   // The family's part table (the input's parts, plus those propagation discovered) and each

@@ -133,6 +133,16 @@ void RenderOptions::Check() const {
   CheckOption(toon_darken > 0 && toon_darken <= 1, "toon darken", "must be in (0, 1]");
 }
 
+SplatFilter ParseSplatFilter(const std::string& text) {
+  if (text == "auto") return SplatFilter::kAuto;
+  if (text == "reference") return SplatFilter::kReference;
+  if (text == "antialiased") return SplatFilter::kAntialiased;
+  throw InputError("--splat-filter: expected 'auto', 'reference' or 'antialiased', got '" + text + "'");
+}
+std::string ToString(SplatFilter filter) {
+  return filter == SplatFilter::kAuto ? "auto" : filter == SplatFilter::kReference ? "reference" : "antialiased";
+}
+
 Camera CameraFor(const Asset3D& asset, const ViewAngle& view) {
   return Camera(view, asset.size, asset.scale, asset.center.x(), asset.center.y());
 }
@@ -165,7 +175,8 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
     const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
     // Back-face culling: faces are counter-clockwise from outside, which is positive area in
     // image coordinates (y down). The mesh is closed, so culled faces are hidden anyway.
-    if (Edge(a, b, c.x, c.y) <= 0) continue;
+    // Imported meshes need not be closed or consistently wound: no culling, the z-buffer decides.
+    if (!imported && Edge(a, b, c.x, c.y) <= 0) continue;
     if (face_opacity(f) < 0.98f) {
       any_clear = true;
       continue;
@@ -177,7 +188,7 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
       if (face_opacity(f) >= 0.98f) continue;
       const Eigen::Vector3i& face = mesh.faces[f];
       const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
-      if (Edge(a, b, c.x, c.y) <= 0) continue;
+      if (!imported && Edge(a, b, c.x, c.y) <= 0) continue;
       RasterizeTriangle(a, b, c, int(f), clear, &opaque);
     }
   }

@@ -19,6 +19,15 @@ enum class Shading {
 Shading ParseShading(const std::string& text);  // "flat" | "toon"
 std::string ToString(Shading shading);
 
+// How splatting low-passes each 2D Gaussian (render/splat.h).
+enum class SplatFilter {
+  kAuto,         // the pipeline picks: antialiased for svg360's own exports, else reference
+  kReference,    // + 0.3 px^2 on the covariance, as the 3DGS reference rasterizer (and TRELLIS)
+  kAntialiased,  // the same, with the opacity scaled to keep the Gaussian's mass (Mip-Splatting)
+};
+SplatFilter ParseSplatFilter(const std::string& text);  // "auto" | "reference" | "antialiased"
+std::string ToString(SplatFilter filter);
+
 struct RenderOptions {
   // Samples per pixel side (antialiasing by supersampling). Default 3 (9 samples per pixel).
   int supersample = 3;
@@ -27,6 +36,10 @@ struct RenderOptions {
   // place part boundaries with sub-pixel accuracy. Default on (the vectorizer uses it).
   bool keep_samples = true;
   // Toon: surfaces whose normal makes cos < this with the view direction are darkened.
+  // Splatting only (Gaussian assets): the 2D filter. Default auto: reference for foreign files
+  // (what 3DGS/TRELLIS assets were fitted with; SplatView treats auto so), antialiased for our
+  // own exports, whose thin discs seen edge-on would otherwise dilate silhouettes by ~1 px.
+  SplatFilter splat_filter = SplatFilter::kAuto;
   double toon_threshold = 0.3;
   double toon_darken = 0.82;
 

@@ -21,6 +21,7 @@ struct Splat {
   float x, y, depth;
   float conic_a, conic_b, conic_c;  // inverse 2D covariance (symmetric: a b; b c)
   float opacity;
+  float min_power;  // below this exponent, opacity * exp(power) < 1/255: skipped without exp
   cv::Vec3f color;  // 0..1
   uint16_t label;
 };
@@ -93,19 +94,28 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
       const Eigen::Matrix2f cov = jacobian * (m * m.transpose()) * jacobian.transpose() + kLowPass * Eigen::Matrix2f::Identity();
       const float det = cov.determinant();
       if (!(det > 0)) continue;
-      const float mid = 0.5f * (cov(0, 0) + cov(1, 1));
-      const float lambda = mid + std::sqrt(std::max(0.1f, mid * mid - det));
-      const float radius = std::ceil(3.f * std::sqrt(lambda));
+      // Mip-Splatting's 2D filter: the low-pass spreads a tiny Gaussian's mass, so its opacity
+      // shrinks by sqrt(det before / det after) and its coverage stays what it was.
+      float opacity = g.opacities[i];
+      if (options.splat_filter == SplatFilter::kAntialiased) {
+        const Eigen::Matrix2f raw = cov - kLowPass * Eigen::Matrix2f::Identity();
+        opacity *= std::sqrt(std::max(0.f, raw.determinant()) / det);
+        if (opacity < kMinAlpha) continue;
+      }
+      // The box of the 3 sigma ellipse (3 sqrt of the diagonal), tighter than the reference's
+      // square of the larger eigenvalue for Gaussians seen edge-on, and holding the same pixels.
+      const float rx = 3.f * std::sqrt(cov(0, 0)), ry = 3.f * std::sqrt(cov(1, 1));
       const float x = float(p.x()), y = float(p.y());
-      const int x0 = std::clamp(int(std::floor((x - radius) / kTile)), 0, tiles_x);
-      const int x1 = std::clamp(int(std::floor((x + radius) / kTile)) + 1, 0, tiles_x);
-      const int y0 = std::clamp(int(std::floor((y - radius) / kTile)), 0, tiles_x);
-      const int y1 = std::clamp(int(std::floor((y + radius) / kTile)) + 1, 0, tiles_x);
+      const int x0 = std::clamp(int(std::floor((x - rx) / kTile)), 0, tiles_x);
+      const int x1 = std::clamp(int(std::floor((x + rx) / kTile)) + 1, 0, tiles_x);
+      const int y0 = std::clamp(int(std::floor((y - ry) / kTile)), 0, tiles_x);
+      const int y1 = std::clamp(int(std::floor((y + ry) / kTile)) + 1, 0, tiles_x);
       if (x0 >= x1 || y0 >= y1) continue;
       Splat& s = splats[i];
       s.x = x, s.y = y, s.depth = float(p.z());
       s.conic_a = cov(1, 1) / det, s.conic_b = -cov(0, 1) / det, s.conic_c = cov(0, 0) / det;
-      s.opacity = g.opacities[i];
+      s.opacity = opacity;
+      s.min_power = std::log(kMinAlpha / s.opacity);
       const Eigen::Vector3f c = GaussianColor(g, i, view_dir);
       s.color = {std::min(c.x(), 1.f), std::min(c.y(), 1.f), std::min(c.z(), 1.f)};
       s.label = g.labels.empty() ? unlabelled_label : g.labels[i];
@@ -154,7 +164,7 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
           const Splat& s = splats[entries[k].gaussian];
           const float dx = s.x - px, dy = s.y - py;
           const float power = -0.5f * (s.conic_a * dx * dx + s.conic_c * dy * dy) - s.conic_b * dx * dy;
-          if (power > 0) continue;
+          if (power > 0 || power < s.min_power) continue;
           const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
           if (alpha < kMinAlpha) continue;
           const float next = transmittance * (1 - alpha);

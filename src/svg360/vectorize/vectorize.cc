@@ -1,6 +1,7 @@
 #include "svg360/vectorize/vectorize.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <opencv2/imgproc.hpp>
 #include <set>
@@ -117,7 +118,9 @@ std::vector<int> PartOrder(const ViewRender& view) {
         if (nx >= labels.cols || ny >= labels.rows) continue;
         const int b = labels.at<uint16_t>(ny, nx);
         if (b == 0 || b == a) continue;
-        const double diff = double(depth.at<float>(y, x)) - depth.at<float>(ny, nx);
+        // Views without depth (a folder of renders) order parts by paint order alone.
+        double diff = depth.empty() ? 0.0 : double(depth.at<float>(y, x)) - depth.at<float>(ny, nx);
+        if (!std::isfinite(diff)) diff = 0;
         auto& entry = boundary[{std::min(a, b), std::max(a, b)}];
         entry.first += a < b ? diff : -diff;
         entry.second += 1;
