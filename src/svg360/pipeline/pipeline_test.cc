@@ -94,5 +94,85 @@ TEST(Pipeline, EverySegmentationModeWritesAConsistentFamily) {
   }
 }
 
+
+nlohmann::json ReadManifest(const fs::path& out) {
+  std::ifstream in(out / "manifest.json");
+  return nlohmann::json::parse(in);
+}
+
+// Every lifter (SVG360 §3.1 done elsewhere) feeds the same propagation, vectorization and
+// refinement: our own lifted asset exported as Gaussians, as a GLB and as a views folder, then
+// run again from each.
+TEST(Pipeline, ImportedAssetsWriteConsistentFamilies) {
+  const fs::path dir = testing::TempDir("pipeline_import");
+  const fs::path svg = testing::SourceDir() / "examples/dolphin.svg";
+  RunOptions base;
+  base.input.size = 256;
+  base.grid = "yaw=0:360:45,pitch=0:45:45";
+  RunOptions direct = base;
+  direct.output.export_gaussians = dir / "dolphin.ply";
+  direct.output.export_gaussians_count = 100000;
+  direct.output.export_mesh = dir / "dolphin.glb";
+  direct.output.export_views = dir / "views";
+  EXPECT_EQ(RunPipeline(svg, dir / "direct", direct).views, 16);
+
+  const auto run = [&](const std::string& lifter, const std::string& name, SegmentationMode mode, bool chosen) {
+    RunOptions options = base;
+    options.lifter = lifter;
+    options.segment.mode = mode;
+    options.segmentation_chosen = chosen;
+    const RunSummary summary = RunPipeline(svg, dir / name, options);
+    EXPECT_EQ(summary.views, 16) << name;
+    const nlohmann::json manifest = ReadManifest(dir / name);
+    EXPECT_EQ(manifest["lifter"], lifter);
+    EXPECT_EQ(manifest["parts"][0]["id"], "p001") << name;  // the input's ids, unchanged
+    std::set<std::string> ids;
+    for (const auto& p : manifest["parts"]) ids.insert(p["id"].get<std::string>());
+    for (const auto& v : manifest["views"]) {
+      EXPECT_GT(v["paths"].get<int>(), 0) << name;
+      for (const auto& id : v["parts_visible"]) EXPECT_TRUE(ids.count(id.get<std::string>())) << name << " " << id;
+    }
+    return manifest;
+  };
+  // Gaussians with their `part` labels: labels by default, propagation when asked, scored
+  // against those labels.
+  nlohmann::json m = run("ply:" + (dir / "dolphin.ply").string(), "ply_labels", SegmentationMode::kLabels, false);
+  EXPECT_EQ(m["import"]["kind"], "gaussians");
+  EXPECT_TRUE(m["import"]["has_labels"].get<bool>());
+  EXPECT_FALSE(m.contains("segmentation"));
+  m = run("ply:" + (dir / "dolphin.ply").string(), "ply_spatial", SegmentationMode::kSpatial, true);
+  EXPECT_EQ(m["segmentation"]["read"], "geometric");
+  EXPECT_GE(m["segmentation"]["against_asset_labels"]["label_consistency"].get<double>(), 0.85);
+  m = run("mesh:" + (dir / "dolphin.glb").string(), "glb_spatial", SegmentationMode::kSpatial, true);
+  EXPECT_EQ(m["import"]["faces"].get<size_t>() > 0, true);
+  EXPECT_GE(m["segmentation"]["against_asset_labels"]["label_consistency"].get<double>(), 0.85);
+  // Views carry no labels: the default switches to spatial, with the geometric read (depth).
+  m = run("views:" + (dir / "views").string(), "from_views", SegmentationMode::kLabels, false);
+  EXPECT_EQ(m["segmentation"]["mode"], "spatial");
+  EXPECT_EQ(m["segmentation"]["read"], "geometric");
+  EXPECT_TRUE(m["segmentation"]["against_asset_labels"].is_null());
+  EXPECT_GE(m["import"]["alignment"]["silhouette_iou"].get<double>(), 0.98);
+  // Without depth PNGs only appearance is left.
+  {
+    std::ifstream in(dir / "views" / "cameras.json");
+    nlohmann::json cameras = nlohmann::json::parse(in);
+    for (auto& v : cameras["views"]) v.erase("depth");
+    std::ofstream(dir / "views" / "cameras.json") << cameras.dump();
+  }
+  m = run("views:" + (dir / "views").string(), "from_views_rgb", SegmentationMode::kSpatial, true);
+  EXPECT_EQ(m["segmentation"]["read"], "appearance");
+
+  // Refused: labels asked of an unlabelled asset; exporting an imported asset.
+  RunOptions labels = base;
+  labels.lifter = "views:" + (dir / "views").string();
+  labels.segmentation_chosen = true;
+  EXPECT_THROW(RunPipeline(svg, dir / "refused", labels), InputError);
+  RunOptions export_imported = base;
+  export_imported.lifter = "ply:" + (dir / "dolphin.ply").string();
+  export_imported.output.export_mesh = dir / "again.obj";
+  EXPECT_THROW(RunPipeline(svg, dir / "refused", export_imported), InputError);
+  EXPECT_FALSE(fs::exists(dir / "refused"));
+}
+
 }  // namespace
 }  // namespace svg360
