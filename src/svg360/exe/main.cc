@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   add("compare", "alpha IoU, SSIM and CIEDE2000 between two renderings (PNG or SVG)", cli::AddCompareCommand);
   add("ablation", "propagation modes (--segmentation) scored against the asset's own part ids", cli::AddAblationCommand);
   add("bench", "time every stage over a folder of SVGs (medians, max, peak memory)", cli::AddBenchCommand);
+  add("bench-splat", "time CPU splatting of a Gaussian asset against the mesh rasterizer", cli::AddBenchSplatCommand);
 
   try {
     app.parse(argc, argv);

@@ -19,6 +19,7 @@ constexpr float kMinTransmittance = 1e-4f;
 
 struct Splat {
   float x, y, depth;
+  float extent_x, extent_y;  // half sides of the 3 sigma box, pixels
   float conic_a, conic_b, conic_c;  // inverse 2D covariance (symmetric: a b; b c)
   float opacity;
   float min_power;  // below this exponent, opacity * exp(power) < 1/255: skipped without exp
@@ -102,9 +103,13 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
         opacity *= std::sqrt(std::max(0.f, raw.determinant()) / det);
         if (opacity < kMinAlpha) continue;
       }
-      // The box of the 3 sigma ellipse (3 sqrt of the diagonal), tighter than the reference's
-      // square of the larger eigenvalue for Gaussians seen edge-on, and holding the same pixels.
-      const float rx = 3.f * std::sqrt(cov(0, 0)), ry = 3.f * std::sqrt(cov(1, 1));
+      // Footprint: the box of the ellipse where alpha can still reach 1/255, i.e. Mahalanobis
+      // distance sqrt(2 ln(255 opacity)) (3.33 sigma when opaque, less when faint). The
+      // reference bins a 3 sigma square of the larger eigenvalue into tiles and so keeps or
+      // drops the tail beyond 3 sigma depending on the tile; this keeps exactly the pixels the
+      // 1/255 cut-off keeps, and is far tighter for Gaussians seen edge-on.
+      const float reach = std::sqrt(2.f * std::log(opacity / kMinAlpha));
+      const float rx = reach * std::sqrt(cov(0, 0)), ry = reach * std::sqrt(cov(1, 1));
       const float x = float(p.x()), y = float(p.y());
       const int x0 = std::clamp(int(std::floor((x - rx) / kTile)), 0, tiles_x);
       const int x1 = std::clamp(int(std::floor((x + rx) / kTile)) + 1, 0, tiles_x);
@@ -113,6 +118,7 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
       if (x0 >= x1 || y0 >= y1) continue;
       Splat& s = splats[i];
       s.x = x, s.y = y, s.depth = float(p.z());
+      s.extent_x = rx, s.extent_y = ry;
       s.conic_a = cov(1, 1) / det, s.conic_b = -cov(0, 1) / det, s.conic_c = cov(0, 0) / det;
       s.opacity = opacity;
       s.min_power = std::log(kMinAlpha / s.opacity);
@@ -154,15 +160,31 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
   tbb::parallel_for(0, tiles, [&](int tile) {
     const int tx = tile % tiles_x, ty = tile / tiles_x;
     std::vector<std::pair<uint16_t, float>> votes;
-    for (int y = ty * kTile; y < std::min(size, (ty + 1) * kTile); ++y) {
+    // The tile's splats gathered in depth order, and per row of the tile the ones whose 3 sigma
+    // box reaches it, so a pixel only visits what can touch its row (same order, same result).
+    std::vector<Splat> local;
+    local.reserve(tile_begin[tile + 1] - tile_begin[tile]);
+    std::vector<std::vector<uint32_t>> rows(kTile);
+    const int y_first = ty * kTile, y_end = std::min(size, (ty + 1) * kTile);
+    for (size_t k = tile_begin[tile]; k < tile_begin[tile + 1]; ++k) {
+      const Splat& s = splats[entries[k].gaussian];
+      const int r0 = std::max(y_first, int(std::ceil(s.y - s.extent_y - 0.5f)));
+      const int r1 = std::min(y_end - 1, int(std::floor(s.y + s.extent_y - 0.5f)));
+      if (r0 > r1) continue;
+      for (int r = r0; r <= r1; ++r) rows[r - y_first].push_back(uint32_t(local.size()));
+      local.push_back(s);
+    }
+    for (int y = y_first; y < y_end; ++y) {
+      const std::vector<uint32_t>& row = rows[y - y_first];
       for (int x = tx * kTile; x < std::min(size, (tx + 1) * kTile); ++x) {
         const float px = x + 0.5f, py = y + 0.5f;
         float transmittance = 1.f, median_depth = std::numeric_limits<float>::infinity();
         cv::Vec3f color(0, 0, 0);
         votes.clear();
-        for (size_t k = tile_begin[tile]; k < tile_begin[tile + 1]; ++k) {
-          const Splat& s = splats[entries[k].gaussian];
+        for (const uint32_t k : row) {
+          const Splat& s = local[k];
           const float dx = s.x - px, dy = s.y - py;
+          if (std::abs(dx) > s.extent_x) continue;
           const float power = -0.5f * (s.conic_a * dx * dx + s.conic_c * dy * dy) - s.conic_b * dx * dy;
           if (power > 0 || power < s.min_power) continue;
           const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
