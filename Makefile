@@ -13,7 +13,7 @@ CMAKE_FLAGS ?=
 
 .PHONY: deps browser-deps configure build demo test bench ablation compare-baselines test-asan test-asan-ci test-browser test-editors fuzz clean
 SECONDS ?= 60
-FUZZ_TARGETS := svg grid
+FUZZ_TARGETS := svg grid ply
 
 deps:
 	@bash scripts/install-deps.sh

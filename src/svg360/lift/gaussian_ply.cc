@@ -326,9 +326,10 @@ GaussianCloud ReadGaussianPly(const std::filesystem::path& path, PlyAxes axes, P
       if (s < kMinLogScale || s > kMaxLogScale) throw InputError(at + "log scale " + std::to_string(s) + " outside [-30, 15]");
       g.scales[i][k] = float(std::exp(s));
     }
-    Eigen::Quaternionf q(float(v[c.rot[0]]), float(v[c.rot[1]]), float(v[c.rot[2]]), float(v[c.rot[3]]));
-    if (!(q.norm() > 1e-12f)) throw InputError(at + "rotation quaternion is zero");
-    g.rotations[i] = q.normalized();
+    // Normalised in double: float components of 1e-20 would square to zero.
+    const Eigen::Quaterniond q(v[c.rot[0]], v[c.rot[1]], v[c.rot[2]], v[c.rot[3]]);
+    if (!(q.norm() > 1e-30)) throw InputError(at + "rotation quaternion is zero");
+    g.rotations[i] = q.normalized().cast<float>();
     g.opacities[i] = Sigmoid(v[c.opacity]);
     for (int ch = 0; ch < 3; ++ch) {
       g.sh[i * sh_count][ch] = float(v[c.dc[ch]]);

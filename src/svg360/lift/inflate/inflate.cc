@@ -254,7 +254,8 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
     rep.shape = options.shape;
     rep.shape_reason = "--shape " + ToString(options.shape);
   }
-  for (const auto& [id, shape] : options.part_shapes) {
+  for (const auto& part_shape : options.part_shapes) {
+    const std::string& id = part_shape.first;
     if (std::none_of(drawing.parts.begin(), drawing.parts.end(), [&](const Part& p) { return p.id == id; }))
       throw InputError("--part-shape: " + drawing.doc.source + " has no part with id '" + id + "'");
   }
