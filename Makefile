@@ -11,7 +11,7 @@ JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps browser-deps configure build demo test bench ablation compare-baselines test-asan test-asan-ci test-browser test-editors fuzz clean
+.PHONY: deps browser-deps configure build demo test bench bench-splat ablation compare-baselines test-asan test-asan-ci test-browser test-editors fuzz clean
 SECONDS ?= 60
 FUZZ_TARGETS := svg grid ply
 
@@ -40,6 +40,11 @@ test: build browser-deps
 # potrace, the multiview comparison; regenerates docs/benchmarks.md (about 20 minutes).
 bench: build
 	bash scripts/benchmark-report.sh
+
+# CPU splatting of ~500 000 Gaussians over 51 views at 512 px, against the mesh rasterizer.
+bench-splat: build
+	$(BUILD)/svg360 bench-splat examples/dolphin.svg --splat-filter reference --json bench/splat-reference.json
+	$(BUILD)/svg360 bench-splat examples/dolphin.svg --splat-filter antialiased --no-single-thread --json bench/splat-antialiased.json
 
 # The propagation ablation over the dev set (docs/ablation.md, bench/ablation.json).
 ablation: build

@@ -98,6 +98,23 @@ expect 2 "max-views" -- "$BIN" run "$T/good.svg" -o "$T/views" --grid "yaw=0:360
 expect 2 "max-triangles" -- "$BIN" run "$T/good.svg" -o "$T/tris" --max-triangles 1000
 for d in mem views tris; do [ -e "$T/$d" ] && { echo "FAIL: refused run left $d"; fail=$((fail+1)); }; done
 
+# Imported 3D (--lifter): bad files refused with the file named, exit 2, nothing written.
+printf 'ply\nformat binary_little_endian 1.0\nelement vertex 9\nproperty float x\nend_header\n' >"$T/bad.ply"
+expect 2 "bad.ply: vertex property 'y' is missing" -- "$BIN" run "$T/good.svg" -o "$T/badply" --lifter "ply:$T/bad.ply"
+printf 'v 0 0 0\nf 1 2 3\n' >"$T/bad.obj"
+expect 2 "bad.obj: face 0" -- "$BIN" run "$T/good.svg" -o "$T/badobj" --lifter "mesh:$T/bad.obj"
+expect 2 "cameras.json" -- "$BIN" run "$T/good.svg" -o "$T/badviews" --lifter "views:$T"
+expect 2 "--lifter: unknown kind" -- "$BIN" run "$T/good.svg" -o "$T/badlifter" --lifter "nerf:x"
+for d in badply badobj badviews badlifter; do [ -e "$T/$d" ] && { echo "FAIL: refused import left $d"; fail=$((fail+1)); }; done
+# A good round trip: our own Gaussians back in, part ids from their `part` property.
+expect 0 "" -- "$BIN" run "$T/good.svg" -o "$T/lifted" --size 128 --grid "0/0;90/0" --export-gaussians "$T/good.ply" --export-gaussians-count 20000
+expect 0 "" -- "$BIN" run "$T/good.svg" -o "$T/fromply" --size 128 --grid "0/0;90/0" --lifter "ply:$T/good.ply"
+grep -q '"kind": "gaussians"' "$T/fromply/manifest.json" || { echo "FAIL: ply import not in the manifest"; fail=$((fail+1)); }
+expect 0 "" -- "$BIN" run "$T/good.svg" -o "$T/lifted2" --size 128 --grid "0/0;90/0" --export-views "$T/goodviews"
+expect 2 "carries no part labels" -- "$BIN" run "$T/good.svg" -o "$T/labels" --lifter "views:$T/goodviews" --segmentation labels
+expect 0 "" -- "$BIN" run "$T/good.svg" -o "$T/fromviews" --lifter "views:$T/goodviews"
+[ -e "$T/labels" ] && { echo "FAIL: refused labels run left output"; fail=$((fail+1)); }
+
 # Ctrl-C / SIGTERM midway: exit 130, nothing half-written, an existing output folder intact.
 mkdir -p "$T/keep" && echo old >"$T/keep/marker"
 for sig in INT TERM; do
