@@ -374,8 +374,12 @@ void WriteGaussianPly(const GaussianCloud& g, const std::filesystem::path& path)
   const bool labels = !g.labels.empty();
   if (labels) out << "property int part\n";
   out << "end_header\n";
-  // SH coefficients are stored in g.sh_frame; positions in object axes. Our own exports keep
-  // sh_frame = identity, which is what a reader assumes.
+  // Positions are in object axes; the SH coefficients are in g.sh_frame, which a reader
+  // takes to be the file's axes. Rotating SH of degree > 0 is not implemented, so such a cloud
+  // is only written in its own frame.
+  if (g.sh_degree > 0 && !g.sh_frame.isIdentity(1e-6f)) {
+    throw std::logic_error("WriteGaussianPly: SH of degree > 0 in a rotated frame cannot be written");
+  }
   std::vector<float> row(names.size());
   for (size_t i = 0; i < g.size(); ++i) {
     size_t k = 0;

@@ -341,7 +341,8 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   WriteJson(out.path() / "parts.json", {{"parts", PartsToJson(drawing)}, {"palette", PaletteToJson(drawing)}});
   if (!debug.empty()) {
     WriteInputDebug(drawing, debug / "input");
-    WriteJson(debug / "lift.json", r.lift_report.ToJson());
+    if (r.lifter.kind == LifterKind::kInflate) WriteJson(debug / "lift.json", r.lift_report.ToJson());
+    else WriteJson(debug / "import.json", r.import_report.ToJson());
   }
   if (!options.output.export_mesh.empty()) ExportMesh(asset, drawing, options.output.export_mesh);
   if (!options.output.export_gaussians.empty()) {
