@@ -140,11 +140,32 @@ void FitToDrawing(Asset3D& asset, const Drawing& drawing, const cv::Rect& input_
   };
 
   const auto rotations = options.align ? AxisRotations() : std::vector<std::pair<Eigen::Matrix3f, std::string>>{{Eigen::Matrix3f::Identity(), "identity"}};
+  // The search looks at small silhouettes: a large cloud is thinned to every k-th Gaussian
+  // (at most 65536), each grown by sqrt(k) so that the surface stays covered.
+  Asset3D coarse = asset;
+  const size_t count = asset.gaussians.size(), stride = (count + 65535) / 65536;
+  if (stride > 1) {
+    GaussianCloud thin;
+    const GaussianCloud& g = asset.gaussians;
+    thin.sh_degree = g.sh_degree;
+    thin.sh_frame = g.sh_frame;
+    const int sh = g.ShCount();
+    const float grow = std::sqrt(float(stride));
+    for (size_t i = 0; i < count; i += stride) {
+      thin.positions.push_back(g.positions[i]);
+      thin.scales.push_back(g.scales[i] * grow);
+      thin.rotations.push_back(g.rotations[i]);
+      thin.opacities.push_back(g.opacities[i]);
+      thin.sh.insert(thin.sh.end(), g.sh.begin() + i * sh, g.sh.begin() + (i + 1) * sh);
+      if (!g.labels.empty()) thin.labels.push_back(g.labels[i]);
+    }
+    coarse.gaussians = std::move(thin);
+  }
   double best_score = -1;
   size_t best = 0;
   std::vector<std::pair<float, Eigen::Vector3f>> fits(rotations.size());
   for (size_t r = 0; r < rotations.size(); ++r) {
-    Asset3D candidate = asset;
+    Asset3D candidate = coarse;
     ApplyTransform(candidate, rotations[r].first, 1.f, Eigen::Vector3f::Zero());
     Eigen::Vector2d c, e;
     if (!SilhouetteBox(candidate, probe, c, e)) {
