@@ -75,13 +75,17 @@ void ExpectRendersMatch(Asset3D imported, double min_iou, double max_delta_e, bo
   RenderOptions options;
   RenderOptions splat = options;
   splat.splat_filter = filter;
+  double worst_iou = 1, worst_delta_e = 0;
   for (const ViewAngle& v : kViews) {
     const ViewRender a = RenderView(direct, CameraFor(direct, v), options);
     const ViewRender b = RenderView(imported, CameraFor(imported, v), splat);
     const Agreement agreement = Compare(a.rgba, b.rgba);
     EXPECT_GE(agreement.iou, min_iou) << "yaw " << v.yaw << " pitch " << v.pitch;
     EXPECT_LE(agreement.mean_delta_e, max_delta_e) << "yaw " << v.yaw << " pitch " << v.pitch;
+    worst_iou = std::min(worst_iou, agreement.iou);
+    worst_delta_e = std::max(worst_delta_e, agreement.mean_delta_e);
   }
+  std::printf("  %zu views: worst silhouette IoU %.4f, worst mean dE00 %.3f\n", kViews.size(), worst_iou, worst_delta_e);
 }
 
 Asset3D Import(const std::string& spec, ImportReport* report, ImportOptions options = {}) {
