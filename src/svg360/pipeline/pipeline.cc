@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <fstream>
@@ -368,6 +369,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
     if (!debug.empty()) {
       fs::create_directories(debug / "render");
       WritePng(debug / "render" / (stem + "_parts.png"), ColorizeLabels(render.labels));
+      cv::imwrite((debug / "render" / (stem + "_part_ids.png")).string(), render.labels);  // 16-bit ids
       if (!r.true_labels.empty()) WritePng(debug / "render" / (stem + "_asset_parts.png"), ColorizeLabels(r.true_labels[i]));
     }
     view_images.push_back(render.rgba);
