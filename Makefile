@@ -43,8 +43,8 @@ bench: build
 
 # CPU splatting of ~500 000 Gaussians over 51 views at 512 px, against the mesh rasterizer.
 bench-splat: build
-	$(BUILD)/svg360 bench-splat examples/dolphin.svg --splat-filter reference --json bench/splat-reference.json
-	$(BUILD)/svg360 bench-splat examples/dolphin.svg --splat-filter antialiased --no-single-thread --json bench/splat-antialiased.json
+	$(BUILD)/svg360 bench-splat examples/dolphin.svg --count 530000 --splat-filter reference --json bench/splat-reference.json
+	$(BUILD)/svg360 bench-splat examples/dolphin.svg --count 530000 --splat-filter antialiased --no-single-thread --json bench/splat-antialiased.json
 
 # The propagation ablation over the dev set (docs/ablation.md, bench/ablation.json).
 ablation: build

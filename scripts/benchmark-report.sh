@@ -11,6 +11,6 @@ bash scripts/single-view-comparison.sh "$DEV" docs/single-view.md >/dev/null
 MULTIVIEW_SVGS=${MULTIVIEW_SVGS:-"$DEV/twemoji-file__dolphin.svg $DEV/fluent-emoji-flat__automobile.svg $DEV/fluent-emoji-flat__hamburger.svg $DEV/noto__teapot.svg $DEV/twemoji-file__penguin.svg $DEV/fluent-emoji-flat__butterfly.svg $DEV/noto__guitar.svg $DEV/twemoji-file__trophy.svg"}
 # shellcheck disable=SC2086
 bash scripts/multiview-comparison.sh bench/multiview.json $MULTIVIEW_SVGS
-build/svg360 bench-splat examples/dolphin.svg --splat-filter reference --json bench/splat-reference.json
-build/svg360 bench-splat examples/dolphin.svg --splat-filter antialiased --no-single-thread --json bench/splat-antialiased.json
+build/svg360 bench-splat examples/dolphin.svg --count 530000 --splat-filter reference --json bench/splat-reference.json
+build/svg360 bench-splat examples/dolphin.svg --count 530000 --splat-filter antialiased --no-single-thread --json bench/splat-antialiased.json
 python3 scripts/benchmark_report.py
