@@ -60,7 +60,7 @@ Timing RenderAll(const Asset3D& asset, const std::vector<ViewAngle>& views, cons
 Action AddBenchSplatCommand(CLI::App& cmd, const GlobalOptions& global) {
   struct State {
     std::string input, ply, json_out, grid = "default", filter = "antialiased";
-    size_t count = 500000;
+    size_t count = 530000;  // the lattice rounds per triangle: about 526 000 on the bundled dolphin
     int size = 512;
     bool single_thread = true;
   };
