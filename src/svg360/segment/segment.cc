@@ -88,14 +88,34 @@ namespace {
 
 int SpeckleSize(const cv::Mat& labels) { return std::max(4, int(std::lround(12.0 * labels.total() / (512.0 * 512.0)))); }
 
-// Merges discovered parts that are one part seen twice: colours within merge_delta_e and never
-// both more than a sliver in one view. Relabels all views; returns how many parts went.
+}  // namespace
+
+namespace segment_internal {
+
 int MergeDuplicates(FamilySegmentation& family, const SegmentOptions& options) {
   const int n = static_cast<int>(family.parts.size());
   std::vector<std::vector<int64_t>> area(family.labels.size(), std::vector<int64_t>(n + 1, 0));
   for (size_t v = 0; v < family.labels.size(); ++v)
     for (int y = 0; y < family.labels[v].rows; ++y)
       for (int x = 0; x < family.labels[v].cols; ++x) area[v][family.labels[v].at<uint16_t>(y, x)]++;
+  // Per view, the border length between every pair of parts (4-neighbours).
+  std::vector<std::map<std::pair<int, int>, int64_t>> touching(family.labels.size());
+  for (size_t v = 0; v < family.labels.size(); ++v) {
+    const cv::Mat& l = family.labels[v];
+    for (int y = 0; y < l.rows; ++y)
+      for (int x = 0; x < l.cols; ++x) {
+        const int a = l.at<uint16_t>(y, x);
+        if (!a) continue;
+        if (x + 1 < l.cols) {
+          const int b = l.at<uint16_t>(y, x + 1);
+          if (b && b != a) touching[v][{std::min(a, b), std::max(a, b)}]++;
+        }
+        if (y + 1 < l.rows) {
+          const int b = l.at<uint16_t>(y + 1, x);
+          if (b && b != a) touching[v][{std::min(a, b), std::max(a, b)}]++;
+        }
+      }
+  }
   std::vector<int> target(n + 1);
   std::iota(target.begin(), target.end(), 0);
   int merged = 0;
@@ -104,13 +124,22 @@ int MergeDuplicates(FamilySegmentation& family, const SegmentOptions& options) {
     for (int a = 1; a < b; ++a) {
       if (target[a] != a) continue;
       if (DeltaE2000(family.parts[a - 1].color, family.parts[b - 1].color) >= options.merge_delta_e) continue;
+      // Two parts of one colour seen apart in a view are two parts (a pair of wheels); seen
+      // side by side, sharing a border, they are one surface cut by a depth jump (a tail in
+      // front of its own body): only parts of nearly the same colour (half merge_delta_e).
+      const bool same_colour = DeltaE2000(family.parts[a - 1].color, family.parts[b - 1].color) < 0.5 * options.merge_delta_e;
       bool together = false;
       for (size_t v = 0; v < area.size() && !together; ++v) {
         const int64_t sliver = std::max<int64_t>(SpeckleSize(family.labels[v]) * 4, 1);
-        int64_t area_a = 0;
+        int64_t area_a = 0, border = 0;
         for (int l = 1; l <= n; ++l)
-          if (target[l] == a) area_a += area[v][l];
-        together = area_a > sliver && area[v][b] > sliver;
+          if (target[l] == a) {
+            area_a += area[v][l];
+            const auto it = touching[v].find({std::min(l, b), std::max(l, b)});
+            if (it != touching[v].end()) border += it->second;
+          }
+        const bool both = area_a > sliver && area[v][b] > sliver;
+        together = both && !(same_colour && border > 0);
       }
       if (!together) {
         target[b] = a;
@@ -141,6 +170,10 @@ int MergeDuplicates(FamilySegmentation& family, const SegmentOptions& options) {
   family.parts = kept;
   return merged;
 }
+
+}  // namespace segment_internal
+
+namespace {
 
 }  // namespace
 

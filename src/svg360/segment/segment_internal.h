@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "svg360/color/color.h"
+#include "svg360/segment/segment.h"
 
 namespace svg360::segment_internal {
 
@@ -30,5 +31,11 @@ std::map<int, int> ComponentBorder(const cv::Mat& labels, const cv::Mat& ids, in
 cv::Mat PieceMask(const cv::Mat& components, int id, const cv::Rect& box);
 // The label with the most border (ties: the lower label); 0 when there is none.
 int LongestBorder(const std::map<int, int>& counts);
+
+// Merges each discovered part into an earlier part that is the same part seen twice: colours
+// within merge_delta_e and never both more than a sliver in one view, or colours within half
+// of it and sharing a border wherever both are seen (one surface cut by a depth jump, as a tail
+// in front of its own body). Relabels all views; returns how many parts went.
+int MergeDuplicates(FamilySegmentation& family, const SegmentOptions& options);
 
 }  // namespace svg360::segment_internal

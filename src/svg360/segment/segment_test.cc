@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "svg360/lift/inflate/inflate.h"
+#include "svg360/segment/segment_internal.h"
 #include "svg360/render/rasterizer.h"
 #include "svg360/util/testing.h"
 
@@ -163,6 +164,25 @@ TEST(Residuals, NewRegionsExtendCloseColoursOrBecomeParts) {
   EXPECT_EQ(cv::countNonZero(labels(cv::Rect(60, 10, 30, 80)) == 2), 2400);  // new part
   EXPECT_EQ(labels.at<uint16_t>(40, 90), 2);  // the sliver joined its only neighbour
   EXPECT_EQ(cv::countNonZero((labels == 0) & Foreground(rgba)), 0);
+}
+
+TEST(Residuals, DuplicatePartsMergeWhenSeenApartOrTouching) {
+  // Input part 1 (blue) and three discovered parts: 2 blue, touching 1 in the view both show
+  // (a tail in front of its body); 3 blue, seen apart from 1 in a view both show (a second
+  // wheel); 4 blue, never in a view with 1.
+  FamilySegmentation family;
+  family.parts = {{1, 1, {60, 110, 220}, -1}, {2, 0, {61, 111, 221}, 1}, {3, 0, {60, 110, 222}, 1}, {4, 0, {60, 111, 220}, 2}};
+  cv::Mat a(64, 64, CV_16U, cv::Scalar(0)), b(64, 64, CV_16U, cv::Scalar(0));
+  a(cv::Rect(0, 0, 30, 64)).setTo(1);
+  a(cv::Rect(30, 0, 10, 20)).setTo(2);   // touches part 1
+  a(cv::Rect(50, 40, 10, 20)).setTo(3);  // 10 px away from part 1
+  b(cv::Rect(10, 10, 30, 30)).setTo(4);
+  family.labels = {a, b};
+  EXPECT_EQ(segment_internal::MergeDuplicates(family, SegmentOptions{}), 2);
+  ASSERT_EQ(family.parts.size(), 2u);
+  EXPECT_EQ(family.labels[0].at<uint16_t>(5, 35), 1);   // the touching one joined part 1
+  EXPECT_EQ(family.labels[0].at<uint16_t>(50, 55), 2);  // the one seen apart stays a part
+  EXPECT_EQ(family.labels[1].at<uint16_t>(20, 20), 1);  // never seen together: one part
 }
 
 TEST(Residuals, SpecklesJoinTheirSurroundings) {
