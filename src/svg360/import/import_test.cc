@@ -310,10 +310,20 @@ TEST(Import, AsciiPlyReadsLikeBinary) {
   EXPECT_NEAR(g.scales[1].x(), std::exp(-3.f), 1e-7);
   EXPECT_NEAR(std::abs(g.rotations[1].z()), 1.f, 1e-6);
   {
+    std::string one = header;
+    one.replace(one.find("element vertex 2"), 16, "element vertex 1");
     std::ofstream out(path);
-    out << header << "0 0 0 0.5 0.5 0.5 2 -4 -4 -4 1 0 0 zero\n";
+    out << one << "0 0 0 0.5 0.5 0.5 2 -4 -4 -4 1 0 0 zero\n";
   }
   EXPECT_NE(ErrorOf([&] { ReadGaussianPly(path, PlyAxes::kInria); }).find("'zero' is not a number"), std::string::npos);
+  // An ASCII header claiming 50 million vertices in a few bytes is refused before allocating.
+  {
+    std::string huge = header;
+    huge.replace(huge.find("element vertex 2"), 16, "element vertex 50000000");
+    std::ofstream out(path);
+    out << huge << "0 0 0 0.5 0.5 0.5 2 -4 -4 -4 1 0 0 0\n";
+  }
+  EXPECT_NE(ErrorOf([&] { ReadGaussianPly(path, PlyAxes::kInria); }).find("claims 50000000 vertices"), std::string::npos);
 }
 
 TEST(Import, BadMeshesAreRefusedWithTheirReason) {

@@ -257,17 +257,70 @@ GaussianCloud ReadGaussianPly(const std::filesystem::path& path, PlyAxes axes, P
     skip_bytes += h.elements[i].count * h.elements[i].Stride();
   }
 
-  // All vertex values as doubles, row by row.
   const size_t n = vertex.count;
-  std::vector<double> values(n * columns);
-  if (binary) {
-    const size_t stride = vertex.Stride();
-    const size_t available = file_size - h.data_offset;
-    if (skip_bytes + n * stride > available) {
-      throw InputError(where + ": PLY header claims " + std::to_string(n) + " vertices (" + std::to_string(n * stride) +
-                       " bytes) but the file holds only " + std::to_string(available > skip_bytes ? available - skip_bytes : 0) +
-                       " bytes after the header (truncated?)");
+  const size_t available = file_size - h.data_offset;
+  const size_t stride = vertex.Stride();
+  // The header's claim against the file's size before anything is allocated: binary rows have
+  // a fixed size, ASCII values take at least two bytes ("0 ").
+  const size_t least = binary ? n * stride : n * columns * 2;
+  const size_t before = binary ? skip_bytes : 0;  // ASCII rows before the vertices: size unknown
+  if (before + least > available) {
+    throw InputError(where + ": PLY header claims " + std::to_string(n) + " vertices (at least " + std::to_string(least) +
+                     " bytes) but the file holds only " + std::to_string(available > before ? available - before : 0) +
+                     " bytes after the header (truncated?)");
+  }
+
+  GaussianCloud g;
+  g.sh_degree = sh_degree;
+  const int sh_count = g.ShCount();
+  g.positions.reserve(n);
+  g.scales.reserve(n);
+  g.rotations.reserve(n);
+  g.opacities.reserve(n);
+  g.sh.reserve(n * sh_count);
+  if (c.part >= 0) g.labels.reserve(n);
+  const int rest_per_channel = sh_count - 1;
+  // One vertex's values (v[k] = property k) checked and appended to the cloud.
+  const auto store = [&](const double* v, size_t i) {
+    for (int k = 0; k < columns; ++k) {
+      if (!std::isfinite(v[k])) {
+        throw InputError(where + ": vertex " + std::to_string(i) + " property '" + vertex.properties[k].name + "' is not finite");
+      }
     }
+    const std::string at = where + ": vertex " + std::to_string(i) + ": ";
+    const Eigen::Vector3d p(v[c.x], v[c.y], v[c.z]);
+    if (p.cwiseAbs().maxCoeff() > kMaxCoordinate) throw InputError(at + "position beyond +-1e6");
+    g.positions.push_back(p.cast<float>());
+    Eigen::Vector3f scale;
+    for (int k = 0; k < 3; ++k) {
+      const double log_scale = v[c.scale[k]];
+      if (log_scale < kMinLogScale || log_scale > kMaxLogScale) {
+        throw InputError(at + "log scale " + std::to_string(log_scale) + " outside [-30, 15]");
+      }
+      scale[k] = float(std::exp(log_scale));
+    }
+    g.scales.push_back(scale);
+    // Normalised in double: float components of 1e-20 would square to zero.
+    const Eigen::Quaterniond q(v[c.rot[0]], v[c.rot[1]], v[c.rot[2]], v[c.rot[3]]);
+    if (!(q.norm() > 1e-30)) throw InputError(at + "rotation quaternion is zero");
+    g.rotations.push_back(q.normalized().cast<float>());
+    g.opacities.push_back(Sigmoid(v[c.opacity]));
+    const size_t first = g.sh.size();
+    g.sh.resize(first + sh_count);
+    for (int ch = 0; ch < 3; ++ch) {
+      g.sh[first][ch] = float(v[c.dc[ch]]);
+      // f_rest is channel-major: all of R's coefficients, then G's, then B's.
+      for (int k = 0; k < rest_per_channel; ++k) g.sh[first + 1 + k][ch] = float(v[c.rest[ch * rest_per_channel + k]]);
+    }
+    if (c.part >= 0) {
+      const double label = v[c.part];
+      if (label < 0 || label > 65535) throw InputError(at + "part " + std::to_string(label) + " outside 0..65535");
+      g.labels.push_back(uint16_t(label));
+    }
+  };
+
+  std::vector<double> values(columns);
+  if (binary) {
     in.seekg(std::streamoff(h.data_offset + skip_bytes));
     std::vector<char> row(stride);
     for (size_t i = 0; i < n; ++i) {
@@ -275,9 +328,10 @@ GaussianCloud ReadGaussianPly(const std::filesystem::path& path, PlyAxes axes, P
       size_t offset = 0;
       for (int k = 0; k < columns; ++k) {
         const Type t = vertex.properties[k].type;
-        values[i * columns + k] = ReadBinary(row.data() + offset, t, big_endian);
+        values[k] = ReadBinary(row.data() + offset, t, big_endian);
         offset += TypeBytes(t);
       }
+      store(values.data(), i);
     }
   } else {
     std::string token;
@@ -293,53 +347,10 @@ GaussianCloud ReadGaussianPly(const std::filesystem::path& path, PlyAxes axes, P
           throw InputError(where + ": PLY header claims " + std::to_string(n) + " vertices but the data ends at vertex " + std::to_string(i));
         }
         char* end = nullptr;
-        const double v = std::strtod(token.c_str(), &end);
+        values[k] = std::strtod(token.c_str(), &end);
         if (*end != '\0') throw InputError(where + ": vertex " + std::to_string(i) + ": '" + token + "' is not a number");
-        values[i * columns + k] = v;
       }
-    }
-  }
-
-  GaussianCloud g;
-  g.sh_degree = sh_degree;
-  const int sh_count = g.ShCount();
-  g.positions.resize(n);
-  g.scales.resize(n);
-  g.rotations.resize(n);
-  g.opacities.resize(n);
-  g.sh.resize(n * sh_count);
-  if (c.part >= 0) g.labels.resize(n);
-  const int rest_per_channel = sh_count - 1;
-  for (size_t i = 0; i < n; ++i) {
-    const double* v = &values[i * columns];
-    for (int k = 0; k < columns; ++k) {
-      if (!std::isfinite(v[k])) {
-        throw InputError(where + ": vertex " + std::to_string(i) + " property '" + vertex.properties[k].name + "' is not finite");
-      }
-    }
-    const std::string at = where + ": vertex " + std::to_string(i) + ": ";
-    const Eigen::Vector3d p(v[c.x], v[c.y], v[c.z]);
-    if (p.cwiseAbs().maxCoeff() > kMaxCoordinate) throw InputError(at + "position beyond +-1e6");
-    g.positions[i] = p.cast<float>();
-    for (int k = 0; k < 3; ++k) {
-      const double s = v[c.scale[k]];
-      if (s < kMinLogScale || s > kMaxLogScale) throw InputError(at + "log scale " + std::to_string(s) + " outside [-30, 15]");
-      g.scales[i][k] = float(std::exp(s));
-    }
-    // Normalised in double: float components of 1e-20 would square to zero.
-    const Eigen::Quaterniond q(v[c.rot[0]], v[c.rot[1]], v[c.rot[2]], v[c.rot[3]]);
-    if (!(q.norm() > 1e-30)) throw InputError(at + "rotation quaternion is zero");
-    g.rotations[i] = q.normalized().cast<float>();
-    g.opacities[i] = Sigmoid(v[c.opacity]);
-    for (int ch = 0; ch < 3; ++ch) {
-      g.sh[i * sh_count][ch] = float(v[c.dc[ch]]);
-      // f_rest is channel-major: all of R's coefficients, then G's, then B's.
-      for (int k = 0; k < rest_per_channel; ++k) g.sh[i * sh_count + 1 + k][ch] = float(v[c.rest[ch * rest_per_channel + k]]);
-    }
-    if (c.part >= 0) {
-      const double label = v[c.part];
-      if (label < 0 || label > 65535) throw InputError(at + "part " + std::to_string(label) + " outside 0..65535");
-      g.labels[i] = uint16_t(label);
+      store(values.data(), i);
     }
   }
 
