@@ -231,8 +231,9 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
                                    mesh.texcoords[face[2]] * float(w2);
         c = SampleMaterialTexture(m, tc.x(), tc.y());
       }
-      if (m.linear_factors) {
-        // sRGB texture -> linear, times the linear factors, back to sRGB.
+      if (m.linear_factors && factor != cv::Vec4f(1, 1, 1, factor[3])) {
+        // sRGB texture -> linear, times the linear factors, back to sRGB (skipped for white
+        // factors, such as our own GLB's: a round trip through pow() for nothing).
         const auto to_linear = [](float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); };
         const auto to_srgb = [](float v) { return v <= 0.0031308f ? v * 12.92f : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f; };
         for (int k = 0; k < 3; ++k) c[k] = to_srgb(std::clamp(to_linear(c[k]) * factor[k], 0.f, 1.f));
