@@ -138,9 +138,9 @@ Action AddAblationCommand(CLI::App& cmd, const GlobalOptions& global) {
         SegmentOptions options = state->segment;
         options.mode = m.mode;
         options.read = m.read;
-        const auto [key, key_parts] = KeyFrameFor(drawing, asset, renders[0].rgba, options);
+        const KeyFrame key = KeyFrameFor(drawing, asset, renders[0].rgba, options);
         const auto start = std::chrono::steady_clock::now();
-        const FamilySegmentation s = SegmentFamily(views, key, key_parts, options);
+        const FamilySegmentation s = SegmentFamily(views, key.labels, key.parts, options, key.layers);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const SegmentationScore score = ScoreSegmentation(s.labels, truth);
         int discovered = 0;
@@ -151,6 +151,8 @@ Action AddAblationCommand(CLI::App& cmd, const GlobalOptions& global) {
                             {"parts", s.parts.size()},
                             {"discovered_parts", discovered},
                             {"seconds", seconds}};
+        for (const SegmentationScore::Part& part : score.parts)
+          j["part_iou"].push_back({{"id", part.id}, {"iou", part.iou}, {"pixels", part.pixels}});
         auto& st = stats[m.name];
         st["mean_iou"].push_back(score.mean_iou);
         st["mean_view_iou"].push_back(score.mean_view_iou);

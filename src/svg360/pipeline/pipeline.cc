@@ -157,8 +157,8 @@ void PropagateAndVectorize(StageResults& r, const RunOptions& options, Vectorize
     for (SegmentView& v : segment_views) v.depth.release();
   if (r.asset.has_labels)
     for (const ViewRender& render : r.renders) r.true_labels.push_back(render.labels);
-  const auto [key, key_parts] = KeyFrameFor(r.drawing, r.asset, r.renders[0].rgba, options.segment);
-  r.segmentation = SegmentFamily(segment_views, key, key_parts, options.segment);
+  const KeyFrame key = KeyFrameFor(r.drawing, r.asset, r.renders[0].rgba, options.segment);
+  r.segmentation = SegmentFamily(segment_views, key.labels, key.parts, options.segment, key.layers);
   r.seconds.segment = Since(t);
 
   // The family's part table: input parts keep their ids; discovered ones get new ids and have
@@ -225,8 +225,7 @@ std::vector<SegmentView> SegmentViewsFor(const Asset3D& asset, const std::vector
   return views;
 }
 
-std::pair<cv::Mat, std::vector<FamilyPart>> KeyFrameFor(const Drawing& drawing, const Asset3D& asset,
-                                                        const cv::Mat& view0_rgba, const SegmentOptions& options) {
+KeyFrame KeyFrameFor(const Drawing& drawing, const Asset3D& asset, const cv::Mat& view0_rgba, const SegmentOptions& options) {
   // view pixel = center + k (input pixel - input_center), as ViewFrameTransform.
   const double k = asset.scale / asset.size;
   const cv::Point2d offset(asset.center.x() - k * asset.input_center.x(), asset.center.y() - k * asset.input_center.y());
@@ -236,9 +235,12 @@ std::pair<cv::Mat, std::vector<FamilyPart>> KeyFrameFor(const Drawing& drawing, 
                          std::max(1, cv::countNonZero(Foreground(drawing.raster)));
   if (parts.empty() || covered < 0.9) {
     spdlog::warn("input parts cover {:.0f} % of the drawing: key frame from colour segmentation", 100 * covered);
-    return {AutoSegment(view0_rgba, options), {}};
+    return {AutoSegment(view0_rgba, options), {}, {}};
   }
-  return {KeyFrameFromParts(drawing.part_map, k, offset, view0_rgba), parts};
+  std::vector<std::pair<cv::Rect, cv::Mat>> layers;
+  for (const Layer& layer : drawing.layers) layers.push_back({layer.roi, layer.rgba});
+  return {KeyFrameFromParts(drawing.part_map, k, offset, view0_rgba), parts,
+          KeyLayersFromInput(layers, k, offset, view0_rgba.size())};
 }
 
 int64_t StageResults::PathCount() const {

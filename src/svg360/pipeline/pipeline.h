@@ -43,10 +43,15 @@ struct StageResults {
 
 // Propagation inputs for rendered views: colours, depth and cameras (never the part ids).
 std::vector<SegmentView> SegmentViewsFor(const Asset3D& asset, const std::vector<ViewRender>& renders);
-// View 0's key frame: the input's own parts resampled into view 0 and the part table they index;
-// a colour segmentation (AutoSegment, empty table) where the parts cover < 90 % of the drawing.
-std::pair<cv::Mat, std::vector<FamilyPart>> KeyFrameFor(const Drawing& drawing, const Asset3D& asset,
-                                                        const cv::Mat& view0_rgba, const SegmentOptions& options);
+// View 0's key frame: the input's own parts resampled into view 0, the part table they index
+// and the input's layers in view 0's pixels (for the key-view prior); a colour segmentation
+// (AutoSegment, empty table, no layers) where the parts cover < 90 % of the drawing.
+struct KeyFrame {
+  cv::Mat labels;
+  std::vector<FamilyPart> parts;
+  std::vector<KeyLayer> layers;
+};
+KeyFrame KeyFrameFor(const Drawing& drawing, const Asset3D& asset, const cv::Mat& view0_rgba, const SegmentOptions& options);
 
 // Runs every stage in memory: input → lift → (render → vectorize → refine) per view.
 StageResults RunStages(const std::filesystem::path& input, const RunOptions& options);

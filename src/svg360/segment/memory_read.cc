@@ -2,9 +2,13 @@
 // are known, and by appearance, where only colours are.
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <numeric>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/slic.hpp>
 
@@ -14,6 +18,9 @@
 namespace svg360 {
 
 namespace {
+
+// CIELAB distance under which two layers' colours count as the same for the key-view prior.
+constexpr float kSameColour = 3.f;
 
 double AngleWeight(const ViewAngle& a, const ViewAngle& b, const SegmentOptions& options) {
   return std::exp(-AngularDistanceDeg(a, b) / options.angle_falloff_deg);
@@ -113,6 +120,135 @@ cv::Mat GeometricRead(const SegmentView& target, const std::vector<const Segment
   });
   if (confidence) *confidence = share;
   return labels;
+}
+
+std::vector<KeyLayer> KeyLayersFromInput(const std::vector<std::pair<cv::Rect, cv::Mat>>& layers, double k,
+                                         cv::Point2d offset, cv::Size view_size) {
+  CheckInvariant(k > 0, "KeyLayersFromInput: bad frame");
+  std::vector<KeyLayer> out;
+  const cv::Rect frame(cv::Point(0, 0), view_size);
+  for (size_t i = 0; i < layers.size(); ++i) {
+    const auto& [roi, rgba] = layers[i];
+    if (roi.empty() || rgba.empty()) continue;
+    // The roi's corners in view pixels (continuous coordinates), grown by a pixel.
+    const double x0 = offset.x + k * roi.x, y0 = offset.y + k * roi.y;
+    const cv::Rect target = cv::Rect(cv::Point(int(std::floor(x0)) - 1, int(std::floor(y0)) - 1),
+                                     cv::Point(int(std::ceil(x0 + k * roi.width)) + 1, int(std::ceil(y0 + k * roi.height)) + 1)) &
+                            frame;
+    if (target.empty()) continue;
+    // Pixel centres: view (X + 0.5) = x0 + k (u + 0.5), u in the roi crop.
+    const cv::Matx23d forward(k, 0, x0 - target.x + 0.5 * k - 0.5, 0, k, y0 - target.y + 0.5 * k - 0.5);
+    KeyLayer layer;
+    layer.label = int(i) + 1;
+    layer.roi = target;
+    cv::warpAffine(rgba, layer.rgba, forward, target.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0, 0));
+    out.push_back(std::move(layer));
+  }
+  return out;
+}
+
+int KeyProjectionRead(const SegmentView& target, const SegmentView& key, const cv::Mat& key_labels,
+                      const std::vector<KeyLayer>& key_layers, cv::Mat& labels, const SegmentOptions& options) {
+  CheckInvariant(!target.depth.empty() && !key.depth.empty(), "KeyProjectionRead needs depth");
+  const float color_tolerance2 = float(options.color_tolerance * options.color_tolerance);
+  const double on_surface = options.depth_tolerance_px / key.camera.scale();
+  const cv::Mat target_lab = target.lab.empty() ? LabOverWhite(target.rgba) : target.lab;
+  const cv::Mat key_lab = key.lab.empty() ? LabOverWhite(key.rgba) : key.lab;
+  // Each layer's colours as the drawing shows them with the layers under it (a half-transparent
+  // decal over its body), in CIELAB over white: composited bottom up, read in the layer's roi.
+  std::vector<cv::Mat> layer_lab;
+  {
+    cv::Mat canvas(key.rgba.size(), CV_32FC4, cv::Scalar(0, 0, 0, 0));  // premultiplied
+    for (const KeyLayer& layer : key_layers) {
+      cv::Mat region = canvas(layer.roi);
+      for (int y = 0; y < region.rows; ++y)
+        for (int x = 0; x < region.cols; ++x) {
+          const cv::Vec4b p = layer.rgba.at<cv::Vec4b>(y, x);
+          const float a = p[3] / 255.f;
+          cv::Vec4f& c = region.at<cv::Vec4f>(y, x);
+          for (int k = 0; k < 3; ++k) c[k] = p[k] / 255.f * a + c[k] * (1 - a);
+          c[3] = a + c[3] * (1 - a);
+        }
+      cv::Mat over_white(region.size(), CV_32FC3);
+      for (int y = 0; y < region.rows; ++y)
+        for (int x = 0; x < region.cols; ++x) {
+          const cv::Vec4f c = region.at<cv::Vec4f>(y, x);
+          over_white.at<cv::Vec3f>(y, x) = {c[0] + 1 - c[3], c[1] + 1 - c[3], c[2] + 1 - c[3]};
+        }
+      cv::Mat lab;
+      cv::cvtColor(over_white, lab, cv::COLOR_RGB2Lab);
+      layer_lab.push_back(lab);
+    }
+  }
+  const Eigen::Vector3d toward_key = key.camera.ToCamera();
+  std::vector<int> counts(labels.rows, 0);
+  tbb::parallel_for(0, labels.rows, [&](int y) {
+    for (int x = 0; x < labels.cols; ++x) {
+      if (labels.at<uint16_t>(y, x) != 0) continue;
+      const float d = target.depth.at<float>(y, x);
+      if (!std::isfinite(d)) continue;
+      const Eigen::Vector3d point = target.camera.Unproject(x + 0.5, y + 0.5, d);
+      const Eigen::Vector3d q = key.camera.Project(point);
+      const int u = int(std::floor(q.x())), v = int(std::floor(q.y()));
+      if (u < 0 || v < 0 || u >= key_labels.cols || v >= key_labels.rows) continue;
+      const cv::Vec3f color = target_lab.at<cv::Vec3f>(y, x);
+      auto agrees = [&](const cv::Vec3f& other) {
+        const cv::Vec3f diff = other - color;
+        return diff.dot(diff) <= color_tolerance2;
+      };
+      uint16_t label = 0;
+      const float key_depth = key.depth.at<float>(v, u);
+      const uint16_t key_label = key_labels.at<uint16_t>(v, u);
+      if (key_layers.empty() || (std::isfinite(key_depth) && q.z() <= key_depth + on_surface)) {
+        if (key_label != 0 && agrees(key_lab.at<cv::Vec3f>(v, u))) label = key_label;
+      } else {
+        // Is the surface here turned toward view 0? Its normal from the neighbouring depths,
+        // oriented toward the target camera.
+        auto at = [&](int px, int py) -> std::optional<Eigen::Vector3d> {
+          if (px < 0 || py < 0 || px >= labels.cols || py >= labels.rows) return std::nullopt;
+          const float e = target.depth.at<float>(py, px);
+          if (!std::isfinite(e)) return std::nullopt;
+          return target.camera.Unproject(px + 0.5, py + 0.5, e);
+        };
+        const auto right = at(x + 1, y) ? at(x + 1, y) : at(x - 1, y), down = at(x, y + 1) ? at(x, y + 1) : at(x, y - 1);
+        bool back = true;
+        if (right && down) {
+          Eigen::Vector3d normal = (*right - point).cross(*down - point);
+          if (normal.dot(target.camera.ToCamera()) < 0) normal = -normal;
+          back = normal.dot(toward_key) < 0;
+        }
+        // The layers under (u, v), in paint order.
+        std::vector<int> stack;
+        for (size_t i = 0; i < key_layers.size(); ++i) {
+          const KeyLayer& layer = key_layers[i];
+          if (layer.roi.contains({u, v}) && layer.rgba.at<cv::Vec4b>(v - layer.roi.y, u - layer.roi.x)[3] >= 128)
+            stack.push_back(int(i));
+        }
+        if (getenv("XB")) back = atoi(getenv("XB")) == 1;
+        if (!back) {
+          std::reverse(stack.begin(), stack.end());  // top down, past the one view 0 shows
+          if (!stack.empty() && key_layers[stack.front()].label == key_label) stack.erase(stack.begin());
+        }
+        // The closest colour wins; nearly equal ones (a fin of its body's colour) go to the first
+        // met in that order.
+        float best = color_tolerance2;
+        for (int i : stack) {
+          const KeyLayer& layer = key_layers[i];
+          const cv::Vec3f diff = layer_lab[i].at<cv::Vec3f>(v - layer.roi.y, u - layer.roi.x) - color;
+          const float distance2 = diff.dot(diff);
+          if (distance2 <= best && (label == 0 || std::sqrt(distance2) < std::sqrt(best) - kSameColour)) {
+            best = distance2;
+            label = uint16_t(layer.label);
+          }
+        }
+      }
+      if (label != 0) {
+        labels.at<uint16_t>(y, x) = label;
+        ++counts[y];
+      }
+    }
+  });
+  return std::accumulate(counts.begin(), counts.end(), 0);
 }
 
 SuperpixelKeys ComputeSuperpixelKeys(const cv::Mat& rgba, const SegmentOptions& options) {

@@ -178,7 +178,8 @@ namespace {
 }  // namespace
 
 FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, const cv::Mat& key_labels,
-                                 const std::vector<FamilyPart>& key_parts, const SegmentOptions& options) {
+                                 const std::vector<FamilyPart>& key_parts, const SegmentOptions& options,
+                                 const std::vector<KeyLayer>& key_layers) {
   options.Check();
   std::vector<SegmentView> views = input_views;  // shallow copies; each gets its CIELAB once
   for (SegmentView& v : views)
@@ -291,6 +292,7 @@ FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, co
     cv::Mat labels;
     if (family.read == MemoryRead::kGeometric) {
       labels = GeometricRead(views[t], memory_views, memory_labels, options);
+      if (options.key_projection) KeyProjectionRead(views[t], views[0], remembered[0], key_layers, labels, options);
     } else {
       std::vector<const SuperpixelKeys*> memory_keys;
       for (int m : memory) memory_keys.push_back(&keys_of(m));
@@ -375,8 +377,10 @@ SegmentationScore ScoreSegmentation(const std::vector<cv::Mat>& predicted, const
   int part_count = 0;
   for (const auto& [id, c] : family_counts) {
     if (c[2] == 0) continue;
-    part_sum += double(c[0]) / double(c[1] + c[2] - c[0]);
+    const double iou = double(c[0]) / double(c[1] + c[2] - c[0]);
+    part_sum += iou;
     ++part_count;
+    score.parts.push_back({id, iou, c[2]});
   }
   score.mean_iou = part_count ? part_sum / part_count : 1.0;
   score.label_consistency = foreground ? double(correct) / double(foreground) : 1.0;

@@ -63,6 +63,11 @@ struct SegmentOptions {
   // (Euclidean) of the target pixel's; the same surface point keeps its colour across views, so
   // a larger difference means the target shows something the memory did not (default 15).
   double color_tolerance = 15;
+  // Geometric read, the key-view prior: a pixel no memory view sees (the newly visible back of
+  // a part) takes the key frame's label where it projects into view 0 through the object, when
+  // their colours agree within color_tolerance. The drawing is the only observed view and the
+  // lift's back mirrors its front (default on).
+  bool key_projection = true;
   // A pixel's label is confident when the winning label has this share of the votes (default 0.5).
   double min_vote_share = 0.5;
   // Appearance read: SLICO superpixel side in pixels at 512 px (scaled with the view; default 10),
@@ -164,6 +169,31 @@ cv::Mat GeometricRead(const SegmentView& target, const std::vector<const Segment
                       const std::vector<const cv::Mat*>& memory_labels, const SegmentOptions& options,
                       cv::Mat* confidence = nullptr);
 
+// The input's layers as view 0 sees them: each part's own layer (also where later parts hide
+// it), warped into view 0's pixels. Seen through the object, they tell which parts lie under the
+// one the key view shows, and in which order.
+struct KeyLayer {
+  int label = 0;  // the part (1-based)
+  cv::Rect roi;   // in view 0 pixels
+  cv::Mat rgba;   // roi-sized straight RGBA
+};
+// `layers`: (roi in input pixels, roi-sized RGBA) per part in paint order, part i + 1; view pixel
+// = offset + k * input pixel, as KeyFrameFromParts.
+std::vector<KeyLayer> KeyLayersFromInput(const std::vector<std::pair<cv::Rect, cv::Mat>>& layers, double k,
+                                         cv::Point2d offset, cv::Size view_size);
+
+// The key-view prior (SegmentOptions::key_projection, SVG360 §3.2 has the key frame as the one
+// trusted view): every foreground pixel of `target` still labelled 0 in `labels` is
+// back-projected and projected into the key view without an occlusion test. Where it lies on
+// the surface view 0 shows, it takes the key label. Where it is hidden from view 0, the input's
+// layer stack there decides: a surface turned away from view 0 (the back) meets the layers from
+// the first painted up, as a drawing seen from behind; a hidden surface turned toward it meets
+// them from the top down, past the visible one. The first layer whose colour there agrees
+// within color_tolerance gives the label. Without layers, only the key label is tried. Returns
+// the pixels it labelled.
+int KeyProjectionRead(const SegmentView& target, const SegmentView& key, const cv::Mat& key_labels,
+                      const std::vector<KeyLayer>& key_layers, cv::Mat& labels, const SegmentOptions& options);
+
 // Appearance keys of one view: SLICO superpixels over its foreground, each keyed by its mean
 // CIELAB colour and its centroid normalised to the silhouette's bounding box (x position_weight).
 struct SuperpixelKeys {
@@ -198,6 +228,12 @@ cv::Mat AppearanceRead(const SegmentView& target, const SuperpixelKeys& target_k
 void DiscoverResiduals(const cv::Mat& rgba, cv::Mat& labels, std::vector<FamilyPart>& parts, int view_index,
                        const SegmentOptions& options, cv::Mat* provisional = nullptr, const cv::Mat& depth = cv::Mat(),
                        double depth_step = 0);
+// A part boundary must show in the view: colour changes across it, depth jumps or the surface
+// creases. Each connected piece mostly made of `candidates` pixels (CV_8U; e.g. what the
+// key-view prior labelled) whose border with other labels is mostly unsupported so joins the
+// neighbour it shares the most unsupported border with. Returns the pieces merged.
+int MergeUnsupportedPieces(const SegmentView& view, cv::Mat& labels, const cv::Mat& candidates,
+                           const SegmentOptions& options);
 // Relabels connected pieces of any label smaller than `min_pixels` to the neighbour they share
 // the longest border with (removes the speckle of voting).
 void RemoveSpeckles(cv::Mat& labels, int min_pixels);
@@ -206,8 +242,10 @@ void RemoveSpeckles(cv::Mat& labels, int min_pixels);
 
 // Segments every view. `key_labels`: view 0's labels (KeyFrameFromParts or AutoSegment),
 // `key_parts`: the part table they index. views[0] must be the key view (yaw 0, pitch 0).
+// `key_layers` (optional, KeyLayersFromInput): the input's layer stack for the key-view prior.
 FamilySegmentation SegmentFamily(const std::vector<SegmentView>& views, const cv::Mat& key_labels,
-                                 const std::vector<FamilyPart>& key_parts, const SegmentOptions& options);
+                                 const std::vector<FamilyPart>& key_parts, const SegmentOptions& options,
+                                 const std::vector<KeyLayer>& key_layers = {});
 
 // ---- measured against ground truth ----
 
@@ -219,6 +257,14 @@ struct SegmentationScore {
   double label_consistency = 0;  // share of foreground pixels whose id is the true id under one
                                  // global id assignment for the whole family
   int predicted_parts = 0, true_parts = 0;
+  // Per true part (by id): its family IoU and its pixels over the family, for finding which
+  // parts a mode loses.
+  struct Part {
+    int id = 0;
+    double iou = 0;
+    int64_t pixels = 0;
+  };
+  std::vector<Part> parts;
 };
 // `predicted` and `truth`: per view label maps of the same sizes. The global assignment maps each
 // predicted id to the true id it overlaps most over the whole family.
