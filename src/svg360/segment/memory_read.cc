@@ -22,6 +22,13 @@ namespace {
 // CIELAB distance under which two layers' colours count as the same for the key-view prior.
 constexpr float kSameColour = 3.f;
 
+// Where channel `c` of a CV_8UC4 image is at least `threshold` (CV_8U mask).
+cv::Mat ChannelAtLeast(const cv::Mat& rgba, int c, int threshold) {
+  cv::Mat channel;
+  cv::extractChannel(rgba, channel, c);
+  return channel >= threshold;
+}
+
 double AngleWeight(const ViewAngle& a, const ViewAngle& b, const SegmentOptions& options) {
   return std::exp(-AngularDistanceDeg(a, b) / options.angle_falloff_deg);
 }
@@ -123,7 +130,7 @@ cv::Mat GeometricRead(const SegmentView& target, const std::vector<const Segment
 }
 
 std::vector<KeyLayer> KeyLayersFromInput(const std::vector<std::pair<cv::Rect, cv::Mat>>& layers, double k,
-                                         cv::Point2d offset, cv::Size view_size) {
+                                         cv::Point2d offset, cv::Size view_size, double decal_inside) {
   CheckInvariant(k > 0, "KeyLayersFromInput: bad frame");
   std::vector<KeyLayer> out;
   const cv::Rect frame(cv::Point(0, 0), view_size);
@@ -142,6 +149,19 @@ std::vector<KeyLayer> KeyLayersFromInput(const std::vector<std::pair<cv::Rect, c
     layer.label = int(i) + 1;
     layer.roi = target;
     cv::warpAffine(rgba, layer.rgba, forward, target.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0, 0, 0, 0));
+    layer.host = layer.label;
+    // A decal lies decal_inside inside one earlier layer: it goes where its host goes.
+    const cv::Mat mine = ChannelAtLeast(layer.rgba, 3, 128);
+    const int area = cv::countNonZero(mine);
+    for (size_t j = out.size(); area > 0 && j-- > 0;) {
+      const cv::Rect both = layer.roi & out[j].roi;
+      if (both.empty()) continue;
+      const cv::Mat theirs = ChannelAtLeast(out[j].rgba(both - out[j].roi.tl()), 3, 128);
+      if (cv::countNonZero(theirs & mine(both - layer.roi.tl())) >= decal_inside * area) {
+        layer.host = out[j].host;
+        break;
+      }
+    }
     out.push_back(std::move(layer));
   }
   return out;
@@ -217,18 +237,19 @@ int KeyProjectionRead(const SegmentView& target, const SegmentView& key, const c
           if (normal.dot(target.camera.ToCamera()) < 0) normal = -normal;
           back = normal.dot(toward_key) < 0;
         }
-        // The layers under (u, v), in paint order.
+        // The layers under (u, v) in the order met: bodies bottom up from behind, top down from
+        // the front (past the one view 0 shows); within a body, its decals top down, then it.
         std::vector<int> stack;
-        for (size_t i = 0; i < key_layers.size(); ++i) {
+        for (size_t i = key_layers.size(); i-- > 0;) {
           const KeyLayer& layer = key_layers[i];
           if (layer.roi.contains({u, v}) && layer.rgba.at<cv::Vec4b>(v - layer.roi.y, u - layer.roi.x)[3] >= 128)
             stack.push_back(int(i));
         }
-        if (getenv("XB")) back = atoi(getenv("XB")) == 1;
-        if (!back) {
-          std::reverse(stack.begin(), stack.end());  // top down, past the one view 0 shows
-          if (!stack.empty() && key_layers[stack.front()].label == key_label) stack.erase(stack.begin());
-        }
+        if (!back && !stack.empty() && key_layers[stack.front()].label == key_label) stack.erase(stack.begin());
+        std::stable_sort(stack.begin(), stack.end(), [&](int a, int b) {
+          const int ha = key_layers[a].host, hb = key_layers[b].host;
+          return back ? ha < hb : ha > hb;
+        });
         // The closest colour wins; nearly equal ones (a fin of its body's colour) go to the first
         // met in that order.
         float best = color_tolerance2;

@@ -174,23 +174,29 @@ cv::Mat GeometricRead(const SegmentView& target, const std::vector<const Segment
 // one the key view shows, and in which order.
 struct KeyLayer {
   int label = 0;  // the part (1-based)
+  // The body it is painted on: a part lying at least `decal_inside` inside one earlier part is a
+  // decal of that part's host (as the lift decides, inflate.h); a body is its own host.
+  int host = 0;
   cv::Rect roi;   // in view 0 pixels
   cv::Mat rgba;   // roi-sized straight RGBA
 };
 // `layers`: (roi in input pixels, roi-sized RGBA) per part in paint order, part i + 1; view pixel
 // = offset + k * input pixel, as KeyFrameFromParts.
 std::vector<KeyLayer> KeyLayersFromInput(const std::vector<std::pair<cv::Rect, cv::Mat>>& layers, double k,
-                                         cv::Point2d offset, cv::Size view_size);
+                                         cv::Point2d offset, cv::Size view_size, double decal_inside = 0.95);
 
 // The key-view prior (SegmentOptions::key_projection, SVG360 §3.2 has the key frame as the one
 // trusted view): every foreground pixel of `target` still labelled 0 in `labels` is
 // back-projected and projected into the key view without an occlusion test. Where it lies on
 // the surface view 0 shows, it takes the key label. Where it is hidden from view 0, the input's
-// layer stack there decides: a surface turned away from view 0 (the back) meets the layers from
-// the first painted up, as a drawing seen from behind; a hidden surface turned toward it meets
-// them from the top down, past the visible one. The first layer whose colour there agrees
-// within color_tolerance gives the label. Without layers, only the key label is tried. Returns
-// the pixels it labelled.
+// layer stack there decides. Its bodies (each with the decals painted on it) are met in the
+// order a ray from this side meets them: a surface turned away from view 0 (the back) meets the
+// first painted body first, as a drawing seen from behind; a hidden surface turned toward view 0
+// meets them from the top down, past the one view 0 shows. Within a body its decals come before
+// it, top down: the back of a body shows its design. The layer whose colour there (composited
+// over the layers under it) is closest to the pixel's, within color_tolerance, gives the label;
+// nearly equal colours go to the first met. Without layers, only the key label is tried.
+// Returns the pixels it labelled.
 int KeyProjectionRead(const SegmentView& target, const SegmentView& key, const cv::Mat& key_labels,
                       const std::vector<KeyLayer>& key_layers, cv::Mat& labels, const SegmentOptions& options);
 
