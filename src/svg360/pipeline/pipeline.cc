@@ -372,7 +372,10 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
       fs::create_directories(debug / "render");
       WritePng(debug / "render" / (stem + "_parts.png"), ColorizeLabels(render.labels));
       cv::imwrite((debug / "render" / (stem + "_part_ids.png")).string(), render.labels);  // 16-bit ids
-      if (!r.true_labels.empty()) WritePng(debug / "render" / (stem + "_asset_parts.png"), ColorizeLabels(r.true_labels[i]));
+      if (!r.true_labels.empty()) {
+        WritePng(debug / "render" / (stem + "_asset_parts.png"), ColorizeLabels(r.true_labels[i]));
+        cv::imwrite((debug / "render" / (stem + "_asset_part_ids.png")).string(), r.true_labels[i]);  // 16-bit ids
+      }
     }
     view_images.push_back(render.rgba);
     char caption[48];

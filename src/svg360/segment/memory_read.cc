@@ -77,14 +77,17 @@ cv::Mat LabOverWhite(const cv::Mat& rgba) {
 
 cv::Mat GeometricRead(const SegmentView& target, const std::vector<const SegmentView*>& memory,
                       const std::vector<const cv::Mat*>& memory_labels, const SegmentOptions& options,
-                      cv::Mat* confidence) {
+                      cv::Mat* confidence, const std::vector<float>& view_weights,
+                      const std::vector<const cv::Mat*>& memory_trust) {
   CheckInvariant(memory.size() == memory_labels.size(), "GeometricRead: one label map per memory view");
+  CheckInvariant(view_weights.empty() || view_weights.size() == memory.size(), "GeometricRead: one weight per memory view");
   CheckInvariant(!target.depth.empty(), "GeometricRead needs the target's depth");
   const int rows = target.rgba.rows, cols = target.rgba.cols;
   cv::Mat labels(rows, cols, CV_16U, cv::Scalar(0));
   cv::Mat share(rows, cols, CV_32F, cv::Scalar(0));
   std::vector<float> weights;
   for (const SegmentView* m : memory) weights.push_back(float(AngleWeight(target.view, m->view, options)));
+  if (!view_weights.empty()) weights = view_weights;
   const double tolerance = options.depth_tolerance_px / target.camera.scale();
   const float color_tolerance2 = float(options.color_tolerance * options.color_tolerance);
   auto lab_of = [](const SegmentView& v) { return v.lab.empty() ? LabOverWhite(v.rgba) : v.lab; };
@@ -106,6 +109,7 @@ cv::Mat GeometricRead(const SegmentView& target, const std::vector<const Segment
         // surfaces seen at a grazing angle): the best depth match decides, if it matches at all.
         double best = tolerance;
         uint16_t label = 0;
+        float trust = 1;
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
             const int u = px + dx, v = py + dy;
@@ -116,9 +120,10 @@ cv::Mat GeometricRead(const SegmentView& target, const std::vector<const Segment
             if (l != 0 && gap <= best && diff.dot(diff) <= color_tolerance2) {
               best = gap;
               label = l;
+              if (!memory_trust.empty() && memory_trust[m]) trust = memory_trust[m]->at<float>(v, u);
             }
           }
-        if (label != 0) ballot.Add(label, weights[m]);
+        if (label != 0) ballot.Add(label, weights[m] * trust);
       }
       const auto [winner, winner_share] = ballot.Winner();
       share.at<float>(y, x) = winner_share;

@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <numeric>
 #include <set>
@@ -62,6 +63,9 @@ void SegmentOptions::Check() const {
   CheckOption(depth_step_px > 0 && depth_step_px <= 100, "--depth-step", "must be in (0, 100] pixels");
   CheckOption(color_tolerance > 0, "--color-tolerance", "must be positive");
   CheckOption(min_vote_share > 0 && min_vote_share <= 1, "--min-vote-share", "must be in (0, 1]");
+  CheckOption(key_view_weight >= 0, "--key-view-weight", "must be >= 0");
+  CheckOption(key_prior_trust >= 0 && key_prior_trust <= 1 && residual_trust >= 0 && residual_trust <= 1, "--key-prior-trust",
+              "trust levels must be in [0, 1]");
   CheckOption(superpixel_px >= 4 && superpixel_px <= 100, "--superpixel-px", "must be 4 to 100");
   CheckOption(position_weight >= 0, "--position-weight", "must be >= 0");
   CheckOption(appearance_top_k >= 1 && appearance_top_k <= 64, "--appearance-top-k", "must be 1 to 64");
@@ -272,6 +276,11 @@ FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, co
   std::vector<cv::Mat> remembered(n);
   remembered[0] = family.labels[0];
   std::vector<int> processed = {0};
+  // How far each remembered label is trusted (geometric read): the key view fully, a read label
+  // by its vote share, the key-view prior's at key_prior_trust, a residual decision at
+  // residual_trust, so that one guess does not outvote what other views saw.
+  std::vector<cv::Mat> trust(n);
+  trust[0] = cv::Mat(views[0].rgba.size(), CV_32F, cv::Scalar(1));
   for (int step = 1; step < n; ++step) {
     ThrowIfInterrupted();
     const int t = family.schedule[step];
@@ -289,10 +298,36 @@ FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, co
       memory_views.push_back(&views[m]);
       memory_labels.push_back(&remembered[m]);
     }
-    cv::Mat labels;
+    cv::Mat labels, read_mask;
     if (family.read == MemoryRead::kGeometric) {
-      labels = GeometricRead(views[t], memory_views, memory_labels, options);
+      // The key view stays in every memory, as SAM2 keeps its prompted frame.
+      std::vector<int> voters = memory;
+      std::vector<float> weights;
+      for (int m : memory) weights.push_back(float(std::exp(-AngularDistanceDeg(angles[t], angles[m]) / options.angle_falloff_deg)));
+      if (options.key_view_weight > 0) {
+        const auto key = std::find(voters.begin(), voters.end(), 0);
+        if (key == voters.end()) {
+          voters.push_back(0);
+          weights.push_back(float(options.key_view_weight));
+        } else {
+          weights[key - voters.begin()] = std::max(weights[key - voters.begin()], float(options.key_view_weight));
+        }
+      }
+      std::vector<const SegmentView*> voter_views;
+      std::vector<const cv::Mat*> voter_labels, voter_trust;
+      for (int m : voters) {
+        voter_views.push_back(&views[m]);
+        voter_labels.push_back(&remembered[m]);
+        voter_trust.push_back(&trust[m]);
+      }
+      cv::Mat share;
+      labels = GeometricRead(views[t], voter_views, voter_labels, options, &share, weights, voter_trust);
+      trust[t] = cv::Mat(labels.size(), CV_32F, cv::Scalar(0));
+      share.copyTo(trust[t], labels != 0);
+      const cv::Mat unread = labels == 0;
       if (options.key_projection) KeyProjectionRead(views[t], views[0], remembered[0], key_layers, labels, options);
+      trust[t].setTo(options.key_prior_trust, unread & (labels != 0));
+      read_mask = labels.clone();
     } else {
       std::vector<const SuperpixelKeys*> memory_keys;
       for (int m : memory) memory_keys.push_back(&keys_of(m));
@@ -301,6 +336,7 @@ FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, co
     RemoveSpeckles(labels, SpeckleSize(labels));
     cv::Mat provisional;
     DiscoverResiduals(views[t].rgba, labels, family.parts, t, options, &provisional, views[t].depth, depth_step(views[t]));
+    if (!trust[t].empty()) trust[t].setTo(options.residual_trust, labels != read_mask);  // speckles, residuals
     family.labels[t] = labels;
     remembered[t] = labels.clone();
     remembered[t].setTo(0, provisional);

@@ -68,6 +68,16 @@ struct SegmentOptions {
   // their colours agree within color_tolerance. The drawing is the only observed view and the
   // lift's back mirrors its front (default on).
   bool key_projection = true;
+  // Geometric read: the key view votes in every target's memory with at least this weight (the
+  // angular weights are exp(-d / angle_falloff_deg) <= 1; default 1: as much as a view at the
+  // target's own angle). 0 = only when the selector picks it.
+  double key_view_weight = 1;
+  // Geometric read: how much a remembered label's vote counts, by how it was decided: a label the
+  // read gave counts its vote share; one the key-view prior gave, key_prior_trust (default 0.8);
+  // one residual discovery or speckle removal gave, residual_trust (default 0.1). The key view's
+  // labels count 1.
+  double key_prior_trust = 0.8;
+  double residual_trust = 0.1;
   // A pixel's label is confident when the winning label has this share of the votes (default 0.5).
   double min_vote_share = 0.5;
   // Appearance read: SLICO superpixel side in pixels at 512 px (scaled with the view; default 10),
@@ -163,11 +173,13 @@ cv::Mat AutoSegment(const cv::Mat& rgba, const SegmentOptions& options);
 // Votes for the labels of `target` from the memory views: every foreground pixel is
 // back-projected with its depth, projected into each memory view and accepted where that
 // view's depth agrees (the occlusion test) and its colour does too; accepted labels vote with weight
-// exp(-angle / angle_falloff_deg). Returns labels (0 = no confident label) and fills
+// exp(-angle / angle_falloff_deg), or `view_weights` (one per memory view) if given, times the
+// memory pixel's trust (`memory_trust`, CV_32F per memory view, if given). Returns labels (0 = no confident label) and fills
 // `confidence` (CV_32F, the winning label's share of the votes).
 cv::Mat GeometricRead(const SegmentView& target, const std::vector<const SegmentView*>& memory,
                       const std::vector<const cv::Mat*>& memory_labels, const SegmentOptions& options,
-                      cv::Mat* confidence = nullptr);
+                      cv::Mat* confidence = nullptr, const std::vector<float>& view_weights = {},
+                      const std::vector<const cv::Mat*>& memory_trust = {});
 
 // The input's layers as view 0 sees them: each part's own layer (also where later parts hide
 // it), warped into view 0's pixels. Seen through the object, they tell which parts lie under the

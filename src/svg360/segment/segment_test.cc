@@ -143,6 +143,90 @@ TEST(GeometricRead, CopiesLabelsOfTheSameSurfaceAndRejectsOccludedOnes) {
   EXPECT_GT(cv::countNonZero(occluded(cv::Rect(0, size / 2 + 2, size, size / 2 - 2)) != 0), size * 20);
 }
 
+// The key-view prior on a drawing of a red body (label 1, left three quarters), a red fin (label
+// 2) straddling the body's right edge, painted after it, and a blue decal (label 3) inside the
+// body. Seen from behind, the back takes the body where body and fin overlap (the first painted
+// body meets a ray from behind first), the fin where only the fin lies, the decal where it is
+// mirrored; the front seen from an angle takes what view 0 shows.
+TEST(KeyProjection, HiddenSurfacesMeetTheLayerStackFromTheirSide) {
+  const int size = 64;
+  const cv::Scalar red(200, 50, 50, 255), blue(40, 60, 220, 255);
+  const cv::Rect body(0, 0, 48, size), fin(40, 20, 16, 16), decal(8, 8, 12, 12);
+  SegmentView key = FlatView(0, size, 0.f);
+  key.rgba.setTo(red);
+  key.rgba(decal).setTo(blue);
+  cv::Mat key_labels(size, size, CV_16U, cv::Scalar(0));
+  key_labels(body).setTo(1);
+  key_labels(fin).setTo(2);
+  key_labels(decal).setTo(3);
+  auto layer = [&](const cv::Rect& r, const cv::Scalar& c) { return std::make_pair(r, cv::Mat(r.size(), CV_8UC4, c)); };
+  const std::vector<KeyLayer> layers =
+      KeyLayersFromInput({layer(body, red), layer(fin, red), layer(decal, blue)}, 1.0, {0, 0}, key.rgba.size());
+  ASSERT_EQ(layers.size(), 3u);
+  EXPECT_EQ(layers[0].host, 1);
+  EXPECT_EQ(layers[1].host, 2);  // half outside the body: a body of its own
+  EXPECT_EQ(layers[2].host, 1);  // inside the body: a decal on it
+  // Where each point of the drawing's plane lies in view 0, and what it should be called.
+  auto region = [&](const Eigen::Vector3d& p, bool from_behind) {
+    const Eigen::Vector3d q = key.camera.Project(p);
+    const cv::Point at(int(std::floor(q.x())), int(std::floor(q.y())));
+    if (decal.contains(at)) return 3;
+    if (from_behind && body.contains(at)) return 1;
+    if (fin.contains(at)) return 2;
+    return body.contains(at) ? 1 : 0;
+  };
+  // A view of the plane z = z0 from `yaw`: depth along each ray, colour of the region it shows.
+  auto plane_view = [&](double yaw, double z0, bool from_behind) {
+    SegmentView v = FlatView(yaw, size, 0.f);
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        const Eigen::Vector3d p0 = v.camera.Unproject(x + 0.5, y + 0.5, 0), p1 = v.camera.Unproject(x + 0.5, y + 0.5, 1);
+        const double d = (z0 - p0.z()) / (p1.z() - p0.z());
+        v.depth.at<float>(y, x) = float(d);
+        const int r = region(v.camera.Unproject(x + 0.5, y + 0.5, d), from_behind);
+        if (r == 0) {
+          v.depth.at<float>(y, x) = INFINITY;
+          v.rgba.at<cv::Vec4b>(y, x) = {0, 0, 0, 0};
+        } else if (r == 3) {
+          v.rgba.at<cv::Vec4b>(y, x) = {40, 60, 220, 255};
+        }
+      }
+    return v;
+  };
+  SegmentOptions options;
+  auto check = [&](const SegmentView& target, bool from_behind) {
+    cv::Mat labels(size, size, CV_16U, cv::Scalar(0));
+    const int labelled = KeyProjectionRead(target, key, key_labels, layers, labels, options);
+    int wrong = 0, missing = 0, inside = 0;
+    for (int y = 1; y < size - 1; ++y)
+      for (int x = 1; x < size - 1; ++x) {
+        if (!std::isfinite(target.depth.at<float>(y, x))) continue;
+        const Eigen::Vector3d p = target.camera.Unproject(x + 0.5, y + 0.5, target.depth.at<float>(y, x));
+        // Skip pixels within a pixel of a region border (their centres may fall either side).
+        bool border = false;
+        for (const cv::Point d : {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)})
+          border |= region(target.camera.Unproject(x + 0.5 + d.x, y + 0.5 + d.y, target.depth.at<float>(y, x)), from_behind) !=
+                    region(p, from_behind);
+        if (border) continue;
+        ++inside;
+        const int got = labels.at<uint16_t>(y, x);
+        missing += got == 0;
+        wrong += got != 0 && got != region(p, from_behind);
+      }
+    EXPECT_GT(inside, size * size / 2);
+    EXPECT_EQ(wrong, 0);
+    EXPECT_EQ(missing, 0);
+    EXPECT_GE(labelled, inside);
+  };
+  check(plane_view(180, -0.2, true), true);   // the back, 0.2 behind the drawing's plane
+  check(plane_view(30, 0.0, false), false);   // the front itself, from an angle: what view 0 shows
+  // Pixels the read already labelled are left alone.
+  const SegmentView back = plane_view(180, -0.2, true);
+  cv::Mat labels(size, size, CV_16U, cv::Scalar(9));
+  EXPECT_EQ(KeyProjectionRead(back, key, key_labels, layers, labels, options), 0);
+  EXPECT_EQ(cv::countNonZero(labels != 9), 0);
+}
+
 // ---- residual discovery ----
 
 TEST(Residuals, NewRegionsExtendCloseColoursOrBecomeParts) {
