@@ -38,6 +38,7 @@ const std::vector<ModeSpec>& AllModes() {
   static const std::vector<ModeSpec> modes = {
       {"spatial/geometric", SegmentationMode::kSpatial, MemoryRead::kGeometric},
       {"spatial/appearance", SegmentationMode::kSpatial, MemoryRead::kAppearance},
+      {"spatial/hull", SegmentationMode::kSpatial, MemoryRead::kHull},
       {"tracking/geometric", SegmentationMode::kTracking, MemoryRead::kGeometric},
       {"tracking/appearance", SegmentationMode::kTracking, MemoryRead::kAppearance},
       {"auto", SegmentationMode::kAuto, MemoryRead::kGeometric},
@@ -98,7 +99,7 @@ Action AddAblationCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_option("--report", state->report, "Markdown report to write")->capture_default_str();
   cmd.add_option("--json", state->json, "JSON results to write")->capture_default_str();
   cmd.add_option("--modes", state->modes,
-                 "modes to run (default all): spatial/geometric spatial/appearance tracking/geometric "
+                 "modes to run (default all): spatial/geometric spatial/appearance spatial/hull tracking/geometric "
                  "tracking/appearance auto none");
   cmd.add_option("--depth-tolerance", state->segment.depth_tolerance_px, "geometric read: depth agreement in pixels")
       ->capture_default_str();

@@ -91,7 +91,7 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
                  "part ids per view: labels (the asset's own; an asset without labels switches to spatial) | spatial "
                  "(propagated, SVG360 3.2) | tracking | auto | none")
       ->capture_default_str();
-  cmd.add_option("--memory-read", state->memory_read, "propagation read: auto | geometric (depth) | appearance")
+  cmd.add_option("--memory-read", state->memory_read, "propagation read: auto | geometric (depth) | appearance | hull (depth carved from the silhouettes)")
       ->capture_default_str();
   cmd.add_option("--memory-views", o.segment.memory_views, "memory views per target view (k)")->capture_default_str();
   cmd.add_option("--memory-radius", o.segment.memory_radius_deg, "memory views lie within this angle (tau, degrees)")

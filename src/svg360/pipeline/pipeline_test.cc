@@ -152,7 +152,7 @@ TEST(Pipeline, ImportedAssetsWriteConsistentFamilies) {
   EXPECT_EQ(m["segmentation"]["read"], "geometric");
   EXPECT_TRUE(m["segmentation"]["against_asset_labels"].is_null());
   EXPECT_GE(m["import"]["alignment"]["silhouette_iou"].get<double>(), 0.98);
-  // Without depth PNGs only appearance is left.
+  // Without depth PNGs the depth is carved from the silhouettes (the hull read).
   {
     std::ifstream in(dir / "views" / "cameras.json");
     nlohmann::json cameras = nlohmann::json::parse(in);
@@ -160,7 +160,7 @@ TEST(Pipeline, ImportedAssetsWriteConsistentFamilies) {
     std::ofstream(dir / "views" / "cameras.json") << cameras.dump();
   }
   m = run("views:" + (dir / "views").string(), "from_views_rgb", SegmentationMode::kSpatial, true);
-  EXPECT_EQ(m["segmentation"]["read"], "appearance");
+  EXPECT_EQ(m["segmentation"]["read"], "hull");
 
   // Refused: labels asked of an unlabelled asset; exporting an imported asset.
   RunOptions labels = base;

@@ -138,21 +138,35 @@ TEST(Render, ViewsFiveDegreesApartAgree) {
   std::printf("worst mean 5-degree silhouette IoU over the dev set: %.3f\n", worst_mean);
 }
 
-TEST(Render, DecalNeverShowsThroughABodyInFrontOfIt) {
+TEST(Render, DecalOverALaterBodyIsPaintedOnItOnce) {
   // Square A, body B over part of it, then eye D painted after B, inside A but only partly over
-  // B: the eye is a decal on A's surface, so where B is in front of A it is hidden.
+  // B: the eye is a decal on A, and where it lies over B it is painted on B, as the input shows
+  // it. It is never painted twice: turning does not reveal a second copy on A under B.
   const Lifted l = LiftText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
       <rect id="A" x="10" y="10" width="60" height="60" fill="#cc3333"/>
       <rect id="B" x="30" y="20" width="60" height="30" fill="#3333cc"/>
       <circle id="D" cx="28" cy="35" r="6" fill="#000000"/></svg>)SVG");
   const ViewRender front = Render(l, 0, 0);
+  // The front view has the eye where the input has it, over A and over B (radius 6 of 100 at
+  // 256 px: pi (6 * 2.56)^2 = 724 px; 2 of its 6 units of radius lie over B).
   const cv::Rect b_area(int(31 * 2.56), int(21 * 2.56), int(58 * 2.56), int(28 * 2.56));
-  EXPECT_EQ(cv::countNonZero(front.labels(b_area) == 3), 0);
-  EXPECT_GT(cv::countNonZero(front.labels == 3), 200);  // the part of the eye over A shows
-  // Turned towards B's side, B still hides the eye wherever B is in front (B's pixels win).
+  EXPECT_GT(cv::countNonZero(front.labels(b_area) == 3), 60);
+  const int eye = cv::countNonZero(front.labels == 3);
+  EXPECT_NEAR(eye, 724, 60);
+  // The eye's part over B is on B's texture and not on A's (a copy under B would show when B
+  // turns away from A's face).
+  for (const BodyTexture& body : l.asset.bodies) {
+    const cv::Rect b_input(int(31 * 2.56) - body.roi.x, int(21 * 2.56) - body.roi.y, int(58 * 2.56), int(28 * 2.56));
+    const cv::Rect inside = b_input & cv::Rect(0, 0, body.roi.width, body.roi.height);
+    const int eye_over_b = cv::countNonZero(body.front_labels(inside) == 3);
+    if (body.part_label == 1) EXPECT_EQ(eye_over_b, 0);
+    if (body.part_label == 2) EXPECT_GT(eye_over_b, 60);
+  }
+  // Turned either way the eye moves with the surfaces it is on and grows no second copy.
   for (double yaw : {20.0, -20.0}) {
     const ViewRender v = Render(l, yaw, 0);
-    EXPECT_LT(cv::countNonZero(v.labels == 3), cv::countNonZero(front.labels == 3) + 60) << yaw;
+    EXPECT_LT(cv::countNonZero(v.labels == 3), eye + 120) << yaw;  // B's side wall takes the edge colour
+    EXPECT_GT(cv::countNonZero(v.labels == 3), eye / 2) << yaw;
   }
 }
 

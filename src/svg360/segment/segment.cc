@@ -43,7 +43,8 @@ MemoryRead ParseMemoryRead(const std::string& text) {
   if (text == "auto") return MemoryRead::kAuto;
   if (text == "geometric") return MemoryRead::kGeometric;
   if (text == "appearance") return MemoryRead::kAppearance;
-  throw InputError("--memory-read: expected auto, geometric or appearance, got '" + text + "'");
+  if (text == "hull") return MemoryRead::kHull;
+  throw InputError("--memory-read: expected auto, geometric, appearance or hull, got '" + text + "'");
 }
 
 std::string ToString(MemoryRead read) {
@@ -51,6 +52,7 @@ std::string ToString(MemoryRead read) {
     case MemoryRead::kAuto: return "auto";
     case MemoryRead::kGeometric: return "geometric";
     case MemoryRead::kAppearance: return "appearance";
+    case MemoryRead::kHull: return "hull";
   }
   return "?";
 }
@@ -63,6 +65,7 @@ void SegmentOptions::Check() const {
   CheckOption(depth_step_px > 0 && depth_step_px <= 100, "--depth-step", "must be in (0, 100] pixels");
   CheckOption(color_tolerance > 0, "--color-tolerance", "must be positive");
   CheckOption(min_vote_share > 0 && min_vote_share <= 1, "--min-vote-share", "must be in (0, 1]");
+  CheckOption(hull_resolution >= 16 && hull_resolution <= 1024, "--hull-resolution", "must be 16 to 1024");
   CheckOption(key_view_weight >= 0, "--key-view-weight", "must be >= 0");
   CheckOption(key_prior_trust >= 0 && key_prior_trust <= 1 && residual_trust >= 0 && residual_trust <= 1, "--key-prior-trust",
               "trust levels must be in [0, 1]");
@@ -197,10 +200,27 @@ FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, co
   family.memory.resize(n);
   family.parts = key_parts;
   const bool all_depth = std::all_of(views.begin(), views.end(), [](const SegmentView& v) { return !v.depth.empty(); });
-  family.read = options.read == MemoryRead::kAuto ? (all_depth ? MemoryRead::kGeometric : MemoryRead::kAppearance)
-                                                  : options.read;
+  // Without depth the silhouettes and cameras still give the shape (the hull read); a single
+  // view has nothing to carve with.
+  family.read = options.read == MemoryRead::kAuto
+                    ? (all_depth ? MemoryRead::kGeometric : views.size() > 1 ? MemoryRead::kHull : MemoryRead::kAppearance)
+                    : options.read;
   if (family.read == MemoryRead::kGeometric && !all_depth)
     throw InputError("--memory-read geometric: some views have no depth");
+  SegmentOptions read_options = options;
+  if (family.read == MemoryRead::kHull) {
+    // Carve the depth from the silhouettes, then read geometrically with tolerances of a voxel.
+    const HullDepth hull = CarveHullDepth(views, options.hull_resolution);
+    for (int i = 0; i < n; ++i) views[i].depth = hull.depth[i];
+    const double voxel_px = 1.5 * hull.voxel_size * views[0].camera.scale();
+    read_options.depth_tolerance_px = std::max(options.depth_tolerance_px, voxel_px);
+    read_options.depth_step_px = std::max(options.depth_step_px, voxel_px);
+    spdlog::info("segment: visual hull of {} voxels ({} on the surface), voxel {:.2f} px", hull.voxels, hull.surface_voxels,
+                 hull.voxel_size * views[0].camera.scale());
+  }
+  if (family.read == MemoryRead::kAppearance)
+    for (SegmentView& v : views) v.depth.release();  // colours only, also for the residuals
+  const bool geometric = family.read == MemoryRead::kGeometric || family.read == MemoryRead::kHull;
 
   if (options.mode == SegmentationMode::kNone || options.mode == SegmentationMode::kLabels) {
     // One region per view: the whole foreground (kLabels is resolved by the caller; treat it
@@ -223,7 +243,7 @@ FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, co
       family.parts.push_back({l, 0, cv::countNonZero(mask) ? MeanColor(views[0].rgba, mask) : Rgb{}, 0});
     }
   }
-  auto depth_step = [&](const SegmentView& v) { return v.depth.empty() ? 0.0 : options.depth_step_px / v.camera.scale(); };
+  auto depth_step = [&](const SegmentView& v) { return v.depth.empty() ? 0.0 : read_options.depth_step_px / v.camera.scale(); };
   DiscoverResiduals(views[0].rgba, family.labels[0], family.parts, 0, options, nullptr, views[0].depth, depth_step(views[0]));
   Progress progress("segment (" + ToString(options.mode) + ", " + ToString(family.read) + "): views", n);
   progress.Tick();
@@ -299,7 +319,7 @@ FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, co
       memory_labels.push_back(&remembered[m]);
     }
     cv::Mat labels, read_mask;
-    if (family.read == MemoryRead::kGeometric) {
+    if (geometric) {
       // The key view stays in every memory, as SAM2 keeps its prompted frame.
       std::vector<int> voters = memory;
       std::vector<float> weights;
@@ -321,11 +341,11 @@ FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, co
         voter_trust.push_back(&trust[m]);
       }
       cv::Mat share;
-      labels = GeometricRead(views[t], voter_views, voter_labels, options, &share, weights, voter_trust);
+      labels = GeometricRead(views[t], voter_views, voter_labels, read_options, &share, weights, voter_trust);
       trust[t] = cv::Mat(labels.size(), CV_32F, cv::Scalar(0));
       share.copyTo(trust[t], labels != 0);
       const cv::Mat unread = labels == 0;
-      if (options.key_projection) KeyProjectionRead(views[t], views[0], remembered[0], key_layers, labels, options);
+      if (options.key_projection) KeyProjectionRead(views[t], views[0], remembered[0], key_layers, labels, read_options);
       trust[t].setTo(options.key_prior_trust, unread & (labels != 0));
       read_mask = labels.clone();
     } else {

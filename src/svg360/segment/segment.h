@@ -37,9 +37,11 @@ SegmentationMode ParseSegmentationMode(const std::string& text);
 std::string ToString(SegmentationMode mode);
 
 enum class MemoryRead {
-  kAuto,        // geometric when every view has depth, else appearance
+  kAuto,        // geometric when every view has depth, else hull
   kGeometric,   // back-projection with depth and cameras
   kAppearance,  // superpixel keys only (what a folder of views without depth allows)
+  kHull,        // the geometric read on depth carved from the silhouettes and cameras alone
+                // (CarveHullDepth): for views without depth; any depth given is not used
 };
 MemoryRead ParseMemoryRead(const std::string& text);
 std::string ToString(MemoryRead read);
@@ -78,6 +80,9 @@ struct SegmentOptions {
   // labels count 1.
   double key_prior_trust = 0.8;
   double residual_trust = 0.1;
+  // Hull read: voxels per side of the carved grid (default 256: ~2 px voxels at 512 px views).
+  // Its depth is good to about a voxel, so the depth tolerance and step are at least 1.5 voxels.
+  int hull_resolution = 256;
   // A pixel's label is confident when the winning label has this share of the votes (default 0.5).
   double min_vote_share = 0.5;
   // Appearance read: SLICO superpixel side in pixels at 512 px (scaled with the view; default 10),
@@ -228,6 +233,18 @@ cv::Mat AppearanceRead(const SegmentView& target, const SuperpixelKeys& target_k
                        const std::vector<const SegmentView*>& memory, const std::vector<const SuperpixelKeys*>& memory_keys,
                        const std::vector<const cv::Mat*>& memory_labels, const SegmentOptions& options,
                        cv::Mat* confidence = nullptr);
+
+// ---- depth from silhouettes ----
+
+struct HullDepth {
+  std::vector<cv::Mat> depth;  // per view, CV_32F as SegmentView::depth (+inf = background)
+  double voxel_size = 0;       // object units
+  int64_t voxels = 0, surface_voxels = 0;
+};
+// The visual hull of the views' silhouettes (alpha >= 128) on a resolution^3 voxel grid around
+// the orbit centre, and its depth rendered into every view (front-most surface voxel; silhouette
+// pixels it misses take the nearest hull depth). Needs only the silhouettes and the cameras.
+HullDepth CarveHullDepth(const std::vector<SegmentView>& views, int resolution);
 
 // ---- residual discovery ----
 

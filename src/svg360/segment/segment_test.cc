@@ -227,6 +227,61 @@ TEST(KeyProjection, HiddenSurfacesMeetTheLayerStackFromTheirSide) {
   EXPECT_EQ(cv::countNonZero(labels != 9), 0);
 }
 
+// ---- depth from silhouettes ----
+
+// A sphere seen by a turntable (yaw every 30 degrees) plus top and bottom: the carved hull's
+// depth must be the sphere's within two voxels and the polygonal hull's bulge (the circles'
+// envelope from 12 directions is at most r (1 / cos 15 deg - 1) = 3.5 % r outside the sphere).
+TEST(Hull, CarvedDepthOfASphereMatchesItsSurface) {
+  const int size = 96;
+  const double r = 0.35;
+  std::vector<SegmentView> views;
+  std::vector<ViewAngle> angles;
+  for (int yaw = 0; yaw < 360; yaw += 30) angles.push_back({double(yaw), 0});
+  angles.push_back({0, 90});
+  angles.push_back({0, -90});
+  for (const ViewAngle& a : angles) {
+    SegmentView v;
+    v.view = a;
+    v.camera = Camera(a, size, size, size / 2.0, size / 2.0);
+    v.rgba = cv::Mat(size, size, CV_8UC4, cv::Scalar(0, 0, 0, 0));
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x)
+        if (std::hypot(x + 0.5 - size / 2.0, y + 0.5 - size / 2.0) <= r * size) v.rgba.at<cv::Vec4b>(y, x) = {90, 90, 200, 255};
+    views.push_back(v);
+  }
+  const HullDepth hull = CarveHullDepth(views, 64);
+  ASSERT_EQ(hull.depth.size(), views.size());
+  EXPECT_GT(hull.voxel_size, 0);
+  // The hull's volume is at least the sphere's and not much more.
+  const double sphere_voxels = 4.0 / 3.0 * M_PI * std::pow(r / hull.voxel_size, 3);
+  EXPECT_GT(hull.voxels, 0.95 * sphere_voxels);
+  EXPECT_LT(hull.voxels, 1.25 * sphere_voxels);
+  for (size_t i : {size_t(0), size_t(3), size_t(12)}) {  // front, yaw 90, top
+    const SegmentView& v = views[i];
+    double worst = 0;
+    int checked = 0;
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x) {
+        const double rho = std::hypot(x + 0.5 - size / 2.0, y + 0.5 - size / 2.0) / size;
+        const float d = hull.depth[i].at<float>(y, x);
+        if (v.rgba.at<cv::Vec4b>(y, x)[3] == 0) {
+          EXPECT_FALSE(std::isfinite(d));
+          continue;
+        }
+        if (rho > 0.8 * r) continue;
+        // The sphere's front along this pixel's ray: the smaller root of |p0 + d dir| = r.
+        const Eigen::Vector3d p0 = v.camera.Unproject(x + 0.5, y + 0.5, 0), dir = v.camera.Unproject(x + 0.5, y + 0.5, 1) - p0;
+        const double a = dir.squaredNorm(), b = 2 * p0.dot(dir), c = p0.squaredNorm() - r * r;
+        const double front = (-b - std::sqrt(b * b - 4 * a * c)) / (2 * a);
+        worst = std::max(worst, std::abs(double(d) - front));
+        ++checked;
+      }
+    EXPECT_GT(checked, 100);
+    EXPECT_LE(worst, 2 * hull.voxel_size + 0.035 * r) << "view " << i;
+  }
+}
+
 // ---- residual discovery ----
 
 TEST(Residuals, NewRegionsExtendCloseColoursOrBecomeParts) {

@@ -244,6 +244,35 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
     e.parent = root[i];
     rep.parts.push_back(e);
   }
+  // A decal painted over a body that lies between it and its root in paint order (a mouth line
+  // on the muzzle in front of the head it is painted on) is painted on that body too, or the
+  // body would hide it in the front view.
+  // On its root it is left out where such a body covers it (turning would show it twice).
+  std::vector<std::map<int, cv::Mat>> hidden_on(n + 1);  // per root: decal label -> mask in its roi
+  for (int d = 0; d < n; ++d) {
+    if (root[d] == 0) continue;
+    const Layer& decal = drawing.layers[d];
+    cv::Mat covered(decal.roi.size(), CV_8U, cv::Scalar(0));
+    for (int b = root[d]; b < d; ++b) {  // 0-based b: the bodies painted after the root
+      if (root[b] != 0) continue;
+      const Layer& body = drawing.layers[b];
+      const cv::Rect both = decal.roi & body.roi;
+      int shared = 0;
+      cv::Mat here(decal.roi.size(), CV_8U, cv::Scalar(0));
+      for (int y = both.y; y < both.y + both.height; ++y)
+        for (int x = both.x; x < both.x + both.width; ++x)
+          if (body.rgba.at<cv::Vec4b>(y - body.roi.y, x - body.roi.x)[3] >= 128) {
+            here.at<uint8_t>(y - decal.roi.y, x - decal.roi.x) = 255;
+            shared += decal.rgba.at<cv::Vec4b>(y - decal.roi.y, x - decal.roi.x)[3] >= 128;
+          }
+      if (shared >= 4) {
+        members[b + 1].push_back(d + 1);
+        covered |= here;
+      }
+    }
+    if (cv::countNonZero(covered) > 0) hidden_on[root[d]][d + 1] = covered;
+  }
+  for (std::vector<int>& m : members) std::sort(m.begin(), m.end());  // paint order
   rep.seconds_layers = Since(t0);
 
   // Shape priors: the drawing's (auto: from its cues, issue 10), then per body.
@@ -476,7 +505,7 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
     rep.parts[i].max_half_thickness = max_half;
 
     // --- Step 6: textures.
-    asset.bodies.push_back(ComposeBodyTexture(drawing, label, members[label], options.back));
+    asset.bodies.push_back(ComposeBodyTexture(drawing, label, members[label], options.back, hidden_on[label]));
     rep.seconds_mesh += Since(tmesh);
   }
   for (const Eigen::Vector3f& p : mesh.positions) asset.bounding_radius = std::max<double>(asset.bounding_radius, p.norm());

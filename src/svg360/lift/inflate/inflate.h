@@ -14,6 +14,7 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -83,8 +84,10 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
 // when it is a body itself.
 std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction);
 
-// Step 6 alone: the texture of one body (its layer composited with its decals in paint order).
+// Step 6 alone: the texture of one body (its layer composited with its decals in paint order),
+// leaving out each decal in `hidden` (label -> mask in the decal's layer roi) where it is masked.
 BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std::vector<int>& members,
-                               BackMode back);
+                               BackMode back,
+                               const std::map<int, cv::Mat>& hidden = {});
 
 }  // namespace svg360

@@ -86,7 +86,8 @@ std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction) 
 }
 
 BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std::vector<int>& members,
-                               BackMode back) {
+                               BackMode back,
+                               const std::map<int, cv::Mat>& hidden) {
   const Layer& body_layer = drawing.layers[body_label - 1];
   BodyTexture tex;
   tex.part_label = body_label;
@@ -97,6 +98,13 @@ BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std
   cv::Mat color(roi.size(), CV_32FC3, cv::Scalar::all(0)), alpha(roi.size(), CV_32F, cv::Scalar(0));
   cv::Mat best(roi.size(), CV_32F, cv::Scalar(0)), trans(roi.size(), CV_32F, cv::Scalar(1));
   tex.front_labels = cv::Mat(roi.size(), CV_16U, cv::Scalar(body_label));
+  // Where a member is not painted on this body (a decal that a later body carries there).
+  auto hidden_at = [&](int label, int y, int x) {
+    const auto found = hidden.find(label);
+    if (found == hidden.end()) return false;
+    const Layer& layer = drawing.layers[label - 1];
+    return found->second.at<uint8_t>(y - layer.roi.y, x - layer.roi.x) != 0;
+  };
   for (int label : members) {
     const Layer& layer = drawing.layers[label - 1];
     const cv::Rect both = layer.roi & roi;
@@ -104,7 +112,7 @@ BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std
       for (int x = both.x; x < both.x + both.width; ++x) {
         const cv::Vec4b s = layer.rgba.at<cv::Vec4b>(y - layer.roi.y, x - layer.roi.x);
         const float a = s[3] / 255.f;
-        if (a <= 0) continue;
+        if (a <= 0 || hidden_at(label, y, x)) continue;
         const int ty = y - roi.y, tx = x - roi.x;
         cv::Vec3f& c = color.at<cv::Vec3f>(ty, tx);
         float& da = alpha.at<float>(ty, tx);
@@ -121,7 +129,7 @@ BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std
     for (int y = both.y; y < both.y + both.height; ++y) {
       for (int x = both.x; x < both.x + both.width; ++x) {
         const float a = layer.rgba.at<cv::Vec4b>(y - layer.roi.y, x - layer.roi.x)[3] / 255.f;
-        if (a <= 0) continue;
+        if (a <= 0 || hidden_at(*it, y, x)) continue;
         const int ty = y - roi.y, tx = x - roi.x;
         float& t = trans.at<float>(ty, tx);
         if (a * t > best.at<float>(ty, tx)) {
