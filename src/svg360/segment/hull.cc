@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "svg360/segment/segment.h"
+#include "svg360/segment/segment_internal.h"
 #include "svg360/util/error.h"
 
 namespace svg360 {
@@ -97,20 +98,7 @@ HullDepth CarveHullDepth(const std::vector<SegmentView>& views, int resolution) 
     const cv::Mat reached = (depth < INFINITY) & s;
     depth.setTo(INFINITY, ~s);
     const cv::Mat missing = s & ~reached;
-    if (cv::countNonZero(missing) > 0 && cv::countNonZero(reached) > 0) {
-      cv::Mat distance, nearest;
-      cv::distanceTransform(~reached, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
-      std::vector<float> depth_of_index(1, INFINITY);
-      for (int y = 0; y < depth.rows; ++y)
-        for (int x = 0; x < depth.cols; ++x)
-          if (reached.at<uint8_t>(y, x)) depth_of_index.push_back(depth.at<float>(y, x));
-      for (int y = 0; y < depth.rows; ++y)
-        for (int x = 0; x < depth.cols; ++x)
-          if (missing.at<uint8_t>(y, x)) {
-            const int index = nearest.at<int>(y, x);
-            if (index > 0 && index < int(depth_of_index.size())) depth.at<float>(y, x) = depth_of_index[index];
-          }
-    }
+    segment_internal::CopyFromNearest<float>(depth, reached, missing);
     out.depth[v] = depth;
   });
   return out;

@@ -22,22 +22,7 @@ cv::Mat Foreground(const cv::Mat& rgba) {
 
 void FillFromNearest(cv::Mat& labels, const cv::Mat& foreground) {
   const cv::Mat labelled = labels != 0;
-  const cv::Mat missing = foreground & ~labelled;
-  if (cv::countNonZero(missing) == 0 || cv::countNonZero(labelled) == 0) return;
-  // distanceTransform's DIST_LABEL_PIXEL numbers every zero pixel of its input; each pixel gets
-  // the number of the nearest one, which we map back to that pixel's label.
-  cv::Mat distance, nearest;
-  cv::distanceTransform(~labelled, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
-  std::vector<uint16_t> label_of_index(1, 0);
-  for (int y = 0; y < labels.rows; ++y)
-    for (int x = 0; x < labels.cols; ++x)
-      if (labelled.at<uint8_t>(y, x)) label_of_index.push_back(labels.at<uint16_t>(y, x));
-  for (int y = 0; y < labels.rows; ++y)
-    for (int x = 0; x < labels.cols; ++x)
-      if (missing.at<uint8_t>(y, x)) {
-        const int index = nearest.at<int>(y, x);
-        if (index > 0 && index < int(label_of_index.size())) labels.at<uint16_t>(y, x) = label_of_index[index];
-      }
+  segment_internal::CopyFromNearest<uint16_t>(labels, labelled, foreground & ~labelled);
 }
 
 namespace segment_internal {

@@ -3,11 +3,34 @@
 
 #include <map>
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "svg360/color/color.h"
 #include "svg360/segment/segment.h"
 
 namespace svg360::segment_internal {
+
+// Copies into every `missing` pixel of `values` (single channel of T) the value of the nearest
+// `known` pixel (both CV_8U masks; nothing happens when either is empty).
+template <typename T>
+void CopyFromNearest(cv::Mat& values, const cv::Mat& known, const cv::Mat& missing) {
+  if (cv::countNonZero(missing) == 0 || cv::countNonZero(known) == 0) return;
+  // distanceTransform's DIST_LABEL_PIXEL numbers every zero pixel of its input; each pixel gets
+  // the number of the nearest one, which we map back to that pixel's value.
+  cv::Mat distance, nearest;
+  cv::distanceTransform(~known, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  std::vector<T> value_of_index(1, T{});
+  for (int y = 0; y < values.rows; ++y)
+    for (int x = 0; x < values.cols; ++x)
+      if (known.at<uint8_t>(y, x)) value_of_index.push_back(values.at<T>(y, x));
+  for (int y = 0; y < values.rows; ++y)
+    for (int x = 0; x < values.cols; ++x)
+      if (missing.at<uint8_t>(y, x)) {
+        const int index = nearest.at<int>(y, x);
+        if (index > 0 && index < int(value_of_index.size())) values.at<T>(y, x) = value_of_index[index];
+      }
+}
 
 // Mean RGB of `rgba` under `mask`.
 Rgb MeanColor(const cv::Mat& rgba, const cv::Mat& mask);

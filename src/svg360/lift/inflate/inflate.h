@@ -3,7 +3,8 @@
 //
 //  1. full mask of every part (its own layer, also where later parts hide it);
 //  2. decal or body: a part >= 95 % inside one earlier part is a decal painted on that part's
-//     root body; any other part is a body;
+//     root body (and on any body painted between them that it lies over, where it lies over
+//     it, so the front view keeps it); any other part is a body;
 //  3. inflate each body: solve  lap(h) = -4  inside its mask with h = 0 on the boundary
 //     (Baran & Lehtinen, "Notes on inflating curves"; Monster Mash), z = kappa * sqrt(h);
 //  4. depth order from paint order: each body's mid-surface is attached (harmonically) to the
