@@ -71,9 +71,10 @@ test-asan: deps
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) $(ASAN_CTEST_ARGS)
 
 # CI's representative subset under the sanitizers: everything but the sweeps over the whole dev
-# set (they run unsanitized in `make test`; the full sanitized suite takes ~6.5 min more).
+# set and the two longest whole-family checks (they run unsanitized in `make test`; their stages
+# have unit tests that do run sanitized; the full sanitized suite takes ~9 min more).
 test-asan-ci:
-	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewsFiveDegreesApartAgree|SideViewsHaveNoHoles|EveryStressSvg|cli_contract|browser_viewer"'
+	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewsFiveDegreesApartAgree|SideViewsHaveNoHoles|EveryStressSvg|cli_contract|browser_viewer|SpatialPropagationRecoversThePartIds|RoundTripMatchesTheRenderedViews"'
 
 fuzz: deps
 	@bash scripts/install-deps.sh --fuzz
