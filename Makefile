@@ -3,6 +3,7 @@
 #   make test    install deps (with chromium + playwright-core for the viewer test), build, run
 #                every test (ctest, output on failure)
 #   make bench   install deps, build, run the benchmarks over ../shared/data/dev
+#   make bench-3d   score the lift's views against the real 3D of ../shared/data/gt3d
 #   make test-asan   build and run every test with AddressSanitizer + UndefinedBehaviorSanitizer
 #   make fuzz SECONDS=N   build the libFuzzer targets with clang and run each for N seconds
 #   make test-browser     drive OUT/index.html in headless Chromium (playwright-core from npm)
@@ -11,7 +12,7 @@ JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps browser-deps configure build demo test bench bench-splat ablation compare-baselines test-asan test-asan-ci test-browser test-editors fuzz clean
+.PHONY: deps browser-deps configure build demo test bench bench-splat bench-3d ablation compare-baselines test-asan test-asan-ci test-browser test-editors fuzz clean
 SECONDS ?= 60
 FUZZ_TARGETS := svg grid ply
 
@@ -45,6 +46,11 @@ bench: build
 bench-splat: build
 	$(BUILD)/svg360 bench-splat examples/dolphin.svg --count 530000 --splat-filter reference --json bench/splat-reference.json
 	$(BUILD)/svg360 bench-splat examples/dolphin.svg --count 530000 --splat-filter antialiased --no-single-thread --json bench/splat-antialiased.json
+
+# The lift against real 3D: every gt3d model's views scored against the truth (docs/novel-views.md,
+# its sheets in docs/novel-views/, bench/novel-views.json; about 10 minutes).
+bench-3d: build
+	$(BUILD)/svg360 bench-3d ../shared/data/gt3d --report docs/novel-views.md --json bench/novel-views.json --sheets docs/novel-views
 
 # The propagation ablation over the dev set (docs/ablation.md, bench/ablation.json).
 ablation: build

@@ -1,4 +1,4 @@
 svg360_library(eval
-  SOURCES roundtrip.cc metrics.cc
+  SOURCES roundtrip.cc metrics.cc novel_views.cc
   DEPS svg360_refine
-  TESTS metrics_test.cc)
+  TESTS metrics_test.cc novel_views_test.cc)

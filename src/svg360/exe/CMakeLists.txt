@@ -1,4 +1,4 @@
-add_executable(svg360 main.cc commands.cc bench.cc edit_command.cc compare_command.cc eval_command.cc ablation_command.cc bench_splat_command.cc)
+add_executable(svg360 main.cc commands.cc report.cc bench3d_command.cc bench.cc edit_command.cc compare_command.cc eval_command.cc ablation_command.cc bench_splat_command.cc)
 target_link_libraries(svg360 PRIVATE svg360_pipeline svg360_edit CLI11::CLI11)
 set_target_properties(svg360 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 

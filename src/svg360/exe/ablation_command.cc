@@ -17,6 +17,7 @@
 
 #include "svg360/eval/metrics.h"
 #include "svg360/exe/commands.h"
+#include "svg360/exe/report.h"
 #include "svg360/pipeline/pipeline.h"
 #include "svg360/util/error.h"
 #include "svg360/util/output_dir.h"
@@ -45,40 +46,6 @@ const std::vector<ModeSpec>& AllModes() {
       {"none", SegmentationMode::kNone, MemoryRead::kGeometric},
   };
   return modes;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-double Mean(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v) s += x;
-  return v.empty() ? 0 : s / v.size();
-}
-double Min(const std::vector<double>& v) { return v.empty() ? 0 : *std::min_element(v.begin(), v.end()); }
-double Max(const std::vector<double>& v) { return v.empty() ? 0 : *std::max_element(v.begin(), v.end()); }
-
-std::string Machine() {
-  utsname u{};
-  uname(&u);
-  return std::string(u.sysname) + " " + u.release + " " + u.machine + ", " + std::to_string(std::thread::hardware_concurrency()) +
-         " cores";
-}
-
-std::string Today() {
-  const std::time_t now = std::time(nullptr);
-  char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%d", std::gmtime(&now));
-  return buffer;
-}
-
-std::string Fixed(double v, int decimals = 3) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.*f", decimals, v);
-  return b;
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "svg360/eval/roundtrip.h"
 #include "svg360/exe/commands.h"
+#include "svg360/exe/report.h"
 #include "svg360/pipeline/pipeline.h"
 #include "svg360/refine/refine.h"
 #include "svg360/util/error.h"
@@ -119,12 +120,6 @@ nlohmann::json MeasureInChild(const fs::path& file, const RunOptions& options, i
                                   : nlohmann::json::parse(text);
   j["peak_mib"] = usage.ru_maxrss / 1024.0;
   return j;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 }  // namespace

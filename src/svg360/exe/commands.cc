@@ -31,6 +31,7 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   struct State {
     std::string input, output, parts = "elements", back = "mirror", shading = "flat", frame = "fit";
     std::string export_mesh, export_gaussians, export_views, segmentation = "labels", memory_read = "auto", shape = "auto";
+    std::string depth_model = "object";
     std::string axes = "detect", splat_filter = "auto";
     bool keep_file_axes = false;
     std::vector<std::string> part_shapes;
@@ -82,9 +83,17 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_option("--min-area", o.refine.min_area, "drop subpaths below this many pixels (0 = auto)")->capture_default_str();
   cmd.add_option("--palette-delta-e", o.refine.palette_delta_e, "snap colours closer than this to the input palette")
       ->capture_default_str();
-  cmd.add_option("--shape", state->shape, "shape prior: auto | inflate | revolve (round about the vertical axis) | extrude (slab)")
+  cmd.add_option("--shape", state->shape, "shape prior: auto | inflate | revolve (round about the vertical axis) | extrude (slab; a box in the object model) | round (union of inscribed balls)")
       ->capture_default_str();
-  cmd.add_option("--part-shape", state->part_shapes, "per part: ID=inflate|revolve|extrude (repeatable)");
+  cmd.add_option("--depth-model", state->depth_model,
+                 "object (one surface over the whole silhouette, parts share its depth) | parts (each body inflated "
+                 "on its own, stacked by paint order)")
+      ->capture_default_str();
+  cmd.add_flag("!--no-far-side-twins", o.lift.far_side_twins,
+               "object model, profiles: do not twin legs, ears and antlers on the far side");
+  cmd.add_option("--box-depth", o.lift.box_depth, "object model, extrude: box depth / silhouette's smaller side")
+      ->capture_default_str();
+  cmd.add_option("--part-shape", state->part_shapes, "per part: ID=inflate|revolve|extrude|round (repeatable)");
   cmd.add_option("--thickness", o.lift.thickness, "extrude: slab thickness / drawing size")->capture_default_str();
   cmd.add_option("--bevel", o.lift.bevel, "extrude: bevel width / thickness (0 = sharp)")->capture_default_str();
   CLI::Option* segmentation = cmd.add_option("--segmentation", state->segmentation,
@@ -115,6 +124,7 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
     state->options.frame = ParseFrameMode(state->frame);
     state->options.segment.mode = ParseSegmentationMode(state->segmentation);
     state->options.lift.shape = ParseShapePrior(state->shape);
+    state->options.lift.depth_model = ParseDepthModel(state->depth_model);
     for (const std::string& spec : state->part_shapes) {
       const size_t eq = spec.find('=');
       if (eq == std::string::npos || eq == 0) throw InputError("--part-shape: expected ID=SHAPE, got '" + spec + "'");

@@ -27,6 +27,7 @@ Action AddCompareCommand(CLI::App& app, const GlobalOptions& global);
 Action AddEvalCommand(CLI::App& app, const GlobalOptions& global);
 Action AddAblationCommand(CLI::App& app, const GlobalOptions& global);
 Action AddBenchSplatCommand(CLI::App& app, const GlobalOptions& global);
+Action AddBench3dCommand(CLI::App& app, const GlobalOptions& global);
 
 // The SVG files named by `inputs` (files, or folders whose *.svg are taken), sorted; throws
 // InputError for a missing path or when there is none. `command` names the caller in messages.

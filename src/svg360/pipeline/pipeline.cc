@@ -249,10 +249,12 @@ int64_t StageResults::PathCount() const {
   return n;
 }
 
-StageResults RunStages(const fs::path& input, const RunOptions& options) {
-  options.Check();
-  const auto start = Clock::now();
-  StageResults r;
+namespace {
+
+// Stages 1 and 2 of every run: the input (parse, sanitize, rasterize, parts, palette) and the
+// lift (layered inflation, or an imported asset aligned with the input), framed for every view.
+// For views:, the imported renders land in r.renders.
+void InputAndLift(StageResults& r, const fs::path& input, const RunOptions& options) {
   r.views = ParseGrid(options.grid, options.max_views);
   r.lifter = ParseLifter(options.lifter);
   if (r.lifter.kind != LifterKind::kInflate && !options.output.export_mesh.empty()) {
@@ -304,6 +306,34 @@ StageResults RunStages(const fs::path& input, const RunOptions& options) {
     r.roles.assign(r.parts.size(), "imported");
   }
   r.seconds.lift = Since(t);
+}
+
+}  // namespace
+
+StageResults RunLiftAndRender(const fs::path& input, const RunOptions& options) {
+  options.Check();
+  const auto start = Clock::now();
+  StageResults r;
+  InputAndLift(r, input, options);
+  if (r.lifter.kind != LifterKind::kViews) {
+    RenderOptions render = options.render;
+    render.keep_samples = false;
+    if (render.splat_filter == SplatFilter::kAuto) {
+      render.splat_filter = r.import_report.ply.written_by_svg360 ? SplatFilter::kAntialiased : SplatFilter::kReference;
+    }
+    const auto t = Clock::now();
+    r.renders = RenderViews(r.asset, r.views, render);
+    r.seconds.views = Since(t);
+  }
+  r.seconds.total = Since(start);
+  return r;
+}
+
+StageResults RunStages(const fs::path& input, const RunOptions& options) {
+  options.Check();
+  const auto start = Clock::now();
+  StageResults r;
+  InputAndLift(r, input, options);
 
   RunOptions resolved = options;
   if (resolved.render.splat_filter == SplatFilter::kAuto) {

@@ -56,6 +56,10 @@ KeyFrame KeyFrameFor(const Drawing& drawing, const Asset3D& asset, const cv::Mat
 // Runs every stage in memory: input → lift → (render → vectorize → refine) per view.
 StageResults RunStages(const std::filesystem::path& input, const RunOptions& options);
 
+// Stages 1-2 and the rendered views alone, without part ids or tracing (what the lift makes, for
+// `svg360 bench-3d`): r.renders hold every view's RGBA, labels and depth; r.vectors stay empty.
+StageResults RunLiftAndRender(const std::filesystem::path& input, const RunOptions& options);
+
 struct RunSummary {
   int parts = 0, views = 0;
   int64_t triangles = 0, paths = 0;

@@ -63,7 +63,7 @@ TEST(Shape, ExtrudedSquareIsASlabOfTheChosenThickness) {
                              size);
   InflateOptions options;
   options.shape = ShapePrior::kExtrude;
-  options.thickness = 0.25;  // of the longest side: 0.25 * 60 % * 256 px = 38.4 px
+  options.box_depth = 0.25;  // of the smaller side (a square: either): 0.25 * 60 % * 256 px = 38.4 px
   options.bevel = 0;
   Asset3D asset = InflateDrawing(d, options);
   FitFrame(asset, FrameMode::kInput);

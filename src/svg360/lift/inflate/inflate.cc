@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 #include <algorithm>
 #include <array>
 #include <opencv2/imgproc.hpp>
@@ -26,6 +27,9 @@ constexpr float kNoSurface = -std::numeric_limits<float>::infinity();
 // Grid neighbour directions in the order right, down, left, up (image coordinates).
 constexpr int kDx[4] = {1, 0, -1, 0};
 constexpr int kDy[4] = {0, 1, 0, -1};
+// Corners of a grid cell in walking order (right, down, left, up between them): walking from
+// corner k to corner k + 1 goes in direction k.
+constexpr int kCornerDx[4] = {0, 1, 1, 0}, kCornerDy[4] = {0, 0, 1, 1};
 
 // One body's grid: points (i, j) of the global grid (pixel (g*i, g*j), continuous position
 // (g*i + 0.5, g*j + 0.5)) over the body's bounding box plus a margin of one outside point.
@@ -111,24 +115,33 @@ std::vector<float> InflatedHalfThickness(const BodyGrid& grid, const std::vector
 
 // Step 3, revolve: every grid row of the body is the silhouette of a circle about the row's
 // centre, so a point at distance x from the centre of a row of half-width r is sqrt(r^2 - x^2)
-// deep. Row ends come from the sub-pixel contour crossings.
+// deep. Row ends come from the sub-pixel contour crossings. With `per_run`, each run of inside
+// points along a row is its own circle (a gate's two posts stay two posts).
 std::vector<float> RevolvedHalfThickness(const BodyGrid& grid, const std::vector<std::array<float, 4>>& crossing, int g,
-                                         int size) {
+                                         int size, bool per_run) {
   const int m = static_cast<int>(grid.inside_points.size());
-  std::map<int, std::pair<double, double>> extent;  // grid row -> (left, right) in pixels
+  // Key: grid row, and with per_run the column where the run starts.
+  std::map<std::pair<int, int>, std::pair<double, double>> extent;  // -> (left, right) in pixels
+  std::vector<std::pair<int, int>> key(m);
   for (int u = 0; u < m; ++u) {
     const int idx = grid.inside_points[u];
     const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
+    int start = gi;
+    if (per_run) {
+      const int left = grid.inside_points[u] - 1;  // inside points are stored row by row
+      start = (u > 0 && grid.Inside(gi - 1, gj) && grid.inside_points[u - 1] == left) ? key[u - 1].second : gi;
+    }
+    key[u] = {gj, per_run ? start : 0};
     const double x = gi * g + 0.5;
-    auto [it, fresh] = extent.emplace(gj, std::make_pair(1e300, -1e300));
+    auto [it, fresh] = extent.emplace(key[u], std::make_pair(1e300, -1e300));
     it->second.first = std::min(it->second.first, x - (grid.Inside(gi - 1, gj) ? 0.0 : crossing[u][2] * g));
     it->second.second = std::max(it->second.second, x + (grid.Inside(gi + 1, gj) ? 0.0 : crossing[u][0] * g));
   }
   std::vector<float> half(m);
   for (int u = 0; u < m; ++u) {
     const int idx = grid.inside_points[u];
-    const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
-    const auto [left, right] = extent[gj];
+    const int gi = grid.i0 + idx % grid.w;
+    const auto [left, right] = extent[key[u]];
     const double centre = 0.5 * (left + right), radius = 0.5 * (right - left), x = gi * g + 0.5 - centre;
     half[u] = float(std::sqrt(std::max(0.0, radius * radius - x * x)) / size);
   }
@@ -153,6 +166,25 @@ std::vector<float> ExtrudedHalfThickness(const BodyGrid& grid, double spacing, f
   return half;
 }
 
+// A convex polygon of the front sheet (walk order) and its twin on the back sheet, fan-triangulated.
+void AppendFan(Mesh& mesh, const std::vector<int>& front, const std::vector<int>& back, int body_index) {
+  for (size_t k = 1; k + 1 < front.size(); ++k) {
+    mesh.faces.emplace_back(front[0], front[k], front[k + 1]);
+    mesh.face_back.push_back(0);
+    mesh.face_body.push_back(body_index);
+    mesh.faces.emplace_back(back[0], back[k + 1], back[k]);
+    mesh.face_back.push_back(1);
+    mesh.face_body.push_back(body_index);
+  }
+}
+
+void CheckTriangleLimit(const Drawing& drawing, const Mesh& mesh, const InflateOptions& options) {
+  if (static_cast<int64_t>(mesh.faces.size()) > options.max_triangles) {
+    throw InputError(drawing.doc.source + ": the lifted mesh needs more than " + std::to_string(options.max_triangles) +
+                     " triangles (limit --max-triangles; a coarser --grid-px or smaller --size helps)");
+  }
+}
+
 }  // namespace
 
 BackMode ParseBackMode(const std::string& text) {
@@ -162,6 +194,13 @@ BackMode ParseBackMode(const std::string& text) {
 }
 std::string ToString(BackMode mode) { return mode == BackMode::kMirror ? "mirror" : "base"; }
 
+DepthModel ParseDepthModel(const std::string& text) {
+  if (text == "object") return DepthModel::kObject;
+  if (text == "parts") return DepthModel::kParts;
+  throw InputError("--depth-model: expected 'object' or 'parts', got '" + text + "'");
+}
+std::string ToString(DepthModel model) { return model == DepthModel::kObject ? "object" : "parts"; }
+
 void InflateOptions::Check() const {
   CheckOption(depth > 0 && depth <= 10, "--depth", "must be in (0, 10]");
   CheckOption(max_half_thickness > 0 && max_half_thickness <= 1, "--max-thickness", "must be in (0, 1]");
@@ -170,6 +209,7 @@ void InflateOptions::Check() const {
   CheckOption(max_triangles > 0, "--max-triangles", "must be positive");
   CheckOption(thickness > 0 && thickness <= 1, "--thickness", "must be in (0, 1]");
   CheckOption(bevel >= 0 && bevel <= 1, "--bevel", "must be in [0, 1]");
+  CheckOption(box_depth > 0 && box_depth <= 4, "--box-depth", "must be in (0, 4]");
   for (const auto& [id, shape] : part_shapes)
     CheckOption(shape != ShapePrior::kAuto, "--part-shape", "a part takes inflate, revolve or extrude, not auto (" + id + ")");
 }
@@ -180,6 +220,9 @@ nlohmann::json InflateOptions::ToJson() const {
           {"decal_inside", decal_inside},
           {"grid_px", grid_px},
           {"back", ToString(back)},
+          {"depth_model", ToString(depth_model)},
+          {"box_depth", box_depth},
+          {"far_side_twins", far_side_twins},
           {"shape", ToString(shape)},
           {"part_shapes", [&] {
              nlohmann::json j = nlohmann::json::object();
@@ -202,42 +245,45 @@ nlohmann::json LiftReport::ToJson() const {
     }
     parts_json.push_back(j);
   }
-  return {{"shape", ToString(shape)},
+  return {{"depth_model", ToString(depth_model)},
+          {"far_side_twins", far_side_twins},
+          {"shape", ToString(shape)},
           {"shape_reason", shape_reason},
           {"cues", cues.ToJson()},
           {"parts", parts_json},
           {"seconds", {{"layers", seconds_layers}, {"solve", seconds_solve}, {"mesh", seconds_mesh}}}};
 }
 
-Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, LiftReport* report) {
-  options.Check();
-  const int size = drawing.size();
-  const int g = options.grid_px > 0 ? options.grid_px : std::max(1, (int)std::lround(size / 256.0));
-  const int grid_n = (size + g - 1) / g;
-  const double spacing = double(g) / size;  // grid spacing in object units
+namespace {
 
-  Asset3D asset;
-  asset.size = size;
-  asset.scale = size;
-  cv::Mat alpha;
-  cv::extractChannel(drawing.raster, alpha, 3);
-  const cv::Rect bbox = cv::boundingRect(alpha);
-  asset.input_center = {bbox.x + bbox.width / 2.0, bbox.y + bbox.height / 2.0};
-  asset.center = asset.input_center;
-  const float cap = static_cast<float>(options.max_half_thickness * std::max(bbox.width, bbox.height) / size);
-  const float lift_eps = 1.0f / size;  // a later body floats one pixel above the surface it sits on
+// The lift grid shared by every body: points (i, j) at pixel (g i, g j), continuous position
+// (g i + 0.5, g j + 0.5); object coordinates centred on the drawing's bounding box.
+struct LiftFrame {
+  int size = 0, g = 1, n = 0;  // raster side, grid spacing in pixels, grid points per side
+  double spacing = 0;          // grid spacing in object units
+  Eigen::Vector2d input_center{0, 0};
+  Eigen::Vector2f ToObject(double u, double v) const {
+    return Eigen::Vector2f(float((u - input_center.x()) / size), float((input_center.y() - v) / size));
+  }
+};
 
-  LiftReport local_report;
-  LiftReport& rep = report ? *report : local_report;
-  rep.parts.clear();
+// Step 2: which parts are bodies, and what each body's texture carries.
+struct BodyPlan {
+  std::vector<int> root;                          // per part (0-based): its root body's label, 0 = a body
+  std::vector<std::vector<int>> members;          // per label: the labels painted on its texture, paint order
+  std::vector<std::map<int, cv::Mat>> hidden_on;  // per root: decal label -> mask (decal roi) left out there
+};
 
-  auto t0 = Clock::now();
-  const std::vector<int> root = ClassifyDecals(drawing, options.decal_inside);
+BodyPlan PlanBodies(const Drawing& drawing, double decal_inside, LiftReport& rep) {
+  BodyPlan plan;
+  plan.root = ClassifyDecals(drawing, decal_inside);
+  const std::vector<int>& root = plan.root;
   const int n = static_cast<int>(drawing.parts.size());
-  std::vector<std::vector<int>> members(n + 1);
+  plan.members.assign(n + 1, {});
+  plan.hidden_on.assign(n + 1, {});
   for (int i = 0; i < n; ++i) {
     const int label = i + 1;
-    members[root[i] == 0 ? label : root[i]].push_back(label);
+    plan.members[root[i] == 0 ? label : root[i]].push_back(label);
     LiftReport::Entry e;
     e.label = label;
     e.role = root[i] == 0 ? "body" : "decal";
@@ -246,9 +292,8 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
   }
   // A decal painted over a body that lies between it and its root in paint order (a mouth line
   // on the muzzle in front of the head it is painted on) is painted on that body too, or the
-  // body would hide it in the front view.
-  // On its root it is left out where such a body covers it (turning would show it twice).
-  std::vector<std::map<int, cv::Mat>> hidden_on(n + 1);  // per root: decal label -> mask in its roi
+  // body would hide it in the front view. On its root it is left out where such a body covers
+  // it (turning would show it twice).
   for (int d = 0; d < n; ++d) {
     if (root[d] == 0) continue;
     const Layer& decal = drawing.layers[d];
@@ -266,19 +311,624 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
             shared += decal.rgba.at<cv::Vec4b>(y - decal.roi.y, x - decal.roi.x)[3] >= 128;
           }
       if (shared >= 4) {
-        members[b + 1].push_back(d + 1);
+        plan.members[b + 1].push_back(d + 1);
         covered |= here;
       }
     }
-    if (cv::countNonZero(covered) > 0) hidden_on[root[d]][d + 1] = covered;
+    if (cv::countNonZero(covered) > 0) plan.hidden_on[root[d]][d + 1] = covered;
   }
-  for (std::vector<int>& m : members) std::sort(m.begin(), m.end());  // paint order
-  rep.seconds_layers = Since(t0);
+  for (std::vector<int>& m : plan.members) std::sort(m.begin(), m.end());  // paint order
+  return plan;
+}
 
-  // Shape priors: the drawing's (auto: from its cues, issue 10), then per body.
-  rep.cues = MeasureShapeCues(drawing, root);
+// Step 1 on the lift grid: the points of `sample`'s layer (alpha >= 0.5) over `roi` plus a
+// margin of one outside point, and the sub-pixel contour crossing of each inside point.
+BodyGrid GridOver(const cv::Rect& roi, const LayerSampler& sample, int g) {
+  BodyGrid grid;
+  grid.i0 = roi.x / g - 1;
+  grid.j0 = roi.y / g - 1;
+  grid.w = (roi.x + roi.width) / g + 2 - grid.i0;
+  grid.h = (roi.y + roi.height) / g + 2 - grid.j0;
+  grid.alpha.assign(size_t(grid.w) * grid.h, 0.f);
+  grid.unknown.assign(size_t(grid.w) * grid.h, -1);
+  for (int j = grid.j0 + 1; j < grid.j0 + grid.h - 1; ++j) {
+    for (int ii = grid.i0 + 1; ii < grid.i0 + grid.w - 1; ++ii) {
+      const float a = sample(ii * g, j * g);
+      const int idx = grid.Index(ii, j);
+      grid.alpha[idx] = a;
+      if (a >= 0.5f) {
+        grid.unknown[idx] = static_cast<int>(grid.inside_points.size());
+        grid.inside_points.push_back(idx);
+      }
+    }
+  }
+  return grid;
+}
+
+// Crossing fraction per inside point and direction (1 where the neighbour is inside).
+std::vector<std::array<float, 4>> ContourCrossings(const BodyGrid& grid, const LayerSampler& sample, int g) {
+  std::vector<std::array<float, 4>> crossing(grid.inside_points.size());
+  for (size_t u = 0; u < crossing.size(); ++u) {
+    const int idx = grid.inside_points[u];
+    const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
+    for (int d = 0; d < 4; ++d)
+      crossing[u][d] = grid.Inside(gi + kDx[d], gj + kDy[d]) ? 1.f : EdgeCrossing(sample, gi * g, gj * g, d, g);
+  }
+  return crossing;
+}
+
+// 1-D lower envelope of parabolas (Felzenszwalb & Huttenlocher, "Distance transforms of sampled
+// functions", 2012, algorithm DT(f)): d(p) = min_q (p - q)^2 + f(q), in place over `f`.
+void LowerEnvelope1d(std::vector<double>& f) {
+  const int n = static_cast<int>(f.size());
+  std::vector<int> v(n);
+  std::vector<double> z(n + 1), d(n);
+  int k = 0;
+  v[0] = 0;
+  z[0] = -1e300;
+  z[1] = 1e300;
+  for (int q = 1; q < n; ++q) {
+    double s;
+    while (true) {
+      s = ((f[q] + double(q) * q) - (f[v[k]] + double(v[k]) * v[k])) / (2.0 * q - 2.0 * v[k]);
+      if (s > z[k] || k == 0) break;
+      --k;
+    }
+    if (s <= z[k]) {  // k == 0 and the new parabola is lower everywhere
+      v[0] = q;
+      z[1] = 1e300;
+      continue;
+    }
+    ++k;
+    v[k] = q;
+    z[k] = s;
+    z[k + 1] = 1e300;
+  }
+  k = 0;
+  for (int q = 0; q < n; ++q) {
+    while (z[k + 1] < q) ++k;
+    d[q] = double(q - v[k]) * (q - v[k]) + f[v[k]];
+  }
+  f = d;
+}
+
+// Step 3, round (issue 16): the union of the outline's inscribed balls, so every cross-section
+// is a circle: a tube (leg, neck, torso seen in profile) is as deep as it is wide and a disk
+// becomes a sphere. Poisson inflation makes a strip sqrt(2) times deeper than wide, which is
+// what made profiles 1.1-1.4x too fat. With D the distance to the outline,
+// z(p)^2 = max_q D(q)^2 - |p - q|^2 = -min_q (|p - q|^2 - D(q)^2), a separable lower envelope.
+std::vector<float> RoundHalfThickness(const BodyGrid& grid, double spacing) {
+  cv::Mat inside(grid.h, grid.w, CV_8U, cv::Scalar(0));
+  for (int idx : grid.inside_points) inside.at<uint8_t>(idx / grid.w, idx % grid.w) = 255;
+  cv::Mat distance;  // grid cells to the nearest outside point; the outline lies ~half a cell nearer
+  cv::distanceTransform(inside, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  constexpr double kOutside = 1e12;
+  std::vector<double> f(size_t(grid.w) * grid.h, kOutside);
+  for (int idx : grid.inside_points) {
+    const double d = std::max(0.5, distance.at<float>(idx / grid.w, idx % grid.w) - 0.5);
+    f[idx] = -d * d;
+  }
+  std::vector<double> line;
+  for (int x = 0; x < grid.w; ++x) {  // columns, then rows
+    line.resize(grid.h);
+    for (int y = 0; y < grid.h; ++y) line[y] = f[size_t(y) * grid.w + x];
+    LowerEnvelope1d(line);
+    for (int y = 0; y < grid.h; ++y) f[size_t(y) * grid.w + x] = line[y];
+  }
+  for (int y = 0; y < grid.h; ++y) {
+    line.assign(f.begin() + size_t(y) * grid.w, f.begin() + size_t(y + 1) * grid.w);
+    LowerEnvelope1d(line);
+    std::copy(line.begin(), line.end(), f.begin() + size_t(y) * grid.w);
+  }
+  std::vector<float> half(grid.inside_points.size());
+  for (size_t u = 0; u < half.size(); ++u) half[u] = float(std::sqrt(std::max(0.0, -f[grid.inside_points[u]])) * spacing);
+  return half;
+}
+
+// Step 3 dispatch: the half thickness of every inside point of `grid` under `shape`.
+// `slab_half`: extrude's half thickness (object units).
+std::vector<float> HalfThickness(ShapePrior shape, const BodyGrid& grid, const std::vector<std::array<float, 4>>& crossing,
+                                 const LiftFrame& frame, const InflateOptions& options, float cap, float slab_half,
+                                 bool revolve_per_run) {
+  switch (shape) {
+    case ShapePrior::kRound: return RoundHalfThickness(grid, frame.spacing);
+    case ShapePrior::kRevolve: return RevolvedHalfThickness(grid, crossing, frame.g, frame.size, revolve_per_run);
+    case ShapePrior::kExtrude: return ExtrudedHalfThickness(grid, frame.spacing, slab_half, options.bevel);
+    default: return InflatedHalfThickness(grid, crossing, frame.spacing, options.depth, cap);
+  }
+}
+
+float MaxOf(const std::vector<float>& v) { return v.empty() ? 0.f : *std::max_element(v.begin(), v.end()); }
+
+// ---------------------------------------------------------------------------------------------
+// Depth model "parts" (today's lift before issue 16): every body inflated on its own mask, its
+// mid-surface attached to the front of the bodies painted before it.
+
+// Step 4: mid-surface attached to the front of earlier bodies where they overlap (Dirichlet),
+// harmonic elsewhere (Neumann at the contour); 0 when nothing is beneath. Revolved bodies stay
+// coaxial, pushed forward only where the drawing puts them in front.
+std::vector<float> AttachMidSurface(const BodyGrid& grid, const std::vector<float>& half, ShapePrior shape,
+                                    const std::vector<float>& front_so_far, int grid_n) {
+  const int m = static_cast<int>(grid.inside_points.size());
+  std::vector<float> mid(m, 0.f);
+  std::vector<int> free_index(m, -1);
+  int constrained = 0, free_count = 0;
+  for (int u = 0; u < m; ++u) {
+    const int idx = grid.inside_points[u];
+    const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
+    const bool on_grid = gi >= 0 && gj >= 0 && gi < grid_n && gj < grid_n;
+    const float beneath = on_grid ? front_so_far[size_t(gj) * grid_n + gi] : kNoSurface;
+    if (shape == ShapePrior::kRevolve) {
+      mid[u] = beneath == kNoSurface ? 0.f : std::max(0.f, beneath - half[u]);
+    } else if (beneath != kNoSurface) {
+      mid[u] = beneath;
+      ++constrained;
+    } else {
+      free_index[u] = free_count++;
+    }
+  }
+  if (shape == ShapePrior::kRevolve || constrained == 0 || free_count == 0) return mid;
+  std::vector<Eigen::Triplet<double>> lt;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(free_count);
+  for (int u = 0; u < m; ++u) {
+    const int f = free_index[u];
+    if (f < 0) continue;
+    const int idx = grid.inside_points[u];
+    const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
+    double diag = 1e-6;  // regularises parts of the body that touch nothing beneath (mid = 0)
+    for (int d = 0; d < 4; ++d) {
+      if (!grid.Inside(gi + kDx[d], gj + kDy[d])) continue;
+      const int v = grid.unknown[grid.Index(gi + kDx[d], gj + kDy[d])];
+      diag += 1;
+      if (free_index[v] >= 0) {
+        lt.emplace_back(f, free_index[v], -1.0);
+      } else {
+        rhs[f] += mid[v];
+      }
+    }
+    lt.emplace_back(f, f, diag);
+  }
+  Eigen::SparseMatrix<double> L(free_count, free_count);
+  L.setFromTriplets(lt.begin(), lt.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> lsolver(L);
+  CheckInvariant(lsolver.info() == Eigen::Success, "attachment matrix is not positive definite");
+  const Eigen::VectorXd b = lsolver.solve(rhs);
+  for (int u = 0; u < m; ++u)
+    if (free_index[u] >= 0) mid[u] = float(b[free_index[u]]);
+  return mid;
+}
+
+// Step 5: one body's closed mesh. Front and back vertices per inside point, one shared vertex
+// per contour crossing; marching-squares cells fan-triangulated.
+void AppendClosedBodyMesh(const BodyGrid& grid, const std::vector<std::array<float, 4>>& crossing,
+                          const std::vector<float>& mid, const std::vector<float>& half, const LiftFrame& frame,
+                          int body_index, Mesh& mesh) {
+  const int m = static_cast<int>(grid.inside_points.size());
+  const int g = frame.g;
+  std::vector<int> front_id(m), back_id(m);
+  for (int u = 0; u < m; ++u) {
+    const int idx = grid.inside_points[u];
+    const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
+    const double cu = gi * g + 0.5, cv = gj * g + 0.5;
+    const Eigen::Vector2f xy = frame.ToObject(cu, cv);
+    front_id[u] = static_cast<int>(mesh.positions.size());
+    mesh.positions.emplace_back(xy.x(), xy.y(), mid[u] + half[u]);
+    mesh.uvs.emplace_back(float(cu), float(cv));
+    back_id[u] = static_cast<int>(mesh.positions.size());
+    mesh.positions.emplace_back(xy.x(), xy.y(), mid[u] - half[u]);
+    mesh.uvs.emplace_back(float(cu), float(cv));
+  }
+  std::vector<std::array<int, 4>> crossing_id(m, {-1, -1, -1, -1});
+  auto crossing_vertex = [&](int u, int d) {
+    int& id = crossing_id[u][d];
+    if (id >= 0) return id;
+    const int idx = grid.inside_points[u];
+    const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
+    const double t = crossing[u][d] * g;
+    const double cu = gi * g + 0.5 + kDx[d] * t, cv = gj * g + 0.5 + kDy[d] * t;
+    const Eigen::Vector2f xy = frame.ToObject(cu, cv);
+    id = static_cast<int>(mesh.positions.size());
+    mesh.positions.emplace_back(xy.x(), xy.y(), mid[u]);
+    mesh.uvs.emplace_back(float(cu), float(cv));
+    return id;
+  };
+  std::vector<int> poly_front, poly_back;
+  for (int cj = grid.j0; cj < grid.j0 + grid.h - 1; ++cj) {
+    for (int ci = grid.i0; ci < grid.i0 + grid.w - 1; ++ci) {
+      int corner_u[4];
+      bool any = false;
+      for (int k = 0; k < 4; ++k) {
+        const int gi = ci + kCornerDx[k], gj = cj + kCornerDy[k];
+        corner_u[k] = grid.Inside(gi, gj) ? grid.unknown[grid.Index(gi, gj)] : -1;
+        any |= corner_u[k] >= 0;
+      }
+      if (!any) continue;
+      poly_front.clear();
+      poly_back.clear();
+      for (int k = 0; k < 4; ++k) {
+        const int next = (k + 1) % 4;
+        if (corner_u[k] >= 0) {
+          poly_front.push_back(front_id[corner_u[k]]);
+          poly_back.push_back(back_id[corner_u[k]]);
+        }
+        if ((corner_u[k] >= 0) != (corner_u[next] >= 0)) {
+          // The crossing belongs to the inside endpoint, in the direction of the outside one.
+          const int c = corner_u[k] >= 0 ? crossing_vertex(corner_u[k], k) : crossing_vertex(corner_u[next], (k + 2) % 4);
+          poly_front.push_back(c);
+          poly_back.push_back(c);
+        }
+      }
+      AppendFan(mesh, poly_front, poly_back, body_index);
+    }
+  }
+}
+
+void LiftBodiesOnTheirOwn(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
+                          const InflateOptions& options, const std::function<ShapePrior(int)>& body_shape, float cap,
+                          float slab_half, LiftReport& rep, Asset3D& asset) {
+  const float lift_eps = 1.0f / frame.size;  // a later body floats one pixel above the surface it sits on
+  std::vector<float> front_so_far(size_t(frame.n) * frame.n, kNoSurface);
+  const int n = static_cast<int>(drawing.parts.size());
+  Progress progress("lift: inflate bodies", n);
+  for (int i = 0; i < n; ++i) {
+    progress.Tick();
+    if (plan.root[i] != 0 || drawing.layers[i].roi.area() == 0) continue;
+    const int label = i + 1;
+    const Layer& layer = drawing.layers[i];
+    const LayerSampler sample(layer);
+    auto tsolve = Clock::now();
+    const BodyGrid grid = GridOver(layer.roi, sample, frame.g);
+    if (grid.inside_points.empty()) continue;  // thinner than the grid: nothing to inflate
+    const auto crossing = ContourCrossings(grid, sample, frame.g);
+    const ShapePrior shape = body_shape(i);
+    rep.parts[i].shape = shape;
+    const std::vector<float> half = HalfThickness(shape, grid, crossing, frame, options, cap, slab_half, false);
+    std::vector<float> mid = AttachMidSurface(grid, half, shape, front_so_far, frame.n);
+    for (float& v : mid) v += lift_eps;
+    for (size_t u = 0; u < mid.size(); ++u) {
+      const int idx = grid.inside_points[u];
+      const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
+      if (gi >= 0 && gj >= 0 && gi < frame.n && gj < frame.n) {
+        float& f = front_so_far[size_t(gj) * frame.n + gi];
+        f = std::max(f, mid[u] + half[u]);
+      }
+    }
+    rep.seconds_solve += Since(tsolve);
+    auto tmesh = Clock::now();
+    const int first_face = static_cast<int>(asset.mesh.faces.size());
+    AppendClosedBodyMesh(grid, crossing, mid, half, frame, static_cast<int>(asset.bodies.size()), asset.mesh);
+    CheckTriangleLimit(drawing, asset.mesh, options);
+    rep.parts[i].triangles = static_cast<int>(asset.mesh.faces.size()) - first_face;
+    rep.parts[i].max_half_thickness = MaxOf(half);
+    asset.bodies.push_back(ComposeBodyTexture(drawing, label, plan.members[label], options.back, plan.hidden_on[label]));
+    rep.seconds_mesh += Since(tmesh);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Depth model "object" (issue 16): one closed surface over the drawing's whole silhouette, whose
+// half thickness is one field (the object's shape prior); each body owns the grid points where
+// it is the top layer, so adjacent parts share one continuous surface and one depth range.
+
+// The top body (label, 0 = none) at every lift grid point, and the drawing's silhouette grid.
+std::vector<int> TopBodyPerPoint(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame) {
+  std::vector<int> owner(size_t(frame.n) * frame.n, 0);
+  for (size_t i = 0; i < drawing.parts.size(); ++i) {
+    if (plan.root[i] != 0) continue;
+    const Layer& layer = drawing.layers[i];
+    if (layer.roi.area() == 0) continue;
+    const LayerSampler sample(layer);
+    for (int j = std::max(0, layer.roi.y / frame.g); j <= std::min(frame.n - 1, (layer.roi.y + layer.roi.height) / frame.g); ++j)
+      for (int k = std::max(0, layer.roi.x / frame.g); k <= std::min(frame.n - 1, (layer.roi.x + layer.roi.width) / frame.g); ++k)
+        if (sample(k * frame.g, j * frame.g) >= 0.5f) owner[size_t(j) * frame.n + k] = int(i) + 1;
+  }
+  return owner;
+}
+
+// The object's grid: inside where some body is, crossings of the outline from the drawing's
+// own alpha.
+BodyGrid ObjectGrid(const std::vector<int>& owner, const LiftFrame& frame) {
+  BodyGrid grid;
+  grid.i0 = -1;
+  grid.j0 = -1;
+  grid.w = frame.n + 2;
+  grid.h = frame.n + 2;
+  grid.alpha.assign(size_t(grid.w) * grid.h, 0.f);
+  grid.unknown.assign(size_t(grid.w) * grid.h, -1);
+  for (int j = 0; j < frame.n; ++j)
+    for (int i = 0; i < frame.n; ++i)
+      if (owner[size_t(j) * frame.n + i] != 0) {
+        const int idx = grid.Index(i, j);
+        grid.alpha[idx] = 1.f;
+        grid.unknown[idx] = static_cast<int>(grid.inside_points.size());
+        grid.inside_points.push_back(idx);
+      }
+  return grid;
+}
+
+// Step 5, object model: the cells of the whole grid, split between the bodies that own their
+// corners. A cell edge between two owners gets a front and a back vertex (the two sheets run on
+// across it: no groove between parts); an edge to the outside one vertex at z = 0 (the sheets
+// meet at the outline). Where one body is painted over another, the crossing follows the later
+// body's alpha. Cells split into three or more runs leave a centre polygon: the latest body
+// takes it.
+class ObjectMesher {
+ public:
+  // `z_offset`: the mid-plane of this surface (0 for the object, +-s for a far-side twin).
+  ObjectMesher(const Drawing& drawing, const std::vector<int>& owner, const BodyGrid& grid,
+               const std::vector<float>& half, const LiftFrame& frame, Mesh& mesh, float z_offset = 0)
+      : drawing_(drawing), owner_(owner), grid_(grid), half_(half), frame_(frame), mesh_(mesh), z_offset_(z_offset) {}
+
+  // Meshes every cell; body_index(label) gives the Asset3D body of a label (made on first use).
+  void Run(const std::function<int(int)>& body_index) {
+    const int n = frame_.n;
+    point_front_.assign(size_t(n) * n, -1);
+    point_back_.assign(size_t(n) * n, -1);
+    for (int j = -1; j < n; ++j)
+      for (int i = -1; i < n; ++i) Cell(i, j, body_index);
+  }
+
+ private:
+  int Owner(int i, int j) const {
+    return i >= 0 && j >= 0 && i < frame_.n && j < frame_.n ? owner_[size_t(j) * frame_.n + i] : 0;
+  }
+  float Half(int i, int j) const { return half_[grid_.unknown[grid_.Index(i, j)]]; }
+  const LayerSampler& Sampler(int label) {
+    auto it = samplers_.find(label);
+    if (it == samplers_.end()) it = samplers_.emplace(label, LayerSampler(drawing_.layers[label - 1])).first;
+    return it->second;
+  }
+  int AddVertex(double u, double v, float z) {
+    const Eigen::Vector2f xy = frame_.ToObject(u, v);
+    mesh_.positions.emplace_back(xy.x(), xy.y(), z + z_offset_);
+    mesh_.uvs.emplace_back(float(u), float(v));
+    return static_cast<int>(mesh_.positions.size()) - 1;
+  }
+  std::pair<int, int> PointVertices(int i, int j) {
+    const size_t k = size_t(j) * frame_.n + i;
+    if (point_front_[k] < 0) {
+      const double u = i * frame_.g + 0.5, v = j * frame_.g + 0.5;
+      point_front_[k] = AddVertex(u, v, Half(i, j));
+      point_back_[k] = AddVertex(u, v, -Half(i, j));
+    }
+    return {point_front_[k], point_back_[k]};
+  }
+  // The front and back vertices on the edge from point (i, j) in direction d (one of them
+  // inside, the owners differ).
+  std::pair<int, int> EdgeVertices(int i, int j, int d) {
+    const int i2 = i + kDx[d], j2 = j + kDy[d];
+    // Key: the edge's left/top endpoint and its orientation.
+    const int ki = std::min(i, i2), kj = std::min(j, j2);
+    const int64_t key = ((int64_t(kj) + 1) * (frame_.n + 2) + (ki + 1)) * 2 + (d % 2);
+    auto it = edges_.find(key);
+    if (it != edges_.end()) return it->second;
+    const int a = Owner(i, j), b = Owner(i2, j2);
+    // Measure from the endpoint whose body decides: the inside one against the outside, else the
+    // later painted one.
+    const bool from_first = b == 0 || (a != 0 && a > b);
+    const int fi = from_first ? i : i2, fj = from_first ? j : j2, fd = from_first ? d : (d + 2) % 4;
+    const float t = EdgeCrossing(Sampler(from_first ? a : b), fi * frame_.g, fj * frame_.g, fd, frame_.g);
+    const double u = fi * frame_.g + 0.5 + kDx[fd] * t * frame_.g, v = fj * frame_.g + 0.5 + kDy[fd] * t * frame_.g;
+    std::pair<int, int> ids;
+    if (a == 0 || b == 0) {
+      const int id = AddVertex(u, v, 0.f);
+      ids = {id, id};
+    } else {
+      const float h = (1 - t) * Half(fi, fj) + t * Half(fi + kDx[fd], fj + kDy[fd]);
+      ids = {AddVertex(u, v, h), AddVertex(u, v, -h)};
+    }
+    edges_.emplace(key, ids);
+    return ids;
+  }
+
+  void Cell(int ci, int cj, const std::function<int(int)>& body_index) {
+    int owner[4];
+    bool any = false, same = true;
+    for (int k = 0; k < 4; ++k) {
+      owner[k] = Owner(ci + kCornerDx[k], cj + kCornerDy[k]);
+      any |= owner[k] != 0;
+      same &= owner[k] == owner[0];
+    }
+    if (!any) return;
+    auto corner = [&](int k) { return PointVertices(ci + kCornerDx[k], cj + kCornerDy[k]); };
+    // The crossing on the cell edge from corner k to corner k + 1 (walk direction k).
+    auto edge = [&](int k) { return EdgeVertices(ci + kCornerDx[k], cj + kCornerDy[k], k); };
+    std::vector<int> front, back;
+    if (same) {
+      for (int k = 0; k < 4; ++k) {
+        const auto [f, b] = corner(k);
+        front.push_back(f);
+        back.push_back(b);
+      }
+      AppendFan(mesh_, front, back, body_index(owner[0]));
+      return;
+    }
+    int start = 0;  // a corner where a run begins
+    while (owner[start] == owner[(start + 3) % 4]) ++start;
+    std::vector<int> centre_front, centre_back;
+    int runs = 0, latest = 0;
+    for (int k = start, done = 0; done < 4;) {
+      const int label = owner[k];
+      front.clear();
+      back.clear();
+      const int in = (k + 3) % 4;  // the edge entering the run
+      const auto [ef, eb] = edge(in);
+      front.push_back(ef);
+      back.push_back(eb);
+      while (done < 4 && owner[k] == label) {
+        if (label != 0) {  // outside corners have no vertices
+          const auto [f, b] = corner(k);
+          front.push_back(f);
+          back.push_back(b);
+        }
+        k = (k + 1) % 4;
+        ++done;
+      }
+      const auto [xf, xb] = edge((k + 3) % 4);  // the edge leaving the run
+      front.push_back(xf);
+      back.push_back(xb);
+      centre_front.push_back(xf);
+      centre_back.push_back(xb);
+      ++runs;
+      if (label != 0) {
+        latest = std::max(latest, label);
+        AppendFan(mesh_, front, back, body_index(label));
+      }
+    }
+    if (runs >= 3 && latest != 0) AppendFan(mesh_, centre_front, centre_back, body_index(latest));
+  }
+
+  const Drawing& drawing_;
+  const std::vector<int>& owner_;
+  const BodyGrid& grid_;
+  const std::vector<float>& half_;
+  const LiftFrame& frame_;
+  Mesh& mesh_;
+  float z_offset_ = 0;
+  std::vector<int> point_front_, point_back_;
+  std::map<int64_t, std::pair<int, int>> edges_;
+  std::map<int, LayerSampler> samplers_;
+};
+
+// Far-side completion (issue 16; Monster Mash duplicates the parts a profile draws once): in a
+// profile, thin limbs that hang below the body or stand on it (legs, ears, antlers) exist on
+// both sides of the body's mid-plane. Limbs are what an opening of the silhouette by a disk of
+// 0.3 x the body's largest inscribed radius takes away, when longer (vertically) than twice
+// their mean width and touching the rest at their top or bottom end; each is twinned at
+// +-0.6 x the body's half thickness where it attaches.
+struct Limb {
+  std::vector<int> owner;  // the limb's points with their owners, 0 elsewhere (lift grid)
+  float offset = 0;        // object units from the mid-plane
+};
+
+std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid, const std::vector<float>& half,
+                            const LiftFrame& frame) {
+  const int n = frame.n;
+  cv::Mat mask(n, n, CV_8U);
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) mask.at<uint8_t>(j, i) = owner[size_t(j) * n + i] ? 255 : 0;
+  cv::Mat distance;
+  cv::distanceTransform(mask, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  double radius = 0;
+  cv::minMaxLoc(distance, nullptr, &radius);
+  const int open_r = std::max(2, int(std::lround(0.3 * radius)));
+  cv::Mat body, thin, labels, stats, centroids;
+  cv::morphologyEx(mask, body, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * open_r + 1, 2 * open_r + 1}));
+  cv::Mat silhouette_rows;
+  const cv::Rect box = cv::boundingRect(mask);
+  thin = mask & ~body;
+  const int count = cv::connectedComponentsWithStats(thin, labels, stats, centroids, 8, CV_32S);
+  cv::Mat near_body;
+  cv::dilate(body, near_body, cv::getStructuringElement(cv::MORPH_RECT, {3, 3}));
+  std::vector<Limb> limbs;
+  for (int c = 1; c < count; ++c) {
+    const int h = stats.at<int>(c, cv::CC_STAT_HEIGHT), area = stats.at<int>(c, cv::CC_STAT_AREA);
+    const int top = stats.at<int>(c, cv::CC_STAT_TOP);
+    if (h < 0.12 * box.height || h < 2.0 * double(area) / h) continue;  // short or not elongated
+    // Where it touches the body: at its top (a leg) or its bottom (an ear), not along its side;
+    // the body's cross-section there is its deepest point in the contact columns.
+    double contact_y = 0, contact_half = 0;
+    int contacts = 0;
+    std::set<int> columns;
+    for (int j = top; j < top + h; ++j)
+      for (int i = 0; i < n; ++i)
+        if (labels.at<int>(j, i) == c && near_body.at<uint8_t>(j, i)) {
+          ++contacts;
+          contact_y += j;
+          columns.insert(i);
+        }
+    for (int i : columns)
+      for (int j = 0; j < n; ++j)
+        if (body.at<uint8_t>(j, i)) contact_half = std::max(contact_half, double(half[grid.unknown[grid.Index(i, j)]]));
+    if (contacts == 0) continue;
+    const double where = (contact_y / contacts - top) / std::max(1, h - 1);
+    if (where > 0.25 && where < 0.75) continue;
+    Limb limb;
+    limb.owner.assign(size_t(n) * n, 0);
+    for (int j = top; j < top + h; ++j)
+      for (int i = 0; i < n; ++i)
+        if (labels.at<int>(j, i) == c) limb.owner[size_t(j) * n + i] = owner[size_t(j) * n + i];
+    limb.offset = float(0.6 * contact_half);
+    limbs.push_back(std::move(limb));
+  }
+  return limbs;
+}
+
+void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
+                       const InflateOptions& options, const std::function<ShapePrior(int)>& body_shape, float cap,
+                       float slab_half, LiftReport& rep, Asset3D& asset) {
+  auto tsolve = Clock::now();
+  const std::vector<int> owner = TopBodyPerPoint(drawing, plan, frame);
+  const BodyGrid grid = ObjectGrid(owner, frame);
+  if (grid.inside_points.empty()) return;
+  // The outline's crossings from the drawing's own alpha (the union of the layers).
+  Layer whole;
+  whole.roi = cv::Rect(0, 0, drawing.raster.cols, drawing.raster.rows);
+  whole.rgba = drawing.raster;
+  const auto crossing = ContourCrossings(grid, LayerSampler(whole), frame.g);
+  std::vector<float> half = HalfThickness(rep.shape, grid, crossing, frame, options, cap, slab_half, true);
+  // A part given its own shape (--part-shape) follows that shape over its own mask where it is
+  // the top layer (the surface stays continuous: edges interpolate between the two sides).
+  for (size_t i = 0; i < drawing.parts.size(); ++i) {
+    if (plan.root[i] != 0) continue;
+    rep.parts[i].shape = body_shape(int(i));
+    if (rep.parts[i].shape == rep.shape) continue;
+    const LayerSampler sample(drawing.layers[i]);
+    const BodyGrid own = GridOver(drawing.layers[i].roi, sample, frame.g);
+    if (own.inside_points.empty()) continue;
+    const std::vector<float> own_half =
+        HalfThickness(rep.parts[i].shape, own, ContourCrossings(own, sample, frame.g), frame, options, cap, slab_half, false);
+    for (size_t u = 0; u < own.inside_points.size(); ++u) {
+      const int idx = own.inside_points[u];
+      const int gi = own.i0 + idx % own.w, gj = own.j0 + idx / own.w;
+      if (gi >= 0 && gj >= 0 && gi < frame.n && gj < frame.n && owner[size_t(gj) * frame.n + gi] == int(i) + 1)
+        half[grid.unknown[grid.Index(gi, gj)]] = own_half[u];
+    }
+  }
+  for (int u = 0; u < int(grid.inside_points.size()); ++u) {
+    const int idx = grid.inside_points[u];
+    const int label = owner[size_t(idx / grid.w - 1) * frame.n + (idx % grid.w - 1)];
+    rep.parts[label - 1].max_half_thickness = std::max(rep.parts[label - 1].max_half_thickness, half[u]);
+  }
+  rep.seconds_solve += Since(tsolve);
+
+  auto tmesh = Clock::now();
+  std::map<int, int> body_of_label;
+  auto body_index = [&](int label) {
+    auto [it, fresh] = body_of_label.emplace(label, static_cast<int>(body_of_label.size()));
+    return it->second;
+  };
+  std::vector<Limb> limbs;
+  if (options.far_side_twins && rep.cues.mirror_symmetry < kFrontalSymmetry) limbs = FindLimbs(owner, grid, half, frame);
+  std::vector<int> main_owner = owner;
+  for (const Limb& limb : limbs)
+    for (size_t k = 0; k < main_owner.size(); ++k)
+      if (limb.owner[k]) main_owner[k] = 0;
+  ObjectMesher(drawing, main_owner, grid, half, frame, asset.mesh).Run(body_index);
+  for (const Limb& limb : limbs) {
+    const BodyGrid limb_grid = ObjectGrid(limb.owner, frame);
+    const std::vector<float> limb_half = RoundHalfThickness(limb_grid, frame.spacing);  // a tube
+    for (float side : {1.f, -1.f})
+      ObjectMesher(drawing, limb.owner, limb_grid, limb_half, frame, asset.mesh, side * limb.offset).Run(body_index);
+  }
+  rep.far_side_twins = static_cast<int>(limbs.size());
+  CheckTriangleLimit(drawing, asset.mesh, options);
+  // Bodies were numbered in the order the cells met them; textures follow that numbering.
+  std::vector<int> label_of_body(body_of_label.size());
+  for (const auto& [label, index] : body_of_label) label_of_body[index] = label;
+  for (int label : label_of_body)
+    asset.bodies.push_back(ComposeBodyTexture(drawing, label, plan.members[label], options.back, plan.hidden_on[label]));
+  for (size_t f = 0; f < asset.mesh.faces.size(); ++f) rep.parts[label_of_body[asset.mesh.face_body[f]] - 1].triangles++;
+  rep.seconds_mesh += Since(tmesh);
+}
+
+// The drawing's prior (auto: from its cues) and each body's.
+std::function<ShapePrior(int)> ResolveShapes(const Drawing& drawing, const BodyPlan& plan, const InflateOptions& options,
+                                             const cv::Rect& bbox, LiftReport& rep) {
+  rep.cues = MeasureShapeCues(drawing, plan.root);
   if (options.shape == ShapePrior::kAuto) {
-    rep.shape = ChooseShape(rep.cues, &rep.shape_reason);
+    rep.shape = options.depth_model == DepthModel::kObject ? ChooseObjectShape(rep.cues, &rep.shape_reason)
+                                                           : ChooseShape(rep.cues, &rep.shape_reason);
   } else {
     rep.shape = options.shape;
     rep.shape_reason = "--shape " + ToString(options.shape);
@@ -288,228 +938,63 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
     if (std::none_of(drawing.parts.begin(), drawing.parts.end(), [&](const Part& p) { return p.id == id; }))
       throw InputError("--part-shape: " + drawing.doc.source + " has no part with id '" + id + "'");
   }
+  spdlog::info("lift: {} depth, shape {} ({}); cues {}", ToString(options.depth_model), ToString(rep.shape),
+               rep.shape_reason, rep.cues.ToJson().dump());
   const double axis_px = bbox.x + bbox.width / 2.0;
-  auto body_shape = [&](int i) {
+  const bool per_part_auto = options.depth_model == DepthModel::kParts;
+  return [&drawing, &options, &rep, axis_px, per_part_auto](int i) {
     for (const auto& [id, shape] : options.part_shapes)
       if (id == drawing.parts[i].id) return shape;
     // A revolved drawing revolves the bodies symmetric about its axis; the others (a teapot's
     // spout and handle) keep inflation.
-    if (rep.shape == ShapePrior::kRevolve && options.shape == ShapePrior::kAuto &&
+    if (per_part_auto && rep.shape == ShapePrior::kRevolve && options.shape == ShapePrior::kAuto &&
         MirrorIou(LayerMaskOnRaster(drawing.layers[i], drawing.raster.size()), axis_px) < 0.8)
       return ShapePrior::kInflate;
     return rep.shape;
   };
-  spdlog::info("lift: shape {} ({}); cues {}", ToString(rep.shape), rep.shape_reason, rep.cues.ToJson().dump());
-  const float slab_half = static_cast<float>(0.5 * options.thickness * std::max(bbox.width, bbox.height) / size);
+}
 
-  // The front surface of everything placed so far, on the global grid.
-  std::vector<float> front_so_far(size_t(grid_n) * grid_n, kNoSurface);
-  Mesh& mesh = asset.mesh;
-  auto to_object = [&](double u, double v) {
-    return Eigen::Vector2f(float((u - asset.input_center.x()) / size), float((asset.input_center.y() - v) / size));
-  };
+}  // namespace
 
-  Progress progress("lift: inflate bodies", n);
-  for (int i = 0; i < n; ++i) {
-    progress.Tick();
-    if (root[i] != 0) continue;
-    const int label = i + 1;
-    const Layer& layer = drawing.layers[i];
-    if (layer.roi.area() == 0) continue;
-    const LayerSampler sample(layer);
+Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, LiftReport* report) {
+  options.Check();
+  LiftFrame frame;
+  frame.size = drawing.size();
+  frame.g = options.grid_px > 0 ? options.grid_px : std::max(1, (int)std::lround(frame.size / 256.0));
+  frame.n = (frame.size + frame.g - 1) / frame.g;
+  frame.spacing = double(frame.g) / frame.size;
 
-    // --- Grid over the body (step 1: its full mask).
-    auto tsolve = Clock::now();
-    BodyGrid grid;
-    grid.i0 = layer.roi.x / g - 1;
-    grid.j0 = layer.roi.y / g - 1;
-    grid.w = (layer.roi.x + layer.roi.width) / g + 2 - grid.i0;
-    grid.h = (layer.roi.y + layer.roi.height) / g + 2 - grid.j0;
-    grid.alpha.assign(size_t(grid.w) * grid.h, 0.f);
-    grid.unknown.assign(size_t(grid.w) * grid.h, -1);
-    for (int j = grid.j0 + 1; j < grid.j0 + grid.h - 1; ++j) {
-      for (int ii = grid.i0 + 1; ii < grid.i0 + grid.w - 1; ++ii) {
-        const float a = sample(ii * g, j * g);
-        const int idx = grid.Index(ii, j);
-        grid.alpha[idx] = a;
-        if (a >= 0.5f) {
-          grid.unknown[idx] = static_cast<int>(grid.inside_points.size());
-          grid.inside_points.push_back(idx);
-        }
-      }
-    }
-    const int m = static_cast<int>(grid.inside_points.size());
-    if (m == 0) continue;  // thinner than the grid: nothing to inflate
+  Asset3D asset;
+  asset.size = frame.size;
+  asset.scale = frame.size;
+  cv::Mat alpha;
+  cv::extractChannel(drawing.raster, alpha, 3);
+  const cv::Rect bbox = cv::boundingRect(alpha);
+  asset.input_center = {bbox.x + bbox.width / 2.0, bbox.y + bbox.height / 2.0};
+  asset.center = asset.input_center;
+  frame.input_center = asset.input_center;
+  const double longest = double(std::max(bbox.width, bbox.height)) / frame.size;
+  const float cap = static_cast<float>(options.max_half_thickness * longest);
 
-    // Crossing fraction per inside point and direction (1 where the neighbour is inside).
-    std::vector<std::array<float, 4>> crossing(m);
-    for (int u = 0; u < m; ++u) {
-      const int idx = grid.inside_points[u];
-      const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
-      for (int d = 0; d < 4; ++d) {
-        crossing[u][d] = grid.Inside(gi + kDx[d], gj + kDy[d]) ? 1.f : EdgeCrossing(sample, gi * g, gj * g, d, g);
-      }
-    }
+  LiftReport local_report;
+  LiftReport& rep = report ? *report : local_report;
+  rep = LiftReport{};
+  rep.depth_model = options.depth_model;
 
-    const ShapePrior shape = body_shape(i);
-    rep.parts[i].shape = shape;
-    std::vector<float> half(m);
-    if (shape == ShapePrior::kInflate) {
-      half = InflatedHalfThickness(grid, crossing, spacing, options.depth, cap);
-    } else if (shape == ShapePrior::kRevolve) {
-      half = RevolvedHalfThickness(grid, crossing, g, size);
-    } else {
-      half = ExtrudedHalfThickness(grid, spacing, slab_half, options.bevel);
-    }
-    float max_half = 0;
-    for (float v : half) max_half = std::max(max_half, v);
-
-    // --- Step 4: mid-surface attached to the front of earlier bodies where they overlap
-    // (Dirichlet), harmonic elsewhere (Neumann at the contour); 0 when nothing is beneath.
-    std::vector<float> mid(m, 0.f);
-    std::vector<int> free_index(m, -1);
-    int constrained = 0, free_count = 0;
-    for (int u = 0; u < m; ++u) {
-      const int idx = grid.inside_points[u];
-      const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
-      const bool on_grid = gi >= 0 && gj >= 0 && gi < grid_n && gj < grid_n;
-      const float beneath = on_grid ? front_so_far[size_t(gj) * grid_n + gi] : kNoSurface;
-      if (shape == ShapePrior::kRevolve) {
-        // Coaxial with the drawing's axis (z = 0), pushed forward only where the drawing puts
-        // it in front of an earlier body, so the front view still shows it on top.
-        mid[u] = beneath == kNoSurface ? 0.f : std::max(0.f, beneath - half[u]);
-      } else if (beneath != kNoSurface) {
-        mid[u] = beneath;
-        ++constrained;
-      } else {
-        free_index[u] = free_count++;
-      }
-    }
-    if (shape != ShapePrior::kRevolve && constrained > 0 && free_count > 0) {
-      std::vector<Eigen::Triplet<double>> lt;
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(free_count);
-      for (int u = 0; u < m; ++u) {
-        const int f = free_index[u];
-        if (f < 0) continue;
-        const int idx = grid.inside_points[u];
-        const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
-        double diag = 1e-6;  // regularises parts of the body that touch nothing beneath (mid = 0)
-        for (int d = 0; d < 4; ++d) {
-          if (!grid.Inside(gi + kDx[d], gj + kDy[d])) continue;
-          const int v = grid.unknown[grid.Index(gi + kDx[d], gj + kDy[d])];
-          diag += 1;
-          if (free_index[v] >= 0) {
-            lt.emplace_back(f, free_index[v], -1.0);
-          } else {
-            rhs[f] += mid[v];
-          }
-        }
-        lt.emplace_back(f, f, diag);
-      }
-      Eigen::SparseMatrix<double> L(free_count, free_count);
-      L.setFromTriplets(lt.begin(), lt.end());
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> lsolver(L);
-      CheckInvariant(lsolver.info() == Eigen::Success, "attachment matrix is not positive definite");
-      const Eigen::VectorXd b = lsolver.solve(rhs);
-      for (int u = 0; u < m; ++u)
-        if (free_index[u] >= 0) mid[u] = float(b[free_index[u]]);
-    }
-    for (float& v : mid) v += lift_eps;
-    for (int u = 0; u < m; ++u) {
-      const int idx = grid.inside_points[u];
-      const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
-      if (gi >= 0 && gj >= 0 && gi < grid_n && gj < grid_n) {
-        float& f = front_so_far[size_t(gj) * grid_n + gi];
-        f = std::max(f, mid[u] + half[u]);
-      }
-    }
-    rep.seconds_solve += Since(tsolve);
-
-    // --- Step 5: the closed mesh. Front and back vertices per inside point, one shared vertex
-    // per contour crossing; marching squares cells fan-triangulated.
-    auto tmesh = Clock::now();
-    const int body_index = static_cast<int>(asset.bodies.size());
-    const int first_face = static_cast<int>(mesh.faces.size());
-    std::vector<int> front_id(m), back_id(m);
-    for (int u = 0; u < m; ++u) {
-      const int idx = grid.inside_points[u];
-      const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
-      const double cu = gi * g + 0.5, cv = gj * g + 0.5;
-      const Eigen::Vector2f xy = to_object(cu, cv);
-      front_id[u] = static_cast<int>(mesh.positions.size());
-      mesh.positions.emplace_back(xy.x(), xy.y(), mid[u] + half[u]);
-      mesh.uvs.emplace_back(float(cu), float(cv));
-      back_id[u] = static_cast<int>(mesh.positions.size());
-      mesh.positions.emplace_back(xy.x(), xy.y(), mid[u] - half[u]);
-      mesh.uvs.emplace_back(float(cu), float(cv));
-    }
-    std::vector<std::array<int, 4>> crossing_id(m, {-1, -1, -1, -1});
-    auto crossing_vertex = [&](int u, int d) {
-      int& id = crossing_id[u][d];
-      if (id >= 0) return id;
-      const int idx = grid.inside_points[u];
-      const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
-      const double t = crossing[u][d] * g;
-      const double cu = gi * g + 0.5 + kDx[d] * t, cv = gj * g + 0.5 + kDy[d] * t;
-      const Eigen::Vector2f xy = to_object(cu, cv);
-      id = static_cast<int>(mesh.positions.size());
-      mesh.positions.emplace_back(xy.x(), xy.y(), mid[u]);
-      mesh.uvs.emplace_back(float(cu), float(cv));
-      return id;
-    };
-    // Corners of a cell in walking order (right, down, left, up between them), and the
-    // direction from corner k to corner k+1.
-    constexpr int kCornerDx[4] = {0, 1, 1, 0}, kCornerDy[4] = {0, 0, 1, 1};
-    constexpr int kWalkDir[4] = {0, 1, 2, 3};
-    std::vector<int> poly_front, poly_back;
-    for (int cj = grid.j0; cj < grid.j0 + grid.h - 1; ++cj) {
-      for (int ci = grid.i0; ci < grid.i0 + grid.w - 1; ++ci) {
-        int corner_u[4];
-        bool any = false;
-        for (int k = 0; k < 4; ++k) {
-          const int gi = ci + kCornerDx[k], gj = cj + kCornerDy[k];
-          corner_u[k] = grid.Inside(gi, gj) ? grid.unknown[grid.Index(gi, gj)] : -1;
-          any |= corner_u[k] >= 0;
-        }
-        if (!any) continue;
-        poly_front.clear();
-        poly_back.clear();
-        for (int k = 0; k < 4; ++k) {
-          const int next = (k + 1) % 4;
-          if (corner_u[k] >= 0) {
-            poly_front.push_back(front_id[corner_u[k]]);
-            poly_back.push_back(back_id[corner_u[k]]);
-          }
-          if ((corner_u[k] >= 0) != (corner_u[next] >= 0)) {
-            // The crossing belongs to the inside endpoint, in the direction of the outside one.
-            const int c = corner_u[k] >= 0 ? crossing_vertex(corner_u[k], kWalkDir[k])
-                                           : crossing_vertex(corner_u[next], (kWalkDir[k] + 2) % 4);
-            poly_front.push_back(c);
-            poly_back.push_back(c);
-          }
-        }
-        for (size_t k = 1; k + 1 < poly_front.size(); ++k) {
-          mesh.faces.emplace_back(poly_front[0], poly_front[k], poly_front[k + 1]);
-          mesh.face_back.push_back(0);
-          mesh.faces.emplace_back(poly_back[0], poly_back[k + 1], poly_back[k]);
-          mesh.face_back.push_back(1);
-        }
-      }
-    }
-    mesh.face_body.resize(mesh.faces.size(), body_index);
-    if (static_cast<int64_t>(mesh.faces.size()) > options.max_triangles) {
-      throw InputError(drawing.doc.source + ": the lifted mesh needs more than " + std::to_string(options.max_triangles) +
-                       " triangles (limit --max-triangles; a coarser --grid-px or smaller --size helps)");
-    }
-    rep.parts[i].triangles = static_cast<int>(mesh.faces.size()) - first_face;
-    rep.parts[i].max_half_thickness = max_half;
-
-    // --- Step 6: textures.
-    asset.bodies.push_back(ComposeBodyTexture(drawing, label, members[label], options.back, hidden_on[label]));
-    rep.seconds_mesh += Since(tmesh);
+  auto t0 = Clock::now();
+  const BodyPlan plan = PlanBodies(drawing, options.decal_inside, rep);  // step 2
+  rep.seconds_layers = Since(t0);
+  const std::function<ShapePrior(int)> body_shape = ResolveShapes(drawing, plan, options, bbox, rep);
+  if (options.depth_model == DepthModel::kObject) {
+    // A box is as deep as a fraction of the object's smaller side (issue 16's measurements).
+    const float box_half = static_cast<float>(0.5 * options.box_depth * std::min(bbox.width, bbox.height) / frame.size);
+    LiftObjectSurface(drawing, plan, frame, options, body_shape, cap, box_half, rep, asset);
+  } else {
+    const float slab_half = static_cast<float>(0.5 * options.thickness * longest);
+    LiftBodiesOnTheirOwn(drawing, plan, frame, options, body_shape, cap, slab_half, rep, asset);
   }
-  for (const Eigen::Vector3f& p : mesh.positions) asset.bounding_radius = std::max<double>(asset.bounding_radius, p.norm());
-  spdlog::info("lift: {} bodies, {} triangles, bounding radius {:.3f}", asset.bodies.size(), mesh.faces.size(),
+  for (const Eigen::Vector3f& p : asset.mesh.positions) asset.bounding_radius = std::max<double>(asset.bounding_radius, p.norm());
+  spdlog::info("lift: {} bodies, {} triangles, bounding radius {:.3f}", asset.bodies.size(), asset.mesh.faces.size(),
                asset.bounding_radius);
   return asset;
 }

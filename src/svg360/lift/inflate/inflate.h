@@ -5,6 +5,8 @@
 //  2. decal or body: a part >= 95 % inside one earlier part is a decal painted on that part's
 //     root body (and on any body painted between them that it lies over, where it lies over
 //     it, so the front view keeps it); any other part is a body;
+// Depth model "object" (default, issue 16): steps 3-5 are one surface over the whole silhouette
+// (see DepthModel); depth model "parts" does them body by body:
 //  3. inflate each body: solve  lap(h) = -4  inside its mask with h = 0 on the boundary
 //     (Baran & Lehtinen, "Notes on inflating curves"; Monster Mash), z = kappa * sqrt(h);
 //  4. depth order from paint order: each body's mid-surface is attached (harmonically) to the
@@ -32,6 +34,19 @@ enum class BackMode {
 BackMode ParseBackMode(const std::string& text);  // "mirror" | "base"
 std::string ToString(BackMode mode);
 
+// How deep the object is and how its parts share that depth (issue 16).
+enum class DepthModel {
+  // One closed surface over the drawing's whole silhouette: the shape prior sets one half
+  // thickness field for the object, each body is the piece of that surface where it is the top
+  // layer; adjacent parts share their depth range, and nothing hidden in the drawing is made up.
+  kObject,
+  // Each body inflated on its own full mask, its mid-surface attached to the front of the bodies
+  // painted before it (the lift before issue 16).
+  kParts,
+};
+DepthModel ParseDepthModel(const std::string& text);  // "object" | "parts"
+std::string ToString(DepthModel model);
+
 struct InflateOptions {
   // kappa in z = kappa * sqrt(h): 1 turns a disk into a hemisphere. Default 1.0: on the dev set
   // it raised the mean 5-degree silhouette IoU from 0.89 (kappa 0.6, cap 0.18) to 0.93 while
@@ -46,6 +61,17 @@ struct InflateOptions {
   // (size / 256, at least 1: 2 px at 512). Smaller is smoother and slower.
   int grid_px = 0;
   BackMode back = BackMode::kMirror;
+  // Default object: on ../shared/data/gt3d it is what brings side views to the object's depth
+  // (docs/novel-views.md).
+  DepthModel depth_model = DepthModel::kObject;
+  // Object model, extrude (a box): its depth as a fraction of the silhouette's smaller side.
+  // Default 0.75: the frontal box-like gt3d models (house, well, bell tower, sink, couch, two
+  // drawers) are 0.54-0.95 of it deep, mean 0.74.
+  double box_depth = 0.75;
+  // Object model, profiles (mirror symmetry < 0.85): thin limbs hanging below the body or
+  // standing on it (legs, ears, antlers) get a twin on the far side of the mid-plane, so a deer
+  // seen from the front stands on four legs. Default on.
+  bool far_side_twins = true;
   // Shape prior of every body (see shape.h). Default auto: chosen from the drawing's cues.
   ShapePrior shape = ShapePrior::kAuto;
   // Per-part overrides, by part id (--part-shape ID=revolve); they win over `shape`.
@@ -72,6 +98,8 @@ struct LiftReport {
     ShapePrior shape = ShapePrior::kInflate;  // bodies: the prior that made them
   };
   std::vector<Entry> parts;
+  DepthModel depth_model = DepthModel::kObject;
+  int far_side_twins = 0;  // limbs twinned on the far side (object model)
   ShapePrior shape = ShapePrior::kInflate;  // the drawing's prior (auto resolved)
   std::string shape_reason;                 // "--shape revolve" or the cue that decided
   ShapeCues cues;

@@ -91,5 +91,97 @@ TEST(Inflate, LaterBodiesAreInFrontWhereTheyOverlap) {
   EXPECT_GT(top[1], top[0]);
 }
 
+// Highest |z| among the mesh vertices whose (x, y) lies in the box [x0, x1] x [y0, y1] (object units).
+double MaxDepthIn(const Asset3D& asset, double x0, double x1, double y0, double y1) {
+  double best = 0;
+  for (const Eigen::Vector3f& p : asset.mesh.positions)
+    if (p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1) best = std::max(best, std::abs(double(p.z())));
+  return best;
+}
+
+TEST(Inflate, RoundMakesATubeAsDeepAsItIsWideWherePoissonMakesItDeeper) {
+  // A 60 x 16 bar of a 100-unit canvas: half width 0.08 object units.
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="20" y="42" width="60" height="16" fill="#963"/></svg>)SVG",
+                             512);
+  InflateOptions options;
+  options.shape = ShapePrior::kRound;
+  const double round_half = MaxDepthIn(InflateDrawing(d, options), -0.1, 0.1, -0.1, 0.1);
+  EXPECT_NEAR(round_half, 0.08, 0.08 * 0.05);
+  options.shape = ShapePrior::kInflate;
+  options.max_half_thickness = 1.0;  // no cap: the solver's own depth
+  const double poisson_half = MaxDepthIn(InflateDrawing(d, options), -0.1, 0.1, -0.1, 0.1);
+  EXPECT_NEAR(poisson_half / round_half, std::sqrt(2.0), 0.1);
+}
+
+TEST(Inflate, ObjectSurfaceRunsOnAcrossPartsAndStaysWatertight) {
+  // Two parts side by side, as a traced illustration partitions an object: one surface, no
+  // groove where they meet, closed.
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <path d="M10 30 H50 V70 H10 Z" fill="#c33"/><path d="M50 30 H80 C95 30 95 70 80 70 H50 Z" fill="#36c"/></svg>)SVG",
+                             256);
+  InflateOptions options;
+  options.shape = ShapePrior::kInflate;
+  const Asset3D asset = InflateDrawing(d, options);
+  ASSERT_EQ(asset.bodies.size(), 2u);
+  EXPECT_EQ(asset.mesh.CountNonManifoldEdges(), 0);
+  // At the shared border (x = 50 units; the bounding box spans 10 to 91.25) the front is as high
+  // as just beside it.
+  const double centre_x = (50 - 50.625) / 100.0;
+  const double at_border = MaxDepthIn(asset, centre_x - 0.005, centre_x + 0.005, -0.05, 0.05);
+  const double beside = MaxDepthIn(asset, centre_x - 0.05, centre_x - 0.03, -0.05, 0.05);
+  EXPECT_GT(at_border, 0.9 * beside);
+  // The parts model pinches each part to its mid-plane at its own outline: a groove.
+  options.depth_model = DepthModel::kParts;
+  const Asset3D parts = InflateDrawing(d, options);
+  EXPECT_LT(MaxDepthIn(parts, centre_x - 0.005, centre_x + 0.005, -0.05, 0.05),
+            0.6 * MaxDepthIn(parts, centre_x - 0.05, centre_x - 0.03, -0.05, 0.05));
+}
+
+TEST(Inflate, FrontalBoxIsAsDeepAsTheBoxDepth) {
+  // A mirror-symmetric, straight-edged drawing (a cabinet front): auto makes a box 0.75 x its
+  // smaller side deep.
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="20" y="30" width="60" height="40" fill="#a73"/>
+      <rect x="30" y="40" width="40" height="8" fill="#530"/></svg>)SVG",
+                             256);
+  LiftReport report;
+  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
+  EXPECT_EQ(report.shape, ShapePrior::kExtrude) << report.shape_reason;
+  EXPECT_NEAR(MaxDepthIn(asset, -0.1, 0.1, -0.1, 0.1), 0.5 * 0.75 * 0.4, 0.01);
+}
+
+TEST(Inflate, ProfileLegsGetAFarSideTwin) {
+  // An animal in profile: a body, a head to the right, two legs drawn below the body.
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <path d="M15 35 H70 V25 H88 V45 H70 V60 H15 Z" fill="#963"/>
+      <rect x="20" y="59" width="6" height="30" fill="#963"/>
+      <rect x="58" y="59" width="6" height="30" fill="#963"/></svg>)SVG",
+                             256);
+  LiftReport report;
+  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
+  EXPECT_EQ(report.far_side_twins, 2);
+  // Below the body (y < -0.15 object units from the bbox centre) every vertex is off the
+  // mid-plane: two legs at +-offset, none in the middle.
+  double nearest = 1, farthest = 0;
+  int positive = 0, negative = 0;
+  const double centre_y = (25 + 89) / 2.0;
+  for (const Eigen::Vector3f& p : asset.mesh.positions) {
+    if (p.y() > (centre_y - 75) / 100.0) continue;
+    nearest = std::min(nearest, double(std::abs(p.z())));
+    farthest = std::max(farthest, double(std::abs(p.z())));
+    (p.z() > 0 ? positive : negative)++;
+  }
+  EXPECT_GT(nearest, 0.01);
+  EXPECT_GT(positive, 50);
+  EXPECT_EQ(positive, negative);
+  EXPECT_EQ(asset.mesh.CountNonManifoldEdges(), 0);
+  InflateOptions off;
+  off.far_side_twins = false;
+  LiftReport none;
+  InflateDrawing(d, off, &none);
+  EXPECT_EQ(none.far_side_twins, 0);
+}
+
 }  // namespace
 }  // namespace svg360

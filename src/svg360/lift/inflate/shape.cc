@@ -8,12 +8,18 @@
 
 namespace svg360 {
 
+namespace {
+// ChooseObjectShape's thresholds (set on ../shared/data/gt3d, see docs/novel-views.md).
+constexpr double kBoxStraight = 0.4;
+}  // namespace
+
 ShapePrior ParseShapePrior(const std::string& text) {
   if (text == "auto") return ShapePrior::kAuto;
   if (text == "inflate") return ShapePrior::kInflate;
   if (text == "revolve") return ShapePrior::kRevolve;
   if (text == "extrude") return ShapePrior::kExtrude;
-  throw InputError("--shape: expected auto, inflate, revolve or extrude, got '" + text + "'");
+  if (text == "round") return ShapePrior::kRound;
+  throw InputError("--shape: expected auto, inflate, revolve, extrude or round, got '" + text + "'");
 }
 
 std::string ToString(ShapePrior shape) {
@@ -22,6 +28,7 @@ std::string ToString(ShapePrior shape) {
     case ShapePrior::kInflate: return "inflate";
     case ShapePrior::kRevolve: return "revolve";
     case ShapePrior::kExtrude: return "extrude";
+    case ShapePrior::kRound: return "round";
   }
   return "?";
 }
@@ -161,6 +168,27 @@ ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason) {
   }
   std::snprintf(text, sizeof text, "symmetry %.2f, bands %.2f, straight outline %.2f: no cue for revolve or extrude",
                 cues.mirror_symmetry, cues.symmetric_bands, cues.straight_outline);
+  return decide(ShapePrior::kInflate);
+}
+
+ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
+  char text[200];
+  auto decide = [&](ShapePrior shape) {
+    if (reason) *reason = text;
+    return shape;
+  };
+  if (cues.mirror_symmetry >= kFrontalSymmetry && cues.straight_outline >= kBoxStraight) {
+    std::snprintf(text, sizeof text, "seen from the front (mirror symmetry %.2f >= %.2f), straight outline %.2f >= %.2f: a box",
+                  cues.mirror_symmetry, kFrontalSymmetry, cues.straight_outline, kBoxStraight);
+    return decide(ShapePrior::kExtrude);
+  }
+  if (cues.mirror_symmetry >= kFrontalSymmetry) {
+    std::snprintf(text, sizeof text, "seen from the front (mirror symmetry %.2f >= %.2f), curved outline: revolved",
+                  cues.mirror_symmetry, kFrontalSymmetry);
+    return decide(ShapePrior::kRevolve);
+  }
+  std::snprintf(text, sizeof text, "a profile (mirror symmetry %.2f < %.2f): inflated", cues.mirror_symmetry,
+                kFrontalSymmetry);
   return decide(ShapePrior::kInflate);
 }
 

@@ -14,8 +14,10 @@
 
 namespace svg360 {
 
-enum class ShapePrior { kAuto, kInflate, kRevolve, kExtrude };
-ShapePrior ParseShapePrior(const std::string& text);  // "auto" | "inflate" | "revolve" | "extrude"
+//   round    the union of the outline's inscribed balls: every cross-section a circle, so a tube
+//            is as deep as it is wide and a disk a sphere (profiles of animals, vehicles).
+enum class ShapePrior { kAuto, kInflate, kRevolve, kExtrude, kRound };
+ShapePrior ParseShapePrior(const std::string& text);  // "auto" | "inflate" | "revolve" | "extrude" | "round"
 std::string ToString(ShapePrior shape);
 
 // What ChooseShape looks at, all in [0, 1].
@@ -41,6 +43,16 @@ ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal
 // revolve; straight_outline >= 0.4 and mirror_symmetry >= 0.85 -> extrude; else inflate.
 // `reason` says which cue decided.
 ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason = nullptr);
+
+// The object depth model's rule (issue 16), from the drawing's cues, in order: a mirror-symmetric
+// drawing is seen from the front: with a straight outline it is a box (extrude), else round
+// about its axis (revolve); any other drawing is a profile, inflated as a whole (Poisson on the
+// silhouette, capped: on gt3d it beat `round` on animals and vehicles, 0.666 / 0.641 against
+// 0.661 / 0.606, and lost on thin items). Thresholds set on ../shared/data/gt3d
+// (docs/novel-views.md).
+ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason = nullptr);
+// The mirror symmetry at or above which a drawing is taken as seen from the front.
+inline constexpr double kFrontalSymmetry = 0.85;
 
 // A layer's mask (alpha >= 0.5) on the full raster of `size`.
 cv::Mat LayerMaskOnRaster(const Layer& layer, cv::Size size);

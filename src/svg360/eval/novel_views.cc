@@ -1,0 +1,148 @@
+#include "svg360/eval/novel_views.h"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+#include <unordered_map>
+
+#include "svg360/color/color.h"
+#include "svg360/util/error.h"
+#include "svg360/util/image.h"
+
+namespace svg360 {
+
+namespace {
+
+uint32_t PackRgb(const cv::Vec4b& p) { return uint32_t(p[0]) << 16 | uint32_t(p[1]) << 8 | p[2]; }
+
+// Overlap of `ours` moved by every (dx, dy) in [-s, s]^2 with `truth`, as counts: the correlation
+// of the two masks, with the truth padded so that nothing of ours leaves the frame.
+cv::Mat OverlapPerShift(const cv::Mat& truth_mask, const cv::Mat& ours_mask, int s) {
+  cv::Mat truth_f, ours_f, padded, overlap;
+  truth_mask.convertTo(truth_f, CV_32F, 1.0 / 255);
+  ours_mask.convertTo(ours_f, CV_32F, 1.0 / 255);
+  cv::copyMakeBorder(truth_f, padded, s, s, s, s, cv::BORDER_CONSTANT, 0);
+  // result(y, x) = sum ours(p) truth(p + (x - s, y - s)): ours moved by (x - s, y - s).
+  cv::matchTemplate(padded, ours_f, overlap, cv::TM_CCORR);
+  return overlap;
+}
+
+}  // namespace
+
+void NovelViewScoreOptions::Check() const {
+  CheckOption(max_shift >= 0 && max_shift <= 1000, "--max-shift", "must be 0 to 1000 pixels");
+  CheckOption(alpha_threshold >= 1 && alpha_threshold <= 255, "--alpha-threshold", "must be 1 to 255");
+  CheckOption(delta_e > 0, "--delta-e", "must be positive");
+}
+
+NovelViewScore ScoreNovelView(const cv::Mat& truth, const cv::Mat& ours, const NovelViewScoreOptions& options) {
+  options.Check();
+  CheckInvariant(truth.type() == CV_8UC4 && ours.type() == CV_8UC4 && truth.size() == ours.size(),
+                 "ScoreNovelView: two RGBA images of one size expected");
+  const cv::Mat truth_mask = AlphaMask(truth, options.alpha_threshold);
+  const cv::Mat ours_mask = AlphaMask(ours, options.alpha_threshold);
+  const double truth_area = cv::countNonZero(truth_mask), ours_area = cv::countNonZero(ours_mask);
+  NovelViewScore score;
+  if (truth_area == 0 || ours_area == 0) return score;
+  const cv::Rect tb = cv::boundingRect(truth_mask), ob = cv::boundingRect(ours_mask);
+  score.width_ratio = double(ob.width) / tb.width;
+  score.height_ratio = double(ob.height) / tb.height;
+
+  // Step 1: the translation of largest overlap (smallest shift on ties, so the result does not
+  // depend on floating-point noise in the correlation).
+  const int s = options.max_shift;
+  const cv::Mat overlap = OverlapPerShift(truth_mask, ours_mask, s);
+  long best = -1;
+  int best_r2 = 0;
+  for (int y = 0; y < overlap.rows; ++y) {
+    for (int x = 0; x < overlap.cols; ++x) {
+      const long count = std::lround(overlap.at<float>(y, x));
+      const int dx = x - s, dy = y - s, r2 = dx * dx + dy * dy;
+      if (count > best || (count == best && r2 < best_r2)) {
+        best = count;
+        best_r2 = r2;
+        score.shift = {dx, dy};
+      }
+    }
+  }
+
+  // Step 2: IoU and colour agreement with ours moved by that shift, counted exactly.
+  const int dx = score.shift.x, dy = score.shift.y;
+  std::unordered_map<uint32_t, Lab> lab;
+  std::vector<Rgb> to_convert;
+  std::vector<uint32_t> keys;
+  auto note_colour = [&](const cv::Vec4b& p) {
+    const uint32_t key = PackRgb(p);
+    if (lab.emplace(key, Lab{}).second) {
+      keys.push_back(key);
+      to_convert.push_back({p[0], p[1], p[2]});
+    }
+  };
+  long both = 0;
+  for (int y = 0; y < truth.rows; ++y) {
+    const int oy = y - dy;
+    if (oy < 0 || oy >= ours.rows) continue;
+    for (int x = 0; x < truth.cols; ++x) {
+      const int ox = x - dx;
+      if (ox < 0 || ox >= ours.cols || !truth_mask.at<uint8_t>(y, x) || !ours_mask.at<uint8_t>(oy, ox)) continue;
+      ++both;
+      note_colour(truth.at<cv::Vec4b>(y, x));
+      note_colour(ours.at<cv::Vec4b>(oy, ox));
+    }
+  }
+  const std::vector<Lab> converted = ToLab(to_convert);
+  for (size_t i = 0; i < keys.size(); ++i) lab[keys[i]] = converted[i];
+  std::unordered_map<uint64_t, bool> agrees;
+  long agreeing = 0;
+  for (int y = 0; y < truth.rows; ++y) {
+    const int oy = y - dy;
+    if (oy < 0 || oy >= ours.rows) continue;
+    for (int x = 0; x < truth.cols; ++x) {
+      const int ox = x - dx;
+      if (ox < 0 || ox >= ours.cols || !truth_mask.at<uint8_t>(y, x) || !ours_mask.at<uint8_t>(oy, ox)) continue;
+      const uint32_t a = PackRgb(truth.at<cv::Vec4b>(y, x)), b = PackRgb(ours.at<cv::Vec4b>(oy, ox));
+      const uint64_t pair = uint64_t(a) << 24 | b;
+      auto it = agrees.find(pair);
+      if (it == agrees.end()) it = agrees.emplace(pair, DeltaE2000(lab[a], lab[b]) < options.delta_e).first;
+      agreeing += it->second;
+    }
+  }
+  const double union_area = truth_area + ours_area - double(both);
+  score.iou = both / union_area;
+  score.color = agreeing / union_area;
+  return score;
+}
+
+ViewBucket BucketOf(const ViewAngle& view) {
+  const double pitch = view.pitch;
+  double yaw = std::fmod(view.yaw, 360.0);
+  if (yaw < 0) yaw += 360;
+  auto near = [](double a, double b) { return std::abs(a - b) < 1e-6; };
+  if (near(std::abs(pitch), 90)) return ViewBucket::kTopBottom;
+  if (near(pitch, 45)) return ViewBucket::kPitch45;
+  if (near(pitch, 0)) {
+    if (near(yaw, 90) || near(yaw, 270)) return ViewBucket::kSide;
+    if (near(yaw, 180)) return ViewBucket::kBack;
+    if (near(yaw, 45) || near(yaw, 135) || near(yaw, 225) || near(yaw, 315)) return ViewBucket::kOblique;
+  }
+  return ViewBucket::kOther;
+}
+
+std::string ToString(ViewBucket bucket) {
+  switch (bucket) {
+    case ViewBucket::kOblique: return "yaw 45/135/225/315";
+    case ViewBucket::kSide: return "yaw 90/270";
+    case ViewBucket::kBack: return "yaw 180";
+    case ViewBucket::kPitch45: return "pitch-45 ring";
+    case ViewBucket::kTopBottom: return "top/bottom";
+    case ViewBucket::kOther: return "other";
+  }
+  return "other";
+}
+
+const std::vector<ViewBucket>& ReportedBuckets() {
+  static const std::vector<ViewBucket> buckets = {ViewBucket::kOblique, ViewBucket::kSide, ViewBucket::kBack,
+                                                  ViewBucket::kPitch45, ViewBucket::kTopBottom};
+  return buckets;
+}
+
+}  // namespace svg360
