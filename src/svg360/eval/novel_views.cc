@@ -65,47 +65,31 @@ NovelViewScore ScoreNovelView(const cv::Mat& truth, const cv::Mat& ours, const N
     }
   }
 
-  // Step 2: IoU and colour agreement with ours moved by that shift, counted exactly.
+  // Step 2: IoU and colour agreement with ours moved by that shift, counted exactly. Colours go
+  // through lcms2 once per distinct colour, CIEDE2000 once per distinct pair.
   const int dx = score.shift.x, dy = score.shift.y;
+  std::vector<std::pair<uint32_t, uint32_t>> pairs;  // (truth, ours) colour where both are foreground
+  for (int y = std::max(0, dy); y < std::min(truth.rows, ours.rows + dy); ++y)
+    for (int x = std::max(0, dx); x < std::min(truth.cols, ours.cols + dx); ++x)
+      if (truth_mask.at<uint8_t>(y, x) && ours_mask.at<uint8_t>(y - dy, x - dx))
+        pairs.emplace_back(PackRgb(truth.at<cv::Vec4b>(y, x)), PackRgb(ours.at<cv::Vec4b>(y - dy, x - dx)));
   std::unordered_map<uint32_t, Lab> lab;
-  std::vector<Rgb> to_convert;
   std::vector<uint32_t> keys;
-  auto note_colour = [&](const cv::Vec4b& p) {
-    const uint32_t key = PackRgb(p);
-    if (lab.emplace(key, Lab{}).second) {
-      keys.push_back(key);
-      to_convert.push_back({p[0], p[1], p[2]});
-    }
-  };
-  long both = 0;
-  for (int y = 0; y < truth.rows; ++y) {
-    const int oy = y - dy;
-    if (oy < 0 || oy >= ours.rows) continue;
-    for (int x = 0; x < truth.cols; ++x) {
-      const int ox = x - dx;
-      if (ox < 0 || ox >= ours.cols || !truth_mask.at<uint8_t>(y, x) || !ours_mask.at<uint8_t>(oy, ox)) continue;
-      ++both;
-      note_colour(truth.at<cv::Vec4b>(y, x));
-      note_colour(ours.at<cv::Vec4b>(oy, ox));
-    }
-  }
+  for (const auto& [a, b] : pairs)
+    for (uint32_t c : {a, b})
+      if (lab.emplace(c, Lab{}).second) keys.push_back(c);
+  std::vector<Rgb> to_convert;
+  for (uint32_t c : keys) to_convert.push_back({uint8_t(c >> 16), uint8_t(c >> 8), uint8_t(c)});
   const std::vector<Lab> converted = ToLab(to_convert);
   for (size_t i = 0; i < keys.size(); ++i) lab[keys[i]] = converted[i];
   std::unordered_map<uint64_t, bool> agrees;
   long agreeing = 0;
-  for (int y = 0; y < truth.rows; ++y) {
-    const int oy = y - dy;
-    if (oy < 0 || oy >= ours.rows) continue;
-    for (int x = 0; x < truth.cols; ++x) {
-      const int ox = x - dx;
-      if (ox < 0 || ox >= ours.cols || !truth_mask.at<uint8_t>(y, x) || !ours_mask.at<uint8_t>(oy, ox)) continue;
-      const uint32_t a = PackRgb(truth.at<cv::Vec4b>(y, x)), b = PackRgb(ours.at<cv::Vec4b>(oy, ox));
-      const uint64_t pair = uint64_t(a) << 24 | b;
-      auto it = agrees.find(pair);
-      if (it == agrees.end()) it = agrees.emplace(pair, DeltaE2000(lab[a], lab[b]) < options.delta_e).first;
-      agreeing += it->second;
-    }
+  for (const auto& [a, b] : pairs) {
+    auto it = agrees.find(uint64_t(a) << 24 | b);
+    if (it == agrees.end()) it = agrees.emplace(uint64_t(a) << 24 | b, DeltaE2000(lab[a], lab[b]) < options.delta_e).first;
+    agreeing += it->second;
   }
+  const long both = static_cast<long>(pairs.size());
   const double union_area = truth_area + ours_area - double(both);
   score.iou = both / union_area;
   score.color = agreeing / union_area;

@@ -216,14 +216,8 @@ Action AddAblationCommand(CLI::App& cmd, const GlobalOptions& global) {
           "downloaded here; they are not computed, and nothing stands in for them under their names.\n";
     const nlohmann::json results = {{"date", Today()}, {"machine", Machine()}, {"size", state->size}, {"views", grid.size()},
                                     {"summary", summary}, {"files", per_file}};
-    if (!state->json.empty()) {
-      fs::create_directories(fs::absolute(state->json).parent_path());
-      WriteFileAtomic(state->json, results.dump(2) + "\n");
-    }
-    if (!state->report.empty()) {
-      fs::create_directories(fs::absolute(state->report).parent_path());
-      WriteFileAtomic(state->report, md.str());
-    }
+    WriteReportFile(state->json, results.dump(2) + "\n");
+    WriteReportFile(state->report, md.str());
     std::cout << md.str();
     return 0;
   };

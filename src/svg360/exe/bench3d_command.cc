@@ -370,14 +370,8 @@ Action AddBench3dCommand(CLI::App& cmd, const GlobalOptions& global) {
     }
     const nlohmann::json results = {{"date", Today()}, {"machine", Machine()}, {"models", dirs.size()},
                                     {"summary", summary}, {"per_model", per_model}};
-    if (!state->json.empty()) {
-      fs::create_directories(fs::absolute(state->json).parent_path());
-      WriteFileAtomic(state->json, results.dump(1) + "\n");
-    }
-    if (!state->report.empty()) {
-      fs::create_directories(fs::absolute(state->report).parent_path());
-      WriteFileAtomic(state->report, md.str());
-    }
+    WriteReportFile(state->json, results.dump(1) + "\n");
+    WriteReportFile(state->report, md.str());
     std::cout << md.str();
     return 0;
   };

@@ -7,6 +7,8 @@
 #include <ctime>
 #include <thread>
 
+#include "svg360/util/output_dir.h"
+
 namespace svg360::cli {
 
 double Median(std::vector<double> v) {
@@ -41,6 +43,12 @@ std::string Fixed(double v, int decimals) {
   char b[32];
   std::snprintf(b, sizeof b, "%.*f", decimals, v);
   return b;
+}
+
+void WriteReportFile(const std::filesystem::path& path, const std::string& contents) {
+  if (path.empty()) return;
+  std::filesystem::create_directories(std::filesystem::absolute(path).parent_path());
+  WriteFileAtomic(path, contents);
 }
 
 }  // namespace svg360::cli

@@ -2,6 +2,7 @@
 // figures and the header facts (date, machine) every generated report starts with.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -17,5 +18,7 @@ std::string Today();
 std::string Machine();
 // `value` with `decimals` digits after the point.
 std::string Fixed(double value, int decimals = 3);
+// Writes `contents` to `path` atomically, making its folder; nothing for an empty path.
+void WriteReportFile(const std::filesystem::path& path, const std::string& contents);
 
 }  // namespace svg360::cli
