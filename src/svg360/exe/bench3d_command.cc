@@ -279,11 +279,11 @@ Action AddBench3dCommand(CLI::App& cmd, const GlobalOptions& global) {
           }
           f.by_category[model.category]["iou"].push_back(iou);
           f.by_category[model.category]["color"].push_back(color);
+          // Per view, one compact row (fields in the file's "view_fields").
+          auto round4 = [](double v) { return std::round(v * 1e4) / 1e4; };
           for (size_t i = 0; i < r.scores.size(); ++i)
-            rj["views"].push_back({{"index", i}, {"yaw", model.views[i].yaw}, {"pitch", model.views[i].pitch},
-                                   {"iou", r.scores[i].iou}, {"color", r.scores[i].color},
-                                   {"shift", {r.scores[i].shift.x, r.scores[i].shift.y}},
-                                   {"width_ratio", r.scores[i].width_ratio}, {"height_ratio", r.scores[i].height_ratio}});
+            rj["views"].push_back({i, round4(r.scores[i].iou), round4(r.scores[i].color), r.scores[i].shift.x,
+                                   r.scores[i].shift.y, round4(r.scores[i].width_ratio), round4(r.scores[i].height_ratio)});
           line += " " + Pair(iou, color) + " |";
           spdlog::info("  {:<8} IoU {:.3f} colour {:.3f} side width x{:.2f} ({:.1f} s)", row.name, iou, color,
                        r.SideWidthRatio(model.views), r.seconds);
@@ -368,9 +368,16 @@ Action AddBench3dCommand(CLI::App& cmd, const GlobalOptions& global) {
       for (const auto& [id, sheet] : sheets)
         md << "### " << id << "\n\n![" << id << "](" << fs::relative(fs::absolute(sheet), report_dir).generic_string() << ")\n\n";
     }
-    const nlohmann::json results = {{"date", Today()}, {"machine", Machine()}, {"models", dirs.size()},
-                                    {"summary", summary}, {"per_model", per_model}};
-    WriteReportFile(state->json, results.dump(1) + "\n");
+    const nlohmann::json results = {
+        {"date", Today()}, {"machine", Machine()}, {"models", dirs.size()}, {"summary", summary},
+        {"view_fields", {"index", "iou", "color", "shift_x", "shift_y", "width_ratio", "height_ratio"}}};
+    // The summary indented, then one line per model: readable diffs at a fraction of the size.
+    std::string text = results.dump(1);
+    text.erase(text.find_last_of('}'));
+    text += ",\n \"per_model\": [\n";
+    for (size_t i = 0; i < per_model.size(); ++i) text += "  " + per_model[i].dump() + (i + 1 < per_model.size() ? ",\n" : "\n");
+    text += " ]\n}";
+    WriteReportFile(state->json, text + "\n");
     WriteReportFile(state->report, md.str());
     std::cout << md.str();
     return 0;

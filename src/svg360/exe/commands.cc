@@ -93,6 +93,7 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
                "object model, profiles: do not twin legs, ears and antlers on the far side");
   cmd.add_option("--box-depth", o.lift.box_depth, "object model, extrude: box depth / silhouette's smaller side")
       ->capture_default_str();
+  cmd.add_option("--box-bevel", o.lift.box_bevel, "object model, extrude: bevel width / box depth")->capture_default_str();
   cmd.add_option("--part-shape", state->part_shapes, "per part: ID=inflate|revolve|extrude|round (repeatable)");
   cmd.add_option("--thickness", o.lift.thickness, "extrude: slab thickness / drawing size")->capture_default_str();
   cmd.add_option("--bevel", o.lift.bevel, "extrude: bevel width / thickness (0 = sharp)")->capture_default_str();

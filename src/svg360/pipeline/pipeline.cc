@@ -308,6 +308,13 @@ void InputAndLift(StageResults& r, const fs::path& input, const RunOptions& opti
   r.seconds.lift = Since(t);
 }
 
+// --splat-filter auto: antialiased for our own exports (thin discs seen edge-on), the reference
+// filter for anything else.
+SplatFilter ResolvedSplatFilter(const StageResults& r, SplatFilter chosen) {
+  if (chosen != SplatFilter::kAuto) return chosen;
+  return r.import_report.ply.written_by_svg360 ? SplatFilter::kAntialiased : SplatFilter::kReference;
+}
+
 }  // namespace
 
 StageResults RunLiftAndRender(const fs::path& input, const RunOptions& options) {
@@ -318,9 +325,7 @@ StageResults RunLiftAndRender(const fs::path& input, const RunOptions& options) 
   if (r.lifter.kind != LifterKind::kViews) {
     RenderOptions render = options.render;
     render.keep_samples = false;
-    if (render.splat_filter == SplatFilter::kAuto) {
-      render.splat_filter = r.import_report.ply.written_by_svg360 ? SplatFilter::kAntialiased : SplatFilter::kReference;
-    }
+    render.splat_filter = ResolvedSplatFilter(r, options.render.splat_filter);
     const auto t = Clock::now();
     r.renders = RenderViews(r.asset, r.views, render);
     r.seconds.views = Since(t);
@@ -336,9 +341,7 @@ StageResults RunStages(const fs::path& input, const RunOptions& options) {
   InputAndLift(r, input, options);
 
   RunOptions resolved = options;
-  if (resolved.render.splat_filter == SplatFilter::kAuto) {
-    resolved.render.splat_filter = r.import_report.ply.written_by_svg360 ? SplatFilter::kAntialiased : SplatFilter::kReference;
-  }
+  resolved.render.splat_filter = ResolvedSplatFilter(r, options.render.splat_filter);
   if (resolved.segment.mode == SegmentationMode::kLabels && !r.asset.has_labels) {
     const std::string& why = r.import_report.labels_reason;
     if (options.segmentation_chosen) {

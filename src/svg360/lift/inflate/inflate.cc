@@ -210,6 +210,7 @@ void InflateOptions::Check() const {
   CheckOption(thickness > 0 && thickness <= 1, "--thickness", "must be in (0, 1]");
   CheckOption(bevel >= 0 && bevel <= 1, "--bevel", "must be in [0, 1]");
   CheckOption(box_depth > 0 && box_depth <= 4, "--box-depth", "must be in (0, 4]");
+  CheckOption(box_bevel >= 0 && box_bevel <= 1, "--box-bevel", "must be in [0, 1]");
   for (const auto& [id, shape] : part_shapes)
     CheckOption(shape != ShapePrior::kAuto, "--part-shape", "a part takes inflate, revolve or extrude, not auto (" + id + ")");
 }
@@ -222,6 +223,7 @@ nlohmann::json InflateOptions::ToJson() const {
           {"back", ToString(back)},
           {"depth_model", ToString(depth_model)},
           {"box_depth", box_depth},
+          {"box_bevel", box_bevel},
           {"far_side_twins", far_side_twins},
           {"shape", ToString(shape)},
           {"part_shapes", [&] {
@@ -426,14 +428,16 @@ std::vector<float> RoundHalfThickness(const BodyGrid& grid, double spacing) {
 }
 
 // Step 3 dispatch: the half thickness of every inside point of `grid` under `shape`.
-// `slab_half`: extrude's half thickness (object units).
+// `slab_half`: extrude's half thickness (object units). `object`: the whole object's surface
+// (revolve per row run, the box's own bevel) rather than one body's.
 std::vector<float> HalfThickness(ShapePrior shape, const BodyGrid& grid, const std::vector<std::array<float, 4>>& crossing,
                                  const LiftFrame& frame, const InflateOptions& options, float cap, float slab_half,
-                                 bool revolve_per_run) {
+                                 bool object) {
   switch (shape) {
     case ShapePrior::kRound: return RoundHalfThickness(grid, frame.spacing);
-    case ShapePrior::kRevolve: return RevolvedHalfThickness(grid, crossing, frame.g, frame.size, revolve_per_run);
-    case ShapePrior::kExtrude: return ExtrudedHalfThickness(grid, frame.spacing, slab_half, options.bevel);
+    case ShapePrior::kRevolve: return RevolvedHalfThickness(grid, crossing, frame.g, frame.size, object);
+    case ShapePrior::kExtrude:
+      return ExtrudedHalfThickness(grid, frame.spacing, slab_half, object ? options.box_bevel : options.bevel);
     default: return InflatedHalfThickness(grid, crossing, frame.spacing, options.depth, cap);
   }
 }
@@ -814,7 +818,6 @@ std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid,
   const int open_r = std::max(2, int(std::lround(0.3 * radius)));
   cv::Mat body, thin, labels, stats, centroids;
   cv::morphologyEx(mask, body, cv::MORPH_OPEN, cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * open_r + 1, 2 * open_r + 1}));
-  cv::Mat silhouette_rows;
   const cv::Rect box = cv::boundingRect(mask);
   thin = mask & ~body;
   const int count = cv::connectedComponentsWithStats(thin, labels, stats, centroids, 8, CV_32S);
@@ -823,7 +826,8 @@ std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid,
   std::vector<Limb> limbs;
   for (int c = 1; c < count; ++c) {
     const int h = stats.at<int>(c, cv::CC_STAT_HEIGHT), area = stats.at<int>(c, cv::CC_STAT_AREA);
-    const int top = stats.at<int>(c, cv::CC_STAT_TOP);
+    const int top = stats.at<int>(c, cv::CC_STAT_TOP), left = stats.at<int>(c, cv::CC_STAT_LEFT);
+    const int right = left + stats.at<int>(c, cv::CC_STAT_WIDTH);
     if (h < 0.12 * box.height || h < 2.0 * double(area) / h) continue;  // short or not elongated
     // Where it touches the body: at its top (a leg) or its bottom (an ear), not along its side;
     // the body's cross-section there is its deepest point in the contact columns.
@@ -831,7 +835,7 @@ std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid,
     int contacts = 0;
     std::set<int> columns;
     for (int j = top; j < top + h; ++j)
-      for (int i = 0; i < n; ++i)
+      for (int i = left; i < right; ++i)
         if (labels.at<int>(j, i) == c && near_body.at<uint8_t>(j, i)) {
           ++contacts;
           contact_y += j;
@@ -840,13 +844,13 @@ std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid,
     for (int i : columns)
       for (int j = 0; j < n; ++j)
         if (body.at<uint8_t>(j, i)) contact_half = std::max(contact_half, double(half[grid.unknown[grid.Index(i, j)]]));
-    if (contacts == 0) continue;
+    if (contacts == 0) continue;  // a separate piece, not a limb
     const double where = (contact_y / contacts - top) / std::max(1, h - 1);
     if (where > 0.25 && where < 0.75) continue;
     Limb limb;
     limb.owner.assign(size_t(n) * n, 0);
     for (int j = top; j < top + h; ++j)
-      for (int i = 0; i < n; ++i)
+      for (int i = left; i < right; ++i)
         if (labels.at<int>(j, i) == c) limb.owner[size_t(j) * n + i] = owner[size_t(j) * n + i];
     limb.offset = float(0.6 * contact_half);
     limbs.push_back(std::move(limb));
@@ -854,21 +858,12 @@ std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid,
   return limbs;
 }
 
-void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
-                       const InflateOptions& options, const std::function<ShapePrior(int)>& body_shape, float cap,
-                       float slab_half, LiftReport& rep, Asset3D& asset) {
-  auto tsolve = Clock::now();
-  const std::vector<int> owner = TopBodyPerPoint(drawing, plan, frame);
-  const BodyGrid grid = ObjectGrid(owner, frame);
-  if (grid.inside_points.empty()) return;
-  // The outline's crossings from the drawing's own alpha (the union of the layers).
-  Layer whole;
-  whole.roi = cv::Rect(0, 0, drawing.raster.cols, drawing.raster.rows);
-  whole.rgba = drawing.raster;
-  const auto crossing = ContourCrossings(grid, LayerSampler(whole), frame.g);
-  std::vector<float> half = HalfThickness(rep.shape, grid, crossing, frame, options, cap, slab_half, true);
-  // A part given its own shape (--part-shape) follows that shape over its own mask where it is
-  // the top layer (the surface stays continuous: edges interpolate between the two sides).
+// A part given its own shape (--part-shape) follows that shape over its own mask where it is the
+// top layer; the surface stays continuous (edges interpolate between the two sides).
+void ApplyPartShapes(const Drawing& drawing, const BodyPlan& plan, const std::vector<int>& owner, const BodyGrid& grid,
+                     const LiftFrame& frame, const InflateOptions& options,
+                     const std::function<ShapePrior(int)>& body_shape, float cap, float slab_half, LiftReport& rep,
+                     std::vector<float>& half) {
   for (size_t i = 0; i < drawing.parts.size(); ++i) {
     if (plan.root[i] != 0) continue;
     rep.parts[i].shape = body_shape(int(i));
@@ -885,6 +880,24 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
         half[grid.unknown[grid.Index(gi, gj)]] = own_half[u];
     }
   }
+}
+
+// Steps 3-6 of the object model: the owners, the object's half thickness, the surface (limbs
+// twinned on the far side in profiles), the textures.
+void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
+                       const InflateOptions& options, const std::function<ShapePrior(int)>& body_shape, float cap,
+                       float slab_half, LiftReport& rep, Asset3D& asset) {
+  auto tsolve = Clock::now();
+  const std::vector<int> owner = TopBodyPerPoint(drawing, plan, frame);
+  const BodyGrid grid = ObjectGrid(owner, frame);
+  if (grid.inside_points.empty()) return;
+  // The outline's crossings from the drawing's own alpha (the union of the layers).
+  Layer whole;
+  whole.roi = cv::Rect(0, 0, drawing.raster.cols, drawing.raster.rows);
+  whole.rgba = drawing.raster;
+  const auto crossing = ContourCrossings(grid, LayerSampler(whole), frame.g);
+  std::vector<float> half = HalfThickness(rep.shape, grid, crossing, frame, options, cap, slab_half, true);
+  ApplyPartShapes(drawing, plan, owner, grid, frame, options, body_shape, cap, slab_half, rep, half);
   for (int u = 0; u < int(grid.inside_points.size()); ++u) {
     const int idx = grid.inside_points[u];
     const int label = owner[size_t(idx / grid.w - 1) * frame.n + (idx % grid.w - 1)];
@@ -893,11 +906,8 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
   rep.seconds_solve += Since(tsolve);
 
   auto tmesh = Clock::now();
-  std::map<int, int> body_of_label;
-  auto body_index = [&](int label) {
-    auto [it, fresh] = body_of_label.emplace(label, static_cast<int>(body_of_label.size()));
-    return it->second;
-  };
+  std::map<int, int> body_of_label;  // bodies are numbered in the order the cells meet them
+  auto body_index = [&](int label) { return body_of_label.emplace(label, int(body_of_label.size())).first->second; };
   std::vector<Limb> limbs;
   if (options.far_side_twins && rep.cues.mirror_symmetry < kFrontalSymmetry) limbs = FindLimbs(owner, grid, half, frame);
   std::vector<int> main_owner = owner;
@@ -913,7 +923,6 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
   }
   rep.far_side_twins = static_cast<int>(limbs.size());
   CheckTriangleLimit(drawing, asset.mesh, options);
-  // Bodies were numbered in the order the cells met them; textures follow that numbering.
   std::vector<int> label_of_body(body_of_label.size());
   for (const auto& [label, index] : body_of_label) label_of_body[index] = label;
   for (int label : label_of_body)

@@ -68,6 +68,11 @@ struct InflateOptions {
   // Default 0.75: the frontal box-like gt3d models (house, well, bell tower, sink, couch, two
   // drawers) are 0.54-0.95 of it deep, mean 0.74.
   double box_depth = 0.75;
+  // Object model, extrude: the box's bevel width as a fraction of its depth. Default 0.25: it
+  // rounds a drawer seen from the side into a lens, but sharp boxes scored worse on gt3d (0.03:
+  // bathroom sink 0.723 -> 0.573, drawer 0.808 -> 0.797), since thin parts (a pedestal, legs)
+  // then get the box's full depth.
+  double box_bevel = 0.25;
   // Object model, profiles (mirror symmetry < 0.85): thin limbs hanging below the body or
   // standing on it (legs, ears, antlers) get a twin on the far side of the mid-plane, so a deer
   // seen from the front stands on four legs. Default on.

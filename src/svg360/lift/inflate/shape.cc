@@ -37,7 +37,9 @@ nlohmann::json ShapeCues::ToJson() const {
   return {{"mirror_symmetry", mirror_symmetry},
           {"symmetric_bands", symmetric_bands},
           {"straight_outline", straight_outline},
-          {"dominant_color", dominant_color}};
+          {"dominant_color", dominant_color},
+          {"convexity", convexity},
+          {"box_fill", box_fill}};
 }
 
 double MirrorIou(const cv::Mat& mask, double axis) {
@@ -131,6 +133,19 @@ ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal
   }
   cues.symmetric_bands = weight > 0 ? symmetric / weight : 0;
   cues.straight_outline = StraightOutline(silhouette);
+  {
+    std::vector<std::vector<cv::Point>> contours;
+    cv::findContours(silhouette.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+    double hull_area = 0;
+    for (const auto& contour : contours) {
+      std::vector<cv::Point> hull;
+      cv::convexHull(contour, hull);
+      hull_area += cv::contourArea(hull);
+    }
+    const double area = cv::countNonZero(silhouette);
+    cues.convexity = hull_area > 0 ? std::min(1.0, area / hull_area) : 0;
+    cues.box_fill = area / box.area();
+  }
   std::map<uint32_t, int64_t> histogram;
   int64_t foreground = 0;
   for (int y = 0; y < drawing.raster.rows; ++y)
@@ -172,20 +187,29 @@ ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason) {
 }
 
 ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
-  char text[200];
+  char text[240];
   auto decide = [&](ShapePrior shape) {
     if (reason) *reason = text;
     return shape;
   };
-  if (cues.mirror_symmetry >= kFrontalSymmetry && cues.straight_outline >= kBoxStraight) {
-    std::snprintf(text, sizeof text, "seen from the front (mirror symmetry %.2f >= %.2f), straight outline %.2f >= %.2f: a box",
-                  cues.mirror_symmetry, kFrontalSymmetry, cues.straight_outline, kBoxStraight);
+  const bool frontal = cues.mirror_symmetry >= kFrontalSymmetry;
+  const bool rounded_solid = cues.convexity >= 0.95 && cues.box_fill < 0.85;
+  if (frontal && cues.straight_outline >= 0.4 && !rounded_solid) {
+    std::snprintf(text, sizeof text, "seen from the front (mirror symmetry %.2f >= %.2f), straight outline %.2f >= 0.40: a box",
+                  cues.mirror_symmetry, kFrontalSymmetry, cues.straight_outline);
     return decide(ShapePrior::kExtrude);
   }
-  if (cues.mirror_symmetry >= kFrontalSymmetry) {
-    std::snprintf(text, sizeof text, "seen from the front (mirror symmetry %.2f >= %.2f), curved outline: revolved",
-                  cues.mirror_symmetry, kFrontalSymmetry);
+  if (frontal && cues.symmetric_bands >= 0.8) {
+    std::snprintf(text, sizeof text, "seen from the front (mirror symmetry %.2f), symmetric bands %.2f >= 0.80: revolved",
+                  cues.mirror_symmetry, cues.symmetric_bands);
     return decide(ShapePrior::kRevolve);
+  }
+  if (frontal) {
+    std::snprintf(text, sizeof text,
+                  "seen from the front (mirror symmetry %.2f), %s: inflated",
+                  cues.mirror_symmetry,
+                  rounded_solid ? "convex and not filling its box (a rounded solid)" : "curved outline, no bands");
+    return decide(ShapePrior::kInflate);
   }
   std::snprintf(text, sizeof text, "a profile (mirror symmetry %.2f < %.2f): inflated", cues.mirror_symmetry,
                 kFrontalSymmetry);

@@ -34,6 +34,10 @@ struct ShapeCues {
   double straight_outline = 0;
   // Share of the foreground painted in the single most common colour.
   double dominant_color = 0;
+  // Silhouette area over its convex hull's (1 = convex) and over its bounding box's (1 = a
+  // rectangle): a convex outline that does not fill its box is a rounded solid, not a box.
+  double convexity = 0;
+  double box_fill = 0;
   nlohmann::json ToJson() const;
 };
 ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal_root);
@@ -45,11 +49,11 @@ ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal
 ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason = nullptr);
 
 // The object depth model's rule (issue 16), from the drawing's cues, in order: a mirror-symmetric
-// drawing is seen from the front: with a straight outline it is a box (extrude), else round
-// about its axis (revolve); any other drawing is a profile, inflated as a whole (Poisson on the
-// silhouette, capped: on gt3d it beat `round` on animals and vehicles, 0.666 / 0.641 against
-// 0.661 / 0.606, and lost on thin items). Thresholds set on ../shared/data/gt3d
-// (docs/novel-views.md).
+// drawing is seen from the front: with a straight outline it is a box (extrude) unless it is
+// convex without filling its box (a half coconut: a rounded solid); with symmetric horizontal
+// bands (a burger, a cake) it is revolved; anything else, profiles included, is inflated as a
+// whole (Poisson on the silhouette, capped). Set on ../shared/data/gt3d (docs/novel-views.md):
+// inflate beat round on animals and vehicles and revolve on the double axe.
 ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason = nullptr);
 // The mirror symmetry at or above which a drawing is taken as seen from the front.
 inline constexpr double kFrontalSymmetry = 0.85;
