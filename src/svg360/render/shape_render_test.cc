@@ -64,7 +64,7 @@ TEST(Shape, ExtrudedSquareIsASlabOfTheChosenThickness) {
   InflateOptions options;
   options.shape = ShapePrior::kExtrude;
   options.box_depth = 0.25;  // of the smaller side (a square: either): 0.25 * 60 % * 256 px = 38.4 px
-  options.bevel = 0;
+  options.box_bevel = 0;
   Asset3D asset = InflateDrawing(d, options);
   FitFrame(asset, FrameMode::kInput);
   EXPECT_EQ(asset.mesh.CountNonManifoldEdges(), 0);
