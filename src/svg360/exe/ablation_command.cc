@@ -58,6 +58,7 @@ Action AddAblationCommand(CLI::App& cmd, const GlobalOptions& global) {
     std::vector<std::string> modes;
     bool svg_metrics = false;
     SegmentOptions segment;
+    std::string depth_model = "object";
   };
   auto state = std::make_shared<State>();
   cmd.add_option("inputs", state->inputs, "SVG files or folders of them")->required();
@@ -76,6 +77,7 @@ Action AddAblationCommand(CLI::App& cmd, const GlobalOptions& global) {
       ->capture_default_str();
   cmd.add_option("--memory-views", state->segment.memory_views, "memory views per target (k)")->capture_default_str();
   cmd.add_option("--memory-radius", state->segment.memory_radius_deg, "memory radius (tau, degrees)")->capture_default_str();
+  cmd.add_option("--depth-model", state->depth_model, "the lift's depth model: object | parts")->capture_default_str();
   cmd.add_flag("--svg-metrics", state->svg_metrics, "also run the whole pipeline per mode and take eval's metrics");
   return [state, &global]() {
     ThreadScope threads(global.threads);
@@ -93,7 +95,9 @@ Action AddAblationCommand(CLI::App& cmd, const GlobalOptions& global) {
       InputOptions input;
       input.size = state->size;
       const Drawing drawing = LoadDrawing(file, input);
-      Asset3D asset = InflateDrawing(drawing, InflateOptions{});
+      InflateOptions lift;
+      lift.depth_model = ParseDepthModel(state->depth_model);
+      Asset3D asset = InflateDrawing(drawing, lift);
       FitFrame(asset, FrameMode::kFit);
       RenderOptions render;
       render.keep_samples = false;
@@ -132,6 +136,7 @@ Action AddAblationCommand(CLI::App& cmd, const GlobalOptions& global) {
           run.input.size = state->size;
           run.grid = state->grid;
           run.segment = options;
+          run.lift = lift;
           run.threads = global.threads;
           std::string pattern = (fs::temp_directory_path() / "svg360-ablation-XXXXXX").string();
           if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot make a temporary folder");

@@ -178,6 +178,20 @@ void AppendFan(Mesh& mesh, const std::vector<int>& front, const std::vector<int>
   }
 }
 
+// A convex polygon (walk order) on one sheet, fan-triangulated: the front sheet (0) counter-
+// clockwise seen from the front, the back sheet (1) reversed.
+void AppendSheet(Mesh& mesh, const std::vector<int>& polygon, int sheet, int body_index) {
+  for (size_t k = 1; k + 1 < polygon.size(); ++k) {
+    if (sheet == 0) {
+      mesh.faces.emplace_back(polygon[0], polygon[k], polygon[k + 1]);
+    } else {
+      mesh.faces.emplace_back(polygon[0], polygon[k + 1], polygon[k]);
+    }
+    mesh.face_back.push_back(uint8_t(sheet));
+    mesh.face_body.push_back(body_index);
+  }
+}
+
 void CheckTriangleLimit(const Drawing& drawing, const Mesh& mesh, const InflateOptions& options) {
   if (static_cast<int64_t>(mesh.faces.size()) > options.max_triangles) {
     throw InputError(drawing.doc.source + ": the lifted mesh needs more than " + std::to_string(options.max_triangles) +
@@ -614,8 +628,16 @@ void LiftBodiesOnTheirOwn(const Drawing& drawing, const BodyPlan& plan, const Li
 // half thickness is one field (the object's shape prior); each body owns the grid points where
 // it is the top layer, so adjacent parts share one continuous surface and one depth range.
 
-// The top body (label, 0 = none) at every lift grid point, and the drawing's silhouette grid.
-std::vector<int> TopBodyPerPoint(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame) {
+// The whole drawing as one layer (its alpha is the union of the layers').
+Layer WholeDrawing(const Drawing& drawing) {
+  Layer whole;
+  whole.roi = cv::Rect(0, 0, drawing.raster.cols, drawing.raster.rows);
+  whole.rgba = drawing.raster;
+  return whole;
+}
+
+// The body (label, 0 = none) on top at every lift grid point (`top`), or the one painted first.
+std::vector<int> BodyPerPoint(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame, bool top) {
   std::vector<int> owner(size_t(frame.n) * frame.n, 0);
   for (size_t i = 0; i < drawing.parts.size(); ++i) {
     if (plan.root[i] != 0) continue;
@@ -623,8 +645,10 @@ std::vector<int> TopBodyPerPoint(const Drawing& drawing, const BodyPlan& plan, c
     if (layer.roi.area() == 0) continue;
     const LayerSampler sample(layer);
     for (int j = std::max(0, layer.roi.y / frame.g); j <= std::min(frame.n - 1, (layer.roi.y + layer.roi.height) / frame.g); ++j)
-      for (int k = std::max(0, layer.roi.x / frame.g); k <= std::min(frame.n - 1, (layer.roi.x + layer.roi.width) / frame.g); ++k)
-        if (sample(k * frame.g, j * frame.g) >= 0.5f) owner[size_t(j) * frame.n + k] = int(i) + 1;
+      for (int k = std::max(0, layer.roi.x / frame.g); k <= std::min(frame.n - 1, (layer.roi.x + layer.roi.width) / frame.g); ++k) {
+        int& o = owner[size_t(j) * frame.n + k];
+        if ((top || o == 0) && sample(k * frame.g, j * frame.g) >= 0.5f) o = int(i) + 1;
+      }
   }
   return owner;
 }
@@ -650,31 +674,36 @@ BodyGrid ObjectGrid(const std::vector<int>& owner, const LiftFrame& frame) {
   return grid;
 }
 
-// Step 5, object model: the cells of the whole grid, split between the bodies that own their
-// corners. A cell edge between two owners gets a front and a back vertex (the two sheets run on
-// across it: no groove between parts); an edge to the outside one vertex at z = 0 (the sheets
-// meet at the outline). Where one body is painted over another, the crossing follows the later
-// body's alpha. Cells split into three or more runs leave a centre polygon: the latest body
-// takes it.
+// Step 5, object model: the front sheet's cells split between the bodies on top at their
+// corners, the back sheet's between the bodies painted first there (seen from behind, a drawing
+// shows its bottom layer first, as the key-view prior of propagation assumes). A cell edge
+// between two owners gets its own vertex on that sheet (the sheet runs on across it: no groove
+// between parts), crossing where the later body's alpha does; an edge to the outside one vertex
+// at z = 0 that both sheets share, where the drawing's own alpha crosses (the sheets meet at the
+// outline). Cells split into three or more runs leave a centre polygon: the front sheet gives it
+// to the latest body, the back sheet to the earliest.
 class ObjectMesher {
  public:
   // `z_offset`: the mid-plane of this surface (0 for the object, +-s for a far-side twin).
-  ObjectMesher(const Drawing& drawing, const std::vector<int>& owner, const BodyGrid& grid,
-               const std::vector<float>& half, const LiftFrame& frame, Mesh& mesh, float z_offset = 0)
-      : drawing_(drawing), owner_(owner), grid_(grid), half_(half), frame_(frame), mesh_(mesh), z_offset_(z_offset) {}
+  ObjectMesher(const Drawing& drawing, const std::vector<int>& front_owner, const std::vector<int>& back_owner,
+               const BodyGrid& grid, const std::vector<float>& half, const LiftFrame& frame, Mesh& mesh,
+               float z_offset = 0)
+      : drawing_(drawing), owner_{&front_owner, &back_owner}, grid_(grid), half_(half), frame_(frame), mesh_(mesh),
+        z_offset_(z_offset), silhouette_(silhouette_layer_) {}
 
-  // Meshes every cell; body_index(label) gives the Asset3D body of a label (made on first use).
+  // Meshes every cell of both sheets; body_index(label) gives the Asset3D body of a label.
   void Run(const std::function<int(int)>& body_index) {
     const int n = frame_.n;
-    point_front_.assign(size_t(n) * n, -1);
-    point_back_.assign(size_t(n) * n, -1);
-    for (int j = -1; j < n; ++j)
-      for (int i = -1; i < n; ++i) Cell(i, j, body_index);
+    for (int sheet = 0; sheet < 2; ++sheet) {
+      point_vertex_[sheet].assign(size_t(n) * n, -1);
+      for (int j = -1; j < n; ++j)
+        for (int i = -1; i < n; ++i) Cell(sheet, i, j, body_index);
+    }
   }
 
  private:
-  int Owner(int i, int j) const {
-    return i >= 0 && j >= 0 && i < frame_.n && j < frame_.n ? owner_[size_t(j) * frame_.n + i] : 0;
+  int Owner(int sheet, int i, int j) const {
+    return i >= 0 && j >= 0 && i < frame_.n && j < frame_.n ? (*owner_[sheet])[size_t(j) * frame_.n + i] : 0;
   }
   float Half(int i, int j) const { return half_[grid_.unknown[grid_.Index(i, j)]]; }
   const LayerSampler& Sampler(int label) {
@@ -688,109 +717,90 @@ class ObjectMesher {
     mesh_.uvs.emplace_back(float(u), float(v));
     return static_cast<int>(mesh_.positions.size()) - 1;
   }
-  std::pair<int, int> PointVertices(int i, int j) {
-    const size_t k = size_t(j) * frame_.n + i;
-    if (point_front_[k] < 0) {
-      const double u = i * frame_.g + 0.5, v = j * frame_.g + 0.5;
-      point_front_[k] = AddVertex(u, v, Half(i, j));
-      point_back_[k] = AddVertex(u, v, -Half(i, j));
-    }
-    return {point_front_[k], point_back_[k]};
+  int PointVertex(int sheet, int i, int j) {
+    int& id = point_vertex_[sheet][size_t(j) * frame_.n + i];
+    if (id < 0) id = AddVertex(i * frame_.g + 0.5, j * frame_.g + 0.5, sheet ? -Half(i, j) : Half(i, j));
+    return id;
   }
-  // The front and back vertices on the edge from point (i, j) in direction d (one of them
-  // inside, the owners differ).
-  std::pair<int, int> EdgeVertices(int i, int j, int d) {
+  // The vertex of `sheet` on the edge from point (i, j) in direction d (the owners differ).
+  int EdgeVertex(int sheet, int i, int j, int d) {
     const int i2 = i + kDx[d], j2 = j + kDy[d];
-    // Key: the edge's left/top endpoint and its orientation.
+    const int a = Owner(sheet, i, j), b = Owner(sheet, i2, j2);
+    const bool outline = a == 0 || b == 0;
+    // Key: the edge's left/top endpoint, its orientation and (inside the outline) the sheet.
     const int ki = std::min(i, i2), kj = std::min(j, j2);
-    const int64_t key = ((int64_t(kj) + 1) * (frame_.n + 2) + (ki + 1)) * 2 + (d % 2);
+    const int64_t key = (((int64_t(kj) + 1) * (frame_.n + 2) + (ki + 1)) * 2 + (d % 2)) * 3 + (outline ? 2 : sheet);
     auto it = edges_.find(key);
     if (it != edges_.end()) return it->second;
-    const int a = Owner(i, j), b = Owner(i2, j2);
-    // Measure from the endpoint whose body decides: the inside one against the outside, else the
-    // later painted one.
-    const bool from_first = b == 0 || (a != 0 && a > b);
+    // Measure from the inside endpoint against the outside (the drawing's alpha), else from the
+    // later painted body.
+    const bool from_first = outline ? a != 0 : a > b;
     const int fi = from_first ? i : i2, fj = from_first ? j : j2, fd = from_first ? d : (d + 2) % 4;
-    const float t = EdgeCrossing(Sampler(from_first ? a : b), fi * frame_.g, fj * frame_.g, fd, frame_.g);
+    const LayerSampler& sample = outline ? silhouette_ : Sampler(std::max(a, b));
+    const float t = EdgeCrossing(sample, fi * frame_.g, fj * frame_.g, fd, frame_.g);
     const double u = fi * frame_.g + 0.5 + kDx[fd] * t * frame_.g, v = fj * frame_.g + 0.5 + kDy[fd] * t * frame_.g;
-    std::pair<int, int> ids;
-    if (a == 0 || b == 0) {
-      const int id = AddVertex(u, v, 0.f);
-      ids = {id, id};
-    } else {
+    float z = 0;
+    if (!outline) {
       const float h = (1 - t) * Half(fi, fj) + t * Half(fi + kDx[fd], fj + kDy[fd]);
-      ids = {AddVertex(u, v, h), AddVertex(u, v, -h)};
+      z = sheet ? -h : h;
     }
-    edges_.emplace(key, ids);
-    return ids;
+    const int id = AddVertex(u, v, z);
+    edges_.emplace(key, id);
+    return id;
   }
 
-  void Cell(int ci, int cj, const std::function<int(int)>& body_index) {
+  void Cell(int sheet, int ci, int cj, const std::function<int(int)>& body_index) {
     int owner[4];
     bool any = false, same = true;
     for (int k = 0; k < 4; ++k) {
-      owner[k] = Owner(ci + kCornerDx[k], cj + kCornerDy[k]);
+      owner[k] = Owner(sheet, ci + kCornerDx[k], cj + kCornerDy[k]);
       any |= owner[k] != 0;
       same &= owner[k] == owner[0];
     }
     if (!any) return;
-    auto corner = [&](int k) { return PointVertices(ci + kCornerDx[k], cj + kCornerDy[k]); };
+    auto corner = [&](int k) { return PointVertex(sheet, ci + kCornerDx[k], cj + kCornerDy[k]); };
     // The crossing on the cell edge from corner k to corner k + 1 (walk direction k).
-    auto edge = [&](int k) { return EdgeVertices(ci + kCornerDx[k], cj + kCornerDy[k], k); };
-    std::vector<int> front, back;
+    auto edge = [&](int k) { return EdgeVertex(sheet, ci + kCornerDx[k], cj + kCornerDy[k], k); };
+    std::vector<int> polygon;
     if (same) {
-      for (int k = 0; k < 4; ++k) {
-        const auto [f, b] = corner(k);
-        front.push_back(f);
-        back.push_back(b);
-      }
-      AppendFan(mesh_, front, back, body_index(owner[0]));
+      for (int k = 0; k < 4; ++k) polygon.push_back(corner(k));
+      AppendSheet(mesh_, polygon, sheet, body_index(owner[0]));
       return;
     }
     int start = 0;  // a corner where a run begins
     while (owner[start] == owner[(start + 3) % 4]) ++start;
-    std::vector<int> centre_front, centre_back;
-    int runs = 0, latest = 0;
+    std::vector<int> centre;
+    int runs = 0, winner = 0;
     for (int k = start, done = 0; done < 4;) {
       const int label = owner[k];
-      front.clear();
-      back.clear();
-      const int in = (k + 3) % 4;  // the edge entering the run
-      const auto [ef, eb] = edge(in);
-      front.push_back(ef);
-      back.push_back(eb);
+      polygon.assign(1, edge((k + 3) % 4));  // the edge entering the run
       while (done < 4 && owner[k] == label) {
-        if (label != 0) {  // outside corners have no vertices
-          const auto [f, b] = corner(k);
-          front.push_back(f);
-          back.push_back(b);
-        }
+        if (label != 0) polygon.push_back(corner(k));  // outside corners have no vertices
         k = (k + 1) % 4;
         ++done;
       }
-      const auto [xf, xb] = edge((k + 3) % 4);  // the edge leaving the run
-      front.push_back(xf);
-      back.push_back(xb);
-      centre_front.push_back(xf);
-      centre_back.push_back(xb);
+      polygon.push_back(edge((k + 3) % 4));  // the edge leaving the run
+      centre.push_back(polygon.back());
       ++runs;
       if (label != 0) {
-        latest = std::max(latest, label);
-        AppendFan(mesh_, front, back, body_index(label));
+        winner = winner == 0 ? label : (sheet == 0 ? std::max(winner, label) : std::min(winner, label));
+        AppendSheet(mesh_, polygon, sheet, body_index(label));
       }
     }
-    if (runs >= 3 && latest != 0) AppendFan(mesh_, centre_front, centre_back, body_index(latest));
+    if (runs >= 3 && winner != 0) AppendSheet(mesh_, centre, sheet, body_index(winner));
   }
 
   const Drawing& drawing_;
-  const std::vector<int>& owner_;
+  const std::vector<int>* owner_[2];  // front, back
   const BodyGrid& grid_;
   const std::vector<float>& half_;
   const LiftFrame& frame_;
   Mesh& mesh_;
   float z_offset_ = 0;
-  std::vector<int> point_front_, point_back_;
-  std::map<int64_t, std::pair<int, int>> edges_;
+  Layer silhouette_layer_ = WholeDrawing(drawing_);
+  LayerSampler silhouette_;
+  std::vector<int> point_vertex_[2];
+  std::map<int64_t, int> edges_;
   std::map<int, LayerSampler> samplers_;
 };
 
@@ -888,13 +898,12 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
                        const InflateOptions& options, const std::function<ShapePrior(int)>& body_shape, float cap,
                        float slab_half, LiftReport& rep, Asset3D& asset) {
   auto tsolve = Clock::now();
-  const std::vector<int> owner = TopBodyPerPoint(drawing, plan, frame);
+  const std::vector<int> owner = BodyPerPoint(drawing, plan, frame, true);
+  const std::vector<int> back_owner = BodyPerPoint(drawing, plan, frame, false);
   const BodyGrid grid = ObjectGrid(owner, frame);
   if (grid.inside_points.empty()) return;
   // The outline's crossings from the drawing's own alpha (the union of the layers).
-  Layer whole;
-  whole.roi = cv::Rect(0, 0, drawing.raster.cols, drawing.raster.rows);
-  whole.rgba = drawing.raster;
+  const Layer whole = WholeDrawing(drawing);
   const auto crossing = ContourCrossings(grid, LayerSampler(whole), frame.g);
   std::vector<float> half = HalfThickness(rep.shape, grid, crossing, frame, options, cap, slab_half, true);
   ApplyPartShapes(drawing, plan, owner, grid, frame, options, body_shape, cap, slab_half, rep, half);
@@ -910,16 +919,17 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
   auto body_index = [&](int label) { return body_of_label.emplace(label, int(body_of_label.size())).first->second; };
   std::vector<Limb> limbs;
   if (options.far_side_twins && rep.cues.mirror_symmetry < kFrontalSymmetry) limbs = FindLimbs(owner, grid, half, frame);
-  std::vector<int> main_owner = owner;
+  std::vector<int> main_front = owner, main_back = back_owner;
   for (const Limb& limb : limbs)
-    for (size_t k = 0; k < main_owner.size(); ++k)
-      if (limb.owner[k]) main_owner[k] = 0;
-  ObjectMesher(drawing, main_owner, grid, half, frame, asset.mesh).Run(body_index);
+    for (size_t k = 0; k < main_front.size(); ++k)
+      if (limb.owner[k]) main_front[k] = main_back[k] = 0;
+  ObjectMesher(drawing, main_front, main_back, grid, half, frame, asset.mesh).Run(body_index);
   for (const Limb& limb : limbs) {
     const BodyGrid limb_grid = ObjectGrid(limb.owner, frame);
     const std::vector<float> limb_half = RoundHalfThickness(limb_grid, frame.spacing);  // a tube
     for (float side : {1.f, -1.f})
-      ObjectMesher(drawing, limb.owner, limb_grid, limb_half, frame, asset.mesh, side * limb.offset).Run(body_index);
+      ObjectMesher(drawing, limb.owner, limb.owner, limb_grid, limb_half, frame, asset.mesh, side * limb.offset)
+          .Run(body_index);
   }
   rep.far_side_twins = static_cast<int>(limbs.size());
   CheckTriangleLimit(drawing, asset.mesh, options);
