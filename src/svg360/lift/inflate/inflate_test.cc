@@ -138,6 +138,36 @@ TEST(Inflate, ObjectSurfaceRunsOnAcrossPartsAndStaysWatertight) {
             0.6 * MaxDepthIn(parts, centre_x - 0.05, centre_x - 0.03, -0.05, 0.05));
 }
 
+TEST(Inflate, ObjectSurfaceShowsTheTopLayerInFrontAndTheFirstLayerBehind) {
+  // A patch painted over a body that it sticks out of (so not a decal): seen from the front the
+  // patch, seen from behind the body painted first, as a drawing seen from behind.
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <circle cx="45" cy="50" r="35" fill="#c33"/><rect x="50" y="40" width="45" height="20" fill="#36c"/></svg>)SVG",
+                             256);
+  InflateOptions options;
+  options.shape = ShapePrior::kInflate;
+  const Asset3D asset = InflateDrawing(d, options);
+  EXPECT_EQ(asset.mesh.CountNonManifoldEdges(), 0);
+  int front_patch = 0, back_patch = 0, front_checked = 0, back_checked = 0;
+  for (size_t f = 0; f < asset.mesh.faces.size(); ++f) {
+    const Eigen::Vector2f uv = asset.mesh.uvs[asset.mesh.faces[f][0]];
+    // Where both overlap, away from their outlines: x 55..75, y 45..55 units (2.56 px each).
+    if (uv.x() < 55 * 2.56 || uv.x() > 75 * 2.56 || uv.y() < 45 * 2.56 || uv.y() > 55 * 2.56) continue;
+    const bool patch = asset.bodies[asset.mesh.face_body[f]].part_label == 2;
+    if (asset.mesh.face_back[f]) {
+      ++back_checked;
+      back_patch += patch;
+    } else {
+      ++front_checked;
+      front_patch += patch;
+    }
+  }
+  EXPECT_GT(front_checked, 100);
+  EXPECT_EQ(front_patch, front_checked);
+  EXPECT_GT(back_checked, 100);
+  EXPECT_EQ(back_patch, 0);
+}
+
 TEST(Inflate, FrontalBoxIsAsDeepAsTheBoxDepth) {
   // A mirror-symmetric, straight-edged drawing (a cabinet front): auto makes a box 0.75 x its
   // smaller side deep.
