@@ -350,6 +350,51 @@ TEST(Import, BadMeshesAreRefusedWithTheirReason) {
   EXPECT_NE(read(dir / "model.stl").find("expects .obj, .gltf or .glb"), std::string::npos);
 }
 
+// A one-triangle skinned glTF written beside its buffer: vertex 0 bound to `joint0`, the other
+// two to joint 0 with `weight12`. The skinned node's own translation (0, 0, 5) must be ignored;
+// joint 0's node is at (1, 0, 0) and its inverse bind matrix translates by (0, 2, 0).
+fs::path WriteSkinnedTriangle(const fs::path& dir, const std::string& name, uint8_t joint0, float weight12) {
+  std::vector<unsigned char> bin;
+  const auto put = [&](const void* p, size_t n) { bin.insert(bin.end(), (const unsigned char*)p, (const unsigned char*)p + n); };
+  const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  put(positions, sizeof positions);
+  const uint8_t joints[12] = {joint0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  put(joints, sizeof joints);
+  const float weights[12] = {1, 0, 0, 0, weight12, 0, 0, 0, weight12, 0, 0, 0};
+  put(weights, sizeof weights);
+  const float inverse_bind[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 2, 0, 1};  // column-major
+  put(inverse_bind, sizeof inverse_bind);
+  std::ofstream(dir / (name + ".bin"), std::ios::binary).write((const char*)bin.data(), std::streamsize(bin.size()));
+  std::ofstream(dir / (name + ".gltf"))
+      << R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":160,"uri":")" << name << R"(.bin"}],)"
+      << R"("bufferViews":[{"buffer":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":12},)"
+      << R"({"buffer":0,"byteOffset":48,"byteLength":48},{"buffer":0,"byteOffset":96,"byteLength":64}],)"
+      << R"("accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},)"
+      << R"({"bufferView":1,"componentType":5121,"count":3,"type":"VEC4"},{"bufferView":2,"componentType":5126,"count":3,"type":"VEC4"},)"
+      << R"({"bufferView":3,"componentType":5126,"count":1,"type":"MAT4"}],)"
+      << R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"JOINTS_0":1,"WEIGHTS_0":2}}]}],)"
+      << R"("skins":[{"joints":[1],"inverseBindMatrices":3}],)"
+      << R"("nodes":[{"mesh":0,"skin":0,"translation":[0,0,5]},{"translation":[1,0,0]}],"scenes":[{"nodes":[0,1]}]})";
+  return dir / (name + ".gltf");
+}
+
+// glTF 2.0 §3.7.3: a skinned vertex goes where its joints' world matrices times their inverse
+// bind matrices put it, the skinned node's own transform ignored; a vertex with no weight keeps
+// the node's matrix.
+TEST(Import, SkinnedGltfVerticesFollowTheirJoints) {
+  const fs::path dir = testing::TempDir("import_skin");
+  const Asset3D posed = ReadMeshAsset(WriteSkinnedTriangle(dir, "posed", 0, 1));
+  ASSERT_EQ(posed.mesh.positions.size(), 3u);
+  EXPECT_TRUE(posed.mesh.positions[0].isApprox(Eigen::Vector3f(1, 2, 0))) << posed.mesh.positions[0].transpose();
+  EXPECT_TRUE(posed.mesh.positions[1].isApprox(Eigen::Vector3f(2, 2, 0))) << posed.mesh.positions[1].transpose();
+  EXPECT_TRUE(posed.mesh.positions[2].isApprox(Eigen::Vector3f(1, 3, 0))) << posed.mesh.positions[2].transpose();
+  const Asset3D unweighted = ReadMeshAsset(WriteSkinnedTriangle(dir, "unweighted", 0, 0));
+  EXPECT_TRUE(unweighted.mesh.positions[1].isApprox(Eigen::Vector3f(1, 0, 5))) << unweighted.mesh.positions[1].transpose();
+  const std::string e = ErrorOf([&] { ReadMeshAsset(WriteSkinnedTriangle(dir, "bad_joint", 3, 1)); });
+  EXPECT_NE(e.find("bad_joint.gltf"), std::string::npos) << e;
+  EXPECT_NE(e.find("names joint 3, out of range (1 joints)"), std::string::npos) << e;
+}
+
 TEST(Import, BadViewsFoldersAreRefusedWithTheirReason) {
   const fs::path dir = testing::TempDir("import_bad_views");
   const auto read = [](const fs::path& p) { return ErrorOf([&] { ReadViewsFolder(p); }); };

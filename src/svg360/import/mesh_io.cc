@@ -4,6 +4,7 @@
 #include <tiny_obj_loader.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
@@ -171,7 +172,48 @@ Eigen::Matrix4d NodeMatrix(const tinygltf::Node& node) {
   return t.matrix();
 }
 
-void AddGltfMesh(const tinygltf::Model& model, int mesh_index, const Eigen::Matrix4d& transform, Asset3D& asset,
+// Where a mesh node's vertices go: the node's world matrix, or, for a skinned node, one matrix
+// per joint of its skin (glTF 2.0 §3.7.3: then the node's own transform is ignored).
+struct MeshPlacement {
+  Eigen::Matrix4d node = Eigen::Matrix4d::Identity();
+  std::vector<Eigen::Matrix4d> joints;  // empty: not skinned
+};
+
+// Per-vertex skinning matrices of one primitive: sum over its JOINTS_n/WEIGHTS_n sets of
+// weight x joint matrix, weights normalised to sum 1 (the spec asks writers for that; a vertex
+// with no weight keeps the node's matrix). Empty when the primitive has no JOINTS_0/WEIGHTS_0.
+std::vector<Eigen::Matrix4d> SkinnedVertexMatrices(const tinygltf::Model& model, const tinygltf::Primitive& primitive,
+                                                   const MeshPlacement& placement, size_t vertices, const std::string& where) {
+  std::vector<Eigen::Matrix4d> out;
+  if (placement.joints.empty()) return out;
+  std::vector<double> total(vertices, 0.0);
+  for (int set = 0;; ++set) {
+    const auto joints = primitive.attributes.find("JOINTS_" + std::to_string(set));
+    const auto weights = primitive.attributes.find("WEIGHTS_" + std::to_string(set));
+    if (joints == primitive.attributes.end() || weights == primitive.attributes.end()) break;
+    const AccessorView j = CheckedAccessor(model, joints->second, where, joints->first);
+    const AccessorView w = CheckedAccessor(model, weights->second, where, weights->first);
+    if (j.count != vertices || w.count != vertices || j.components != 4 || w.components != 4)
+      throw InputError(where + ": " + joints->first + "/" + weights->first + " do not match POSITION");
+    if (out.empty()) out.assign(vertices, Eigen::Matrix4d::Zero());
+    for (size_t i = 0; i < vertices; ++i)
+      for (int k = 0; k < 4; ++k) {
+        const double weight = ReadComponent(w, i, k);
+        if (!std::isfinite(weight) || weight < 0) throw InputError(where + ": " + weights->first + " " + std::to_string(i) + " is negative or not finite");
+        if (weight == 0) continue;
+        const double joint = ReadComponent(j, i, k);
+        if (!(joint >= 0 && joint < double(placement.joints.size())))
+          throw InputError(where + ": " + joints->first + " " + std::to_string(i) + " names joint " + std::to_string(int64_t(joint)) +
+                           ", out of range (" + std::to_string(placement.joints.size()) + " joints)");
+        out[i] += weight * placement.joints[size_t(joint)];
+        total[i] += weight;
+      }
+  }
+  for (size_t i = 0; i < out.size(); ++i) out[i] = total[i] > 0 ? Eigen::Matrix4d(out[i] / total[i]) : placement.node;
+  return out;
+}
+
+void AddGltfMesh(const tinygltf::Model& model, int mesh_index, const MeshPlacement& placement, Asset3D& asset,
                  const std::string& where) {
   if (mesh_index < 0 || size_t(mesh_index) >= model.meshes.size()) throw InputError(where + ": node uses mesh " + std::to_string(mesh_index) + " that does not exist");
   Mesh& mesh = asset.mesh;
@@ -182,10 +224,11 @@ void AddGltfMesh(const tinygltf::Model& model, int mesh_index, const Eigen::Matr
     if (position == primitive.attributes.end()) throw InputError(where + ": a primitive has no POSITION");
     const AccessorView p = CheckedAccessor(model, position->second, where, "POSITION");
     if (p.components != 3) throw InputError(where + ": POSITION is not VEC3");
+    const std::vector<Eigen::Matrix4d> skinned = SkinnedVertexMatrices(model, primitive, placement, p.count, where);
     const size_t base = mesh.positions.size();
     for (size_t i = 0; i < p.count; ++i) {
       const Eigen::Vector4d v(ReadComponent(p, i, 0), ReadComponent(p, i, 1), ReadComponent(p, i, 2), 1);
-      const Eigen::Vector4d w = transform * v;
+      const Eigen::Vector4d w = (skinned.empty() ? placement.node : skinned[i]) * v;
       if (!w.head<3>().allFinite()) throw InputError(where + ": POSITION " + std::to_string(i) + " is not finite");
       mesh.positions.emplace_back(w.head<3>().cast<float>());
     }
@@ -228,6 +271,62 @@ void AddGltfMesh(const tinygltf::Model& model, int mesh_index, const Eigen::Matr
       mesh.face_material.push_back(material);
     }
   }
+}
+
+// Every node's world matrix (its ancestors' transforms times its own). glTF's node graph is a
+// forest: a node with two parents, a cycle or a child that does not exist is refused.
+std::vector<Eigen::Matrix4d> WorldMatrices(const tinygltf::Model& model, const std::string& where) {
+  const size_t count = model.nodes.size();
+  std::vector<int> parent(count, -1);
+  for (size_t n = 0; n < count; ++n)
+    for (int child : model.nodes[n].children) {
+      if (child < 0 || size_t(child) >= count) throw InputError(where + ": node " + std::to_string(n) + " has child " + std::to_string(child) + " that does not exist");
+      if (parent[child] >= 0 || size_t(child) == n) throw InputError(where + ": node " + std::to_string(child) + " has more than one parent, or is its own");
+      parent[child] = int(n);
+    }
+  std::vector<Eigen::Matrix4d> world(count);
+  std::vector<int> state(count, 0);  // 0 to do, 1 on the current chain, 2 done
+  for (size_t start = 0; start < count; ++start) {
+    std::vector<int> chain;  // start and its ancestors not yet done, child first
+    for (int n = int(start); n >= 0 && state[n] != 2; n = parent[n]) {
+      if (state[n] == 1) throw InputError(where + ": node hierarchy has a cycle through node " + std::to_string(n));
+      state[n] = 1;
+      chain.push_back(n);
+    }
+    for (auto n = chain.rbegin(); n != chain.rend(); ++n) {
+      const Eigen::Matrix4d local = NodeMatrix(model.nodes[*n]);
+      world[*n] = parent[*n] >= 0 ? Eigen::Matrix4d(world[parent[*n]] * local) : local;
+      state[*n] = 2;
+    }
+  }
+  return world;
+}
+
+// One matrix per joint of `skin`: the joint's world matrix times its inverse bind matrix
+// (identity when the skin has none), which takes a bind-pose vertex to where the joints' pose
+// puts it: the default pose every glTF viewer shows.
+std::vector<Eigen::Matrix4d> JointMatrices(const tinygltf::Model& model, int skin_index, const std::vector<Eigen::Matrix4d>& world,
+                                           const std::string& where) {
+  if (size_t(skin_index) >= model.skins.size()) throw InputError(where + ": node uses skin " + std::to_string(skin_index) + " that does not exist");
+  const tinygltf::Skin& skin = model.skins[skin_index];
+  if (skin.joints.empty()) throw InputError(where + ": skin " + std::to_string(skin_index) + " has no joints");
+  AccessorView inverse_bind;
+  if (skin.inverseBindMatrices >= 0) {
+    inverse_bind = CheckedAccessor(model, skin.inverseBindMatrices, where, "inverseBindMatrices");
+    if (inverse_bind.components != 16 || inverse_bind.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT ||
+        inverse_bind.count < skin.joints.size())
+      throw InputError(where + ": skin " + std::to_string(skin_index) + ": inverseBindMatrices are not one float MAT4 per joint");
+  }
+  std::vector<Eigen::Matrix4d> joints;
+  for (size_t j = 0; j < skin.joints.size(); ++j) {
+    const int node = skin.joints[j];
+    if (node < 0 || size_t(node) >= world.size()) throw InputError(where + ": skin " + std::to_string(skin_index) + " uses joint node " + std::to_string(node) + " that does not exist");
+    Eigen::Matrix4d bind = Eigen::Matrix4d::Identity();
+    if (inverse_bind.data)
+      for (int k = 0; k < 16; ++k) bind(k % 4, k / 4) = ReadComponent(inverse_bind, j, k);  // column-major
+    joints.push_back(world[node] * bind);
+  }
+  return joints;
 }
 
 Asset3D ReadGltf(const std::filesystem::path& path, bool& ours) {
@@ -275,24 +374,38 @@ Asset3D ReadGltf(const std::filesystem::path& path, bool& ours) {
   }
   asset.materials.push_back({"default", {1, 1, 1, 1}, {}, false, true, 0});
 
-  // Nodes of the default scene (or the first), depth first with their transforms.
-  std::vector<std::pair<int, Eigen::Matrix4d>> stack;
-  if (!model.scenes.empty()) {
-    const int scene = model.defaultScene >= 0 && size_t(model.defaultScene) < model.scenes.size() ? model.defaultScene : 0;
-    for (int n : model.scenes[scene].nodes) stack.emplace_back(n, Eigen::Matrix4d::Identity());
-  } else {
-    for (size_t m = 0; m < model.meshes.size(); ++m) AddGltfMesh(model, int(m), Eigen::Matrix4d::Identity(), asset, where);
+  const std::vector<Eigen::Matrix4d> world = WorldMatrices(model, where);
+  const auto place = [&](const tinygltf::Node& node, int n) {
+    MeshPlacement placement;
+    placement.node = world[n];
+    if (node.skin >= 0) placement.joints = JointMatrices(model, node.skin, world, where);
+    return placement;
+  };
+  if (model.scenes.empty()) {
+    // No scene: every mesh node is shown (and meshes no node uses, at the origin).
+    std::vector<bool> used(model.meshes.size(), false);
+    for (size_t n = 0; n < model.nodes.size(); ++n)
+      if (model.nodes[n].mesh >= 0) {
+        AddGltfMesh(model, model.nodes[n].mesh, place(model.nodes[n], int(n)), asset, where);
+        if (size_t(model.nodes[n].mesh) < used.size()) used[model.nodes[n].mesh] = true;
+      }
+    for (size_t m = 0; m < model.meshes.size(); ++m)
+      if (!used[m]) AddGltfMesh(model, int(m), MeshPlacement{}, asset, where);
+    return asset;
   }
-  int visited = 0;
+  // Nodes of the default scene (or the first), depth first.
+  const int scene = model.defaultScene >= 0 && size_t(model.defaultScene) < model.scenes.size() ? model.defaultScene : 0;
+  std::vector<int> stack(model.scenes[scene].nodes.rbegin(), model.scenes[scene].nodes.rend());
+  std::vector<bool> seen(model.nodes.size(), false);
   while (!stack.empty()) {
-    const auto [n, parent] = stack.back();
+    const int n = stack.back();
     stack.pop_back();
     if (n < 0 || size_t(n) >= model.nodes.size()) throw InputError(where + ": scene uses node " + std::to_string(n) + " that does not exist");
-    if (++visited > 1000000) throw InputError(where + ": node hierarchy has a cycle");
+    if (seen[n]) continue;  // a node listed twice (WorldMatrices already refused cycles)
+    seen[n] = true;
     const tinygltf::Node& node = model.nodes[n];
-    const Eigen::Matrix4d transform = parent * NodeMatrix(node);
-    if (node.mesh >= 0) AddGltfMesh(model, node.mesh, transform, asset, where);
-    for (int child : node.children) stack.emplace_back(child, transform);
+    if (node.mesh >= 0) AddGltfMesh(model, node.mesh, place(node, n), asset, where);
+    for (auto child = node.children.rbegin(); child != node.children.rend(); ++child) stack.push_back(*child);
   }
   return asset;
 }

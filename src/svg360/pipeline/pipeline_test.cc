@@ -6,7 +6,9 @@
 #include <set>
 #include <nlohmann/json.hpp>
 
+#include "svg360/eval/novel_views.h"
 #include "svg360/util/error.h"
+#include "svg360/util/image.h"
 #include "svg360/util/testing.h"
 
 namespace fs = std::filesystem;
@@ -172,6 +174,36 @@ TEST(Pipeline, ImportedAssetsWriteConsistentFamilies) {
   export_imported.output.export_mesh = dir / "again.obj";
   EXPECT_THROW(RunPipeline(svg, dir / "refused", export_imported), InputError);
   EXPECT_FALSE(fs::exists(dir / "refused"));
+}
+
+// A skinned glTF (JOINTS_0/WEIGHTS_0) comes in the pose its joints give, as glTF viewers show
+// it, not in its bind pose: the true Stegosaurus through `--lifter mesh:` matches its true views
+// (gt3d, rendered by Blender from the posed model) at the key views. In the bind pose it scored
+// 0.58-0.88 there.
+TEST(Pipeline, SkinnedGltfIsPosedByItsJoints) {
+  const fs::path model = testing::SharedDataDir() / "gt3d" / "animal-stegosaurus";
+  if (!fs::exists(model / "model.glb")) GTEST_SKIP() << "no " << model;
+  const std::vector<ViewAngle> key_views = {{0, 0}, {45, 0}, {90, 0}, {180, 0}, {45, 45}, {0, 90}};
+  RunOptions options;
+  options.lifter = "mesh:" + (model / "model.glb").string();
+  options.frame = FrameMode::kInput;
+  options.grid.clear();
+  for (const ViewAngle& v : key_views)
+    options.grid += (options.grid.empty() ? "" : ";") + std::to_string(int(v.yaw)) + "/" + std::to_string(int(v.pitch));
+  const StageResults r = RunLiftAndRender(model / "input.svg", options);
+  ASSERT_EQ(r.renders.size(), key_views.size());
+  const nlohmann::json truth = nlohmann::json::parse(std::ifstream(model / "gt.json"));
+  for (size_t k = 0; k < key_views.size(); ++k) {
+    const std::string name = std::to_string(int(key_views[k].yaw)) + "/" + std::to_string(int(key_views[k].pitch));
+    fs::path file;
+    for (const nlohmann::json& view : truth["views"])
+      if (view["yaw"] == key_views[k].yaw && view["pitch"] == key_views[k].pitch) file = model / view["file"].get<std::string>();
+    ASSERT_FALSE(file.empty()) << "gt.json has no view " << name;
+    const NovelViewScore score = ScoreNovelView(ReadPngRgba(file), r.renders[k].rgba);
+    EXPECT_GE(score.iou, 0.95) << "view " << name;
+    EXPECT_GE(score.color, 0.95) << "view " << name;
+    std::printf("  view %s: IoU %.3f, colour %.3f\n", name.c_str(), score.iou, score.color);
+  }
 }
 
 }  // namespace
