@@ -14,7 +14,7 @@ CMAKE_FLAGS ?=
 
 .PHONY: deps browser-deps configure build demo test bench bench-splat bench-3d ablation compare-baselines test-asan test-asan-ci test-browser test-editors fuzz clean
 SECONDS ?= 60
-FUZZ_TARGETS := svg grid ply
+FUZZ_TARGETS := svg grid ply gltf obj cameras
 
 deps:
 	@bash scripts/install-deps.sh

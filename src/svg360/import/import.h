@@ -76,6 +76,12 @@ struct ImportReport {
 // `written_by_svg360` (optional) tells whether our exporter wrote the file.
 Asset3D ReadMeshAsset(const std::filesystem::path& path, bool* written_by_svg360 = nullptr);
 
+// Files an asset names (an OBJ's mtllib and textures, a glTF's buffer and image URIs, a views
+// folder's PNGs) are read only when they are regular files of at most 1 GiB: a stranger's file
+// naming /dev/zero, a FIFO or a huge file fails with a message instead of hanging or
+// exhausting memory. `why` (optional) gets "PATH is not a regular file" or similar.
+bool IsReadableReferencedFile(const std::filesystem::path& path, std::string* why);
+
 // Loads a ply: or mesh: lifter's asset, maps its part names/labels onto the drawing's parts,
 // normalises it into the unit cube, aligns it with the drawing (ImportOptions::align) and puts
 // it into object units so that view (0, 0) overlays the input. The frame is left to FitFrame.

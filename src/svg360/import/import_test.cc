@@ -345,6 +345,16 @@ TEST(Import, BadMeshesAreRefusedWithTheirReason) {
   e = read(dir / "short.gltf");
   EXPECT_NE(e.find("short.gltf"), std::string::npos) << e;
   EXPECT_NE(e.find("past its buffer"), std::string::npos) << e;
+  // Files a stranger's asset names are read only when they are regular files (no /dev/zero,
+  // no FIFO): the OBJ's material library is skipped with a warning, the glTF's buffer refused.
+  std::ofstream(dir / "zero_mtl.obj") << "mtllib ../../../../../../../../dev/zero\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  EXPECT_EQ(ReadMeshAsset(dir / "zero_mtl.obj").mesh.faces.size(), 1u);
+  std::ofstream(dir / "zero.gltf")
+      << R"({"asset":{"version":"2.0"},"buffers":[{"byteLength":36,"uri":"/dev/zero"}],)"
+      << R"("bufferViews":[{"buffer":0,"byteLength":36}],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}],)"
+      << R"("meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}]})";
+  e = read(dir / "zero.gltf");
+  EXPECT_NE(e.find("zero.gltf: cannot read glTF"), std::string::npos) << e;
   EXPECT_NE(read(dir / "model.stl").find("no such file"), std::string::npos);
   std::ofstream(dir / "model.stl") << "solid x\n";
   EXPECT_NE(read(dir / "model.stl").find("expects .obj, .gltf or .glb"), std::string::npos);

@@ -17,6 +17,8 @@ namespace svg360 {
 
 namespace {
 
+constexpr uintmax_t kMaxReferencedFileBytes = uintmax_t(1) << 30;  // import.h documents 1 GiB
+
 cv::Mat ToRgba(const cv::Mat& image) {
   cv::Mat out;
   if (image.channels() == 4) cv::cvtColor(image, out, cv::COLOR_BGRA2RGBA);
@@ -26,6 +28,29 @@ cv::Mat ToRgba(const cv::Mat& image) {
   return out;
 }
 
+
+
+// tinyobjloader's material reader, limited to regular files beside the OBJ.
+class MaterialFileBesideObj : public tinyobj::MaterialReader {
+ public:
+  explicit MaterialFileBesideObj(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials, std::map<std::string, int>* index,
+                  std::string* warning, std::string* error) override {
+    const std::string path = (dir_ / name).string();
+    std::string why;
+    if (!IsReadableReferencedFile(path, &why)) {
+      if (warning) *warning += "material library " + why + "\n";
+      return false;
+    }
+    std::ifstream in(path);
+    tinyobj::LoadMtl(index, materials, &in, warning, error);
+    return true;
+  }
+
+ private:
+  std::filesystem::path dir_;
+};
+
 Asset3D ReadObj(const std::filesystem::path& path, bool& ours) {
   const std::string where = path.string();
   {
@@ -34,26 +59,30 @@ Asset3D ReadObj(const std::filesystem::path& path, bool& ours) {
     std::getline(head, first);
     ours = first.rfind("# svg360", 0) == 0;
   }
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = true;
-  config.vertex_color = true;
-  config.mtl_search_path = path.parent_path().string();
-  tinyobj::ObjReader reader;
-  if (!reader.ParseFromFile(path.string(), config)) {
-    std::string error = reader.Error();
-    while (!error.empty() && error.back() == '\n') error.pop_back();
-    throw InputError(where + ": cannot read OBJ" + (error.empty() ? "" : ": " + error));
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::vector<tinyobj::material_t> materials;
+  {
+    std::ifstream in(path);
+    MaterialFileBesideObj material_reader(path.parent_path());
+    std::string warning, error;
+    if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &error, &in, &material_reader, /*triangulate=*/true,
+                          /*default_vcols_fallback=*/true)) {
+      while (!error.empty() && error.back() == '\n') error.pop_back();
+      throw InputError(where + ": cannot read OBJ" + (error.empty() ? "" : ": " + error));
+    }
   }
-  const tinyobj::attrib_t& attrib = reader.GetAttrib();
   const size_t vertices = attrib.vertices.size() / 3, texcoords = attrib.texcoords.size() / 2;
   Asset3D asset;
   Mesh& mesh = asset.mesh;
-  for (const tinyobj::material_t& m : reader.GetMaterials()) {
+  for (const tinyobj::material_t& m : materials) {
     MeshMaterial material;
     material.name = m.name;
     material.base_color = {m.diffuse[0], m.diffuse[1], m.diffuse[2], m.dissolve};
     if (!m.diffuse_texname.empty()) {
       const std::filesystem::path texture = path.parent_path() / m.diffuse_texname;
+      std::string why;
+      if (!IsReadableReferencedFile(texture.string(), &why)) throw InputError(where + ": material '" + m.name + "': texture " + why);
       const cv::Mat image = cv::imread(texture.string(), cv::IMREAD_UNCHANGED);
       if (image.empty()) throw InputError(where + ": material '" + m.name + "': cannot read texture " + texture.string());
       material.texture = ToRgba(image);
@@ -67,7 +96,7 @@ Asset3D ReadObj(const std::filesystem::path& path, bool& ours) {
 
   // One mesh vertex per distinct (position, texcoord) pair.
   std::map<std::pair<int, int>, int> index_of;
-  for (const tinyobj::shape_t& shape : reader.GetShapes()) {
+  for (const tinyobj::shape_t& shape : shapes) {
     const auto& indices = shape.mesh.indices;
     size_t corner = 0;
     for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
@@ -334,6 +363,23 @@ Asset3D ReadGltf(const std::filesystem::path& path, bool& ours) {
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   std::string error, warning;
+  tinygltf::FsCallbacks files;
+  files.FileExists = [](const std::string& p, void*) { return IsReadableReferencedFile(p, nullptr); };
+  files.ExpandFilePath = [](const std::string& p, void*) { return p; };
+  files.ReadWholeFile = [](std::vector<unsigned char>* out, std::string* error, const std::string& p, void*) {
+    std::string why;
+    if (!IsReadableReferencedFile(p, &why)) {
+      if (error) *error += why + "\n";
+      return false;
+    }
+    return tinygltf::ReadWholeFile(out, error, p, nullptr);
+  };
+  files.WriteWholeFile = [](std::string* error, const std::string&, const std::vector<unsigned char>&, void*) {
+    if (error) *error += "svg360 never writes while reading a glTF\n";
+    return false;
+  };
+  files.user_data = nullptr;
+  loader.SetFsCallbacks(files);
   const bool binary = path.extension() == ".glb";
   const bool ok = binary ? loader.LoadBinaryFromFile(&model, &error, &warning, path.string())
                          : loader.LoadASCIIFromFile(&model, &error, &warning, path.string());
@@ -411,6 +457,19 @@ Asset3D ReadGltf(const std::filesystem::path& path, bool& ours) {
 }
 
 }  // namespace
+
+bool IsReadableReferencedFile(const std::filesystem::path& path, std::string* why) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    if (why) *why = path.string() + " is not a regular file";
+    return false;
+  }
+  if (std::filesystem::file_size(path, error) > kMaxReferencedFileBytes) {
+    if (why) *why = path.string() + " is larger than 1 GiB";
+    return false;
+  }
+  return true;
+}
 
 Asset3D ReadMeshAsset(const std::filesystem::path& path, bool* written_by_svg360) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path.string() + ": no such file");

@@ -27,6 +27,8 @@ ImportedViews ReadViewsFolder(const std::filesystem::path& dir) {
   const std::filesystem::path cameras_path = dir / "cameras.json";
   const std::string where = cameras_path.string();
   if (!std::filesystem::is_directory(dir)) throw InputError(dir.string() + ": views: expects a folder");
+  std::string why;
+  if (std::error_code ec; std::filesystem::exists(cameras_path, ec) && !IsReadableReferencedFile(cameras_path, &why)) throw InputError(where + ": " + why);
   std::ifstream in(cameras_path);
   if (!in) throw InputError(where + ": cannot open (a views folder needs cameras.json)");
   nlohmann::json j;
@@ -55,6 +57,7 @@ ImportedViews ReadViewsFolder(const std::filesystem::path& dir) {
     ViewAngle angle{NumberField(v, "yaw", at), NumberField(v, "pitch", at)};
     if (angle.pitch < -90 || angle.pitch > 90) throw InputError(at + ": pitch must be in [-90, 90]");
     const std::filesystem::path file = dir / v["file"].get<std::string>();
+    if (std::error_code ec; std::filesystem::exists(file, ec) && !IsReadableReferencedFile(file, &why)) throw InputError(at + ": " + why);
     const cv::Mat image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
     if (image.empty()) throw InputError(file.string() + ": cannot read the view PNG");
     if (image.rows != image.cols) throw InputError(file.string() + ": views must be square, got " + std::to_string(image.cols) + "x" + std::to_string(image.rows));
@@ -73,7 +76,9 @@ ImportedViews ReadViewsFolder(const std::filesystem::path& dir) {
     r.supersample = 1;
     if (v.contains("depth")) {
       if (far <= near) throw InputError(at + ": has a depth PNG but cameras.json has no 'depth_range_px'");
+      if (!v["depth"].is_string()) throw InputError(at + ": 'depth' must be a file name");
       const std::filesystem::path depth_file = dir / v["depth"].get<std::string>();
+      if (std::error_code ec; std::filesystem::exists(depth_file, ec) && !IsReadableReferencedFile(depth_file, &why)) throw InputError(at + ": " + why);
       const cv::Mat d = cv::imread(depth_file.string(), cv::IMREAD_ANYDEPTH);
       if (d.empty() || d.type() != CV_16U) throw InputError(depth_file.string() + ": depth must be a 16-bit grey PNG");
       if (d.size() != r.rgba.size()) throw InputError(depth_file.string() + ": depth size differs from its view");
