@@ -285,6 +285,9 @@ void AddGltfMesh(const tinygltf::Model& model, int mesh_index, const MeshPlaceme
     if (primitive.indices >= 0) {
       const AccessorView ix = CheckedAccessor(model, primitive.indices, where, "indices");
       if (ix.components != 1) throw InputError(where + ": indices are not SCALAR");
+      if (ix.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && ix.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+          ix.component_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
+        throw InputError(where + ": indices are not unsigned integers");
       for (size_t i = 0; i < ix.count; ++i) indices.push_back(uint32_t(ReadComponent(ix, i, 0)));
     } else {
       for (size_t i = 0; i < p.count; ++i) indices.push_back(uint32_t(i));

@@ -809,10 +809,14 @@ class ObjectMesher {
 // both sides of the body's mid-plane. Limbs are what an opening of the silhouette by a disk of
 // 0.3 x the body's largest inscribed radius takes away, when longer (vertically) than twice
 // their mean width and touching the rest at their top or bottom end; each is twinned at
-// +-0.6 x the body's half thickness where it attaches.
+// +-0.6 x the body's half thickness where it attaches. Limbs that stand on the ground (hang from
+// the body down to the silhouette's bottom) are twinned only when the profile shows at least two
+// (a deer's fore and hind legs, a table's two legs): a single one is a palm's trunk, a lamp's stem
+// or a mushroom's stalk, which stand on the mid-plane.
 struct Limb {
   std::vector<int> owner;  // the limb's points with their owners, 0 elsewhere (lift grid)
   float offset = 0;        // object units from the mid-plane
+  bool stands = false;     // attached at its top and reaching the silhouette's bottom (a leg)
 };
 
 std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid, const std::vector<float>& half,
@@ -863,8 +867,11 @@ std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid,
       for (int i = left; i < right; ++i)
         if (labels.at<int>(j, i) == c) limb.owner[size_t(j) * n + i] = owner[size_t(j) * n + i];
     limb.offset = float(0.6 * contact_half);
+    limb.stands = where <= 0.25 && top + h >= box.y + box.height - std::max(2.0, 0.05 * box.height);
     limbs.push_back(std::move(limb));
   }
+  if (std::count_if(limbs.begin(), limbs.end(), [](const Limb& l) { return l.stands; }) < 2)
+    limbs.erase(std::remove_if(limbs.begin(), limbs.end(), [](const Limb& l) { return l.stands; }), limbs.end());
   return limbs;
 }
 

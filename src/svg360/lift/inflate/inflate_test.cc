@@ -213,5 +213,17 @@ TEST(Inflate, ProfileLegsGetAFarSideTwin) {
   EXPECT_EQ(none.far_side_twins, 0);
 }
 
+// A single limb standing on the ground is a trunk or a stem, on the mid-plane: a tree in profile
+// (a crown leaning right, one trunk down to the ground) gets no twin, unlike the animal above.
+TEST(Inflate, ASingleStandingLimbIsNotTwinned) {
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <path d="M40 45 L44 45 L47 92 L41 92 Z" fill="#6d4c41"/>
+      <ellipse cx="50" cy="30" rx="30" ry="18" fill="#2e7d32"/></svg>)SVG",
+                             256);
+  LiftReport report;
+  InflateDrawing(d, InflateOptions{}, &report);
+  EXPECT_EQ(report.far_side_twins, 0);
+}
+
 }  // namespace
 }  // namespace svg360

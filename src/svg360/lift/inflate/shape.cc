@@ -39,7 +39,8 @@ nlohmann::json ShapeCues::ToJson() const {
           {"straight_outline", straight_outline},
           {"dominant_color", dominant_color},
           {"convexity", convexity},
-          {"box_fill", box_fill}};
+          {"box_fill", box_fill},
+          {"quarter_turn_symmetry", quarter_turn_symmetry}};
 }
 
 double MirrorIou(const cv::Mat& mask, double axis) {
@@ -88,6 +89,20 @@ double StraightOutline(const cv::Mat& silhouette) {
   return total > 0 ? std::min(1.0, straight / total) : 0.0;
 }
 
+}  // namespace
+
+namespace {
+// IoU of a mask (cropped to its bounding box) with its quarter-turned self, both centred on a
+// square canvas.
+double QuarterTurnIou(const cv::Mat& cropped) {
+  const int side = std::max(cropped.cols, cropped.rows);
+  cv::Mat square(side, side, CV_8U, cv::Scalar(0));
+  cropped.copyTo(square(cv::Rect((side - cropped.cols) / 2, (side - cropped.rows) / 2, cropped.cols, cropped.rows)));
+  cv::Mat turned;
+  cv::rotate(square, turned, cv::ROTATE_90_CLOCKWISE);
+  const double either = cv::countNonZero(square | turned);
+  return either > 0 ? cv::countNonZero(square & turned) / either : 0;
+}
 }  // namespace
 
 ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal_root) {
@@ -146,6 +161,7 @@ ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal
     cues.convexity = hull_area > 0 ? std::min(1.0, area / hull_area) : 0;
     cues.box_fill = area / box.area();
   }
+  cues.quarter_turn_symmetry = QuarterTurnIou(silhouette(box));
   std::map<uint32_t, int64_t> histogram;
   int64_t foreground = 0;
   for (int y = 0; y < drawing.raster.rows; ++y)
@@ -199,7 +215,7 @@ ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
                   cues.mirror_symmetry, kFrontalSymmetry, cues.straight_outline);
     return decide(ShapePrior::kExtrude);
   }
-  if (frontal && cues.symmetric_bands >= 0.8) {
+  if (frontal && cues.symmetric_bands >= 0.8 && cues.quarter_turn_symmetry < 0.9) {
     std::snprintf(text, sizeof text, "seen from the front (mirror symmetry %.2f), symmetric bands %.2f >= 0.80: revolved",
                   cues.mirror_symmetry, cues.symmetric_bands);
     return decide(ShapePrior::kRevolve);
@@ -208,7 +224,9 @@ ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
     std::snprintf(text, sizeof text,
                   "seen from the front (mirror symmetry %.2f), %s: inflated",
                   cues.mirror_symmetry,
-                  rounded_solid ? "convex and not filling its box (a rounded solid)" : "curved outline, no bands");
+                  cues.symmetric_bands >= 0.8 ? "symmetric bands but a quarter turn leaves it as it is (a disc seen face on)"
+                  : rounded_solid             ? "convex and not filling its box (a rounded solid)"
+                                              : "curved outline, no bands");
     return decide(ShapePrior::kInflate);
   }
   std::snprintf(text, sizeof text, "a profile (mirror symmetry %.2f < %.2f): inflated", cues.mirror_symmetry,

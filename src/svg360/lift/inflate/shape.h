@@ -38,6 +38,10 @@ struct ShapeCues {
   // rectangle): a convex outline that does not fill its box is a rounded solid, not a box.
   double convexity = 0;
   double box_fill = 0;
+  // IoU of the silhouette with itself turned a quarter about its bounding box's centre: near 1
+  // for a disc, a ring or a regular polygon seen along its axis (a plate, a wheel, a cut coconut),
+  // which revolving about the vertical axis would make a ball.
+  double quarter_turn_symmetry = 0;
   nlohmann::json ToJson() const;
 };
 ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal_root);
@@ -51,7 +55,8 @@ ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason = nullptr);
 // The object depth model's rule (issue 16), from the drawing's cues, in order: a mirror-symmetric
 // drawing is seen from the front: with a straight outline it is a box (extrude) unless it is
 // convex without filling its box (a half coconut: a rounded solid); with symmetric horizontal
-// bands (a burger, a cake) it is revolved; anything else, profiles included, is inflated as a
+// bands (a burger, a cake) it is revolved, unless its outline is as symmetric under a quarter
+// turn (>= 0.9: a disc seen face on, whose depth revolving would make its width); anything else, profiles included, is inflated as a
 // whole (Poisson on the silhouette, capped). Set on ../shared/data/gt3d (docs/novel-views.md):
 // inflate beat round on animals and vehicles and revolve on the double axe.
 ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason = nullptr);

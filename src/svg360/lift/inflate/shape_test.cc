@@ -36,6 +36,26 @@ TEST(Shape, CuesOfSimpleDrawings) {
   EXPECT_EQ(ChooseShape(MeasureShapeCues(blob, ClassifyDecals(blob, 0.95))), ShapePrior::kInflate);
 }
 
+// The object model's rule: a burger seen from the side revolves, but concentric rings seen face on
+// (a plate, a cut coconut: a disc of flesh in a rim) are as symmetric under a quarter turn and
+// would revolve into a ball: they are inflated.
+TEST(Shape, FaceOnDiscsAreNotRevolved) {
+  const Drawing burger = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <ellipse cx="50" cy="40" rx="40" ry="14" fill="#e0a040"/><ellipse cx="50" cy="54" rx="42" ry="7" fill="#5d4037"/>
+      <ellipse cx="50" cy="64" rx="39" ry="9" fill="#d09030"/></svg>)SVG");
+  const ShapeCues burger_cues = MeasureShapeCues(burger, ClassifyDecals(burger, 0.95));
+  EXPECT_LT(burger_cues.quarter_turn_symmetry, 0.9);
+  EXPECT_EQ(ChooseObjectShape(burger_cues), ShapePrior::kRevolve) << burger_cues.ToJson().dump();
+  const Drawing plate = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <circle cx="50" cy="50" r="40" fill="#6d4c41"/><circle cx="50" cy="50" r="34" fill="#bdbdbd"/></svg>)SVG");
+  const ShapeCues plate_cues = MeasureShapeCues(plate, ClassifyDecals(plate, 0.95));
+  EXPECT_GE(plate_cues.symmetric_bands, 0.8);
+  EXPECT_GE(plate_cues.quarter_turn_symmetry, 0.97);
+  std::string reason;
+  EXPECT_EQ(ChooseObjectShape(plate_cues, &reason), ShapePrior::kInflate);
+  EXPECT_NE(reason.find("quarter turn"), std::string::npos) << reason;
+}
+
 // The automatic choice against a hand-made table of what each dev object is
 // (tests/data/dev_shapes.tsv).
 TEST(Shape, AutoChoiceMatchesTheHandMadeTableOnTheDevSet) {
