@@ -34,6 +34,33 @@ Rgb Recolor(Rgb old, Rgb from, Rgb to) {
   return ToRgb({std::clamp(o.L + t.L - f.L, 0.0, 100.0), o.a + t.a - f.a, o.b + t.b - f.b});
 }
 
+// The part a user named: its id, else its name (manifest.json "parts"[].name) when one part
+// alone has it.
+std::string ResolvePart(const std::map<std::string, nlohmann::json*>& parts, const std::string& wanted, const fs::path& folder) {
+  if (parts.count(wanted)) return wanted;
+  std::vector<std::string> named;
+  for (const auto& [id, p] : parts)
+    if (p->value("name", std::string()) == wanted) named.push_back(id);
+  if (named.size() == 1) return named[0];
+  if (named.empty()) throw InputError(folder.string() + ": no part with id or name '" + wanted + "' (see manifest.json)");
+  std::string ids;
+  for (const std::string& id : named) ids += (ids.empty() ? "" : ", ") + id;
+  throw InputError(folder.string() + ": " + std::to_string(named.size()) + " parts are named '" + wanted + "' (" + ids +
+                   "): give the id");
+}
+
+// A part group's name lives in data-name, inkscape:label and its <title> (see WriteViewSvg).
+void RenameGroup(pugi::xml_node g, const std::string& name) {
+  for (const char* attribute : {"data-name", "inkscape:label"}) {
+    pugi::xml_attribute a = g.attribute(attribute);
+    if (!a) a = g.append_attribute(attribute);
+    a.set_value(name.c_str());
+  }
+  pugi::xml_node title = g.child("title");
+  if (!title) title = g.prepend_child("title");
+  title.text().set(name.c_str());
+}
+
 }  // namespace
 
 PartEdit ParsePartEdit(const std::string& text) {
@@ -59,14 +86,13 @@ PartEdit ParsePartEdit(const std::string& text) {
   return edit;
 }
 
-EditSummary EditFamily(const fs::path& folder, const std::vector<PartEdit>& edits) {
+EditSummary EditFamily(const fs::path& folder, const std::vector<PartEdit>& requested) {
   const fs::path manifest_path = folder / "manifest.json";
   nlohmann::json manifest = ReadManifest(folder);
   std::map<std::string, nlohmann::json*> parts;
   for (auto& p : manifest["parts"]) parts[p["id"].get<std::string>()] = &p;
-  for (const PartEdit& e : edits) {
-    if (!parts.count(e.part)) throw InputError(folder.string() + ": no part '" + e.part + "' (see manifest.json)");
-  }
+  std::vector<PartEdit> edits = requested;
+  for (PartEdit& e : edits) e.part = ResolvePart(parts, e.part, folder);
 
   // Load every view, apply every edit in memory.
   EditSummary summary;
@@ -95,7 +121,7 @@ EditSummary EditFamily(const fs::path& folder, const std::vector<PartEdit>& edit
             }
           break;
         }
-        case PartEdit::Action::kRename: g.attribute("data-name").set_value(e.value.c_str()); break;
+        case PartEdit::Action::kRename: RenameGroup(g, e.value); break;
         case PartEdit::Action::kFill: {
           const Rgb from = current[e.part];
           const Rgb to = ParseFill(e.value, "--fill");

@@ -10,7 +10,7 @@ namespace svg360 {
 
 struct PartEdit {
   enum class Action { kFill, kRemove, kRename };
-  std::string part;  // part id (as in manifest.json "parts"[].id)
+  std::string part;  // part id (manifest.json "parts"[].id), or a name only one part has
   Action action = Action::kFill;
   std::string value;  // kFill: a CSS colour; kRename: the new name
 };
@@ -24,7 +24,7 @@ struct EditSummary {
 };
 
 // Applies `edits` in order to the family in `folder` (an output of `svg360 run`). Unknown part
-// ids, bad colours and a folder without manifest.json are InputErrors and change nothing. The
+// ids or names, names several parts share, bad colours and a folder without manifest.json are InputErrors and change nothing. The
 // new files are written beside the folder and swapped in only when all of them are ready.
 EditSummary EditFamily(const std::filesystem::path& folder, const std::vector<PartEdit>& edits);
 

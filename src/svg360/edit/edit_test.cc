@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -47,7 +48,10 @@ TEST(Edit, RecolourRenameAndRemoveReachEveryView) {
     EXPECT_EQ(svg.find("#cc3333"), std::string::npos) << v["file"];
     EXPECT_EQ(svg.find("part-fin"), std::string::npos) << v["file"];
   }
-  EXPECT_NE(Read(out / "views" / "000_yaw000_pitch+00.svg").find("data-name=\"left eye\""), std::string::npos);
+  const std::string front = Read(out / "views" / "000_yaw000_pitch+00.svg");
+  EXPECT_NE(front.find("data-name=\"left eye\""), std::string::npos);
+  EXPECT_NE(front.find("inkscape:label=\"left eye\""), std::string::npos);
+  EXPECT_NE(front.find("<title>left eye</title>"), std::string::npos);
   const auto after = nlohmann::json::parse(Read(out / "manifest.json"));
   for (const auto& p : after["parts"]) {
     if (p["id"] == "body") {
@@ -70,6 +74,40 @@ TEST(Edit, BadEditsChangeNothing) {
   EXPECT_THROW(ParsePartEdit("body:paint=red"), InputError);
   EXPECT_THROW(EditFamily(out.parent_path() / "missing", {ParsePartEdit("body:remove")}), InputError);
   EXPECT_EQ(Read(out / "views" / "000_yaw000_pitch+00.svg"), before);
+}
+
+// Names come through from the input (issue 17): the manifest, every view's part groups (what
+// Inkscape's Objects panel and Illustrator's Layers panel show) and `edit`, which takes a name
+// when one part alone has it.
+TEST(Edit, PartsKeepTheInputsNamesAndAreEditedByName) {
+  const fs::path dir = testing::TempDir("edit_names");
+  const fs::path svg = testing::WriteText(dir, "car.svg", R"SVG(<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" viewBox="0 0 10 10">
+      <rect id="path1" inkscape:label="car body" x="1" y="3" width="8" height="4" fill="#cc3333"/>
+      <circle id="path2" cx="3" cy="7" r="1.2" fill="#111111"><title>wheel</title></circle>
+      <circle id="path3" cx="7" cy="7" r="1.2" fill="#111112"><title>wheel</title></circle></svg>)SVG");
+  RunOptions options;
+  options.input.size = 96;
+  options.grid = "0/0;45/0";
+  RunPipeline(svg, dir / "out", options);
+  const fs::path out = dir / "out";
+  const auto manifest = nlohmann::json::parse(Read(out / "manifest.json"));
+  std::map<std::string, std::string> name_of;
+  for (const auto& p : manifest["parts"]) name_of[p["id"].get<std::string>()] = p["name"].get<std::string>();
+  EXPECT_EQ(name_of["path1"], "car body");
+  EXPECT_EQ(name_of["path2"], "wheel");
+  EXPECT_EQ(name_of["path3"], "wheel");
+  const std::string front = Read(out / "views" / "000_yaw000_pitch+00.svg");
+  EXPECT_NE(front.find(R"(id="part-path1" data-part="path1" data-name="car body" inkscape:label="car body")"), std::string::npos) << front;
+  EXPECT_NE(front.find("<title>car body</title>"), std::string::npos);
+  EXPECT_NE(front.find("<title>wheel</title>"), std::string::npos);
+  EditFamily(out, {ParsePartEdit("car body:fill=#00aa00")});
+  EXPECT_NE(Read(out / "views" / "000_yaw000_pitch+00.svg").find("#00aa00"), std::string::npos);
+  try {
+    EditFamily(out, {ParsePartEdit("wheel:fill=#ffffff")});
+    ADD_FAILURE() << "a name two parts share was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("2 parts are named 'wheel' (path2, path3)"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

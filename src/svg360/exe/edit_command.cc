@@ -15,10 +15,10 @@ Action AddEditCommand(CLI::App& cmd, const GlobalOptions&) {
   };
   auto state = std::make_shared<State>();
   cmd.add_option("output", state->folder, "an output folder of svg360 run")->required();
-  cmd.add_option("--part", state->part, "the part to edit (its id in manifest.json)");
+  cmd.add_option("--part", state->part, "the part to edit: its id in manifest.json, or its name when no other part has it");
   cmd.add_option("--fill", state->fill, "with --part: new colour (CSS), shading layers follow");
   cmd.add_flag("--remove", state->remove, "with --part: remove the part from every view");
-  cmd.add_option("--rename", state->rename, "with --part: new name (data-name)");
+  cmd.add_option("--rename", state->rename, "with --part: new name (data-name, inkscape:label and <title> in every view, and the manifest)");
   cmd.add_option("--edit", state->edits, "several edits: ID:fill=COLOR, ID:remove or ID:rename=NAME (repeatable)");
   return [state]() {
     std::vector<PartEdit> edits;

@@ -176,6 +176,7 @@ void PropagateAndVectorize(StageResults& r, const RunOptions& options, Vectorize
       role = r.roles[f.input_label - 1];
     } else {
       part.id = options.segment.mode == SegmentationMode::kNone ? "body" : DiscoveredPartId(taken, counter);
+      part.name = part.id;
       part.tag = "g";
       part.color = f.color;
       part.fill.kind = Paint::Kind::kNone;
@@ -458,7 +459,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   for (const Part& p : r.parts) {
     manifest_parts.push_back({{"id", p.id},
                               {"element", PartElementId(p.id)},
-                              {"name", p.id},
+                              {"name", p.name.empty() ? p.id : p.name},
                               {"tag", p.tag},
                               {"color", ToHex(AlignToPalette(p.color, drawing.palette, options.refine))},
                               {"opacity", p.opacity},

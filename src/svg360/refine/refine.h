@@ -42,7 +42,8 @@ Rgb AlignToPalette(Rgb color, const std::vector<PaletteEntry>& palette, const Re
 
 RefineStats RefineView(VectorView& view, const std::vector<PaletteEntry>& palette, const RefineOptions& options);
 
-// The view as a standalone SVG document: one <g id="part-ID" data-part="ID" data-name="NAME">
+// The view as a standalone SVG document: one <g id="part-ID" data-part="ID" data-name="NAME"
+// inkscape:label="NAME"> with a <title>NAME</title> (the part's name: Part::name, else its id)
 // per visible part, back to front, holding <path d fill fill-rule [fill-opacity]/> layers.
 // With `outline`, every path is drawn as a thin black outline without fill: the path
 // visualization of the paper's figures.

@@ -30,12 +30,15 @@ std::string PartElementId(const std::string& part_id) {
 
 std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts, bool outline) {
   std::ostringstream out;
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << view.size << " " << view.size << "\" width=\""
-      << view.size << "\" height=\"" << view.size << "\">\n";
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" viewBox=\"0 0 "
+      << view.size << " " << view.size << "\" width=\"" << view.size << "\" height=\"" << view.size << "\">\n";
   for (const PartVector& part : view.parts) {
     const Part& p = parts.at(part.label - 1);
-    out << "  <g id=\"" << PartElementId(p.id) << "\" data-part=\"" << XmlEscape(p.id) << "\" data-name=\""
-        << XmlEscape(p.id) << "\">\n";
+    // The part's name where each editor looks: Inkscape's Objects panel (inkscape:label),
+    // Illustrator's Layers panel and screen readers (<title>, data-name).
+    const std::string name = XmlEscape(p.name.empty() ? p.id : p.name);
+    out << "  <g id=\"" << PartElementId(p.id) << "\" data-part=\"" << XmlEscape(p.id) << "\" data-name=\"" << name
+        << "\" inkscape:label=\"" << name << "\">\n    <title>" << name << "</title>\n";
     for (const ColorLayer& layer : part.layers) {
       out << "    <path d=\"";
       for (const Subpath& s : layer.subpaths) out << s.d;

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 #include <optional>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <unordered_map>
@@ -296,7 +297,8 @@ std::vector<DrawableElement> Document::Drawables(PartMode mode) const {
     if (kNonRendered.count(name)) continue;
     const bool group_part = mode == PartMode::kGroups && depth == 1 && IsRenderedContainer(name);
     if (kDrawable.count(name) || group_part) {
-      out.push_back({node.attribute("id").value(), name, node});
+      const std::string id = node.attribute("id").value();
+      out.push_back({id, name, PartName(id), node});
       continue;
     }
     if (IsRenderedContainer(name)) {
@@ -304,6 +306,69 @@ std::vector<DrawableElement> Document::Drawables(PartMode mode) const {
     }
   }
   return out;
+}
+
+namespace {
+
+// Whitespace collapsed and trimmed, cut at 120 bytes on a UTF-8 character boundary.
+std::string CleanName(std::string_view text) {
+  std::string out;
+  bool space = false;
+  for (char c : text) {
+    if (std::isspace(static_cast<unsigned char>(c))) {
+      space = !out.empty();
+      continue;
+    }
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) continue;  // control characters
+    if (space) out += ' ';
+    space = false;
+    out += c;
+  }
+  if (out.size() > 120) {
+    size_t cut = 120;
+    while (cut > 0 && (static_cast<unsigned char>(out[cut]) & 0xC0) == 0x80) --cut;
+    out.resize(cut);
+  }
+  return out;
+}
+
+// What a designer's tool shows as an element's name: inkscape:label, a <title> child,
+// aria-label, data-name (Illustrator's name when it is not a valid id). Empty when none.
+std::string LabelOf(const pugi::xml_node& node) {
+  if (std::string label = CleanName(node.attribute("inkscape:label").value()); !label.empty()) return label;
+  for (pugi::xml_node child : node.children()) {
+    if (child.type() == pugi::node_element && LocalName(child) == "title") {
+      if (std::string title = CleanName(child.text().get()); !title.empty()) return title;
+    }
+  }
+  for (const char* attribute : {"aria-label", "data-name"}) {
+    if (std::string label = CleanName(node.attribute(attribute).value()); !label.empty()) return label;
+  }
+  return "";
+}
+
+// An id an editor made up rather than a person: path123, rect-7, g12, circle3_1, layer1.
+bool IsEditorSerialId(const std::string& id) {
+  static const std::regex serial("(path|rect|circle|ellipse|line|polyline|polygon|text|tspan|image|use|g|svg|layer)[-_]?[0-9][0-9_-]*",
+                                 std::regex::icase);
+  return std::regex_match(id, serial);
+}
+
+// Name of a drawable (see Document::PartName); `author_id` tells whether its id is the author's.
+std::string NameDrawable(const pugi::xml_node& node, bool author_id) {
+  if (std::string label = LabelOf(node); !label.empty()) return label;
+  const std::string id = node.attribute("id").value();
+  if (author_id && !IsEditorSerialId(id)) return CleanName(id);
+  for (pugi::xml_node up = node.parent(); up && up.parent() && up.parent().type() == pugi::node_element; up = up.parent())
+    if (std::string label = LabelOf(up); !label.empty()) return label;
+  return id;
+}
+
+}  // namespace
+
+std::string Document::PartName(const std::string& id) const {
+  const auto it = names_.find(id);
+  return it != names_.end() ? it->second : id;
 }
 
 Document ParseSvg(std::string_view text, const std::string& source, const LoadOptions& options) {
@@ -367,7 +432,7 @@ Document ParseSvg(std::string_view text, const std::string& source, const LoadOp
     const std::string current = id ? id.value() : "";
     if (!current.empty() && id_count[current] == 1 && !used.count(current)) {
       used.insert(current);
-      return;
+      return true;  // the author's id
     }
     std::string fresh;
     do {
@@ -378,10 +443,13 @@ Document ParseSvg(std::string_view text, const std::string& source, const LoadOp
     used.insert(fresh);
     if (!id) id = node.append_attribute("id");
     id.set_value(fresh.c_str());
+    return false;
   };
   for (PartMode mode : {PartMode::kElements, PartMode::kGroups}) {
     for (const DrawableElement& d : doc.Drawables(mode)) {
-      if (!used.count(d.node.attribute("id").value())) assign(d.node);
+      if (used.count(d.node.attribute("id").value())) continue;
+      const bool author_id = assign(d.node);
+      doc.names_[d.node.attribute("id").value()] = NameDrawable(d.node, author_id);
     }
   }
   return doc;

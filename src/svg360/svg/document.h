@@ -7,6 +7,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <pugixml.hpp>
 #include <string>
@@ -41,8 +42,9 @@ PartMode ParsePartMode(const std::string& text);  // "elements" | "groups"; Inpu
 std::string ToString(PartMode mode);
 
 struct DrawableElement {
-  std::string id;   // author's id when unique, else p001, p002, ... in document order
-  std::string tag;  // local element name, e.g. "path"
+  std::string id;    // author's id when unique, else p001, p002, ... in document order
+  std::string tag;   // local element name, e.g. "path"
+  std::string name;  // what the author called it (see Document::PartName)
   pugi::xml_node node;
 };
 
@@ -61,10 +63,17 @@ class Document {
   pugi::xml_node FindById(std::string_view id) const;
   // Drawable elements in paint (document) order, grouped as `mode` asks.
   std::vector<DrawableElement> Drawables(PartMode mode) const;
+  // The name a designer gave the drawable with this id, as their tool shows it, first found of:
+  // its inkscape:label, a <title> child, aria-label, data-name; its own id when the author wrote
+  // one that is not an editor's serial (path123, rect7, g12); the same labels on its nearest
+  // named ancestor group (an Inkscape layer, an Illustrator group); its id. Whitespace is
+  // collapsed, at most 120 bytes.
+  std::string PartName(const std::string& id) const;
 
  private:
   friend Document ParseSvg(std::string_view, const std::string&, const LoadOptions&);
   std::shared_ptr<pugi::xml_document> xml_ = std::make_shared<pugi::xml_document>();
+  std::map<std::string, std::string> names_;  // drawable id -> name, set by ParseSvg
 };
 
 // Parses SVG text. Throws InputError("<source>: <problem>") for anything unusable.

@@ -104,6 +104,34 @@ TEST(Document, StableIdsKeepAuthorsAndNumberTheRest) {
   EXPECT_FALSE(std::string(groups[2].node.attribute("id").value()).empty());
 }
 
+// Parts are named as the designer's tool shows them (issue 17): inkscape:label, a <title> child,
+// aria-label, data-name, an author's id that is not an editor serial, the nearest labelled
+// group, else the id.
+TEST(Document, PartsAreNamedAsTheDesignersToolShowsThem) {
+  const Document doc = ParseSvg(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" viewBox="0 0 10 10">
+      <rect id="path12" inkscape:label="  rear
+        wheel " aria-label="not this" width="1" height="1"/>
+      <circle id="c" r="1"><title>left eye</title></circle>
+      <rect id="r" aria-label="door" data-name="not this" width="1" height="1"/>
+      <rect id="Hub_x5F_cap" data-name="hub cap" width="1" height="1"/>
+      <rect id="front_bumper" width="1" height="1"/>
+      <g inkscape:label="Chassis"><path id="path99" d="M0 0h1v1z"/><rect id="roof" width="1" height="1"/></g>
+      <g data-name="Layer 1"><rect width="1" height="1"/></g>
+      <rect id="rect7" width="1" height="1"/></svg>)SVG",
+                                "in.svg", LoadOptions{});
+  const auto drawables = doc.Drawables(PartMode::kElements);
+  std::vector<std::string> names;
+  for (const DrawableElement& d : drawables) {
+    names.push_back(d.name);
+    EXPECT_EQ(doc.PartName(d.id), d.name);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"rear wheel", "left eye", "door", "hub cap", "front_bumper", "Chassis", "roof",
+                                             "Layer 1", "rect7"}));
+  // A group drawn as one part (--parts groups) is named by its own label.
+  const auto groups = doc.Drawables(PartMode::kGroups);
+  EXPECT_TRUE(std::any_of(groups.begin(), groups.end(), [](const DrawableElement& g) { return g.name == "Chassis"; }));
+}
+
 TEST(Style, ResolvesStyleInheritanceCurrentColorAndGradients) {
   const Document doc = ParseSvg(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10">
       <defs><linearGradient id="base"><stop offset="0" stop-color="#ff0000"/><stop offset="1" style="stop-color:#0000ff;stop-opacity:.5"/></linearGradient>

@@ -135,6 +135,7 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
     if (layer.roi.area() == 0) continue;  // paints nothing anywhere (empty, clipped away, ...)
     Part part;
     part.id = element.id;
+    part.name = element.name.empty() ? element.id : element.name;
     part.tag = element.tag;
     part.paint_order = static_cast<int>(drawing.parts.size());
     part.label = part.paint_order + 1;
@@ -197,6 +198,7 @@ nlohmann::json PartsToJson(const Drawing& drawing) {
   for (const Part& p : drawing.parts) {
     nlohmann::json j = {{"label", p.label},
                         {"id", p.id},
+                        {"name", p.name},
                         {"tag", p.tag},
                         {"paint_order", p.paint_order},
                         {"fill_kind", PaintKindName(p.fill.kind)},

@@ -32,6 +32,7 @@ struct InputOptions {
 struct Part {
   int label = 0;        // value in part maps, 1..N in paint order (0 = background)
   std::string id;       // element id, stable across all outputs
+  std::string name;     // what the author called it (Document::PartName), else the id
   std::string tag;      // element name
   int paint_order = 0;  // 0-based index in paint order
   Paint fill;           // as resolved from the document
