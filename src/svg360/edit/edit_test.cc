@@ -100,6 +100,12 @@ TEST(Edit, PartsKeepTheInputsNamesAndAreEditedByName) {
   EXPECT_NE(front.find(R"(id="part-path1" data-part="path1" data-name="car body" inkscape:label="car body")"), std::string::npos) << front;
   EXPECT_NE(front.find("<title>car body</title>"), std::string::npos);
   EXPECT_NE(front.find("<title>wheel</title>"), std::string::npos);
+  // Every SVG that carries the names declares their prefix (a browser refuses an unbound one).
+  for (const fs::path& file : {out / "views" / "000_yaw000_pitch+00.svg", out / "turntable.svg"}) {
+    const std::string text = Read(file);
+    EXPECT_NE(text.find("inkscape:label=\"car body\""), std::string::npos) << file;
+    EXPECT_NE(text.find("xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\""), std::string::npos) << file;
+  }
   EditFamily(out, {ParsePartEdit("car body:fill=#00aa00")});
   EXPECT_NE(Read(out / "views" / "000_yaw000_pitch+00.svg").find("#00aa00"), std::string::npos);
   try {

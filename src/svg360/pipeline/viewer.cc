@@ -46,8 +46,9 @@ std::string ViewerHtml(const nlohmann::json& manifest, const std::vector<std::st
 std::string TurntableSvg(const std::vector<std::string>& frames, int size, double seconds_per_frame) {
   std::ostringstream out;
   const double total = seconds_per_frame * std::max<size_t>(1, frames.size());
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << size << " " << size << "\" width=\"" << size
-      << "\" height=\"" << size << "\">\n";
+  // The frames' part groups keep their names (inkscape:label), so the prefix is declared here.
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" viewBox=\"0 0 "
+      << size << " " << size << "\" width=\"" << size << "\" height=\"" << size << "\">\n";
   for (size_t i = 0; i < frames.size(); ++i) {
     pugi::xml_document doc;
     if (!doc.load_string(frames[i].c_str())) continue;

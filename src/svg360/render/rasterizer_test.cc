@@ -159,8 +159,12 @@ TEST(Render, DecalOverALaterBodyIsPaintedOnItOnce) {
     const cv::Rect b_input(int(31 * 2.56) - body.roi.x, int(21 * 2.56) - body.roi.y, int(58 * 2.56), int(28 * 2.56));
     const cv::Rect inside = b_input & cv::Rect(0, 0, body.roi.width, body.roi.height);
     const int eye_over_b = cv::countNonZero(body.front_labels(inside) == 3);
-    if (body.part_label == 1) EXPECT_EQ(eye_over_b, 0);
-    if (body.part_label == 2) EXPECT_GT(eye_over_b, 60);
+    if (body.part_label == 1) {
+      EXPECT_EQ(eye_over_b, 0);
+    }
+    if (body.part_label == 2) {
+      EXPECT_GT(eye_over_b, 60);
+    }
   }
   // Turned either way the eye moves with the surfaces it is on and grows no second copy.
   for (double yaw : {20.0, -20.0}) {
