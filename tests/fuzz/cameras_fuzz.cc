@@ -3,9 +3,6 @@
 // depth of that size, pitches within -90..90 and a positive frame scale when one is given, or
 // are refused with InputError. The folder holds small PNGs the JSON can name: `v.png` and
 // `w.png` (4x4 RGBA), `d.png` (4x4 16-bit depth), `rgb.png` (no alpha), `big.png` (8x8 RGBA).
-#include <spdlog/spdlog.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -15,14 +12,12 @@
 #include <string>
 
 #include "svg360/import/import.h"
+#include "fuzz_folder.h"
 #include "svg360/util/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const bool quiet = (spdlog::set_level(spdlog::level::off), true);
-  (void)quiet;
   static const std::filesystem::path dir = [] {
-    const std::filesystem::path d = "/tmp/svg360_fuzz_cameras_" + std::to_string(getpid());
-    std::filesystem::create_directories(d);
+    const std::filesystem::path d = svg360::fuzz::QuietFolder("cameras");
     cv::Mat rgba(4, 4, CV_8UC4, cv::Scalar(40, 80, 160, 255));
     rgba.at<cv::Vec4b>(0, 0)[3] = 0;
     cv::imwrite((d / "v.png").string(), rgba);

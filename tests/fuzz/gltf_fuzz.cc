@@ -1,9 +1,6 @@
 // libFuzzer target: the glTF 2.0 reader (`--lifter mesh:FILE.gltf|.glb`). Any bytes either read
 // into a mesh whose faces, materials and per-vertex arrays are consistent and finite, or are
 // refused with InputError. Bytes starting with the GLB magic are read as .glb, others as .gltf.
-#include <spdlog/spdlog.h>
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -12,17 +9,12 @@
 #include <string>
 
 #include "mesh_checks.h"
+#include "fuzz_folder.h"
 #include "svg360/util/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const bool quiet = (spdlog::set_level(spdlog::level::off), true);
-  (void)quiet;
   // The reader takes a path (external URIs are resolved beside it: the folder holds nothing else).
-  static const std::filesystem::path dir = [] {
-    const std::filesystem::path d = "/tmp/svg360_fuzz_gltf_" + std::to_string(getpid());
-    std::filesystem::create_directories(d);
-    return d;
-  }();
+  static const std::filesystem::path dir = svg360::fuzz::QuietFolder("gltf");
   const bool binary = size >= 4 && std::memcmp(data, "glTF", 4) == 0;
   const std::filesystem::path path = dir / (binary ? "model.glb" : "model.gltf");
   std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(data), std::streamsize(size));

@@ -2,9 +2,6 @@
 // whose faces, materials and per-vertex arrays are consistent and finite, or are refused with
 // InputError. A material library `m.mtl` lies beside the file, so `mtllib m.mtl` reaches the
 // material code.
-#include <spdlog/spdlog.h>
-#include <unistd.h>
-
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -12,14 +9,12 @@
 #include <string>
 
 #include "mesh_checks.h"
+#include "fuzz_folder.h"
 #include "svg360/util/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  static const bool quiet = (spdlog::set_level(spdlog::level::off), true);
-  (void)quiet;
   static const std::filesystem::path dir = [] {
-    const std::filesystem::path d = "/tmp/svg360_fuzz_obj_" + std::to_string(getpid());
-    std::filesystem::create_directories(d);
+    const std::filesystem::path d = svg360::fuzz::QuietFolder("obj");
     std::ofstream(d / "m.mtl") << "newmtl red\nKd 1 0 0\nd 1\nnewmtl half\nKd 0 0.5 1\nd 0.5\n";
     return d;
   }();
