@@ -51,6 +51,35 @@ class MaterialFileBesideObj : public tinyobj::MaterialReader {
   std::filesystem::path dir_;
 };
 
+// Parses an OBJ (triangulated; its material libraries only from regular files beside it).
+void LoadObjFile(const std::filesystem::path& path, tinyobj::attrib_t& attrib, std::vector<tinyobj::shape_t>& shapes,
+                 std::vector<tinyobj::material_t>& materials) {
+  std::ifstream in(path);
+  MaterialFileBesideObj material_reader(path.parent_path());
+  std::string warning, error;
+  if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &error, &in, &material_reader, /*triangulate=*/true,
+                        /*default_vcols_fallback=*/true)) {
+    while (!error.empty() && error.back() == '\n') error.pop_back();
+    throw InputError(path.string() + ": cannot read OBJ" + (error.empty() ? "" : ": " + error));
+  }
+}
+
+// An OBJ material as ours: Kd and d, map_Kd read beside the OBJ.
+MeshMaterial ObjMaterial(const tinyobj::material_t& m, const std::filesystem::path& path) {
+  MeshMaterial material;
+  material.name = m.name;
+  material.base_color = {m.diffuse[0], m.diffuse[1], m.diffuse[2], m.dissolve};
+  if (!m.diffuse_texname.empty()) {
+    const std::filesystem::path texture = path.parent_path() / m.diffuse_texname;
+    std::string why;
+    if (!IsReadableReferencedFile(texture.string(), &why)) throw InputError(path.string() + ": material '" + m.name + "': texture " + why);
+    const cv::Mat image = cv::imread(texture.string(), cv::IMREAD_UNCHANGED);
+    if (image.empty()) throw InputError(path.string() + ": material '" + m.name + "': cannot read texture " + texture.string());
+    material.texture = ToRgba(image);
+  }
+  return material;
+}
+
 Asset3D ReadObj(const std::filesystem::path& path, bool& ours) {
   const std::string where = path.string();
   {
@@ -62,33 +91,11 @@ Asset3D ReadObj(const std::filesystem::path& path, bool& ours) {
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
-  {
-    std::ifstream in(path);
-    MaterialFileBesideObj material_reader(path.parent_path());
-    std::string warning, error;
-    if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warning, &error, &in, &material_reader, /*triangulate=*/true,
-                          /*default_vcols_fallback=*/true)) {
-      while (!error.empty() && error.back() == '\n') error.pop_back();
-      throw InputError(where + ": cannot read OBJ" + (error.empty() ? "" : ": " + error));
-    }
-  }
+  LoadObjFile(path, attrib, shapes, materials);
   const size_t vertices = attrib.vertices.size() / 3, texcoords = attrib.texcoords.size() / 2;
   Asset3D asset;
   Mesh& mesh = asset.mesh;
-  for (const tinyobj::material_t& m : materials) {
-    MeshMaterial material;
-    material.name = m.name;
-    material.base_color = {m.diffuse[0], m.diffuse[1], m.diffuse[2], m.dissolve};
-    if (!m.diffuse_texname.empty()) {
-      const std::filesystem::path texture = path.parent_path() / m.diffuse_texname;
-      std::string why;
-      if (!IsReadableReferencedFile(texture.string(), &why)) throw InputError(where + ": material '" + m.name + "': texture " + why);
-      const cv::Mat image = cv::imread(texture.string(), cv::IMREAD_UNCHANGED);
-      if (image.empty()) throw InputError(where + ": material '" + m.name + "': cannot read texture " + texture.string());
-      material.texture = ToRgba(image);
-    }
-    asset.materials.push_back(material);
-  }
+  for (const tinyobj::material_t& m : materials) asset.materials.push_back(ObjMaterial(m, path));
   const int default_material = int(asset.materials.size());
   asset.materials.push_back({"default", {0.8f, 0.8f, 0.8f, 1.f}, {}, false, false, 0});
   const bool has_colors = attrib.colors.size() == attrib.vertices.size() &&
@@ -361,11 +368,8 @@ std::vector<Eigen::Matrix4d> JointMatrices(const tinygltf::Model& model, int ski
   return joints;
 }
 
-Asset3D ReadGltf(const std::filesystem::path& path, bool& ours) {
-  const std::string where = path.string();
-  tinygltf::Model model;
-  tinygltf::TinyGLTF loader;
-  std::string error, warning;
+// tinygltf reading files only through IsReadableReferencedFile, and never writing.
+tinygltf::FsCallbacks ConfinedFiles() {
   tinygltf::FsCallbacks files;
   files.FileExists = [](const std::string& p, void*) { return IsReadableReferencedFile(p, nullptr); };
   files.ExpandFilePath = [](const std::string& p, void*) { return p; };
@@ -382,47 +386,44 @@ Asset3D ReadGltf(const std::filesystem::path& path, bool& ours) {
     return false;
   };
   files.user_data = nullptr;
-  loader.SetFsCallbacks(files);
-  const bool binary = path.extension() == ".glb";
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &error, &warning, path.string())
-                         : loader.LoadASCIIFromFile(&model, &error, &warning, path.string());
-  if (!ok) {
-    while (!error.empty() && error.back() == '\n') error.pop_back();
-    throw InputError(where + ": cannot read glTF" + (error.empty() ? "" : ": " + error));
-  }
-  ours = model.asset.generator == "svg360";
-  Asset3D asset;
-  for (const tinygltf::Material& m : model.materials) {
-    MeshMaterial material;
-    material.name = m.name;
-    material.linear_factors = true;
-    const auto& pbr = m.pbrMetallicRoughness;
-    if (pbr.baseColorFactor.size() == 4) {
-      material.base_color = {float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2]),
-                             float(pbr.baseColorFactor[3])};
-    }
-    if (m.alphaMode != "BLEND") material.base_color[3] = 1.f;
-    const int texture = pbr.baseColorTexture.index;
-    if (texture >= 0) {
-      if (size_t(texture) >= model.textures.size()) throw InputError(where + ": material '" + m.name + "' uses a missing texture");
-      const tinygltf::Texture& t = model.textures[texture];
-      if (t.source < 0 || size_t(t.source) >= model.images.size()) throw InputError(where + ": texture " + std::to_string(texture) + " has no image");
-      const tinygltf::Image& image = model.images[t.source];
-      if (image.bits != 8 || image.component < 3 || image.width <= 0 || image.height <= 0 ||
-          image.image.size() < size_t(image.width) * image.height * image.component) {
-        throw InputError(where + ": texture image '" + image.name + "' could not be decoded as 8-bit RGB(A)");
-      }
-      const cv::Mat raw(image.height, image.width, image.component == 4 ? CV_8UC4 : CV_8UC3, const_cast<unsigned char*>(image.image.data()));
-      if (image.component == 4) material.texture = raw.clone();
-      else cv::cvtColor(raw, material.texture, cv::COLOR_RGB2RGBA);
-      if (t.sampler >= 0 && size_t(t.sampler) < model.samplers.size()) {
-        material.nearest_filter = model.samplers[t.sampler].magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
-      }
-    }
-    asset.materials.push_back(material);
-  }
-  asset.materials.push_back({"default", {1, 1, 1, 1}, {}, false, true, 0});
+  return files;
+}
 
+// A glTF material as ours: base colour factor (linear), alpha only when BLEND, the base colour
+// texture decoded to RGBA.
+MeshMaterial GltfMaterial(const tinygltf::Model& model, const tinygltf::Material& m, const std::string& where) {
+  MeshMaterial material;
+  material.name = m.name;
+  material.linear_factors = true;
+  const auto& pbr = m.pbrMetallicRoughness;
+  if (pbr.baseColorFactor.size() == 4) {
+    material.base_color = {float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2]),
+                           float(pbr.baseColorFactor[3])};
+  }
+  if (m.alphaMode != "BLEND") material.base_color[3] = 1.f;
+  const int texture = pbr.baseColorTexture.index;
+  if (texture >= 0) {
+    if (size_t(texture) >= model.textures.size()) throw InputError(where + ": material '" + m.name + "' uses a missing texture");
+    const tinygltf::Texture& t = model.textures[texture];
+    if (t.source < 0 || size_t(t.source) >= model.images.size()) throw InputError(where + ": texture " + std::to_string(texture) + " has no image");
+    const tinygltf::Image& image = model.images[t.source];
+    if (image.bits != 8 || image.component < 3 || image.width <= 0 || image.height <= 0 ||
+        image.image.size() < size_t(image.width) * image.height * image.component) {
+      throw InputError(where + ": texture image '" + image.name + "' could not be decoded as 8-bit RGB(A)");
+    }
+    const cv::Mat raw(image.height, image.width, image.component == 4 ? CV_8UC4 : CV_8UC3, const_cast<unsigned char*>(image.image.data()));
+    if (image.component == 4) material.texture = raw.clone();
+    else cv::cvtColor(raw, material.texture, cv::COLOR_RGB2RGBA);
+    if (t.sampler >= 0 && size_t(t.sampler) < model.samplers.size()) {
+      material.nearest_filter = model.samplers[t.sampler].magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    }
+  }
+  return material;
+}
+
+// The meshes of the default scene (or the first), depth first, each placed by its node (or its
+// skin); without scenes, every mesh node, and the meshes no node uses at the origin.
+void AddSceneMeshes(const tinygltf::Model& model, Asset3D& asset, const std::string& where) {
   const std::vector<Eigen::Matrix4d> world = WorldMatrices(model, where);
   const auto place = [&](const tinygltf::Node& node, int n) {
     MeshPlacement placement;
@@ -440,7 +441,7 @@ Asset3D ReadGltf(const std::filesystem::path& path, bool& ours) {
       }
     for (size_t m = 0; m < model.meshes.size(); ++m)
       if (!used[m]) AddGltfMesh(model, int(m), MeshPlacement{}, asset, where);
-    return asset;
+    return;
   }
   // Nodes of the default scene (or the first), depth first.
   const int scene = model.defaultScene >= 0 && size_t(model.defaultScene) < model.scenes.size() ? model.defaultScene : 0;
@@ -456,6 +457,26 @@ Asset3D ReadGltf(const std::filesystem::path& path, bool& ours) {
     if (node.mesh >= 0) AddGltfMesh(model, node.mesh, place(node, n), asset, where);
     for (auto child = node.children.rbegin(); child != node.children.rend(); ++child) stack.push_back(*child);
   }
+}
+
+Asset3D ReadGltf(const std::filesystem::path& path, bool& ours) {
+  const std::string where = path.string();
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  loader.SetFsCallbacks(ConfinedFiles());
+  std::string error, warning;
+  const bool binary = path.extension() == ".glb";
+  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &error, &warning, path.string())
+                         : loader.LoadASCIIFromFile(&model, &error, &warning, path.string());
+  if (!ok) {
+    while (!error.empty() && error.back() == '\n') error.pop_back();
+    throw InputError(where + ": cannot read glTF" + (error.empty() ? "" : ": " + error));
+  }
+  ours = model.asset.generator == "svg360";
+  Asset3D asset;
+  for (const tinygltf::Material& m : model.materials) asset.materials.push_back(GltfMaterial(model, m, where));
+  asset.materials.push_back({"default", {1, 1, 1, 1}, {}, false, true, 0});
+  AddSceneMeshes(model, asset, where);
   return asset;
 }
 
