@@ -182,7 +182,7 @@ TEST(Pipeline, ImportedAssetsWriteConsistentFamilies) {
 // 0.58-0.88 there.
 TEST(Pipeline, SkinnedGltfIsPosedByItsJoints) {
   const fs::path model = testing::SharedDataDir() / "gt3d" / "animal-stegosaurus";
-  if (!fs::exists(model / "model.glb")) GTEST_SKIP() << "no " << model;
+  ASSERT_TRUE(fs::exists(model / "model.glb")) << "the ground truth is missing: " << model;
   const std::vector<ViewAngle> key_views = {{0, 0}, {45, 0}, {90, 0}, {180, 0}, {45, 45}, {0, 90}};
   RunOptions options;
   options.lifter = "mesh:" + (model / "model.glb").string();
