@@ -7,12 +7,14 @@
 #   make test-asan   build and run every test with AddressSanitizer + UndefinedBehaviorSanitizer
 #   make fuzz SECONDS=N   build the libFuzzer targets with clang and run each for N seconds
 #   make test-browser     drive OUT/index.html in headless Chromium (playwright-core from npm)
-#   make test-editors     views converted by Inkscape match librsvg's rendering
+#   make test-editors     views converted by Inkscape match librsvg's rendering; the Inkscape
+#                         extension run headless inserts the views with their part names
+#   make install  svg360 into ~/.local/bin, the Inkscape extension into Inkscape's user folder
 JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps browser-deps configure build demo test bench bench-splat bench-3d ablation compare-baselines test-asan test-asan-ci test-browser test-editors fuzz clean
+.PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d ablation compare-baselines test-asan test-asan-ci test-browser test-editors fuzz clean
 SECONDS ?= 60
 FUZZ_TARGETS := svg grid ply gltf obj cameras
 
@@ -66,6 +68,12 @@ test-browser: build browser-deps
 test-editors: build
 	@bash scripts/install-deps.sh --editors
 	bash tests/inkscape_test.sh $(BUILD)/svg360
+	bash tests/inkscape_extension_test.sh $(BUILD)/svg360
+
+# The program into ~/.local/bin and the Inkscape extension into Inkscape's user extensions
+# folder (PREFIX= and INKSCAPE_EXTENSIONS= override them).
+install: build
+	@bash scripts/install.sh $(BUILD)/svg360
 
 test-asan: deps
 	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSVG360_SANITIZE=ON >/dev/null

@@ -24,9 +24,10 @@ PACKAGES=(
 if [ "${1:-}" = "--fuzz" ]; then
   PACKAGES+=(clang libclang-rt-14-dev)
 fi
-# --editors: Inkscape, to check that other editors render our SVGs as librsvg does.
+# --editors: Inkscape, to check that other editors render our SVGs as librsvg does, and the
+# Python its extensions (ours included) run on.
 if [ "${1:-}" = "--editors" ]; then
-  PACKAGES+=(inkscape)
+  PACKAGES+=(inkscape python3-lxml python3-numpy python3-cssselect xvfb xauth)
 fi
 # --baselines: potrace/netpbm and Node.js/npm for scripts/single-view-comparison.sh.
 if [ "${1:-}" = "--baselines" ]; then

@@ -69,6 +69,10 @@ for bad in empty notxml html truncated negative many deep cycle; do
     echo "FAIL: run on $bad.svg left output behind"; fail=$((fail+1))
   fi
 done
+# A drawing that draws nothing is refused by name, before any work.
+printf '<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><rect width="0" height="0"/><path d="M1 1" fill="red"/></svg>' >"$T/nothing.svg"
+expect 2 "nothing.svg: nothing is drawn" -- "$BIN" run "$T/nothing.svg" -o "$T/out-nothing"
+[ -e "$T/out-nothing" ] && { echo "FAIL: run on nothing.svg left output behind"; fail=$((fail+1)); }
 # A good run writes options.json; a second run refuses to overwrite without --force.
 expect 0 "" -- "$BIN" run "$T/good.svg" -o "$T/out"
 [ -f "$T/out/options.json" ] || { echo "FAIL: no options.json"; fail=$((fail+1)); }

@@ -83,6 +83,16 @@ nlohmann::json ReadManifest(const fs::path& folder) {
   }
 }
 
+cv::Rect InputCanvasPixels(const nlohmann::json& manifest, cv::Size raster) {
+  const cv::Rect all(0, 0, raster.width, raster.height);
+  const nlohmann::json rect = manifest.value("frame", nlohmann::json::object()).value("input_rect", nlohmann::json());
+  if (!rect.is_array() || rect.size() != 4) return all;
+  const cv::Rect r(int(std::lround(rect[0].get<double>())), int(std::lround(rect[1].get<double>())),
+                   int(std::lround(rect[2].get<double>())), int(std::lround(rect[3].get<double>())));
+  const cv::Rect inside = r & all;
+  return inside.area() > 0 ? inside : all;
+}
+
 nlohmann::json EvaluateFamily(const fs::path& folder) {
   const fs::path manifest_path = folder / "manifest.json";
   const nlohmann::json manifest = ReadManifest(folder);
@@ -177,15 +187,20 @@ nlohmann::json EvaluateFamily(const fs::path& folder) {
       {"continuity", {{"silhouette_iou_nbr", Summary(silhouette_iou)}, {"ssim_nbr", Summary(ssim)}}},
       {"part_consistency_view0_nbr", Summary(consistency)},
       {"not_computed", "DINOv2 and DreamSim need model weights that cannot be downloaded here"}};
-  // Front view against the input as seen in the views' frame.
+  // Front view against the input as seen in the views' frame, over the input's own canvas
+  // where the manifest says where that lies (issue 17 §1).
   if (fs::exists(folder / "reference.png")) {
-    const cv::Mat reference = ReadPngRgba(folder / "reference.png");
-    if (reference.size() == views[0].raster.size()) {
-      const cv::Mat fa = AlphaMask(reference), fb = AlphaMask(views[0].raster);
-      out["front"] = {{"ssim", Ssim(reference, views[0].raster)},
-                      {"mean_delta_e2000_foreground", MeanDeltaE(reference, views[0].raster, fa)},
+    cv::Mat reference = ReadPngRgba(folder / "reference.png"), front = views[0].raster;
+    if (reference.size() == front.size()) {
+      const cv::Rect canvas = InputCanvasPixels(manifest, front.size());
+      reference = reference(canvas);
+      front = front(canvas);
+      const cv::Mat fa = AlphaMask(reference), fb = AlphaMask(front);
+      out["front"] = {{"ssim", Ssim(reference, front)},
+                      {"mean_delta_e2000_foreground", MeanDeltaE(reference, front, fa)},
                       {"alpha_iou", MaskIou(fa, fb)},
-                      {"paths", views[0].paths}};
+                      {"paths", views[0].paths},
+                      {"over", {canvas.x, canvas.y, canvas.width, canvas.height}}};
     }
   }
   return out;

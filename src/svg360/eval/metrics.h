@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 
 namespace svg360 {
 
@@ -16,6 +17,10 @@ nlohmann::json ReadManifest(const std::filesystem::path& folder);
 // Reads OUT/manifest.json, the view SVGs and OUT/reference.png; renders every view with librsvg.
 // Throws InputError when the folder is not an svg360 output.
 nlohmann::json EvaluateFamily(const std::filesystem::path& folder);
+
+// The input's canvas in a family's view rasters (manifest frame.input_rect, rounded and
+// clipped to `raster`), or the whole raster for manifests without it.
+cv::Rect InputCanvasPixels(const nlohmann::json& manifest, cv::Size raster);
 
 // Adjacent view pairs of a grid: yaw neighbours on each pitch ring (wrapping around) and pitch
 // neighbours at the same yaw. Pairs of indices into `views` (yaw, pitch in degrees).

@@ -29,8 +29,8 @@ void AddInputOptions(CLI::App& cmd, InputOptions& input, std::string& parts) {
 
 Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   struct State {
-    std::string input, output, parts = "elements", back = "mirror", shading = "flat", frame = "fit";
-    std::string export_mesh, export_gaussians, export_views, segmentation = "labels", memory_read = "auto", shape = "auto";
+    std::string input, output, parts = "elements", back = "mirror", shading = "flat", frame = "canvas";
+    std::string export_mesh, export_gaussians, export_views, export_sprites, segmentation = "labels", memory_read = "auto", shape = "auto";
     std::string depth_model = "object";
     std::string axes = "detect", splat_filter = "auto";
     bool keep_file_axes = false;
@@ -63,7 +63,7 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
       ->capture_default_str();
   cmd.add_option("--grid-px", o.lift.grid_px, "lift grid spacing in pixels, 0 = size/256")->capture_default_str();
   cmd.add_option("--back", state->back, "back of bodies: mirror | base")->capture_default_str();
-  cmd.add_option("--frame", state->frame, "view frame: fit (bounding sphere fits) | input (view 0 = input)")
+  cmd.add_option("--frame", state->frame, "view frame: canvas (the input's canvas, grown so no view is clipped) | fit (shrunk to fit the input's canvas) | input (the input's canvas, clipped)")
       ->capture_default_str();
   cmd.add_option("--supersample", o.render.supersample, "render samples per pixel side")->capture_default_str();
   cmd.add_option("--shading", state->shading, "flat | toon")->capture_default_str();
@@ -113,11 +113,16 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
       ->capture_default_str();
   cmd.add_option("--export-views", state->export_views,
                  "also write every view as a views:DIR folder (RGBA + depth PNGs + cameras.json)");
+  cmd.add_option("--export-sprites", state->export_sprites,
+                 "also write one pitch ring as a sprite sheet: FILE.png + FILE.json (TexturePacker JSON hash: "
+                 "Phaser, PixiJS, Godot)");
+  cmd.add_option("--sprite-pitch", o.output.sprite_pitch, "the ring --export-sprites packs")->capture_default_str();
   return [state, segmentation, &global]() {
     state->options.segmentation_chosen = segmentation->count() > 0;
     state->options.import.axes = ParsePlyAxes(state->axes);
     state->options.import.align = !state->keep_file_axes;
     state->options.output.export_views = state->export_views;
+    state->options.output.export_sprites = state->export_sprites;
     state->options.input.parts = ParsePartMode(state->parts);
     state->options.lift.back = ParseBackMode(state->back);
     state->options.render.shading = ParseShading(state->shading);

@@ -310,6 +310,7 @@ Asset3D ImportAsset(const LifterSpec& spec, const Drawing& drawing, const Import
 
   // Object units and the input frame, as the inflated lifter leaves them.
   asset.size = size;
+  asset.view_size = size;
   asset.scale = size;
   asset.input_center = input_center;
   asset.center = input_center;

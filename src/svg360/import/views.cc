@@ -152,6 +152,7 @@ void WriteViewsFolder(const std::filesystem::path& dir, const std::vector<ViewRe
 Asset3D ViewsFrame(const ImportedViews& views, const Drawing& drawing, AlignmentReport* report) {
   Asset3D frame;
   frame.size = views.size;
+  frame.view_size = views.size;
   frame.has_labels = false;
   cv::Mat alpha;
   cv::extractChannel(drawing.raster, alpha, 3);

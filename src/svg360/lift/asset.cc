@@ -1,6 +1,7 @@
 #include "svg360/lift/asset.h"
 
 #include <algorithm>
+#include <cmath>
 #include <unordered_map>
 
 #include "svg360/util/error.h"
@@ -42,31 +43,80 @@ double BoundingRadius(const Asset3D& asset) {
 }
 
 FrameMode ParseFrameMode(const std::string& text) {
+  if (text == "canvas") return FrameMode::kCanvas;
   if (text == "fit") return FrameMode::kFit;
   if (text == "input") return FrameMode::kInput;
-  throw InputError("--frame: expected 'fit' or 'input', got '" + text + "'");
+  throw InputError("--frame: expected 'canvas', 'fit' or 'input', got '" + text + "'");
 }
-std::string ToString(FrameMode mode) { return mode == FrameMode::kFit ? "fit" : "input"; }
+std::string ToString(FrameMode mode) {
+  switch (mode) {
+    case FrameMode::kCanvas: return "canvas";
+    case FrameMode::kFit: return "fit";
+    case FrameMode::kInput: return "input";
+  }
+  return "?";
+}
 
 CanvasTransform ViewFrameTransform(const CanvasTransform& input, const Asset3D& asset) {
   // view pixel = center + k (input pixel - input_center), with k = scale / size.
   const double k = asset.scale / asset.size;
   CanvasTransform out = input;
+  out.size = asset.view_size;
   out.scale = input.scale * k;
   out.offset_x = asset.center.x() + k * (input.offset_x - asset.input_center.x());
   out.offset_y = asset.center.y() + k * (input.offset_y - asset.input_center.y());
   return out;
 }
 
-void FitFrame(Asset3D& asset, FrameMode mode) {
+double ProjectedHalfExtent(const Asset3D& asset, const std::vector<ViewAngle>& views, double scale,
+                           const Eigen::Vector2d& origin_from_centre) {
+  // Orthographic views: a point's image is its dot products with the camera's right and up
+  // axes, scaled, plus the origin's image position.
+  const GaussianCloud& g = asset.gaussians;
+  const double ox = origin_from_centre.x(), oy = origin_from_centre.y();
+  double half = 0;
+  for (const ViewAngle& view : views) {
+    const Eigen::Matrix3d axes = Camera(view, 1, 1, 0, 0).axes();
+    const Eigen::Vector3f right = axes.col(0).cast<float>(), up = axes.col(1).cast<float>();
+    auto reach = [&](const Eigen::Vector3f& p, double radius) {
+      const double x = p.dot(right), y = -p.dot(up);
+      half = std::max({half, std::abs(ox + scale * (x - radius)), std::abs(ox + scale * (x + radius)),
+                       std::abs(oy + scale * (y - radius)), std::abs(oy + scale * (y + radius))});
+    };
+    for (const Eigen::Vector3f& p : asset.mesh.positions) reach(p, 0);
+    for (size_t i = 0; i < g.size(); ++i) reach(g.positions[i], 3 * g.scales[i].maxCoeff());
+  }
+  return half;
+}
+
+void FitFrame(Asset3D& asset, FrameMode mode, const std::vector<ViewAngle>& views) {
+  asset.view_size = asset.size;
   asset.scale = asset.size;
   asset.center = asset.input_center;
-  if (mode == FrameMode::kInput) return;
-  // Centred frame; the bounding sphere (radius R about the origin) must fit in half the side,
-  // with one pixel to spare for antialiasing.
-  asset.center = {asset.size / 2.0, asset.size / 2.0};
-  const double half = 0.5 - 1.0 / asset.size;
-  if (asset.bounding_radius > half) asset.scale = asset.size * half / asset.bounding_radius;
+  switch (mode) {
+    case FrameMode::kInput: return;
+    case FrameMode::kCanvas: {
+      CheckInvariant(!views.empty(), "FitFrame(kCanvas) needs the grid");
+      // The input canvas is the square [0, size]^2 about (size / 2, size / 2). Grow it by the
+      // same number of whole pixels on every side, so that the input raster's pixel grid stays
+      // the views' grid, until the farthest projection has a pixel to spare for antialiasing.
+      const Eigen::Vector2d canvas_centre(asset.size / 2.0, asset.size / 2.0);
+      const double half = ProjectedHalfExtent(asset, views, asset.scale, asset.input_center - canvas_centre);
+      const int grow = std::max(0, static_cast<int>(std::ceil(half + 1.0 - asset.size / 2.0)));
+      asset.view_size = std::min(kMaxViewSize, asset.size + 2 * grow);
+      const double shift = (asset.view_size - asset.size) / 2.0;
+      asset.center = asset.input_center + Eigen::Vector2d(shift, shift);
+      return;
+    }
+    case FrameMode::kFit: {
+      // Centred frame; the bounding sphere (radius R about the origin) must fit in half the
+      // side, with one pixel to spare for antialiasing.
+      asset.center = {asset.size / 2.0, asset.size / 2.0};
+      const double half = 0.5 - 1.0 / asset.size;
+      if (asset.bounding_radius > half) asset.scale = asset.size * half / asset.bounding_radius;
+      return;
+    }
+  }
 }
 
 }  // namespace svg360

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "svg360/camera/camera.h"
 #include "svg360/svg/renderer.h"
 
 namespace svg360 {
@@ -78,9 +79,11 @@ struct Asset3D {
   std::vector<BodyTexture> bodies;  // the inflated lifter's textures; empty for imported meshes
   std::vector<MeshMaterial> materials;  // imported meshes
   GaussianCloud gaussians;  // an imported Gaussian asset (then the mesh is empty)
-  int size = 0;              // input raster side (pixels): every view is size x size
-  // The view frame, one for all views: pixels per object unit and the image position of the
-  // object origin. FitFrame() sets it; initially it overlays the input raster exactly.
+  int size = 0;              // input raster side (pixels)
+  // The view frame, one for all views: every view is view_size x view_size pixels, with
+  // `scale` pixels per object unit and the object origin at image position `center`.
+  // FitFrame() sets them; initially they overlay the input raster exactly.
+  int view_size = 0;
   double scale = 0;
   Eigen::Vector2d center{0, 0};
   // Input-raster position of the object origin (the drawing's bounding-box centre).
@@ -90,10 +93,14 @@ struct Asset3D {
 };
 
 enum class FrameMode {
-  kFit,    // shrink (never enlarge) so the asset's bounding sphere fits every view, centred
-  kInput,  // the input raster's scale and position: view (0, 0) overlays the input exactly
+  // The input's scale and position on the input's canvas grown evenly about its centre, just
+  // enough that the asset fits every view of the grid: view (0, 0) overlays the input exactly
+  // and no view is clipped (issue 17 §1).
+  kCanvas,
+  kFit,    // the input's canvas; shrink (never enlarge) so the bounding sphere fits, centred
+  kInput,  // the input's canvas, scale and position: clipped where the asset leaves it
 };
-FrameMode ParseFrameMode(const std::string& text);  // "fit" | "input"
+FrameMode ParseFrameMode(const std::string& text);  // "canvas" | "fit" | "input"
 std::string ToString(FrameMode mode);
 
 // The input's canvas mapping moved into the asset's view frame: rendering the input SVG with it
@@ -105,7 +112,15 @@ bool IsGaussianAsset(const Asset3D& asset);
 // Max distance of a vertex (or Gaussian centre plus 3 sigma) from the origin, object units.
 double BoundingRadius(const Asset3D& asset);
 
-// Sets asset.scale and asset.center for `mode`.
-void FitFrame(Asset3D& asset, FrameMode mode);
+// Sets asset.view_size, asset.scale and asset.center for `mode`; kCanvas grows the canvas to fit
+// the asset as seen from every one of `views` (at most to kMaxViewSize).
+void FitFrame(Asset3D& asset, FrameMode mode, const std::vector<ViewAngle>& views = {});
+constexpr int kMaxViewSize = 8192;
+
+// Half the side, in pixels, of the smallest square about a fixed image point that holds the
+// asset's projection in every one of `views`, at `scale` pixels per object unit and with the
+// object origin's image `origin_from_centre` away from that point.
+double ProjectedHalfExtent(const Asset3D& asset, const std::vector<ViewAngle>& views, double scale,
+                           const Eigen::Vector2d& origin_from_centre);
 
 }  // namespace svg360

@@ -5,6 +5,6 @@ add_custom_command(
   DEPENDS ${PROJECT_SOURCE_DIR}/viewer/index.html ${CMAKE_CURRENT_SOURCE_DIR}/embed_viewer.cmake
   COMMENT "Embedding the turntable viewer")
 svg360_library(pipeline
-  SOURCES options.cc pipeline.cc viewer.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_template.cc
+  SOURCES options.cc pipeline.cc sprites.cc view_canvas.cc viewer.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_template.cc
   DEPS svg360_eval svg360_segment svg360_import
   TESTS pipeline_test.cc)

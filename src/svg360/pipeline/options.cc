@@ -1,11 +1,15 @@
 #include "svg360/pipeline/options.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include "svg360/util/error.h"
+#include "svg360/vectorize/trace.h"
 
 namespace svg360 {
 
-size_t RunOptions::PlannedViewBytes(int views, int workers) const {
-  const size_t size = static_cast<size_t>(input.size), n = size * render.supersample;
+size_t RunOptions::PlannedViewBytes(int views, int workers, int view_size) const {
+  const size_t size = static_cast<size_t>(view_size), n = size * render.supersample;
   // Per worker: depth + face index for the opaque and the see-through pass, per-sample labels,
   // plus the tracing masks (about one more byte per sample). Per view kept: RGBA, labels, depth.
   const size_t per_worker = n * n * (4 + 4 + 4 + 4 + 2 + 1);
@@ -13,6 +17,15 @@ size_t RunOptions::PlannedViewBytes(int views, int workers) const {
   const size_t per_view = size * size * (4 + 2 + 4) +
                           (segment.mode == SegmentationMode::kLabels ? 0 : n * n + size * size * 2);
   return per_worker * static_cast<size_t>(std::max(1, workers)) + per_view * static_cast<size_t>(views);
+}
+
+void RunOptions::CheckMemory(int views, int view_size) const {
+  const size_t planned = PlannedViewBytes(views, threads > 0 ? threads : 2, view_size);
+  if (planned > max_memory) {
+    throw InputError("--max-memory: " + std::to_string(views) + " views at " + std::to_string(view_size) +
+                     " px need about " + std::to_string(planned >> 20) + " MiB, over the limit of " +
+                     std::to_string(max_memory >> 20) + " MiB");
+  }
 }
 
 void RunOptions::Check() const {
@@ -27,11 +40,17 @@ void RunOptions::Check() const {
   CheckOption(max_views >= 1 && max_views <= 100000, "--max-views", "must be 1 to 100000");
   const auto views = ParseGrid(grid, max_views);  // throws on a bad spec
   CheckOption(max_memory >= (size_t{64} << 20), "--max-memory", "must be at least 64 MiB");
-  const size_t planned = PlannedViewBytes(static_cast<int>(views.size()), threads > 0 ? threads : 2);
-  if (planned > max_memory) {
-    throw InputError("--max-memory: " + std::to_string(views.size()) + " views at " + std::to_string(input.size) +
-                     " px need about " + std::to_string(planned >> 20) + " MiB, over the limit of " +
-                     std::to_string(max_memory >> 20) + " MiB");
+  CheckMemory(static_cast<int>(views.size()), input.size);
+  if (!output.export_sprites.empty()) {
+    CheckOption(output.export_sprites.extension() == ".png", "--export-sprites", "must name a .png file");
+    CheckOption(std::abs(output.sprite_pitch) <= 90, "--sprite-pitch", "must be -90 to 90 degrees");
+    const bool in_grid = std::any_of(views.begin(), views.end(), [&](const ViewAngle& v) {
+      return std::abs(v.pitch - output.sprite_pitch) < 1e-9;
+    });
+    // A views: folder brings its own cameras; its ring is checked when they are read.
+    if (ParseLifter(lifter).kind != LifterKind::kViews) {
+      CheckOption(in_grid, "--sprite-pitch", "the grid has no view at pitch " + FormatNumber(output.sprite_pitch, 3));
+    }
   }
   CheckOption(output.export_gaussians_count >= 1 && output.export_gaussians_count <= (size_t{50} << 20),
               "--export-gaussians-count", "must be 1 to 52428800");
@@ -94,7 +113,9 @@ nlohmann::json RunOptions::ToJson() const {
             {"export_mesh", output.export_mesh.string()},
             {"export_gaussians", output.export_gaussians.string()},
             {"export_gaussians_count", output.export_gaussians_count},
-            {"export_views", output.export_views.string()}}},
+            {"export_views", output.export_views.string()},
+            {"export_sprites", output.export_sprites.string()},
+            {"sprite_pitch", output.sprite_pitch}}},
           {"max_memory", max_memory},
           {"threads", threads}};
 }

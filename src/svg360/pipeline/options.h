@@ -26,6 +26,10 @@ struct OutputOptions {
   size_t export_gaussians_count = 200000;
   // Also write every view as a views:DIR folder (RGBA + depth PNGs + cameras.json).
   std::filesystem::path export_views;
+  // Also write the views of the sprite_pitch ring as a sprite sheet: FILE.png (the atlas) and
+  // FILE.json (TexturePacker JSON hash, frames yaw000, yaw015, ...). Default pitch 0.
+  std::filesystem::path export_sprites;
+  double sprite_pitch = 0;
   // Replace an existing output folder.
   bool force = false;
 };
@@ -41,9 +45,11 @@ struct RunOptions {
   std::string lifter = "inflate";
   ImportOptions import;
   InflateOptions lift;
-  // View frame: fit (the asset's bounding sphere fits every view) or input (view 0 overlays
-  // the input raster exactly; other views may be cut at the border). Default fit.
-  FrameMode frame = FrameMode::kFit;
+  // View frame: canvas (default: the input's scale and user units on its canvas grown just
+  // enough that no view is clipped, so view 0 overlays the input exactly), fit (the input's
+  // canvas, shrunk until the asset's bounding sphere fits) or input (the input's canvas and
+  // scale; other views may be cut at the border).
+  FrameMode frame = FrameMode::kCanvas;
   RenderOptions render;
   // Part ids per view: the asset's own labels (default), or propagated from view 0 (SVG360 §3.2).
   SegmentOptions segment;
@@ -56,8 +62,12 @@ struct RunOptions {
   // Most memory the run may plan to use (layers, render buffers, kept views), in bytes; a run
   // that would need more is refused before it starts the work. Default 8 GiB.
   size_t max_memory = size_t{8} << 30;
-  // Bytes the per-view stage plans to hold with `threads` workers (see max_memory).
-  size_t PlannedViewBytes(int views, int threads) const;
+  // Bytes the per-view stage plans to hold with `threads` workers for `views` views of
+  // view_size x view_size pixels (see max_memory).
+  size_t PlannedViewBytes(int views, int threads, int view_size) const;
+  // InputError when that is over max_memory. Check() tests the input's size; the pipeline
+  // tests again once the frame has grown the canvas.
+  void CheckMemory(int views, int view_size) const;
 
   // Worker threads; 0 = all cores. Outputs are byte-identical whatever the count.
   int threads = 0;

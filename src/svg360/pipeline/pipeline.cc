@@ -12,6 +12,8 @@
 #include <thread>
 
 #include "svg360/lift/export.h"
+#include "svg360/pipeline/sprites.h"
+#include "svg360/pipeline/view_canvas.h"
 #include "svg360/pipeline/viewer.h"
 #include "svg360/util/error.h"
 #include "svg360/util/image.h"
@@ -279,6 +281,10 @@ void InputAndLift(StageResults& r, const fs::path& input, const RunOptions& opti
   // Stage 1 — input: parse, sanitize, rasterize, parts, part map, palette.
   input_options.max_layer_bytes = options.max_memory / 2;
   r.drawing = LoadDrawing(input, input_options);
+  if (r.drawing.ForegroundPixels() == 0) {
+    throw InputError(input.string() + ": nothing is drawn (no visible pixel at " + std::to_string(r.drawing.size()) +
+                     " px), so there is nothing to lift");
+  }
   r.seconds.input = Since(t);
   spdlog::info("input: {} parts, {} palette colours, canvas {}x{}", r.drawing.parts.size(), r.drawing.palette.size(),
                r.drawing.size(), r.drawing.size());
@@ -289,7 +295,7 @@ void InputAndLift(StageResults& r, const fs::path& input, const RunOptions& opti
   r.parts = r.drawing.parts;
   if (r.lifter.kind == LifterKind::kInflate) {
     r.asset = InflateDrawing(r.drawing, options.lift, &r.lift_report);
-    FitFrame(r.asset, options.frame);
+    FitFrame(r.asset, options.frame, r.views);
     for (const LiftReport::Entry& p : r.lift_report.parts) r.roles.push_back(p.role);
   } else {
     if (r.lifter.kind == LifterKind::kViews) {
@@ -302,9 +308,13 @@ void InputAndLift(StageResults& r, const fs::path& input, const RunOptions& opti
       r.renders = std::move(imported_views.renders);
     } else {
       r.asset = ImportAsset(r.lifter, r.drawing, options.import, &r.import_report);
-      FitFrame(r.asset, options.frame);
+      FitFrame(r.asset, options.frame, r.views);
     }
     r.roles.assign(r.parts.size(), "imported");
+  }
+  if (r.asset.view_size != r.asset.size) {
+    spdlog::info("frame: the canvas grows from {} to {} px so that no view is clipped", r.asset.size, r.asset.view_size);
+    options.CheckMemory(static_cast<int>(r.views.size()), r.asset.view_size);
   }
   r.seconds.lift = Since(t);
 }
@@ -353,6 +363,7 @@ StageResults RunStages(const fs::path& input, const RunOptions& options) {
     resolved.segment.mode = SegmentationMode::kSpatial;
   }
   VectorizeOptions vectorize = options.vectorize;
+  vectorize.frame = UserUnitFrame(r.drawing.canvas, r.asset);
   vectorize.trust_part_colors = options.render.shading == Shading::kFlat;
   if (resolved.segment.mode == SegmentationMode::kLabels) {
     RenderAndVectorize(r, resolved, vectorize);
@@ -386,6 +397,11 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
     ExportGaussiansPly(asset, options.output.export_gaussians, options.output.export_gaussians_count);
   }
   if (!options.output.export_views.empty()) WriteViewsFolder(options.output.export_views, r.renders, asset.scale, asset.center);
+  if (!options.output.export_sprites.empty()) {
+    const fs::path& png = options.output.export_sprites;
+    WriteSpriteSheet(png, PackSpriteSheet(RingFrames(r.renders, options.output.sprite_pitch), png.filename().string(),
+                                          "turntable"));
+  }
 
   // The input as seen in the views' frame: what view (0, 0) reproduces.
   WritePng(out.path() / "reference.png",
@@ -398,6 +414,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   fs::create_directories(out.path() / "views");
   nlohmann::json manifest_views = nlohmann::json::array();
   std::vector<std::string> view_svgs;
+  const SvgSize svg_size = GrownSvgSize(drawing.doc, UserUnitFrame(drawing.canvas, asset), asset.view_size);
   for (size_t i = 0; i < r.renders.size(); ++i) {
     const ViewRender& render = r.renders[i];
     const std::string stem = ViewStem(int(i), render.view);
@@ -417,7 +434,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
     captions.push_back(caption);
 
     const std::string file = "views/" + stem + ".svg";
-    view_svgs.push_back(WriteViewSvg(r.vectors[i], r.parts));
+    view_svgs.push_back(WriteViewSvg(r.vectors[i], r.parts, svg_size));
     std::ofstream(out.path() / file) << view_svgs.back();
     nlohmann::json parts_visible = nlohmann::json::array();
     for (const PartVector& p : r.vectors[i].parts) parts_visible.push_back(r.parts[p.label - 1].id);
@@ -450,7 +467,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   tbb::parallel_for(size_t(0), r.vectors.size(), [&](size_t i) {
     InputOptions thumb;
     thumb.size = 320;
-    const Document doc = ParseSvg(WriteViewSvg(r.vectors[i], r.parts, /*outline=*/true), "outline.svg", thumb.load);
+    const Document doc = ParseSvg(WriteViewSvg(r.vectors[i], r.parts, {}, /*outline=*/true), "outline.svg", thumb.load);
     outlines[i] = SvgRenderer(doc, thumb.size).RenderDocument();
   });
   WritePng(out.path() / "contact.png", ContactSheet(view_images, captions, 160, 12, &outlines));
@@ -468,10 +485,18 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   }
   nlohmann::json grid = nlohmann::json::array();
   for (const ViewAngle& v : r.views) grid.push_back({v.yaw, v.pitch});
+  const PathFrame user = UserUnitFrame(drawing.canvas, asset);
+  const cv::Rect2d input_rect = InputCanvasInView(drawing.doc, drawing.canvas, asset);
+  const double side = asset.view_size * user.units_per_pixel;
   nlohmann::json manifest = {{"input", input.filename().string()},
-             {"size", drawing.size()},
+             {"size", asset.view_size},
+             {"input_size", drawing.size()},
              {"frame",
-              {{"mode", ToString(options.frame)}, {"scale", asset.scale}, {"center", {asset.center.x(), asset.center.y()}}}},
+              {{"mode", ToString(options.frame)},
+               {"scale", asset.scale},
+               {"center", {asset.center.x(), asset.center.y()}},
+               {"view_box", {user.origin_x, user.origin_y, side, side}},
+               {"input_rect", {input_rect.x, input_rect.y, input_rect.width, input_rect.height}}}},
              {"grid", grid},
              {"lifter", ToString(r.lifter)},
              {"parts", manifest_parts},

@@ -3,10 +3,16 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iostream>
 #include <set>
 #include <nlohmann/json.hpp>
 
 #include "svg360/eval/novel_views.h"
+#include "svg360/eval/roundtrip.h"
+#include "svg360/pipeline/sprites.h"
+#include "svg360/pipeline/view_canvas.h"
+#include "svg360/util/output_dir.h"
+#include "svg360/svg/renderer.h"
 #include "svg360/util/error.h"
 #include "svg360/util/image.h"
 #include "svg360/util/testing.h"
@@ -30,6 +36,109 @@ TEST(Pipeline, WritesOutputAndOptions) {
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["input"]["size"], 64);
   EXPECT_TRUE(fs::exists(dir / "out" / "parts.json"));
+}
+
+// Issue 17 §1: with default options view 0 is the input on its own canvas. Its SVG, given the
+// input's viewBox (as when pasted into the input's document at the origin), renders as the
+// input (alpha IoU >= 0.99, mean CIEDE2000 <= 1 over the input's foreground; <= 1.5 where
+// gradients fill parts, which views approximate with flat colour layers), and the canvas grew
+// enough that no view of the default grid has foreground on its outermost pixels.
+TEST(Pipeline, ViewZeroIsTheInputOnItsOwnCanvas) {
+  std::vector<fs::path> inputs;
+  for (const auto& entry : fs::directory_iterator(testing::SharedDataDir() / "dev")) {
+    if (entry.path().extension() == ".svg") inputs.push_back(entry.path());
+  }
+  std::sort(inputs.begin(), inputs.end());
+  ASSERT_EQ(inputs.size(), 40u);
+  RunOptions options;
+  int grown = 0, smallest = 1 << 30, largest = 0;
+  for (const fs::path& input : inputs) {
+    SCOPED_TRACE(input.filename().string());
+    const StageResults r = RunStages(input, options);
+    const Document& doc = r.drawing.doc;
+    grown += r.asset.view_size > r.asset.size;
+    smallest = std::min(smallest, r.asset.view_size);
+    largest = std::max(largest, r.asset.view_size);
+
+    // View 0's SVG over the input's viewBox.
+    pugi::xml_document view0;
+    ASSERT_TRUE(view0.load_string(WriteViewSvg(r.vectors[0], r.parts).c_str()));
+    const std::string box = std::to_string(doc.view_x) + " " + std::to_string(doc.view_y) + " " +
+                            std::to_string(doc.view_width) + " " + std::to_string(doc.view_height);
+    view0.document_element().attribute("viewBox").set_value(box.c_str());
+    std::ostringstream text;
+    view0.save(text);
+    const cv::Mat pasted =
+        SvgRenderer(ParseSvg(text.str(), "view0.svg", options.input.load), r.drawing.size()).RenderDocument();
+    const cv::Mat input_mask = AlphaMask(r.drawing.raster);
+    EXPECT_GE(MaskIou(input_mask, AlphaMask(pasted)), 0.99);
+    const bool gradients = std::any_of(r.parts.begin(), r.parts.end(),
+                                       [](const Part& p) { return p.fill.kind == Paint::Kind::kGradient; });
+    EXPECT_LE(MeanDeltaE(r.drawing.raster, pasted, input_mask), gradients ? 1.5 : 1.0);
+
+    for (const ViewRender& view : r.renders) {
+      cv::Mat alpha;
+      cv::extractChannel(view.rgba, alpha, 3);
+      const int n = alpha.cols - 1;
+      const int border = cv::countNonZero(alpha.row(0)) + cv::countNonZero(alpha.row(n)) +
+                         cv::countNonZero(alpha.col(0)) + cv::countNonZero(alpha.col(n));
+      EXPECT_EQ(border, 0) << "view " << view.view.yaw << "/" << view.view.pitch << " is clipped";
+    }
+  }
+  // Most lifted icons are deeper or wider somewhere than their drawing.
+  EXPECT_GE(grown, 20);
+  std::cout << grown << " of " << inputs.size() << " canvases grew; views " << smallest << " to " << largest
+            << " px for a " << options.input.size << " px input canvas\n";
+}
+
+// Issue 17 §4: --export-sprites packs the pitch-0 ring into an atlas whose TexturePacker JSON
+// hash locates every view exactly: the atlas pixels at `frame` are the view's raster at
+// `spriteSourceSize`, the raster is transparent outside that box, and no two frames overlap.
+TEST(Pipeline, SpriteSheetFramesAreTheRingsRasters) {
+  const fs::path dir = testing::TempDir("pipeline_sprites");
+  RunOptions options;
+  options.input.size = 128;
+  options.grid = "yaw=0:360:45,pitch=0:45:45";
+  options.output.keep_rasters = true;
+  options.output.export_sprites = dir / "sheet" / "turn.png";
+  RunPipeline(testing::SourceDir() / "examples/dolphin.svg", dir / "out", options);
+  const nlohmann::json data = nlohmann::json::parse(ReadFileLimited(dir / "sheet" / "turn.json", 1 << 20));
+  const cv::Mat atlas = ReadPngRgba(dir / "sheet" / "turn.png");
+  EXPECT_EQ(data["meta"]["image"], "turn.png");
+  EXPECT_EQ(data["meta"]["size"]["w"], atlas.cols);
+  EXPECT_EQ(data["meta"]["size"]["h"], atlas.rows);
+  const nlohmann::json manifest = nlohmann::json::parse(ReadFileLimited(dir / "out" / "manifest.json", 1 << 24));
+  std::vector<std::string> expected;
+  for (int yaw = 0; yaw < 360; yaw += 45) expected.push_back(SpriteName(yaw));
+  EXPECT_EQ(data["animations"]["turntable"].get<std::vector<std::string>>(), expected);
+  ASSERT_EQ(data["frames"].size(), expected.size());
+  cv::Mat used = cv::Mat::zeros(atlas.size(), CV_8U);
+  for (const nlohmann::json& v : manifest["views"]) {
+    if (v["pitch"].get<double>() != 0) continue;
+    const std::string name = SpriteName(v["yaw"].get<double>());
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(data["frames"].contains(name));
+    const nlohmann::json& f = data["frames"][name];
+    const cv::Mat raster = ReadPngRgba(dir / "out" / v["raster"].get<std::string>());
+    EXPECT_EQ(f["sourceSize"]["w"], raster.cols);
+    EXPECT_EQ(f["sourceSize"]["h"], raster.rows);
+    const auto rect = [](const nlohmann::json& r) {
+      return cv::Rect(r["x"].get<int>(), r["y"].get<int>(), r["w"].get<int>(), r["h"].get<int>());
+    };
+    const cv::Rect in_atlas = rect(f["frame"]), in_view = rect(f["spriteSourceSize"]);
+    ASSERT_EQ(in_atlas.size(), in_view.size());
+    EXPECT_EQ(cv::norm(atlas(in_atlas), raster(in_view), cv::NORM_INF), 0);
+    cv::Mat alpha;
+    cv::extractChannel(raster, alpha, 3);
+    EXPECT_EQ(cv::countNonZero(alpha), cv::countNonZero(alpha(in_view))) << "foreground outside the trimmed box";
+    EXPECT_TRUE(f["trimmed"].get<bool>());
+    EXPECT_EQ(cv::countNonZero(used(in_atlas)), 0) << "frames overlap";
+    used(in_atlas).setTo(1);
+  }
+  // A ring the grid does not have is refused before any work.
+  options.output.sprite_pitch = 30;
+  EXPECT_THROW(RunPipeline(testing::SourceDir() / "examples/dolphin.svg", dir / "out2", options), InputError);
+  EXPECT_FALSE(fs::exists(dir / "out2"));
 }
 
 TEST(Pipeline, BadInputLeavesNoOutput) {

@@ -43,12 +43,23 @@ std::string ViewerHtml(const nlohmann::json& manifest, const std::vector<std::st
   return html;
 }
 
-std::string TurntableSvg(const std::vector<std::string>& frames, int size, double seconds_per_frame) {
+std::string TurntableSvg(const std::vector<std::string>& frames, double seconds_per_frame) {
   std::ostringstream out;
   const double total = seconds_per_frame * std::max<size_t>(1, frames.size());
+  pugi::xml_document first;
+  const pugi::xml_node root =
+      !frames.empty() && first.load_string(frames[0].c_str()) ? first.document_element() : pugi::xml_node();
+  auto attribute = [&](const char* name) {
+    const char* value = root.attribute(name).value();
+    return std::string(*value ? value : "0 0 512 512");
+  };
   // The frames' part groups keep their names (inkscape:label), so the prefix is declared here.
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" viewBox=\"0 0 "
-      << size << " " << size << "\" width=\"" << size << "\" height=\"" << size << "\">\n";
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" viewBox=\""
+      << attribute("viewBox") << "\"";
+  for (const char* name : {"width", "height"}) {
+    if (*root.attribute(name).value()) out << " " << name << "=\"" << root.attribute(name).value() << "\"";
+  }
+  out << ">\n";
   for (size_t i = 0; i < frames.size(); ++i) {
     pugi::xml_document doc;
     if (!doc.load_string(frames[i].c_str())) continue;
@@ -84,7 +95,7 @@ void WriteFamilyPages(const std::filesystem::path& folder, const nlohmann::json&
   }
   std::sort(order.begin(), order.end());
   for (const auto& [yaw, i] : order) ring.push_back(views[i]);
-  std::ofstream(folder / "turntable.svg") << TurntableSvg(ring, manifest["size"].get<int>());
+  std::ofstream(folder / "turntable.svg") << TurntableSvg(ring);
 }
 
 }  // namespace svg360

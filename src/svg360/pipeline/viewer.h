@@ -15,8 +15,9 @@ std::string ViewerHtml(const nlohmann::json& manifest, const std::vector<std::st
                        const std::vector<uint8_t>& input_png);
 
 // One SVG whose frames are the given view SVGs, each shown for `seconds_per_frame` in turn.
-// Part groups become classes (part-ID) so ids stay unique; attributes stay explicit.
-std::string TurntableSvg(const std::vector<std::string>& frames, int size, double seconds_per_frame = 0.15);
+// Part groups become classes (part-ID) so ids stay unique; attributes stay explicit. The canvas
+// (viewBox, width, height) is the frames' own, which all views of a family share.
+std::string TurntableSvg(const std::vector<std::string>& frames, double seconds_per_frame = 0.15);
 
 std::string Base64(const std::vector<uint8_t>& bytes);
 

@@ -22,15 +22,6 @@ Rgb AlignToPalette(Rgb color, const std::vector<PaletteEntry>& palette, const Re
   if (snapped) *snapped = false;
   if (palette.empty()) return color;
   const Lab lab = ToLab(color);
-  if (lab.L < options.near_black_lightness) {
-    const auto darkest = std::min_element(palette.begin(), palette.end(), [](const PaletteEntry& a, const PaletteEntry& b) {
-      return ToLab(a.color).L < ToLab(b.color).L;
-    });
-    if (DeltaE2000(lab, ToLab(darkest->color)) < 2 * options.palette_delta_e) {
-      if (snapped) *snapped = true;
-      return darkest->color;
-    }
-  }
   double best = 1e300;
   Rgb nearest = color;
   for (const PaletteEntry& e : palette) {
@@ -38,6 +29,21 @@ Rgb AlignToPalette(Rgb color, const std::vector<PaletteEntry>& palette, const Re
     if (d < best) {
       best = d;
       nearest = e.color;
+    }
+  }
+  // A colour of the palette itself (up to rounding) stays what the designer chose, even a dark
+  // one beside a darker outline colour.
+  if (best < kSamePaletteColorDeltaE) {
+    if (snapped) *snapped = true;
+    return nearest;
+  }
+  if (lab.L < options.near_black_lightness) {
+    const auto darkest = std::min_element(palette.begin(), palette.end(), [](const PaletteEntry& a, const PaletteEntry& b) {
+      return ToLab(a.color).L < ToLab(b.color).L;
+    });
+    if (DeltaE2000(lab, ToLab(darkest->color)) < 2 * options.palette_delta_e) {
+      if (snapped) *snapped = true;
+      return darkest->color;
     }
   }
   if (best < options.palette_delta_e) {

@@ -26,6 +26,11 @@ TEST(Refine, SnapsToPaletteWithNearBlackBias) {
   EXPECT_EQ(AlignToPalette({0, 0, 0}, palette, options), (Rgb{30, 30, 34}));  // near black -> darkest
   EXPECT_EQ(AlignToPalette({0, 200, 0}, palette, options, &snapped), (Rgb{0, 200, 0}));  // too far: kept
   EXPECT_FALSE(snapped);
+  // A dark colour the designer chose stays itself beside a darker outline colour (the
+  // butterfly's #321b41 body beside #212121 antennae).
+  const std::vector<PaletteEntry> dark = {{{83, 53, 102}, 10}, {{50, 27, 65}, 4}, {{33, 33, 33}, 1}};
+  EXPECT_EQ(AlignToPalette({50, 27, 65}, dark, options), (Rgb{50, 27, 65}));
+  EXPECT_EQ(AlignToPalette({10, 10, 10}, dark, options), (Rgb{33, 33, 33}));  // a shaded black still snaps
 }
 
 TEST(Refine, DropsMicroPathsAndMergesSameColourLayers) {

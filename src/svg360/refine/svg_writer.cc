@@ -28,10 +28,16 @@ std::string PartElementId(const std::string& part_id) {
   return out;
 }
 
-std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts, bool outline) {
+std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts, const SvgSize& svg_size, bool outline) {
+  const PathFrame& f = view.frame;
+  const int decimals = f.Decimals(6);
+  const std::string side = FormatNumber(view.size * f.units_per_pixel, decimals);
+  const std::string pixels = std::to_string(view.size);
   std::ostringstream out;
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" viewBox=\"0 0 "
-      << view.size << " " << view.size << "\" width=\"" << view.size << "\" height=\"" << view.size << "\">\n";
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" viewBox=\""
+      << FormatNumber(f.origin_x, decimals) << " " << FormatNumber(f.origin_y, decimals) << " " << side << " " << side
+      << "\" width=\"" << XmlEscape(svg_size.width.empty() ? pixels : svg_size.width) << "\" height=\""
+      << XmlEscape(svg_size.height.empty() ? pixels : svg_size.height) << "\">\n";
   for (const PartVector& part : view.parts) {
     const Part& p = parts.at(part.label - 1);
     // The part's name where each editor looks: Inkscape's Objects panel (inkscape:label),
@@ -43,7 +49,7 @@ std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts,
       out << "    <path d=\"";
       for (const Subpath& s : layer.subpaths) out << s.d;
       if (outline) {
-        out << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\"" << FormatNumber(view.size / 256.0, 2) << "\"";
+        out << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\"" << FormatNumber(view.size * f.units_per_pixel / 256.0, decimals) << "\"";
       } else {
         out << "\" fill=\"" << ToHex(layer.color) << "\" fill-rule=\"evenodd\"";
         if (part.opacity < 0.999) out << " fill-opacity=\"" << FormatNumber(part.opacity, 3) << "\"";

@@ -144,7 +144,7 @@ std::string ToString(SplatFilter filter) {
 }
 
 Camera CameraFor(const Asset3D& asset, const ViewAngle& view) {
-  return Camera(view, asset.size, asset.scale, asset.center.x(), asset.center.y());
+  return Camera(view, asset.view_size, asset.scale, asset.center.x(), asset.center.y());
 }
 
 ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options) {

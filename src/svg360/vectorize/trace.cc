@@ -31,7 +31,13 @@ std::string FormatNumber(double value, int precision) {
   return s;
 }
 
-std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const TraceOptions& options, double scale) {
+int PathFrame::Decimals(int precision) const {
+  const double pixels_per_unit = 1.0 / units_per_pixel;
+  return std::clamp(precision + static_cast<int>(std::ceil(std::log10(pixels_per_unit) - 1e-9)), 0, 9);
+}
+
+std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const TraceOptions& options, double scale,
+                               const PathFrame& frame) {
   CheckInvariant(mask.type() == CV_8UC1, "TraceMask expects CV_8UC1");
   std::vector<Subpath> out;
   if (mask.empty() || cv::countNonZero(mask) == 0) return out;
@@ -55,11 +61,12 @@ std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const Tr
   std::unique_ptr<potrace_state_t, decltype(&potrace_state_free)> state(potrace_trace(param.get(), &bitmap),
                                                                          potrace_state_free);
   CheckInvariant(state && state->status == POTRACE_STATUS_OK, "potrace_trace failed");
-  const int p = options.precision;
+  const int p = frame.Decimals(options.precision);
+  const double k = frame.units_per_pixel / scale;
   // Potrace's y runs along our rows, so coordinates map directly (orientation of outer
   // boundaries and holes is mirrored, which even-odd filling does not care about).
   auto point = [&](const potrace_dpoint_t& q) {
-    return FormatNumber((q.x + offset.x) / scale, p) + " " + FormatNumber((q.y + offset.y) / scale, p);
+    return FormatNumber(frame.origin_x + (q.x + offset.x) * k, p) + " " + FormatNumber(frame.origin_y + (q.y + offset.y) * k, p);
   };
   for (const potrace_path_t* path = state->plist; path; path = path->next) {
     const potrace_curve_t& curve = path->curve;

@@ -94,6 +94,9 @@ void VectorizeOptions::Check() const {
   CheckOption(max_layers >= 1 && max_layers <= 16, "--max-layers", "must be 1 to 16");
   CheckOption(layer_delta_e > 0 && layer_delta_e <= 100, "--layer-delta-e", "must be in (0, 100]");
   CheckOption(overlap_px >= 0 && overlap_px <= 16, "--overlap-px", "must be 0 to 16");
+  CheckInvariant(std::isfinite(frame.origin_x) && std::isfinite(frame.origin_y) && frame.units_per_pixel > 0 &&
+                     std::isfinite(frame.units_per_pixel),
+                 "VectorizeOptions: bad path frame");
 }
 
 int VectorView::PathCount() const {
@@ -164,6 +167,7 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
   options.Check();
   VectorView out;
   out.size = view.rgba.cols;
+  out.frame = options.frame;
   const std::vector<int> order = PartOrder(view);
   // Sub-pixel boundaries: trace the renderer's per-sample part ids when it kept them.
   const bool hires = !view.sample_labels.empty() && view.supersample > 1;
@@ -263,7 +267,7 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
       const cv::Rect tight = cv::boundingRect(mask);
       if (tight.area() > 0) {
         const cv::Rect padded = (tight - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
-        layer.subpaths = TraceMask(mask(padded), cv::Point2d(box_hi.x + padded.x, box_hi.y + padded.y), options.trace, ss);
+        layer.subpaths = TraceMask(mask(padded), cv::Point2d(box_hi.x + padded.x, box_hi.y + padded.y), options.trace, ss, options.frame);
       }
       if (!layer.subpaths.empty()) part.layers.push_back(std::move(layer));
     }

@@ -25,6 +25,9 @@ struct VectorizeOptions {
   // Parts with a solid fill keep exactly their fill colour as one layer (right for flat
   // shading); false clusters every part's colours (toon shading, imported views).
   bool trust_part_colors = true;
+  // Where path coordinates are written (default: the view's pixels; the pipeline sets the
+  // input's user units).
+  PathFrame frame;
 
   void Check() const;
 };
@@ -43,7 +46,8 @@ struct PartVector {
 };
 
 struct VectorView {
-  int size = 0;
+  int size = 0;     // raster side, pixels
+  PathFrame frame;  // the coordinates its paths are written in
   std::vector<PartVector> parts;  // back to front
   int PathCount() const;
 };

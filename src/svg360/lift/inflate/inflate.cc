@@ -992,6 +992,7 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
 
   Asset3D asset;
   asset.size = frame.size;
+  asset.view_size = frame.size;
   asset.scale = frame.size;
   cv::Mat alpha;
   cv::extractChannel(drawing.raster, alpha, 3);
