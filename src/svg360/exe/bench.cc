@@ -51,6 +51,7 @@ nlohmann::json MeasureOne(const fs::path& file, const RunOptions& options, int r
                       {"parts", r.drawing.parts.size()},
                       {"triangles", r.asset.mesh.faces.size()},
                       {"views", r.views.size()},
+                      {"view_px", r.asset.view_size},
                       {"paths_per_view", double(r.PathCount()) / r.views.size()},
                       {"seconds",
                        {{"input", r.seconds.input},
@@ -130,6 +131,7 @@ Action AddBenchCommand(CLI::App& cmd, const GlobalOptions& global) {
     RunOptions options;
     int roundtrip_every = 5;
     std::string json_out;
+    std::string frame = "canvas";
   };
   auto state = std::make_shared<State>();
   cmd.add_option("inputs", state->inputs, "SVG files or folders of SVGs")->required();
@@ -138,11 +140,13 @@ Action AddBenchCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_option("--roundtrip-every", state->roundtrip_every, "round-trip every N-th view (0 = off)")
       ->capture_default_str();
   cmd.add_option("--json", state->json_out, "also write all figures to this JSON file");
+  cmd.add_option("--frame", state->frame, "view frame (see svg360 run --help)")->capture_default_str();
   return [state, &global]() {
     const std::vector<fs::path> files = CollectSvgFiles(state->inputs, "bench");
+    state->options.frame = ParseFrameMode(state->frame);
     state->options.threads = global.threads;
     state->options.Check();
-    std::printf("%-36s %5s %7s %6s %6s %6s %9s %7s %7s %6s %7s\n", "file", "parts", "tris", "paths", "input", "lift",
+    std::printf("%-36s %5s %7s %6s %6s %6s %6s %9s %7s %7s %6s %7s\n", "file", "parts", "tris", "viewpx", "paths", "input", "lift",
                 "lift+rend", "render", "vector", "total", "peakMiB");
     nlohmann::json all = nlohmann::json::array();
     std::map<std::string, std::vector<double>> columns;
@@ -155,14 +159,16 @@ Action AddBenchCommand(CLI::App& cmd, const GlobalOptions& global) {
         continue;
       }
       const auto& s = j["seconds"];
-      std::printf("%-36s %5d %7d %6.1f %6.2f %6.2f %9.2f %7.2f %7.2f %6.2f %7.0f\n",
+      std::printf("%-36s %5d %7d %6d %6.1f %6.2f %6.2f %9.2f %7.2f %7.2f %6.2f %7.0f\n",
                   file.filename().string().substr(0, 36).c_str(), j["parts"].get<int>(), j["triangles"].get<int>(),
+                  j["view_px"].get<int>(),
                   j["paths_per_view"].get<double>(), s["input"].get<double>(), s["lift"].get<double>(),
                   s["lift_render_wall"].get<double>(), s["render_cpu"].get<double>(),
                   s["vectorize_refine_cpu"].get<double>(), s["total"].get<double>(), j["peak_mib"].get<double>());
       for (const char* key : {"input", "lift", "lift_render_wall", "views_wall", "render_cpu", "vectorize_refine_cpu", "total"})
         columns[key].push_back(s[key].get<double>());
       columns["peak_mib"].push_back(j["peak_mib"].get<double>());
+      columns["view_px"].push_back(j["view_px"].get<double>());
       columns["paths_per_view"].push_back(j["paths_per_view"].get<double>());
       if (j.contains("roundtrip")) {
         for (const char* key : {"min_part_iou", "mean_weighted_part_iou", "mean_delta_e", "max_crack_fraction"})

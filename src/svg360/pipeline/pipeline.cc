@@ -374,53 +374,50 @@ StageResults RunStages(const fs::path& input, const RunOptions& options) {
   return r;
 }
 
-RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunOptions& options) {
-  options.Check();
-  ThreadScope threads(options.threads);
-  AtomicOutputDir out(output, options.output.force);
-  const fs::path debug = options.debug_dir;
-  const StageResults r = RunStages(input, options);
-  const Drawing& drawing = r.drawing;
-  const Asset3D& asset = r.asset;
+namespace {
 
-  // Input stage outputs.
-  WritePng(out.path() / "input.png", drawing.raster);
-  WritePng(out.path() / "partmap.png", ColorizeLabels(drawing.part_map));
-  WriteJson(out.path() / "parts.json", {{"parts", PartsToJson(drawing)}, {"palette", PaletteToJson(drawing)}});
-  if (!debug.empty()) {
-    WriteInputDebug(drawing, debug / "input");
-    if (r.lifter.kind == LifterKind::kInflate) WriteJson(debug / "lift.json", r.lift_report.ToJson());
-    else WriteJson(debug / "import.json", r.import_report.ToJson());
-  }
-  if (!options.output.export_mesh.empty()) ExportMesh(asset, drawing, options.output.export_mesh);
-  if (!options.output.export_gaussians.empty()) {
-    ExportGaussiansPly(asset, options.output.export_gaussians, options.output.export_gaussians_count);
-  }
-  if (!options.output.export_views.empty()) WriteViewsFolder(options.output.export_views, r.renders, asset.scale, asset.center);
-  if (!options.output.export_sprites.empty()) {
-    const fs::path& png = options.output.export_sprites;
-    WriteSpriteSheet(png, PackSpriteSheet(RingFrames(r.renders, options.output.sprite_pitch), png.filename().string(),
-                                          "turntable"));
-  }
+// The input stage's files (input.png, partmap.png, parts.json) and, with --debug-dir, its dump
+// and the lift's (or import's) report.
+void WriteInputFiles(const fs::path& out, const StageResults& r, const fs::path& debug) {
+  WritePng(out / "input.png", r.drawing.raster);
+  WritePng(out / "partmap.png", ColorizeLabels(r.drawing.part_map));
+  WriteJson(out / "parts.json", {{"parts", PartsToJson(r.drawing)}, {"palette", PaletteToJson(r.drawing)}});
+  if (debug.empty()) return;
+  WriteInputDebug(r.drawing, debug / "input");
+  if (r.lifter.kind == LifterKind::kInflate) WriteJson(debug / "lift.json", r.lift_report.ToJson());
+  else WriteJson(debug / "import.json", r.import_report.ToJson());
+}
 
-  // The input as seen in the views' frame: what view (0, 0) reproduces.
-  WritePng(out.path() / "reference.png",
-           SvgRenderer(drawing.doc, ViewFrameTransform(drawing.canvas, asset)).RenderDocument());
+// The --export-* files beside the output folder: mesh, Gaussians, views folder, sprite sheet.
+void WriteExports(const StageResults& r, const OutputOptions& output) {
+  if (!output.export_mesh.empty()) ExportMesh(r.asset, r.drawing, output.export_mesh);
+  if (!output.export_gaussians.empty()) ExportGaussiansPly(r.asset, output.export_gaussians, output.export_gaussians_count);
+  if (!output.export_views.empty()) WriteViewsFolder(output.export_views, r.renders, r.asset.scale, r.asset.center);
+  if (!output.export_sprites.empty()) {
+    const fs::path& png = output.export_sprites;
+    WriteSpriteSheet(png, PackSpriteSheet(RingFrames(r.renders, output.sprite_pitch), png.filename().string(), "turntable"));
+  }
+}
 
-  // Rasters, contact sheet, view SVGs and the manifest.
-  std::vector<cv::Mat> view_images;
-  std::vector<std::string> captions;
-  if (options.output.keep_rasters) fs::create_directories(out.path() / "rasters");
-  fs::create_directories(out.path() / "views");
-  nlohmann::json manifest_views = nlohmann::json::array();
-  std::vector<std::string> view_svgs;
-  const SvgSize svg_size = GrownSvgSize(drawing.doc, UserUnitFrame(drawing.canvas, asset), asset.view_size);
+// What every view wrote: its SVG text, caption and manifest entry.
+struct ViewFiles {
+  std::vector<std::string> svgs, captions;
+  nlohmann::json manifest = nlohmann::json::array();
+};
+
+// Per view: views/STEM.svg, rasters/STEM.png (--keep-rasters) and the part-id dumps (--debug-dir).
+ViewFiles WriteViewFiles(const fs::path& out, const StageResults& r, const RunOptions& options) {
+  const fs::path& debug = options.debug_dir;
+  if (options.output.keep_rasters) fs::create_directories(out / "rasters");
+  fs::create_directories(out / "views");
+  if (!debug.empty()) fs::create_directories(debug / "render");
+  const SvgSize svg_size = GrownSvgSize(r.drawing.doc, UserUnitFrame(r.drawing.canvas, r.asset), r.asset.view_size);
+  ViewFiles files;
   for (size_t i = 0; i < r.renders.size(); ++i) {
     const ViewRender& render = r.renders[i];
     const std::string stem = ViewStem(int(i), render.view);
-    if (options.output.keep_rasters) WritePng(out.path() / "rasters" / (stem + ".png"), render.rgba);
+    if (options.output.keep_rasters) WritePng(out / "rasters" / (stem + ".png"), render.rgba);
     if (!debug.empty()) {
-      fs::create_directories(debug / "render");
       WritePng(debug / "render" / (stem + "_parts.png"), ColorizeLabels(render.labels));
       cv::imwrite((debug / "render" / (stem + "_part_ids.png")).string(), render.labels);  // 16-bit ids
       if (!r.true_labels.empty()) {
@@ -428,14 +425,13 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
         cv::imwrite((debug / "render" / (stem + "_asset_part_ids.png")).string(), r.true_labels[i]);  // 16-bit ids
       }
     }
-    view_images.push_back(render.rgba);
     char caption[48];
     std::snprintf(caption, sizeof caption, "%d: %+.0f/%+.0f", int(i), render.view.yaw, render.view.pitch);
-    captions.push_back(caption);
+    files.captions.push_back(caption);
 
     const std::string file = "views/" + stem + ".svg";
-    view_svgs.push_back(WriteViewSvg(r.vectors[i], r.parts, svg_size));
-    std::ofstream(out.path() / file) << view_svgs.back();
+    files.svgs.push_back(WriteViewSvg(r.vectors[i], r.parts, svg_size));
+    std::ofstream(out / file) << files.svgs.back();
     nlohmann::json parts_visible = nlohmann::json::array();
     for (const PartVector& p : r.vectors[i].parts) parts_visible.push_back(r.parts[p.label - 1].id);
     nlohmann::json v = {{"index", i},
@@ -445,43 +441,57 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
                         {"paths", r.vectors[i].PathCount()},
                         {"parts_visible", parts_visible}};
     if (options.output.keep_rasters) v["raster"] = "rasters/" + stem + ".png";
-    manifest_views.push_back(v);
+    files.manifest.push_back(v);
   }
-  if (!debug.empty() && !r.true_labels.empty()) {
-    // Propagated part ids (top) over the asset's own ones (below), same colours for the same id
-    // where propagation kept the input's ids.
-    std::vector<cv::Mat> predicted, truth;
-    auto rgba = [](const cv::Mat& labels) {
-      cv::Mat out;
-      cv::cvtColor(ColorizeLabels(labels), out, cv::COLOR_RGB2RGBA);
-      return out;
-    };
-    for (size_t i = 0; i < r.renders.size(); ++i) {
-      predicted.push_back(rgba(r.renders[i].labels));
-      truth.push_back(rgba(r.true_labels[i]));
-    }
-    WritePng(debug / "segment_contact.png", ContactSheet(predicted, captions, 160, 12, &truth));
+  return files;
+}
+
+// --debug-dir: propagated part ids (top) over the asset's own ones (below), same colours for
+// the same id where propagation kept the input's ids.
+void WriteSegmentSheet(const fs::path& debug, const StageResults& r, const std::vector<std::string>& captions) {
+  if (debug.empty() || r.true_labels.empty()) return;
+  std::vector<cv::Mat> predicted, truth;
+  auto rgba = [](const cv::Mat& labels) {
+    cv::Mat out;
+    cv::cvtColor(ColorizeLabels(labels), out, cv::COLOR_RGB2RGBA);
+    return out;
+  };
+  for (size_t i = 0; i < r.renders.size(); ++i) {
+    predicted.push_back(rgba(r.renders[i].labels));
+    truth.push_back(rgba(r.true_labels[i]));
   }
-  // Contact sheet: each rendered view with the path visualization of its SVG under it.
-  std::vector<cv::Mat> outlines(r.vectors.size());
+  WritePng(debug / "segment_contact.png", ContactSheet(predicted, captions, 160, 12, &truth));
+}
+
+// contact.png: each rendered view with the path visualization of its SVG under it.
+void WriteContactSheet(const fs::path& out, const StageResults& r, const std::vector<std::string>& captions) {
+  std::vector<cv::Mat> views, outlines(r.vectors.size());
+  for (const ViewRender& render : r.renders) views.push_back(render.rgba);
   tbb::parallel_for(size_t(0), r.vectors.size(), [&](size_t i) {
     InputOptions thumb;
     thumb.size = 320;
     const Document doc = ParseSvg(WriteViewSvg(r.vectors[i], r.parts, {}, /*outline=*/true), "outline.svg", thumb.load);
     outlines[i] = SvgRenderer(doc, thumb.size).RenderDocument();
   });
-  WritePng(out.path() / "contact.png", ContactSheet(view_images, captions, 160, 12, &outlines));
+  WritePng(out / "contact.png", ContactSheet(views, captions, 160, 12, &outlines));
+}
 
-  nlohmann::json manifest_parts = nlohmann::json::array();
+// manifest.json: the input, the shared frame, the grid, the part table, the views and what the
+// lift (or import) and the propagation decided.
+nlohmann::json FamilyManifest(const fs::path& input, const StageResults& r, const RunOptions& options,
+                              const nlohmann::json& views) {
+  const Drawing& drawing = r.drawing;
+  const Asset3D& asset = r.asset;
+  nlohmann::json parts = nlohmann::json::array();
   for (const Part& p : r.parts) {
-    manifest_parts.push_back({{"id", p.id},
-                              {"element", PartElementId(p.id)},
-                              {"name", p.name.empty() ? p.id : p.name},
-                              {"tag", p.tag},
-                              {"color", ToHex(AlignToPalette(p.color, drawing.palette, options.refine))},
-                              {"opacity", p.opacity},
-                              {"role", r.roles[p.label - 1]},
-                              {"shape", r.roles[p.label - 1] == "body" ? ToString(r.lift_report.parts[p.label - 1].shape) : "-"}});
+    parts.push_back({{"id", p.id},
+                     {"element", PartElementId(p.id)},
+                     {"name", p.name.empty() ? p.id : p.name},
+                     {"tag", p.tag},
+                     {"color", ToHex(AlignToPalette(p.color, drawing.palette, options.refine))},
+                     {"opacity", p.opacity},
+                     {"role", r.roles[p.label - 1]},
+                     {"shape", r.roles[p.label - 1] == "body" ? ToString(r.lift_report.parts[p.label - 1].shape) : "-"}});
   }
   nlohmann::json grid = nlohmann::json::array();
   for (const ViewAngle& v : r.views) grid.push_back({v.yaw, v.pitch});
@@ -489,19 +499,19 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   const cv::Rect2d input_rect = InputCanvasInView(drawing.doc, drawing.canvas, asset);
   const double side = asset.view_size * user.units_per_pixel;
   nlohmann::json manifest = {{"input", input.filename().string()},
-             {"size", asset.view_size},
-             {"input_size", drawing.size()},
-             {"frame",
-              {{"mode", ToString(options.frame)},
-               {"scale", asset.scale},
-               {"center", {asset.center.x(), asset.center.y()}},
-               {"view_box", {user.origin_x, user.origin_y, side, side}},
-               {"input_rect", {input_rect.x, input_rect.y, input_rect.width, input_rect.height}}}},
-             {"grid", grid},
-             {"lifter", ToString(r.lifter)},
-             {"parts", manifest_parts},
-             {"palette", PaletteToJson(drawing)},
-             {"views", manifest_views}};
+                             {"size", asset.view_size},
+                             {"input_size", drawing.size()},
+                             {"frame",
+                              {{"mode", ToString(options.frame)},
+                               {"scale", asset.scale},
+                               {"center", {asset.center.x(), asset.center.y()}},
+                               {"view_box", {user.origin_x, user.origin_y, side, side}},
+                               {"input_rect", {input_rect.x, input_rect.y, input_rect.width, input_rect.height}}}},
+                             {"grid", grid},
+                             {"lifter", ToString(r.lifter)},
+                             {"parts", parts},
+                             {"palette", PaletteToJson(drawing)},
+                             {"views", views}};
   if (r.lifter.kind == LifterKind::kInflate) {
     manifest["lift"] = {{"shape", ToString(r.lift_report.shape)},
                         {"shape_reason", r.lift_report.shape_reason},
@@ -510,8 +520,28 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
     manifest["import"] = r.import_report.ToJson();
   }
   if (!r.segmentation.labels.empty()) manifest["segmentation"] = SegmentationToJson(r);
+  return manifest;
+}
+
+}  // namespace
+
+RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunOptions& options) {
+  options.Check();
+  ThreadScope threads(options.threads);
+  AtomicOutputDir out(output, options.output.force);
+  const StageResults r = RunStages(input, options);
+
+  WriteInputFiles(out.path(), r, options.debug_dir);
+  WriteExports(r, options.output);
+  // The input as seen in the views' frame: what view (0, 0) reproduces.
+  WritePng(out.path() / "reference.png",
+           SvgRenderer(r.drawing.doc, ViewFrameTransform(r.drawing.canvas, r.asset)).RenderDocument());
+  const ViewFiles views = WriteViewFiles(out.path(), r, options);
+  WriteSegmentSheet(options.debug_dir, r, views.captions);
+  WriteContactSheet(out.path(), r, views.captions);
+  const nlohmann::json manifest = FamilyManifest(input, r, options, views.manifest);
   WriteJson(out.path() / "manifest.json", manifest);
-  WriteFamilyPages(out.path(), manifest, view_svgs);
+  WriteFamilyPages(out.path(), manifest, views.svgs);
   nlohmann::json resolved = options.ToJson();
   resolved["input_file"] = input.string();
   WriteJson(out.path() / "options.json", resolved);
@@ -521,7 +551,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   RunSummary summary;
   summary.parts = static_cast<int>(r.parts.size());
   summary.views = static_cast<int>(r.views.size());
-  summary.triangles = static_cast<int64_t>(asset.mesh.faces.size());
+  summary.triangles = static_cast<int64_t>(r.asset.mesh.faces.size());
   summary.paths = r.PathCount();
   summary.seconds = r.seconds;
   return summary;
