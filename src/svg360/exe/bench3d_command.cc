@@ -44,11 +44,13 @@ const std::vector<LiftRow>& AllRows() {
       {"round", "--shape round", [](RunOptions& o, const fs::path&) { o.lift.shape = ShapePrior::kRound; }},
       {"revolve", "--shape revolve", [](RunOptions& o, const fs::path&) { o.lift.shape = ShapePrior::kRevolve; }},
       {"extrude", "--shape extrude (a box)", [](RunOptions& o, const fs::path&) { o.lift.shape = ShapePrior::kExtrude; }},
-      {"card", "the flat card: the drawing as one plane (--shape extrude --box-depth 0.002 --bevel 0)",
+      {"card", "the flat card: the drawing as one plane (--shape extrude --box-depth 0.002 --profile-box-depth 0.002 --bevel 0)",
        [](RunOptions& o, const fs::path&) {
          o.lift.shape = ShapePrior::kExtrude;
          o.lift.box_depth = 0.002;
+         o.lift.profile_box_depth = 0.002;
          o.lift.bevel = 0;
+         o.lift.profile_box_bevel = 0;
        }},
       {"oracle", "--lifter mesh:model.glb (the true model, aligned as any import)",
        [](RunOptions& o, const fs::path& dir) { o.lifter = "mesh:" + (dir / "model.glb").string(); }},

@@ -94,6 +94,11 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_option("--box-depth", o.lift.box_depth, "object model, extrude: box depth / silhouette's smaller side")
       ->capture_default_str();
   cmd.add_option("--box-bevel", o.lift.box_bevel, "object model, extrude: bevel width / box depth")->capture_default_str();
+  cmd.add_option("--profile-box-depth", o.lift.profile_box_depth,
+                 "object model, extrude of a profile (a vehicle side-on): box depth / silhouette height")
+      ->capture_default_str();
+  cmd.add_option("--profile-box-bevel", o.lift.profile_box_bevel, "object model, that box's bevel / its depth")
+      ->capture_default_str();
   cmd.add_option("--part-shape", state->part_shapes, "per part: ID=inflate|revolve|extrude|round (repeatable)");
   cmd.add_option("--thickness", o.lift.thickness, "extrude: slab thickness / drawing size")->capture_default_str();
   cmd.add_option("--bevel", o.lift.bevel, "extrude: bevel width / thickness (0 = sharp)")->capture_default_str();

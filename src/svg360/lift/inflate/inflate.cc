@@ -150,18 +150,38 @@ std::vector<float> RevolvedHalfThickness(const BodyGrid& grid, const std::vector
 
 // Step 3, extrude: a slab of half thickness `slab_half`, rising to it over a bevel of
 // `bevel` x thickness from the contour (smoothstep), or at once with bevel 0.
-std::vector<float> ExtrudedHalfThickness(const BodyGrid& grid, double spacing, float slab_half, double bevel) {
+// Object-model boxes: a part of the outline narrower than a disc of this fraction of the box's
+// half depth is a thin part (see ExtrudedHalfThickness). 0.2: on gt3d the tanks went from
+// 0.847 / 0.675 and 0.813 / 0.757 (IoU / colour, no thin parts) to 0.852 / 0.701 and
+// 0.826 / 0.790, the seven frontal boxes unchanged; 0.35 cut into the tanks' turrets (0.830,
+// 0.777).
+constexpr double kThinPartRadius = 0.2;
+
+// Extrude: a slab of half thickness `slab_half` with a smoothstep bevel `bevel` x its
+// thickness wide. With `thin_radius` > 0 (the object model's boxes), parts of the outline no
+// disc of that radius (object units) fits in (a gun barrel, a pedestal, legs) are not given the
+// box's depth: they are as deep as they are wide (a ridge of half thickness = distance to the
+// outline), so a tank's gun stays a rod instead of a blade across the whole box.
+std::vector<float> ExtrudedHalfThickness(const BodyGrid& grid, double spacing, float slab_half, double bevel,
+                                         double thin_radius = 0) {
   cv::Mat inside(grid.h, grid.w, CV_8U, cv::Scalar(0));
   for (int idx : grid.inside_points) inside.at<uint8_t>(idx / grid.w, idx % grid.w) = 255;
   cv::Mat distance;  // grid cells to the nearest outside point
   cv::distanceTransform(inside, distance, cv::DIST_L2, cv::DIST_MASK_5);
+  cv::Mat bulk = inside;
+  const int r = static_cast<int>(std::lround(thin_radius / spacing));
+  if (r >= 1) {
+    const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1});
+    cv::morphologyEx(inside, bulk, cv::MORPH_OPEN, disc, {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+  }
   const double width = bevel * 2.0 * slab_half;
   std::vector<float> half(grid.inside_points.size());
   for (size_t u = 0; u < half.size(); ++u) {
-    const int idx = grid.inside_points[u];
-    const double d = std::max(0.0, (distance.at<float>(idx / grid.w, idx % grid.w) - 0.5) * spacing);
+    const int idx = grid.inside_points[u], y = idx / grid.w, x = idx % grid.w;
+    const double d = std::max(0.0, (distance.at<float>(y, x) - 0.5) * spacing);
     const double t = width > 0 ? std::min(1.0, d / width) : 1.0;
-    half[u] = float(slab_half * (width > 0 ? t * t * (3 - 2 * t) : 1.0));
+    const double box = slab_half * (width > 0 ? t * t * (3 - 2 * t) : 1.0);
+    half[u] = float(bulk.at<uint8_t>(y, x) ? box : std::min(box, d + 0.5 * spacing));
   }
   return half;
 }
@@ -225,6 +245,8 @@ void InflateOptions::Check() const {
   CheckOption(bevel >= 0 && bevel <= 1, "--bevel", "must be in [0, 1]");
   CheckOption(box_depth > 0 && box_depth <= 4, "--box-depth", "must be in (0, 4]");
   CheckOption(box_bevel >= 0 && box_bevel <= 1, "--box-bevel", "must be in [0, 1]");
+  CheckOption(profile_box_depth > 0 && profile_box_depth <= 4, "--profile-box-depth", "must be in (0, 4]");
+  CheckOption(profile_box_bevel >= 0 && profile_box_bevel <= 1, "--profile-box-bevel", "must be in [0, 1]");
   for (const auto& [id, shape] : part_shapes)
     CheckOption(shape != ShapePrior::kAuto, "--part-shape", "a part takes inflate, revolve or extrude, not auto (" + id + ")");
 }
@@ -238,6 +260,8 @@ nlohmann::json InflateOptions::ToJson() const {
           {"depth_model", ToString(depth_model)},
           {"box_depth", box_depth},
           {"box_bevel", box_bevel},
+          {"profile_box_depth", profile_box_depth},
+          {"profile_box_bevel", profile_box_bevel},
           {"far_side_twins", far_side_twins},
           {"shape", ToString(shape)},
           {"part_shapes", [&] {
@@ -451,7 +475,8 @@ std::vector<float> HalfThickness(ShapePrior shape, const BodyGrid& grid, const s
     case ShapePrior::kRound: return RoundHalfThickness(grid, frame.spacing);
     case ShapePrior::kRevolve: return RevolvedHalfThickness(grid, crossing, frame.g, frame.size, object);
     case ShapePrior::kExtrude:
-      return ExtrudedHalfThickness(grid, frame.spacing, slab_half, object ? options.box_bevel : options.bevel);
+      return object ? ExtrudedHalfThickness(grid, frame.spacing, slab_half, options.box_bevel, kThinPartRadius * slab_half)
+                    : ExtrudedHalfThickness(grid, frame.spacing, slab_half, options.bevel);
     default: return InflatedHalfThickness(grid, crossing, frame.spacing, options.depth, cap);
   }
 }
@@ -1013,9 +1038,16 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
   rep.seconds_layers = Since(t0);
   const std::function<ShapePrior(int)> body_shape = ResolveShapes(drawing, plan, options, bbox, rep);
   if (options.depth_model == DepthModel::kObject) {
-    // A box is as deep as a fraction of the object's smaller side (issue 16's measurements).
-    const float box_half = static_cast<float>(0.5 * options.box_depth * std::min(bbox.width, bbox.height) / frame.size);
-    LiftObjectSurface(drawing, plan, frame, options, body_shape, cap, box_half, rep, asset);
+    // A box seen from the front is as deep as a fraction of the object's smaller side, one seen
+    // side-on (a vehicle) as a multiple of its height (issue 16's measurements).
+    InflateOptions object_options = options;
+    double box_depth = options.box_depth * std::min(bbox.width, bbox.height);
+    if (rep.cues.mirror_symmetry < kFrontalSymmetry) {
+      box_depth = options.profile_box_depth * bbox.height;
+      object_options.box_bevel = options.profile_box_bevel;
+    }
+    const float box_half = static_cast<float>(0.5 * box_depth / frame.size);
+    LiftObjectSurface(drawing, plan, frame, object_options, body_shape, cap, box_half, rep, asset);
   } else {
     const float slab_half = static_cast<float>(0.5 * options.thickness * longest);
     LiftBodiesOnTheirOwn(drawing, plan, frame, options, body_shape, cap, slab_half, rep, asset);

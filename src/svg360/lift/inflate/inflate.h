@@ -73,6 +73,12 @@ struct InflateOptions {
   // bathroom sink 0.723 -> 0.573, drawer 0.808 -> 0.797), since thin parts (a pedestal, legs)
   // then get the box's full depth.
   double box_bevel = 0.25;
+  // Object model, extrude of a profile (mirror symmetry < 0.85, as a vehicle seen side-on): the
+  // box's depth as a fraction of the silhouette's height, and its bevel as a fraction of that
+  // depth. Defaults 1.5 and 0.05: on gt3d's tanks 1.2 / 0.05 scored 0.766 / 0.770, 1.5 / 0.05
+  // 0.847 / 0.813, 1.5 / 0.1 0.799 / 0.783 (a wide bevel turns the box into a lens side-on).
+  double profile_box_depth = 1.5;
+  double profile_box_bevel = 0.05;
   // Object model, profiles (mirror symmetry < 0.85): thin limbs hanging below the body or
   // standing on it (legs, ears, antlers) get a twin on the far side of the mid-plane, so a deer
   // seen from the front stands on four legs. Default on.

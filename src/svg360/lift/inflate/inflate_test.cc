@@ -181,6 +181,21 @@ TEST(Inflate, FrontalBoxIsAsDeepAsTheBoxDepth) {
   EXPECT_NEAR(MaxDepthIn(asset, -0.1, 0.1, -0.1, 0.1), 0.5 * 0.75 * 0.4, 0.01);
 }
 
+TEST(Inflate, LongCompactProfileIsABoxAsDeepAsItsHeightTimesTheProfileDepth) {
+  // A tank side-on: hull, turret and a gun to the left; long (aspect 3), compact, asymmetric.
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="10" y="50" width="80" height="20" fill="#6b6b3a"/>
+      <rect x="35" y="40" width="25" height="11" fill="#7a7a45"/>
+      <rect x="0" y="43" width="36" height="3" fill="#555"/></svg>)SVG",
+                             256);
+  LiftReport report;
+  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
+  EXPECT_EQ(report.shape, ShapePrior::kExtrude) << report.shape_reason;
+  EXPECT_NE(report.shape_reason.find("vehicle"), std::string::npos) << report.shape_reason;
+  // Half of 1.5 x the silhouette's height (30 of 100 units) at the hull's centre.
+  EXPECT_NEAR(MaxDepthIn(asset, -0.05, 0.05, -0.12, -0.05), 0.5 * 1.5 * 0.3, 0.01);
+}
+
 TEST(Inflate, ProfileLegsGetAFarSideTwin) {
   // An animal in profile: a body, a head to the right, two legs drawn below the body.
   const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">

@@ -40,7 +40,8 @@ nlohmann::json ShapeCues::ToJson() const {
           {"dominant_color", dominant_color},
           {"convexity", convexity},
           {"box_fill", box_fill},
-          {"quarter_turn_symmetry", quarter_turn_symmetry}};
+          {"quarter_turn_symmetry", quarter_turn_symmetry},
+          {"aspect", aspect}};
 }
 
 double MirrorIou(const cv::Mat& mask, double axis) {
@@ -161,6 +162,7 @@ ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal
     cues.convexity = hull_area > 0 ? std::min(1.0, area / hull_area) : 0;
     cues.box_fill = area / box.area();
   }
+  cues.aspect = box.height > 0 ? double(box.width) / box.height : 0;
   cues.quarter_turn_symmetry = QuarterTurnIou(silhouette(box));
   std::map<uint32_t, int64_t> histogram;
   int64_t foreground = 0;
@@ -202,6 +204,11 @@ ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason) {
   return decide(ShapePrior::kInflate);
 }
 
+bool IsLongCompactProfile(const ShapeCues& cues) {
+  return cues.mirror_symmetry < kFrontalSymmetry && cues.aspect >= kLongProfileAspect && cues.box_fill >= 0.6 &&
+         cues.convexity >= 0.75;
+}
+
 ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
   char text[240];
   auto decide = [&](ShapePrior shape) {
@@ -228,6 +235,13 @@ ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
                   : rounded_solid             ? "convex and not filling its box (a rounded solid)"
                                               : "curved outline, no bands");
     return decide(ShapePrior::kInflate);
+  }
+  if (IsLongCompactProfile(cues)) {
+    std::snprintf(text, sizeof text,
+                  "a profile (mirror symmetry %.2f < %.2f), long (aspect %.2f >= %.2f) and compact (box fill %.2f, "
+                  "convexity %.2f): a vehicle side-on, a box",
+                  cues.mirror_symmetry, kFrontalSymmetry, cues.aspect, kLongProfileAspect, cues.box_fill, cues.convexity);
+    return decide(ShapePrior::kExtrude);
   }
   std::snprintf(text, sizeof text, "a profile (mirror symmetry %.2f < %.2f): inflated", cues.mirror_symmetry,
                 kFrontalSymmetry);
