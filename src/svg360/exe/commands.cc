@@ -80,6 +80,11 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_option("--max-layers", o.vectorize.max_layers, "most colour layers per part")->capture_default_str();
   cmd.add_option("--layer-delta-e", o.vectorize.layer_delta_e, "CIEDE2000 a pixel may be from its layer colour")
       ->capture_default_str();
+  cmd.add_option("--gradient-max-layers", o.vectorize.gradient_max_layers, "most colour layers of a part filled with a gradient")
+      ->capture_default_str();
+  cmd.add_option("--gradient-layer-delta-e", o.vectorize.gradient_layer_delta_e,
+                 "CIEDE2000 a pixel of a gradient part may be from its layer colour")
+      ->capture_default_str();
   cmd.add_option("--min-area", o.refine.min_area, "drop subpaths below this many pixels (0 = auto)")->capture_default_str();
   cmd.add_option("--palette-delta-e", o.refine.palette_delta_e, "snap colours closer than this to the input palette")
       ->capture_default_str();

@@ -101,6 +101,8 @@ nlohmann::json RunOptions::ToJson() const {
             {"opttolerance", vectorize.trace.opttolerance},
             {"precision", vectorize.trace.precision},
             {"max_layers", vectorize.max_layers},
+            {"gradient_max_layers", vectorize.gradient_max_layers},
+            {"gradient_layer_delta_e", vectorize.gradient_layer_delta_e},
             {"layer_delta_e", vectorize.layer_delta_e},
             {"overlap_px", vectorize.overlap_px}}},
           {"refine",

@@ -40,9 +40,9 @@ TEST(Pipeline, WritesOutputAndOptions) {
 
 // Issue 17 §1: with default options view 0 is the input on its own canvas. Its SVG, given the
 // input's viewBox (as when pasted into the input's document at the origin), renders as the
-// input (alpha IoU >= 0.99, mean CIEDE2000 <= 1 over the input's foreground; <= 1.5 where
-// gradients fill parts, which views approximate with flat colour layers), and the canvas grew
-// enough that no view of the default grid has foreground on its outermost pixels.
+// input (alpha IoU >= 0.99, mean CIEDE2000 <= 1 over the input's foreground, gradients
+// included), and the canvas grew enough that no view of the default grid has foreground on its
+// outermost pixels.
 TEST(Pipeline, ViewZeroIsTheInputOnItsOwnCanvas) {
   std::vector<fs::path> inputs;
   for (const auto& entry : fs::directory_iterator(testing::SharedDataDir() / "dev")) {
@@ -72,9 +72,7 @@ TEST(Pipeline, ViewZeroIsTheInputOnItsOwnCanvas) {
         SvgRenderer(ParseSvg(text.str(), "view0.svg", options.input.load), r.drawing.size()).RenderDocument();
     const cv::Mat input_mask = AlphaMask(r.drawing.raster);
     EXPECT_GE(MaskIou(input_mask, AlphaMask(pasted)), 0.99);
-    const bool gradients = std::any_of(r.parts.begin(), r.parts.end(),
-                                       [](const Part& p) { return p.fill.kind == Paint::Kind::kGradient; });
-    EXPECT_LE(MeanDeltaE(r.drawing.raster, pasted, input_mask), gradients ? 1.5 : 1.0);
+    EXPECT_LE(MeanDeltaE(r.drawing.raster, pasted, input_mask), 1.0);
 
     for (const ViewRender& view : r.renders) {
       cv::Mat alpha;

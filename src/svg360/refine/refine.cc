@@ -57,6 +57,11 @@ RefineStats RefineView(VectorView& view, const std::vector<PaletteEntry>& palett
   options.Check();
   RefineStats stats;
   const double min_area = options.MinAreaFor(view.size);
+  // A gradient's layers keep their colours unless they are a palette colour already: snapping
+  // a ramp's samples to the nearest flat colour bands it.
+  RefineOptions exact = options;
+  exact.palette_delta_e = kSamePaletteColorDeltaE;
+  exact.near_black_lightness = 0;
   for (PartVector& part : view.parts) {
     for (ColorLayer& layer : part.layers) {
       const size_t before = layer.subpaths.size();
@@ -65,7 +70,7 @@ RefineStats RefineView(VectorView& view, const std::vector<PaletteEntry>& palett
                            layer.subpaths.end());
       stats.removed_subpaths += int(before - layer.subpaths.size());
       bool snapped = false;
-      layer.color = AlignToPalette(layer.color, palette, options, &snapped);
+      layer.color = AlignToPalette(layer.color, palette, part.gradient ? exact : options, &snapped);
       (snapped ? stats.snapped_colors : stats.unsnapped_colors)++;
     }
     // Layers are stacked (each covers the ones above it): a layer with the colour of the one

@@ -93,6 +93,9 @@ void VectorizeOptions::Check() const {
   trace.Check();
   CheckOption(max_layers >= 1 && max_layers <= 16, "--max-layers", "must be 1 to 16");
   CheckOption(layer_delta_e > 0 && layer_delta_e <= 100, "--layer-delta-e", "must be in (0, 100]");
+  CheckOption(gradient_max_layers >= 1 && gradient_max_layers <= 16, "--gradient-max-layers", "must be 1 to 16");
+  CheckOption(gradient_layer_delta_e > 0 && gradient_layer_delta_e <= 100, "--gradient-layer-delta-e",
+              "must be in (0, 100]");
   CheckOption(overlap_px >= 0 && overlap_px <= 16, "--overlap-px", "must be 0 to 16");
   CheckInvariant(std::isfinite(frame.origin_x) && std::isfinite(frame.origin_y) && frame.units_per_pixel > 0 &&
                      std::isfinite(frame.units_per_pixel),
@@ -193,6 +196,7 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
     part.label = label;
     part.opacity = parts[label - 1].opacity;
     part.visible_pixels = count;
+    part.gradient = parts[label - 1].fill.kind == Paint::Kind::kGradient;
     const cv::Rect box = (cv::boundingRect(visible) - cv::Point(options.overlap_px + 2, options.overlap_px + 2) +
                           cv::Size(2 * options.overlap_px + 4, 2 * options.overlap_px + 4)) & frame;
     const cv::Rect box_hi(box.x * ss, box.y * ss, box.width * ss, box.height * ss);
@@ -221,12 +225,16 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
         weights.push_back(w);
       }
       const std::vector<Lab> lab = ToLab(rgb);
-      for (int k = 1; k <= options.max_layers; ++k) {
+      // A gradient is a ramp: finer layers, or its front view shows bands.
+      const int max_layers = part.gradient ? std::max(options.max_layers, options.gradient_max_layers) : options.max_layers;
+      const double layer_delta_e =
+          part.gradient ? std::min(options.layer_delta_e, options.gradient_layer_delta_e) : options.layer_delta_e;
+      for (int k = 1; k <= max_layers; ++k) {
         clusters = KMeans(lab, weights, k);
         double within = 0, total = 0;
         for (size_t i = 0; i < lab.size(); ++i) {
           total += weights[i];
-          if (DeltaE2000(lab[i], clusters[Nearest(clusters, lab[i])].center) <= options.layer_delta_e) within += weights[i];
+          if (DeltaE2000(lab[i], clusters[Nearest(clusters, lab[i])].center) <= layer_delta_e) within += weights[i];
         }
         if (within >= 0.98 * total || int(clusters.size()) < k) break;
       }

@@ -20,6 +20,11 @@ struct VectorizeOptions {
   // A part needs another layer until 98 % of its interior pixels are within this CIEDE2000 of
   // their layer's colour (default 6).
   double layer_delta_e = 6.0;
+  // Parts filled with a gradient: at least this many layers allowed (default 8) and pixels
+  // within this CIEDE2000 of their layer (default 3), since four layers at 6 leave a ramp banded:
+  // the croissant's front view was at mean CIEDE2000 1.35 against the input (issue 17 §1).
+  int gradient_max_layers = 8;
+  double gradient_layer_delta_e = 3.0;
   // How far (pixels) a part's traced region extends under the parts in front of it (default 2).
   int overlap_px = 2;
   // Parts with a solid fill keep exactly their fill colour as one layer (right for flat
@@ -43,6 +48,8 @@ struct PartVector {
   double opacity = 1.0;           // from the part table
   std::vector<ColorLayer> layers;  // bottom to top; each covers the ones above it
   int64_t visible_pixels = 0;
+  // Filled with a gradient: its layer colours sample a ramp, they are not palette colours.
+  bool gradient = false;
 };
 
 struct VectorView {
