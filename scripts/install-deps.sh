@@ -18,6 +18,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   libtinyobjloader-dev libtinygltf-dev
+  libssl-dev
+  parallel
 )
 
 # --fuzz: also clang and its runtime (libFuzzer, sanitizers) for `make fuzz`.
@@ -33,6 +35,12 @@ fi
 if [ "${1:-}" = "--baselines" ]; then
   PACKAGES+=(potrace netpbm bc python3)
   command -v npm >/dev/null 2>&1 || PACKAGES+=(nodejs npm)
+fi
+# --scale: a single-node Slurm cluster for `make test-slurm` (slurmctld, slurmd, munge) and
+# kubectl for checking the Kubernetes Job (Debian's kubernetes-client, unless a kubectl is there).
+if [ "${1:-}" = "--scale" ]; then
+  PACKAGES+=(slurmctld slurmd slurm-client munge)
+  command -v kubectl >/dev/null 2>&1 || PACKAGES+=(kubernetes-client)
 fi
 # --browser: Debian's Chromium and Node.js/npm for the viewer's browser test.
 if [ "${1:-}" = "--browser" ]; then

@@ -1,5 +1,6 @@
 # Stage libraries, stacked in dependency order (each may use only those above it):
 # util → color → svg → camera → lift → render → import → segment → vectorize → refine → pipeline → exe
+# (batch, beside them on util only, drives svg360 run in child processes)
 add_subdirectory(util)
 add_subdirectory(color)
 add_subdirectory(svg)
@@ -13,4 +14,5 @@ add_subdirectory(refine)
 add_subdirectory(eval)
 add_subdirectory(pipeline)
 add_subdirectory(edit)
+add_subdirectory(batch)
 add_subdirectory(exe)

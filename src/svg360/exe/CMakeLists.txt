@@ -1,11 +1,17 @@
-add_executable(svg360 main.cc commands.cc report.cc bench3d_command.cc bench.cc edit_command.cc compare_command.cc eval_command.cc ablation_command.cc bench_splat_command.cc)
-target_link_libraries(svg360 PRIVATE svg360_pipeline svg360_edit CLI11::CLI11)
+add_executable(svg360 main.cc commands.cc report.cc bench3d_command.cc bench.cc edit_command.cc compare_command.cc eval_command.cc ablation_command.cc bench_splat_command.cc batch_command.cc)
+target_link_libraries(svg360 PRIVATE svg360_pipeline svg360_edit svg360_batch CLI11::CLI11)
+target_compile_definitions(svg360 PRIVATE SVG360_VERSION="${PROJECT_VERSION}")
 set_target_properties(svg360 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 if(SVG360_BUILD_TESTS)
   # The command line as a user meets it: exit codes, messages, nothing written on bad input.
   add_test(NAME cli_contract
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli_test.sh $<TARGET_FILE:svg360>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # svg360 batch over the dev and stress sets: failures isolated, kill -9 and --resume, shards,
+  # GNU parallel, batch-report (about a minute).
+  add_test(NAME batch_catalogue
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/batch_test.sh $<TARGET_FILE:svg360> ${PROJECT_SOURCE_DIR}/../shared/data
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   # The turntable viewer in headless Chromium (make test installs chromium and playwright-core
   # into build/browser first).

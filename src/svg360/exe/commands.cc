@@ -2,7 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <chrono>
+#include <cstdlib>
 #include <iomanip>
+#include <thread>
 #include <iostream>
 #include <memory>
 
@@ -25,11 +28,22 @@ void AddInputOptions(CLI::App& cmd, InputOptions& input, std::string& parts) {
       ->capture_default_str();
 }
 
+// A test hook for `svg360 batch`'s fault tests: when SVG360_TEST_CRASH_ON or SVG360_TEST_HANG_ON
+// names this input's file name, the run aborts (SIGABRT) or sleeps until it is killed, so a test
+// can give a batch one crashing and one hanging item without a crafted exploit.
+void RunTestFaultHook(const std::string& input) {
+  const std::string name = std::filesystem::path(input).filename().string();
+  if (const char* crash = std::getenv("SVG360_TEST_CRASH_ON"); crash && name == crash) std::abort();
+  if (const char* hang = std::getenv("SVG360_TEST_HANG_ON"); hang && name == hang) {
+    for (;;) std::this_thread::sleep_for(std::chrono::seconds(1));
+  }
+}
+
 }  // namespace
 
-Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
+RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with_exports) {
   struct State {
-    std::string input, output, parts = "elements", back = "mirror", shading = "flat", frame = "canvas";
+    std::string parts = "elements", back = "mirror", shading = "flat", frame = "canvas";
     std::string export_mesh, export_gaussians, export_views, export_sprites, segmentation = "labels", memory_read = "auto", shape = "auto";
     std::string depth_model = "object";
     std::string axes = "detect", splat_filter = "auto";
@@ -39,9 +53,7 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   };
   auto state = std::make_shared<State>();
   RunOptions& o = state->options;
-  cmd.add_option("input", state->input, "input SVG file")->required();
-  cmd.add_option("-o,--output", state->output, "output folder (written atomically)")->required();
-  cmd.add_flag("--force", o.output.force, "replace an existing output folder");
+  const size_t first_option = cmd.get_options().size();
   AddInputOptions(cmd, o.input, state->parts);
   cmd.add_option("--grid", o.grid, "views: default (51) | yaw=A:B:S,pitch=C:D:S | Y/P;Y/P;...")->capture_default_str();
   cmd.add_option("--max-views", o.max_views, "refuse grids with more views")->capture_default_str();
@@ -117,46 +129,69 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_option("--memory-radius", o.segment.memory_radius_deg, "memory views lie within this angle (tau, degrees)")
       ->capture_default_str();
   cmd.add_flag("--keep-rasters", o.output.keep_rasters, "write rasters/NNN_yawYYY_pitch+PP.png for every view");
-  cmd.add_option("--export-mesh", state->export_mesh, "also write the lifted asset as FILE.obj (+ .mtl)");
-  cmd.add_option("--export-gaussians", state->export_gaussians, "also write it as a 3D Gaussian PLY (INRIA layout + part)");
-  cmd.add_option("--export-gaussians-count", o.output.export_gaussians_count, "about this many Gaussians in that PLY")
-      ->capture_default_str();
-  cmd.add_option("--export-views", state->export_views,
-                 "also write every view as a views:DIR folder (RGBA + depth PNGs + cameras.json)");
-  cmd.add_option("--export-sprites", state->export_sprites,
-                 "also write one pitch ring as a sprite sheet: FILE.png + FILE.json (TexturePacker JSON hash: "
-                 "Phaser, PixiJS, Godot)");
-  cmd.add_option("--sprite-pitch", o.output.sprite_pitch, "the ring --export-sprites packs")->capture_default_str();
-  return [state, segmentation, &global]() {
-    state->options.segmentation_chosen = segmentation->count() > 0;
-    state->options.import.axes = ParsePlyAxes(state->axes);
-    state->options.import.align = !state->keep_file_axes;
-    state->options.output.export_views = state->export_views;
-    state->options.output.export_sprites = state->export_sprites;
-    state->options.input.parts = ParsePartMode(state->parts);
-    state->options.lift.back = ParseBackMode(state->back);
-    state->options.render.shading = ParseShading(state->shading);
-    state->options.render.splat_filter = ParseSplatFilter(state->splat_filter);
-    state->options.frame = ParseFrameMode(state->frame);
-    state->options.segment.mode = ParseSegmentationMode(state->segmentation);
-    state->options.lift.shape = ParseShapePrior(state->shape);
-    state->options.lift.depth_model = ParseDepthModel(state->depth_model);
+  if (with_exports) {
+    cmd.add_option("--export-mesh", state->export_mesh, "also write the lifted asset as FILE.obj (+ .mtl)");
+    cmd.add_option("--export-gaussians", state->export_gaussians, "also write it as a 3D Gaussian PLY (INRIA layout + part)");
+    cmd.add_option("--export-gaussians-count", o.output.export_gaussians_count, "about this many Gaussians in that PLY")
+        ->capture_default_str();
+    cmd.add_option("--export-views", state->export_views,
+                   "also write every view as a views:DIR folder (RGBA + depth PNGs + cameras.json)");
+    cmd.add_option("--export-sprites", state->export_sprites,
+                   "also write one pitch ring as a sprite sheet: FILE.png + FILE.json (TexturePacker JSON hash: "
+                   "Phaser, PixiJS, Godot)");
+    cmd.add_option("--sprite-pitch", o.output.sprite_pitch, "the ring --export-sprites packs")->capture_default_str();
+  }
+  RunOptionSet set;
+  for (size_t i = first_option; i < cmd.get_options().size(); ++i) set.options.push_back(cmd.get_options()[i]);
+  set.resolve = [state, segmentation, &global]() {
+    RunOptions options = state->options;  // a copy: resolve may be called more than once
+    options.segmentation_chosen = segmentation->count() > 0;
+    options.import.axes = ParsePlyAxes(state->axes);
+    options.import.align = !state->keep_file_axes;
+    options.output.export_views = state->export_views;
+    options.output.export_sprites = state->export_sprites;
+    options.input.parts = ParsePartMode(state->parts);
+    options.lift.back = ParseBackMode(state->back);
+    options.render.shading = ParseShading(state->shading);
+    options.render.splat_filter = ParseSplatFilter(state->splat_filter);
+    options.frame = ParseFrameMode(state->frame);
+    options.segment.mode = ParseSegmentationMode(state->segmentation);
+    options.lift.shape = ParseShapePrior(state->shape);
+    options.lift.depth_model = ParseDepthModel(state->depth_model);
     for (const std::string& spec : state->part_shapes) {
       const size_t eq = spec.find('=');
       if (eq == std::string::npos || eq == 0) throw InputError("--part-shape: expected ID=SHAPE, got '" + spec + "'");
-      state->options.lift.part_shapes.push_back({spec.substr(0, eq), ParseShapePrior(spec.substr(eq + 1))});
+      options.lift.part_shapes.push_back({spec.substr(0, eq), ParseShapePrior(spec.substr(eq + 1))});
     }
-    state->options.segment.read = ParseMemoryRead(state->memory_read);
-    state->options.output.export_mesh = state->export_mesh;
-    state->options.output.export_gaussians = state->export_gaussians;
-    state->options.threads = global.threads;
-    state->options.debug_dir = global.debug_dir;
-    const RunSummary summary = RunPipeline(state->input, state->output, state->options);
+    options.segment.read = ParseMemoryRead(state->memory_read);
+    options.output.export_mesh = state->export_mesh;
+    options.output.export_gaussians = state->export_gaussians;
+    options.threads = global.threads;
+    options.debug_dir = global.debug_dir;
+    options.Check();
+    return options;
+  };
+  return set;
+}
+
+Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
+  auto input = std::make_shared<std::string>();
+  auto output = std::make_shared<std::string>();
+  auto force = std::make_shared<bool>(false);
+  cmd.add_option("input", *input, "input SVG file")->required();
+  cmd.add_option("-o,--output", *output, "output folder (written atomically)")->required();
+  cmd.add_flag("--force", *force, "replace an existing output folder");
+  const RunOptionSet set = AddRunOptions(cmd, global, /*with_exports=*/true);
+  return [set, input, output, force]() {
+    RunOptions options = set.resolve();
+    options.output.force = *force;
+    RunTestFaultHook(*input);
+    const RunSummary summary = RunPipeline(*input, *output, options);
     const StageTimes& s = summary.seconds;
     spdlog::info(
         "wrote {}: {} parts, {} views, {} triangles, {} paths; stages took {:.2f} s (input {:.2f}, lift {:.2f}, "
         "views {:.2f} wall: render {:.2f} + vectorize {:.2f} CPU s)",
-        state->output, summary.parts, summary.views, summary.triangles, summary.paths, s.total, s.input, s.lift,
+        *output, summary.parts, summary.views, summary.triangles, summary.paths, s.total, s.input, s.lift,
         s.views, s.render_cpu, s.vectorize_cpu);
     return 0;
   };

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "svg360/pipeline/options.h"
+
 namespace svg360::cli {
 
 // Options every command shares.
@@ -18,6 +20,16 @@ struct GlobalOptions {
 };
 
 using Action = std::function<int()>;
+
+// The options of `svg360 run` other than its input, output and --force, registered on `cmd`
+// (`svg360 batch` shares them). `options` lists what was registered; `resolve` turns what was
+// parsed into checked RunOptions (InputError on a bad value). Exports name one file each, so
+// `with_exports = false` leaves them out (a batch writes many families).
+struct RunOptionSet {
+  std::vector<CLI::Option*> options;
+  std::function<RunOptions()> resolve;
+};
+RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with_exports);
 // Each Add* registers one subcommand and returns what to run when it is chosen.
 Action AddRunCommand(CLI::App& app, const GlobalOptions& global);
 Action AddInspectCommand(CLI::App& app, const GlobalOptions& global);
@@ -28,6 +40,8 @@ Action AddEvalCommand(CLI::App& app, const GlobalOptions& global);
 Action AddAblationCommand(CLI::App& app, const GlobalOptions& global);
 Action AddBenchSplatCommand(CLI::App& app, const GlobalOptions& global);
 Action AddBench3dCommand(CLI::App& app, const GlobalOptions& global);
+Action AddBatchCommand(CLI::App& app, const GlobalOptions& global);
+Action AddBatchReportCommand(CLI::App& app, const GlobalOptions& global);
 
 // The SVG files named by `inputs` (files, or folders whose *.svg are taken), sorted; throws
 // InputError for a missing path or when there is none. `command` names the caller in messages.

@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
   add("ablation", "propagation modes (--segmentation) scored against the asset's own part ids", cli::AddAblationCommand);
   add("bench", "time every stage over a folder of SVGs (medians, max, peak memory)", cli::AddBenchCommand);
   add("bench-splat", "time CPU splatting of a Gaussian asset against the mesh rasterizer", cli::AddBenchSplatCommand);
+  add("batch", "turn a catalogue of SVGs into families: one child process per item, a resumable ledger, shards",
+      cli::AddBatchCommand);
+  add("batch-report", "merge batch ledgers (shards) into one summary and a catalogue page", cli::AddBatchReportCommand);
   add("bench-3d", "score the lift's views against real 3D ground truth (../shared/data/gt3d)", cli::AddBench3dCommand);
 
   try {
