@@ -5,6 +5,9 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every stage library is linked into libsvg360.so as well as into the program.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+include(GNUInstallDirs)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -68,3 +71,34 @@ endfunction()
 
 add_subdirectory(src/svg360)
 add_subdirectory(tests/fuzz)
+
+# Installing: the program, libsvg360 with its public header, a CMake package
+# (find_package(svg360) -> svg360::svg360), a pkg-config file, the Inkscape extension; and a .deb
+# (cpack -G DEB, dependencies from dpkg-shlibdeps).
+include(CMakePackageConfigHelpers)
+install(TARGETS svg360 RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS svg360_shared EXPORT svg360Targets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  PUBLIC_HEADER DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/svg360)
+install(EXPORT svg360Targets NAMESPACE svg360:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/svg360)
+configure_package_config_file(cmake/svg360Config.cmake.in ${PROJECT_BINARY_DIR}/svg360Config.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/svg360)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/svg360ConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/svg360Config.cmake ${PROJECT_BINARY_DIR}/svg360ConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/svg360)
+# The .pc finds its prefix from where it lies, so `cmake --install --prefix DIR` needs no reconfigure.
+file(RELATIVE_PATH SVG360_PC_TO_PREFIX "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+configure_file(cmake/svg360.pc.in ${PROJECT_BINARY_DIR}/svg360.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/svg360.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(FILES extensions/inkscape/svg360_turntable.inx DESTINATION ${CMAKE_INSTALL_DATADIR}/svg360/inkscape)
+install(PROGRAMS extensions/inkscape/svg360_turntable.py DESTINATION ${CMAKE_INSTALL_DATADIR}/svg360/inkscape)
+
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME svg360)
+set(CPACK_PACKAGE_CONTACT "svg360 maintainers <svg360@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "one SVG in, a consistent family of editable multiview SVGs out")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+include(CPack)

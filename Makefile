@@ -9,12 +9,15 @@
 #   make test-browser     drive OUT/index.html in headless Chromium (playwright-core from npm)
 #   make test-editors     views converted by Inkscape match librsvg's rendering; the Inkscape
 #                         extension run headless inserts the views with their part names
-#   make install  svg360 into ~/.local/bin, the Inkscape extension into Inkscape's user folder
+#   make test-slurm   a single-node Slurm cluster on localhost runs deploy/slurm/svg360-array.sh
+#                     (needs root; installs slurmctld, slurmd, munge)
+#   make install  cmake --install into PREFIX (default ~/.local: bin/svg360, libsvg360, headers,
+#                 CMake package, pkg-config file), the Inkscape extension into Inkscape's user folder
 JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d ablation compare-baselines test-asan test-asan-ci test-browser test-editors fuzz clean
+.PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d ablation compare-baselines test-asan test-asan-ci test-browser test-editors test-slurm fuzz clean
 SECONDS ?= 60
 FUZZ_TARGETS := svg grid ply gltf obj cameras
 
@@ -72,8 +75,12 @@ test-editors: build
 
 # The program into ~/.local/bin and the Inkscape extension into Inkscape's user extensions
 # folder (PREFIX= and INKSCAPE_EXTENSIONS= override them).
+test-slurm: build
+	@bash scripts/install-deps.sh --scale
+	bash tests/slurm_test.sh $(BUILD)/svg360 ../shared/data
+
 install: build
-	@bash scripts/install.sh $(BUILD)/svg360
+	@bash scripts/install.sh $(BUILD)
 
 test-asan: deps
 	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSVG360_SANITIZE=ON >/dev/null
@@ -88,7 +95,7 @@ test-asan: deps
 # set and the two longest whole-family checks (they run unsanitized in `make test`; their stages
 # have unit tests that do run sanitized; the full sanitized suite takes ~9 min more).
 test-asan-ci:
-	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewZeroIsTheInputOnItsOwnCanvas|ViewsFiveDegreesApartAgree|SideViewsHaveNoHoles|EveryStressSvg|cli_contract|browser_viewer|SpatialPropagationRecoversThePartIds|RoundTripMatchesTheRenderedViews"'
+	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewZeroIsTheInputOnItsOwnCanvas|ViewsFiveDegreesApartAgree|SideViewsHaveNoHoles|EveryStressSvg|cli_contract|browser_viewer|SpatialPropagationRecoversThePartIds|RoundTripMatchesTheRenderedViews|batch_catalogue|install_library|k8s_indexed_job"'
 
 fuzz: deps
 	@bash scripts/install-deps.sh --fuzz

@@ -13,6 +13,11 @@ if(SVG360_BUILD_TESTS)
   add_test(NAME batch_catalogue
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/batch_test.sh $<TARGET_FILE:svg360> ${PROJECT_SOURCE_DIR}/../shared/data
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # deploy/k8s/svg360-job.yaml: parsed offline by kubectl, and its container arguments run once
+  # per JOB_COMPLETION_INDEX as the pods would.
+  add_test(NAME k8s_indexed_job
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/k8s_test.sh $<TARGET_FILE:svg360> ${PROJECT_SOURCE_DIR}/../shared/data
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   # The turntable viewer in headless Chromium (make test installs chromium and playwright-core
   # into build/browser first).
   add_test(NAME browser_viewer
