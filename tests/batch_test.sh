@@ -13,11 +13,7 @@ BIN=$1
 DATA=$2
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-fail=0; passed=0
-check() {  # check DESCRIPTION COMMAND...
-  local what=$1; shift
-  if "$@"; then passed=$((passed+1)); else echo "FAIL: $what"; fail=$((fail+1)); fi
-}
+source "$(dirname "$0")/check.sh"
 absent() { ! grep -q "$@"; }
 # The final status of every item, "key status class" sorted, from batch-report's JSON.
 statuses() { "$BIN" batch-report "$@" --html "$T/scratch.html" --json - 2>/dev/null | sed -n '/"status": {/,/}/p' | grep '": "' | sort; }
@@ -29,11 +25,19 @@ cp "$DATA/dev/fluent-emoji-flat__banana.svg" "$T/set/crash.svg"
 cp "$DATA/dev/fluent-emoji-flat__banana.svg" "$T/set/hang.svg"
 total=$(find "$T/set" -name '*.svg' | wc -l)
 export SVG360_TEST_CRASH_ON=crash.svg SVG360_TEST_HANG_ON=hang.svg
-RUN=(--size 128 --grid "yaw=0:359:45,pitch=0:0:1" --item-timeout 5 --no-progress)
+# BATCH_TEST_DEFAULT_OPTIONS=1: the items at svg360's default options (51 views at 512 px) and a
+# 60 s time limit, as measured for docs/scale.md; by default small views to keep ctest quick.
+if [ -n "${BATCH_TEST_DEFAULT_OPTIONS:-}" ]; then
+  RUN=(--item-timeout 60 --no-progress)
+else
+  RUN=(--size 128 --grid "yaw=0:359:45,pitch=0:0:1" --item-timeout 5 --no-progress)
+fi
 
 # 1. The whole set in one go.
+s0=$(date +%s.%N)
 "$BIN" batch "$T/set" -o "$T/full" --jobs 2 "${RUN[@]}" 2>"$T/full.log"
 code=$?
+echo "full batch: $total items in $(awk -v s="$s0" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }') s"
 check "batch with failures exits 3 (got $code)" [ "$code" -eq 3 ]
 statuses "$T/full" >"$T/full.status"
 check "every item has a final status ($(wc -l <"$T/full.status") of $total)" [ "$(wc -l <"$T/full.status")" -eq "$total" ]
@@ -42,7 +46,8 @@ check "the hanging item failed as a timeout" grep -q '"hang": "failed timeout"' 
 check "every other item is ok" [ "$(grep -c '"ok ok"' "$T/full.status")" -eq $((total - 2)) ]
 check "the crash's message names the signal" grep -q 'SIGABRT' "$T/full/batch.jsonl"
 check "the folders are the families: dev/<name>/manifest.json" [ -f "$T/full/dev/fluent-emoji-flat__banana/manifest.json" ]
-check "no failed item left a folder" [ ! -e "$T/full/crash" ] && [ ! -e "$T/full/hang" ]
+check "the crashing item left no folder" [ ! -e "$T/full/crash" ]
+check "the hanging item left no folder" [ ! -e "$T/full/hang" ]
 
 # 2. kill -9 in the middle, then --resume.
 "$BIN" batch "$T/set" -o "$T/killed" --jobs 2 "${RUN[@]}" 2>/dev/null &
@@ -57,8 +62,10 @@ sleep 0.5
 lines_before=$(wc -l <"$T/killed/batch.jsonl")
 check "the batch was killed in the middle ($lines_before of $total ledgered)" [ "$lines_before" -lt "$total" ]
 check "no item process outlived the batch" [ -z "$(pgrep -f "run $T/set" || true)" ]
+s0=$(date +%s.%N)
 "$BIN" batch "$T/set" -o "$T/killed" --jobs 2 --resume "${RUN[@]}" 2>"$T/resume.log"
 check "the resumed batch exits 3 like the full one" [ $? -eq 3 ]
+echo "killed after $lines_before ledger lines; the resume ran the rest in $(awk -v s="$s0" -v e="$(date +%s.%N)" 'BEGIN { printf "%.1f", e - s }') s"
 statuses "$T/killed" >"$T/killed.status"
 check "resumed final ledger = uninterrupted final ledger" diff "$T/full.status" "$T/killed.status"
 "$BIN" batch-report "$T/killed" >"$T/killed.report" 2>&1
@@ -93,5 +100,4 @@ else
   echo "skip: GNU parallel not installed (scripts/install-deps.sh --scale)"
 fi
 
-echo "batch: $passed passed, $fail failed"
-[ "$fail" -eq 0 ]
+check_summary batch

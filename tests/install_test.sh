@@ -9,11 +9,7 @@ BUILD=$(readlink -f "$1")
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-fail=0; passed=0
-check() {  # check DESCRIPTION COMMAND...
-  local what=$1; shift
-  if "$@" >"$T/check.log" 2>&1; then passed=$((passed+1)); else echo "FAIL: $what"; tail -20 "$T/check.log"; fail=$((fail+1)); fi
-}
+source "$(dirname "$0")/check.sh"
 
 P=$T/prefix
 check "cmake --install" cmake --install "$BUILD" --prefix "$P"
@@ -51,5 +47,4 @@ check "the .deb holds the program, library, header, CMake package and .pc" bash 
   'c=$(dpkg-deb -c "$1"); for f in ./usr/bin/svg360 ./usr/lib/libsvg360.so ./usr/include/svg360/svg360.h ./usr/lib/cmake/svg360/svg360Config.cmake ./usr/lib/pkgconfig/svg360.pc; do echo "$c" | grep -q " $f" || { echo "missing $f"; exit 1; }; done' _ "$deb"
 check "the .deb depends on the shared libraries it links (dpkg-shlibdeps)" bash -c 'dpkg-deb -f "$1" Depends | grep -q "libopencv"' _ "$deb"
 
-echo "install: $passed passed, $fail failed"
-[ "$fail" -eq 0 ]
+check_summary install

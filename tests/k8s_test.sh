@@ -13,11 +13,7 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 JOB=$ROOT/deploy/k8s/svg360-job.yaml
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
-fail=0; passed=0
-check() {  # check DESCRIPTION COMMAND...
-  local what=$1; shift
-  if "$@" >"$T/check.log" 2>&1; then passed=$((passed+1)); else echo "FAIL: $what"; tail -20 "$T/check.log"; fail=$((fail+1)); fi
-}
+source "$(dirname "$0")/check.sh"
 
 if command -v kubectl >/dev/null 2>&1; then
   check "kubectl parses the Job offline" bash -c 'kubectl annotate --local -f "$1" checked=yes -o yaml | grep -q "kind: Job"' _ "$JOB"
@@ -27,7 +23,7 @@ fi
 check "an Indexed Job" grep -q "completionMode: Indexed" "$JOB"
 completions=$(sed -n 's/^ *completions: *\([0-9]*\)$/\1/p' "$JOB")
 shards=$(sed -n 's|^ *- auto/\([0-9]*\)$|\1|p' "$JOB")
-check "completions ($completions) = the N of --shard auto/N ($shards)" [ -n "$completions" ] && [ "$completions" = "$shards" ]
+check "completions ($completions) = the N of --shard auto/N ($shards)" [ -n "$completions" -a "$completions" = "$shards" ]
 
 # The container's arguments, one per line, as the pods get them.
 mapfile -t args < <(sed -n '/^ *args:/,/^ *resources:/p' "$JOB" | sed -n 's/^ *- //p')
@@ -49,5 +45,4 @@ check "nothing done twice" bash -c '! grep -q "more than once" "$1"' _ "$T/repor
 lines=$(cat "$T"/data/out/batch.shard-*.jsonl | wc -l)
 JOB_COMPLETION_INDEX=0 "$BIN" "${pod_args[@]}" --size 128 --grid "yaw=0:359:90,pitch=0:0:1" 2>/dev/null
 check "a retried pod (index 0 again) redoes nothing" [ "$(cat "$T"/data/out/batch.shard-*.jsonl | wc -l)" -eq "$lines" ]
-echo "k8s: $passed passed, $fail failed"
-[ "$fail" -eq 0 ]
+check_summary k8s

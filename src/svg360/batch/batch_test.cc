@@ -86,6 +86,12 @@ TEST(Items, KeysAreRelativeToTheirRootAndCollisionsAreRefused) {
   // set/car.SVG and other/car.svg both want OUTDIR/car.
   EXPECT_THROW(CollectBatchItems({(dir / "set").string(), (dir / "other").string()}), InputError);
   EXPECT_THROW(CollectBatchItems({(dir / "missing").string()}), InputError);
+  // A batch whose output lies inside its input never takes its own views as items.
+  fs::create_directories(dir / "set" / "out" / "car" / "views");
+  WriteText(dir / "set" / "out" / "car" / "views", "000.svg", "<svg/>");
+  EXPECT_EQ(CollectBatchItems({(dir / "set").string()}, dir / "set" / "out").size(), 2u);
+  EXPECT_EQ(CollectBatchItems({(dir / "set").string()}).size(), 3u);
+  EXPECT_THROW(CollectBatchItems({(dir / "set" / "out").string()}, dir / "set" / "out"), InputError);
   EXPECT_THROW(CollectBatchItems({(dir / "set" / "notes.txt").string() + "x"}), InputError);
 }
 

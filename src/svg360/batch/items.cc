@@ -36,14 +36,21 @@ std::string KeyOfFile(const fs::path& written) {
   return KeyOf(below ? normal : normal.filename());
 }
 
-void AddFolder(const fs::path& root, std::vector<BatchItem>& items) {
+// The same folder, however it is spelled (symlinks and .. resolved); false when either is missing.
+bool SameFolder(const fs::path& a, const fs::path& b) {
+  std::error_code ec;
+  return !b.empty() && fs::equivalent(a, b, ec) && !ec;
+}
+
+void AddFolder(const fs::path& root, const fs::path& outdir, std::vector<BatchItem>& items) {
   std::error_code ec;
   fs::recursive_directory_iterator it(root, fs::directory_options::skip_permission_denied, ec), end;
   if (ec) throw InputError(root.string() + ": cannot read folder: " + ec.message());
   for (; it != end; it.increment(ec)) {
     if (ec) throw InputError(root.string() + ": cannot read folder: " + ec.message());
     const fs::path& p = it->path();
-    if (p.filename().string().starts_with(".")) {  // hidden, and our own temporary folders
+    const bool hidden = p.filename().string().starts_with(".");  // and our own temporary folders
+    if (hidden || (it->is_directory() && SameFolder(p, outdir))) {
       if (it->is_directory()) it.disable_recursion_pending();
       continue;
     }
@@ -89,13 +96,14 @@ std::string Get(const std::map<std::string, std::string>& env, const std::string
 
 }  // namespace
 
-std::vector<BatchItem> CollectBatchItems(const std::vector<std::string>& inputs) {
+std::vector<BatchItem> CollectBatchItems(const std::vector<std::string>& inputs, const fs::path& outdir) {
   std::vector<BatchItem> items;
   for (const std::string& in : inputs) {
     if (in.starts_with("@")) {
       AddList(in.substr(1), items);
     } else if (fs::is_directory(in)) {
-      AddFolder(in, items);
+      if (SameFolder(in, outdir)) throw InputError(in + ": is the batch's output folder, not an input");
+      AddFolder(in, outdir, items);
     } else if (fs::is_regular_file(in)) {
       items.push_back({in, KeyOfFile(in)});
     } else {

@@ -20,10 +20,12 @@ struct BatchItem {
 
 // The items of `inputs`: SVG files, folders (searched recursively for *.svg, hidden entries
 // skipped) and @list.txt files (one path a line; blank lines and lines starting with '#' skipped;
-// relative lines are relative to the list's folder). Sorted by key. Throws InputError for a missing
+// relative lines are relative to the list's folder). Sorted by key. A folder search never enters
+// `outdir` (the batch's own output: its views are SVGs too). Throws InputError for a missing
 // path, for two inputs that map to the same key (they would share an output folder) and when no
 // SVG is found.
-std::vector<BatchItem> CollectBatchItems(const std::vector<std::string>& inputs);
+std::vector<BatchItem> CollectBatchItems(const std::vector<std::string>& inputs,
+                                         const std::filesystem::path& outdir = {});
 
 // Which shard of a catalogue this run works on: items whose ShardOf(key, count) is `index`.
 struct ShardSpec {

@@ -8,6 +8,7 @@
 
 #include "svg360/util/error.h"
 #include "svg360/util/output_dir.h"
+#include "svg360/util/text.h"
 
 namespace fs = std::filesystem;
 
@@ -20,21 +21,6 @@ double Percentile(const std::vector<double>& sorted, double p) {
   if (sorted.empty()) return 0;
   const size_t rank = static_cast<size_t>(std::ceil(p / 100.0 * sorted.size()));
   return sorted[std::clamp<size_t>(rank, 1, sorted.size()) - 1];
-}
-
-std::string EscapeHtml(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 // A relative link from the page's folder, each path segment percent-encoded where needed.
@@ -140,14 +126,14 @@ void WriteCatalogueHtml(const BatchReport& report, const fs::path& html_path) {
           "ul.grid a{color:inherit;text-decoration:none;word-break:break-all}"
           "table{border-collapse:collapse}td,th{border:1px solid #ddd;padding:4px 8px;text-align:left}"
           ".failed{color:#a00}</style></head><body>\n";
-  html << "<h1>svg360 catalogue</h1>\n<p id=\"summary\">" << EscapeHtml(report.ToText().substr(0, report.ToText().find('\n')))
+  html << "<h1>svg360 catalogue</h1>\n<p id=\"summary\">" << XmlEscape(report.ToText().substr(0, report.ToText().find('\n')))
        << "</p>\n";
   if (report.failed + report.skipped > 0) {
     html << "<h2 class=\"failed\">Not done</h2>\n<table id=\"failures\"><tr><th>item</th><th>status</th><th>class</th><th>message</th></tr>\n";
     for (const ReportItem& item : report.items) {
       if (item.entry.status == "ok") continue;
-      html << "<tr><td>" << EscapeHtml(item.entry.key) << "</td><td>" << item.entry.status << "</td><td>"
-           << EscapeHtml(item.entry.exit_class) << "</td><td>" << EscapeHtml(item.entry.message) << "</td></tr>\n";
+      html << "<tr><td>" << XmlEscape(item.entry.key) << "</td><td>" << item.entry.status << "</td><td>"
+           << XmlEscape(item.entry.exit_class) << "</td><td>" << XmlEscape(item.entry.message) << "</td></tr>\n";
     }
     html << "</table>\n";
   }
@@ -158,8 +144,8 @@ void WriteCatalogueHtml(const BatchReport& report, const fs::path& html_path) {
     char caption[64];
     std::snprintf(caption, sizeof caption, "%d views, %d paths, %.1f s", item.entry.views, item.entry.paths, item.entry.seconds);
     html << "<li><a href=\"" << Link(family / "index.html", page_dir) << "\"><img src=\""
-         << Link(family / "turntable.svg", page_dir) << "\" alt=\"" << EscapeHtml(item.entry.key)
-         << "\" loading=\"lazy\"><br>" << EscapeHtml(item.entry.key) << "</a><br><small>" << caption << "</small></li>\n";
+         << Link(family / "turntable.svg", page_dir) << "\" alt=\"" << XmlEscape(item.entry.key)
+         << "\" loading=\"lazy\"><br>" << XmlEscape(item.entry.key) << "</a><br><small>" << caption << "</small></li>\n";
   }
   html << "</ul>\n</body></html>\n";
   WriteFileAtomic(html_path, html.str());

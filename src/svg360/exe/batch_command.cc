@@ -101,7 +101,7 @@ Action AddBatchCommand(CLI::App& cmd, const GlobalOptions& global) {
     options.cores = global.threads;
     options.program = batch::SelfExecutable();
     CheckOption(global.debug_dir.empty(), "--debug-dir", "names one folder; run single items with svg360 run to dump them");
-    const std::vector<batch::BatchItem> items = batch::CollectBatchItems(state->inputs);
+    const std::vector<batch::BatchItem> items = batch::CollectBatchItems(state->inputs, state->output);
     const batch::BatchSummary summary = batch::RunBatch(items, state->output, options);
     std::cerr << "svg360 batch: " << summary.ok << " ok, " << summary.failed << " failed";
     if (summary.already_done > 0) std::cerr << ", " << summary.already_done << " already done";

@@ -2,25 +2,10 @@
 #include <sstream>
 
 #include "svg360/refine/refine.h"
+#include "svg360/util/text.h"
 #include "svg360/vectorize/trace.h"
 
 namespace svg360 {
-
-namespace {
-std::string XmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-}  // namespace
 
 std::string PartElementId(const std::string& part_id) {
   std::string out = "part-";

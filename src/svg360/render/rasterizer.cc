@@ -168,7 +168,9 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
     s.z = float(p.z());
   }
   // Opaque pass, then the nearest see-through surface in front of it (one layer of blending).
-  SampleBuffer opaque(n), clear(n);
+  // The see-through buffer (n x n depths and faces, 32 MiB at 670 px x 3) is only allocated and
+  // cleared when the mesh has see-through faces: most drawings have none.
+  SampleBuffer opaque(n), clear(0);
   bool any_clear = false;
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     const Eigen::Vector3i& face = mesh.faces[f];
@@ -184,6 +186,7 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
     RasterizeTriangle(a, b, c, int(f), opaque, nullptr);
   }
   if (any_clear) {
+    clear = SampleBuffer(n);
     for (size_t f = 0; f < mesh.faces.size(); ++f) {
       if (face_opacity(f) >= 0.98f) continue;
       const Eigen::Vector3i& face = mesh.faces[f];
