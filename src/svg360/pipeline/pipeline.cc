@@ -96,7 +96,6 @@ nlohmann::json SegmentationToJson(const StageResults& r) {
           {"parts", f.parts.size()},
           {"discovered_parts", discovered},
           {"merged_parts", f.merged_parts},
-          {"seconds", r.seconds.segment},
           {"against_asset_labels", against}};
 }
 

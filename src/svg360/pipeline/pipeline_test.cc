@@ -38,6 +38,33 @@ TEST(Pipeline, WritesOutputAndOptions) {
   EXPECT_TRUE(fs::exists(dir / "out" / "parts.json"));
 }
 
+// Determinism: the same input and options write the same bytes, whatever the thread count, with
+// propagated part ids too (whose manifest block once carried the stage's wall time). options.json
+// records the thread count and is left out.
+TEST(Pipeline, SameInputAndOptionsWriteTheSameBytes) {
+  const fs::path dir = testing::TempDir("pipeline_same_bytes");
+  RunOptions options;
+  options.input.size = 128;
+  options.grid = "yaw=0:359:60,pitch=-30:30:30";
+  options.segment.mode = SegmentationMode::kSpatial;
+  options.segmentation_chosen = true;
+  const fs::path input = testing::SourceDir() / "examples" / "dolphin.svg";
+  options.threads = 1;
+  RunPipeline(input, dir / "one", options);
+  options.threads = 2;
+  RunPipeline(input, dir / "two", options);
+  int compared = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(dir / "one")) {
+    if (!entry.is_regular_file() || entry.path().filename() == "options.json") continue;
+    const fs::path other = dir / "two" / fs::relative(entry.path(), dir / "one");
+    SCOPED_TRACE(other.string());
+    ASSERT_TRUE(fs::exists(other));
+    EXPECT_EQ(ReadFileLimited(entry.path(), 1 << 28), ReadFileLimited(other, 1 << 28));
+    ++compared;
+  }
+  EXPECT_GT(compared, 18);  // 18 view SVGs, the manifest, the viewer, the sheets
+}
+
 // Issue 17 §1: with default options view 0 is the input on its own canvas. Its SVG, given the
 // input's viewBox (as when pasted into the input's document at the origin), renders as the
 // input (alpha IoU >= 0.99, mean CIEDE2000 <= 1 over the input's foreground, gradients

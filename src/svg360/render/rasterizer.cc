@@ -147,16 +147,10 @@ Camera CameraFor(const Asset3D& asset, const ViewAngle& view) {
   return Camera(view, asset.view_size, asset.scale, asset.center.x(), asset.center.y());
 }
 
-ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options) {
-  options.Check();
-  if (IsGaussianAsset(asset)) return SplatView(asset.gaussians, camera, options);
-  const bool imported = asset.bodies.empty();
-  // See-through surfaces: a body's opacity, or an imported material's alpha.
-  const auto face_opacity = [&](size_t f) {
-    return imported ? asset.materials[asset.mesh.face_material[f]].base_color[3] : asset.bodies[asset.mesh.face_body[f]].opacity;
-  };
-  const int size = camera.size(), ss = options.supersample, n = size * ss;
-  const Mesh& mesh = asset.mesh;
+namespace {
+
+// Every vertex in sample space: fixed point for the edge functions, float for interpolation.
+std::vector<ScreenVertex> ProjectVertices(const Mesh& mesh, const Camera& camera, int ss) {
   std::vector<ScreenVertex> screen(mesh.positions.size());
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
     const Eigen::Vector3d p = camera.Project(mesh.positions[i].cast<double>());
@@ -167,93 +161,241 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
     s.y = std::llround(s.fy * kOne);
     s.z = float(p.z());
   }
-  // Opaque pass, then the nearest see-through surface in front of it (one layer of blending).
-  // The see-through buffer (n x n depths and faces, 32 MiB at 670 px x 3) is only allocated and
-  // cleared when the mesh has see-through faces: most drawings have none.
-  SampleBuffer opaque(n), clear(0);
+  return screen;
+}
+
+// The surface seen at each sample: the nearest opaque face, and the nearest see-through face in
+// front of it (one layer of blending). The see-through buffer (n x n depths and faces, 32 MiB at
+// 670 px x 3) is only allocated when the mesh has see-through faces: most drawings have none.
+struct SampleLayers {
+  SampleBuffer opaque{0}, clear{0};
   bool any_clear = false;
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    const Eigen::Vector3i& face = mesh.faces[f];
-    const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
-    // Back-face culling: faces are counter-clockwise from outside, which is positive area in
-    // image coordinates (y down). The mesh is closed, so culled faces are hidden anyway.
-    // Imported meshes need not be closed or consistently wound: no culling, the z-buffer decides.
-    if (!imported && Edge(a, b, c.x, c.y) <= 0) continue;
-    if (face_opacity(f) < 0.98f) {
-      any_clear = true;
-      continue;
-    }
-    RasterizeTriangle(a, b, c, int(f), opaque, nullptr);
-  }
-  if (any_clear) {
-    clear = SampleBuffer(n);
-    for (size_t f = 0; f < mesh.faces.size(); ++f) {
-      if (face_opacity(f) >= 0.98f) continue;
-      const Eigen::Vector3i& face = mesh.faces[f];
+};
+
+// What the renderer reads of a surface: per face, everything a sample needs (barycentric set-up,
+// texture coordinates, texture, opacity) gathered once per view, so the per-sample read touches
+// one record instead of the face, three vertices, three uvs and the body.
+class SurfaceReader {
+ public:
+  SurfaceReader(const Asset3D& asset, const std::vector<ScreenVertex>& screen, const Camera& camera,
+                const RenderOptions& options)
+      : asset_(asset), mesh_(asset.mesh), options_(options), imported_(asset.bodies.empty()),
+        to_camera_(camera.ToCamera()) {
+    setups_.resize(mesh_.faces.size());
+    for (size_t f = 0; f < mesh_.faces.size(); ++f) {
+      const Eigen::Vector3i& face = mesh_.faces[f];
       const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
-      if (!imported && Edge(a, b, c.x, c.y) <= 0) continue;
-      RasterizeTriangle(a, b, c, int(f), clear, &opaque);
+      FaceSetup& s = setups_[f];
+      s.ax = a.fx;
+      s.ay = a.fy;
+      s.bax = b.fx - a.fx;
+      s.bay = b.fy - a.fy;
+      s.cax = c.fx - a.fx;
+      s.cay = c.fy - a.fy;
+      s.area = s.bax * s.cay - s.bay * s.cax;
+      s.opacity = imported_ ? asset.materials[mesh_.face_material[f]].base_color[3] : asset.bodies[mesh_.face_body[f]].opacity;
+      if (!imported_) {
+        for (int k = 0; k < 3; ++k) s.uv[k] = mesh_.uvs[face[k]];
+        const BodyTexture& tex = asset.bodies[mesh_.face_body[f]];
+        const bool back = mesh_.face_back[f];
+        s.roi = tex.roi;
+        s.rgba = back ? &tex.back_rgba : &tex.front_rgba;
+        s.labels = back ? &tex.back_labels : &tex.front_labels;
+      }
     }
   }
 
-  const Eigen::Vector3d to_camera = camera.ToCamera();
-  auto shade = [&](int f, const cv::Vec3f& color) {
-    if (options.shading != Shading::kToon) return color;
-    const Eigen::Vector3i& face = mesh.faces[f];
-    const Eigen::Vector3f nrm = (mesh.positions[face[1]] - mesh.positions[face[0]])
-                                    .cross(mesh.positions[face[2]] - mesh.positions[face[0]]);
-    const double len = nrm.norm();
-    if (len <= 0) return color;
-    const double cosine = nrm.cast<double>().dot(to_camera) / len;
-    return cosine < options.toon_threshold ? cv::Vec3f(color * float(options.toon_darken)) : color;
-  };
-  // Texture lookup at sample (sx, sy) of face f: barycentrics from the float positions.
-  auto read = [&](int f, int sx, int sy) -> TexelRead {
-    const Eigen::Vector3i& face = mesh.faces[f];
-    const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
+  bool imported() const { return imported_; }
+  // A body's opacity, or an imported material's alpha.
+  float Opacity(int f) const { return setups_[f].opacity; }
+
+  // Colour and part id of face f at sample (sx, sy).
+  TexelRead Read(int f, int sx, int sy) const {
+    const FaceSetup& s = setups_[f];
     const double px = sx + 0.5, py = sy + 0.5;
-    const double area = (b.fx - a.fx) * (c.fy - a.fy) - (b.fy - a.fy) * (c.fx - a.fx);
     double w1 = 0, w2 = 0;
-    if (std::abs(area) > 1e-12) {
-      w1 = ((px - a.fx) * (c.fy - a.fy) - (py - a.fy) * (c.fx - a.fx)) / area;
-      w2 = ((b.fx - a.fx) * (py - a.fy) - (b.fy - a.fy) * (px - a.fx)) / area;
+    if (std::abs(s.area) > 1e-12) {
+      w1 = ((px - s.ax) * s.cay - (py - s.ay) * s.cax) / s.area;
+      w2 = (s.bax * (py - s.ay) - s.bay * (px - s.ax)) / s.area;
     }
     w1 = std::clamp(w1, 0.0, 1.0);
     w2 = std::clamp(w2, 0.0, 1.0 - w1);
     const double w0 = 1.0 - w1 - w2;
-    if (imported) {
-      const MeshMaterial& m = asset.materials[mesh.face_material[f]];
-      cv::Vec4f factor = m.base_color;
-      if (!mesh.colors.empty()) {
-        const Eigen::Vector4f vc = mesh.colors[face[0]] * float(w0) + mesh.colors[face[1]] * float(w1) + mesh.colors[face[2]] * float(w2);
-        factor = factor.mul(cv::Vec4f(vc.x(), vc.y(), vc.z(), vc.w()));
-      }
-      cv::Vec4f c(1, 1, 1, 1);
-      if (!m.texture.empty() && !mesh.texcoords.empty()) {
-        const Eigen::Vector2f tc = mesh.texcoords[face[0]] * float(w0) + mesh.texcoords[face[1]] * float(w1) +
-                                   mesh.texcoords[face[2]] * float(w2);
-        c = SampleMaterialTexture(m, tc.x(), tc.y());
-      }
-      if (m.linear_factors && factor != cv::Vec4f(1, 1, 1, factor[3])) {
-        // sRGB texture -> linear, times the linear factors, back to sRGB (skipped for white
-        // factors, such as our own GLB's: a round trip through pow() for nothing).
-        const auto to_linear = [](float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); };
-        const auto to_srgb = [](float v) { return v <= 0.0031308f ? v * 12.92f : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f; };
-        for (int k = 0; k < 3; ++k) c[k] = to_srgb(std::clamp(to_linear(c[k]) * factor[k], 0.f, 1.f));
-      } else {
-        for (int k = 0; k < 3; ++k) c[k] = std::clamp(c[k] * factor[k], 0.f, 1.f);
-      }
-      return {shade(f, cv::Vec3f(c[0], c[1], c[2]) * 255.f), m.part_label > 0 ? m.part_label : 1};
-    }
-    const Eigen::Vector2f uv = (mesh.uvs[face[0]] * float(w0) + mesh.uvs[face[1]] * float(w1) + mesh.uvs[face[2]] * float(w2));
-    const BodyTexture& tex = asset.bodies[mesh.face_body[f]];
-    const int tx = std::clamp(int(std::floor(uv.x())) - tex.roi.x, 0, tex.roi.width - 1);
-    const int ty = std::clamp(int(std::floor(uv.y())) - tex.roi.y, 0, tex.roi.height - 1);
-    const bool back = mesh.face_back[f];
-    const cv::Vec4b t = (back ? tex.back_rgba : tex.front_rgba).at<cv::Vec4b>(ty, tx);
-    const int label = (back ? tex.back_labels : tex.front_labels).at<uint16_t>(ty, tx);
-    return {shade(f, cv::Vec3f(t[0], t[1], t[2])), label};
+    if (imported_) return ReadImported(f, w0, w1, w2);
+    const Eigen::Vector2f uv = (s.uv[0] * float(w0) + s.uv[1] * float(w1) + s.uv[2] * float(w2));
+    const int tx = std::clamp(int(std::floor(uv.x())) - s.roi.x, 0, s.roi.width - 1);
+    const int ty = std::clamp(int(std::floor(uv.y())) - s.roi.y, 0, s.roi.height - 1);
+    const cv::Vec4b t = s.rgba->at<cv::Vec4b>(ty, tx);
+    const int label = s.labels->at<uint16_t>(ty, tx);
+    return {Shade(f, cv::Vec3f(t[0], t[1], t[2])), label};
+  }
+
+ private:
+  struct FaceSetup {
+    double ax, ay, bax, bay, cax, cay, area;  // vertex a and the edges a->b, a->c in sample space
+    float opacity;
+    Eigen::Vector2f uv[3];
+    cv::Rect roi;
+    const cv::Mat* rgba = nullptr;
+    const cv::Mat* labels = nullptr;
   };
+
+  // --shading toon: faces turned away from the camera past the threshold are darkened.
+  cv::Vec3f Shade(int f, const cv::Vec3f& color) const {
+    if (options_.shading != Shading::kToon) return color;
+    const Eigen::Vector3i& face = mesh_.faces[f];
+    const Eigen::Vector3f nrm = (mesh_.positions[face[1]] - mesh_.positions[face[0]])
+                                    .cross(mesh_.positions[face[2]] - mesh_.positions[face[0]]);
+    const double len = nrm.norm();
+    if (len <= 0) return color;
+    const double cosine = nrm.cast<double>().dot(to_camera_) / len;
+    return cosine < options_.toon_threshold ? cv::Vec3f(color * float(options_.toon_darken)) : color;
+  }
+
+  // An imported mesh: material colour x vertex colour x texture (glTF's model).
+  TexelRead ReadImported(int f, double w0, double w1, double w2) const {
+    const Eigen::Vector3i& face = mesh_.faces[f];
+    const MeshMaterial& m = asset_.materials[mesh_.face_material[f]];
+    cv::Vec4f factor = m.base_color;
+    if (!mesh_.colors.empty()) {
+      const Eigen::Vector4f vc = mesh_.colors[face[0]] * float(w0) + mesh_.colors[face[1]] * float(w1) + mesh_.colors[face[2]] * float(w2);
+      factor = factor.mul(cv::Vec4f(vc.x(), vc.y(), vc.z(), vc.w()));
+    }
+    cv::Vec4f c(1, 1, 1, 1);
+    if (!m.texture.empty() && !mesh_.texcoords.empty()) {
+      const Eigen::Vector2f tc = mesh_.texcoords[face[0]] * float(w0) + mesh_.texcoords[face[1]] * float(w1) +
+                                 mesh_.texcoords[face[2]] * float(w2);
+      c = SampleMaterialTexture(m, tc.x(), tc.y());
+    }
+    if (m.linear_factors && factor != cv::Vec4f(1, 1, 1, factor[3])) {
+      // sRGB texture -> linear, times the linear factors, back to sRGB (skipped for white
+      // factors, such as our own GLB's: a round trip through pow() for nothing).
+      const auto to_linear = [](float v) { return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f); };
+      const auto to_srgb = [](float v) { return v <= 0.0031308f ? v * 12.92f : 1.055f * std::pow(v, 1 / 2.4f) - 0.055f; };
+      for (int k = 0; k < 3; ++k) c[k] = to_srgb(std::clamp(to_linear(c[k]) * factor[k], 0.f, 1.f));
+    } else {
+      for (int k = 0; k < 3; ++k) c[k] = std::clamp(c[k] * factor[k], 0.f, 1.f);
+    }
+    return {Shade(f, cv::Vec3f(c[0], c[1], c[2]) * 255.f), m.part_label > 0 ? m.part_label : 1};
+  }
+
+  const Asset3D& asset_;
+  const Mesh& mesh_;
+  const RenderOptions& options_;
+  bool imported_;
+  Eigen::Vector3d to_camera_;
+  std::vector<FaceSetup> setups_;
+};
+
+SampleLayers RasterizeLayers(const Mesh& mesh, const std::vector<ScreenVertex>& screen, const SurfaceReader& reader,
+                             int n) {
+  SampleLayers layers;
+  layers.opaque = SampleBuffer(n);
+  // Back-face culling: faces are counter-clockwise from outside, which is positive area in
+  // image coordinates (y down). The mesh is closed, so culled faces are hidden anyway.
+  // Imported meshes need not be closed or consistently wound: no culling, the z-buffer decides.
+  const auto culled = [&](const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
+    return !reader.imported() && Edge(a, b, c.x, c.y) <= 0;
+  };
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const Eigen::Vector3i& face = mesh.faces[f];
+    const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
+    if (culled(a, b, c)) continue;
+    if (reader.Opacity(int(f)) < 0.98f) {
+      layers.any_clear = true;
+      continue;
+    }
+    RasterizeTriangle(a, b, c, int(f), layers.opaque, nullptr);
+  }
+  if (!layers.any_clear) return layers;
+  layers.clear = SampleBuffer(n);
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    if (reader.Opacity(int(f)) >= 0.98f) continue;
+    const Eigen::Vector3i& face = mesh.faces[f];
+    const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
+    if (culled(a, b, c)) continue;
+    RasterizeTriangle(a, b, c, int(f), layers.clear, &layers.opaque);
+  }
+  return layers;
+}
+
+// One output pixel from its ss x ss samples: colour averaged by coverage, alpha = coverage,
+// depth = the nearest sample's, label = the majority of the samples' labels (ties to the label
+// seen first, in scan order).
+void ResolvePixel(const SampleLayers& layers, const SurfaceReader& reader, int x, int y, int ss, int n,
+                  bool keep_samples, std::vector<std::pair<int, float>>& votes, ViewRender& out) {
+  cv::Vec3f sum(0, 0, 0);
+  float coverage = 0, min_depth = std::numeric_limits<float>::infinity();
+  votes.clear();
+  auto vote = [&](int label, float weight) {
+    for (auto& v : votes)
+      if (v.first == label) {
+        v.second += weight;
+        return;
+      }
+    votes.emplace_back(label, weight);
+  };
+  for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
+    for (int sx = x * ss; sx < (x + 1) * ss; ++sx) {
+      const size_t idx = size_t(sy) * n + sx;
+      const int fo = layers.opaque.face[idx], fc = layers.any_clear ? layers.clear.face[idx] : -1;
+      if (fo < 0 && fc < 0) continue;
+      cv::Vec3f color(0, 0, 0);
+      float alpha = 0;
+      if (fo >= 0) {
+        const TexelRead r = reader.Read(fo, sx, sy);
+        color = r.color;
+        alpha = 1;
+        min_depth = std::min(min_depth, layers.opaque.depth[idx]);
+        int label = r.label;
+        if (fc >= 0) {
+          const TexelRead t = reader.Read(fc, sx, sy);
+          const float a = reader.Opacity(fc);
+          color = t.color * a + color * (1 - a);
+          if (a > 0.5f) label = t.label;
+          min_depth = std::min(min_depth, layers.clear.depth[idx]);
+        }
+        vote(label, 1);
+        if (keep_samples) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(label);
+      } else {
+        const TexelRead t = reader.Read(fc, sx, sy);
+        const float a = reader.Opacity(fc);
+        color = t.color;  // straight colour; coverage carries the opacity
+        alpha = a;
+        vote(t.label, 1);
+        if (keep_samples && a > 0.5f) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(t.label);
+        min_depth = std::min(min_depth, layers.clear.depth[idx]);
+      }
+      sum += color * alpha;
+      coverage += alpha;
+    }
+  }
+  if (coverage <= 0) return;
+  const float samples = float(ss * ss);
+  const cv::Vec3f c = sum / coverage;
+  out.rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
+                                  cv::saturate_cast<uint8_t>(c[2]),
+                                  cv::saturate_cast<uint8_t>(coverage / samples * 255.f)};
+  out.depth.at<float>(y, x) = min_depth;
+  int best = 0;
+  float best_w = -1;
+  for (const auto& v : votes)
+    if (v.second > best_w) {
+      best_w = v.second;
+      best = v.first;
+    }
+  out.labels.at<uint16_t>(y, x) = static_cast<uint16_t>(best);
+}
+
+}  // namespace
+
+ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options) {
+  options.Check();
+  if (IsGaussianAsset(asset)) return SplatView(asset.gaussians, camera, options);
+  const int size = camera.size(), ss = options.supersample, n = size * ss;
+  const std::vector<ScreenVertex> screen = ProjectVertices(asset.mesh, camera, ss);
+  const SurfaceReader reader(asset, screen, camera, options);
+  const SampleLayers layers = RasterizeLayers(asset.mesh, screen, reader, n);
 
   ViewRender out;
   out.view = camera.view();
@@ -262,73 +404,9 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
   out.depth = cv::Mat(size, size, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
   out.supersample = ss;
   if (options.keep_samples) out.sample_labels = cv::Mat(n, n, CV_16U, cv::Scalar(0));
-  const float samples = float(ss * ss);
   std::vector<std::pair<int, float>> votes;
-  for (int y = 0; y < size; ++y) {
-    for (int x = 0; x < size; ++x) {
-      cv::Vec3f sum(0, 0, 0);
-      float coverage = 0, min_depth = std::numeric_limits<float>::infinity();
-      votes.clear();
-      auto vote = [&](int label, float weight) {
-        for (auto& v : votes)
-          if (v.first == label) {
-            v.second += weight;
-            return;
-          }
-        votes.emplace_back(label, weight);
-      };
-      for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
-        for (int sx = x * ss; sx < (x + 1) * ss; ++sx) {
-          const size_t idx = size_t(sy) * n + sx;
-          const int fo = opaque.face[idx], fc = any_clear ? clear.face[idx] : -1;
-          if (fo < 0 && fc < 0) continue;
-          cv::Vec3f color(0, 0, 0);
-          float alpha = 0;
-          if (fo >= 0) {
-            const TexelRead r = read(fo, sx, sy);
-            color = r.color;
-            alpha = 1;
-            min_depth = std::min(min_depth, opaque.depth[idx]);
-            int label = r.label;
-            if (fc >= 0) {
-              const TexelRead t = read(fc, sx, sy);
-              const float a = face_opacity(fc);
-              color = t.color * a + color * (1 - a);
-              if (a > 0.5f) label = t.label;
-              min_depth = std::min(min_depth, clear.depth[idx]);
-            }
-            vote(label, 1);
-            if (options.keep_samples) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(label);
-          } else {
-            const TexelRead t = read(fc, sx, sy);
-            const float a = face_opacity(fc);
-            color = t.color;  // straight colour; coverage carries the opacity
-            alpha = a;
-            vote(t.label, 1);
-            if (options.keep_samples && a > 0.5f) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(t.label);
-            min_depth = std::min(min_depth, clear.depth[idx]);
-          }
-          sum += color * alpha;
-          coverage += alpha;
-        }
-      }
-      if (coverage <= 0) continue;
-      const cv::Vec3f c = sum / coverage;
-      out.rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
-                                      cv::saturate_cast<uint8_t>(c[2]),
-                                      cv::saturate_cast<uint8_t>(coverage / samples * 255.f)};
-      out.depth.at<float>(y, x) = min_depth;
-      // Majority label; ties go to the label seen first (deterministic scan order).
-      int best = 0;
-      float best_w = -1;
-      for (const auto& v : votes)
-        if (v.second > best_w) {
-          best_w = v.second;
-          best = v.first;
-        }
-      out.labels.at<uint16_t>(y, x) = static_cast<uint16_t>(best);
-    }
-  }
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) ResolvePixel(layers, reader, x, y, ss, n, options.keep_samples, votes, out);
   return out;
 }
 
