@@ -10,7 +10,8 @@
 #   make test-editors     views converted by Inkscape match librsvg's rendering; the Inkscape
 #                         extension run headless inserts the views with their part names
 #   make test-slurm   a single-node Slurm cluster on localhost runs deploy/slurm/svg360-array.sh
-#                     (needs root; installs slurmctld, slurmd, munge)
+#                     (needs root; installs slurmctld, slurmd, munge), then the Kubernetes Job
+#                     check with kubectl (make test runs it too, without kubectl on a fresh machine)
 #   make install  cmake --install into PREFIX (default ~/.local: bin/svg360, libsvg360, headers,
 #                 CMake package, pkg-config file), the Inkscape extension into Inkscape's user folder
 JOBS ?= $(shell nproc)
@@ -78,6 +79,7 @@ test-editors: build
 test-slurm: build
 	@bash scripts/install-deps.sh --scale
 	bash tests/slurm_test.sh $(BUILD)/svg360 ../shared/data
+	bash tests/k8s_test.sh $(BUILD)/svg360 ../shared/data
 
 install: build
 	@bash scripts/install.sh $(BUILD)
