@@ -108,7 +108,7 @@ RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with
       ->capture_default_str();
   cmd.add_flag("!--no-far-side-twins", o.lift.far_side_twins,
                "object model, profiles: do not twin legs, ears and antlers on the far side");
-  cmd.add_option("--box-depth", o.lift.box_depth, "object model, extrude: box depth / silhouette's smaller side")
+  cmd.add_option("--box-depth", o.lift.box_depth, "object model, extrude: box depth / sqrt(width x height) of the silhouette")
       ->capture_default_str();
   cmd.add_option("--box-bevel", o.lift.box_bevel, "object model, extrude: bevel width / box depth")->capture_default_str();
   cmd.add_option("--profile-box-depth", o.lift.profile_box_depth,

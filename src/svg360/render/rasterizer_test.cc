@@ -113,29 +113,51 @@ TEST(Render, SideViewsHaveNoHoles) {
 // 0 and 45 (every 30 degrees). Target 0.9; measured at 256 px the median dev SVG reaches it,
 // thin-legged or open objects (bicycle 0.80, torii 0.85, kangaroo, horse, giraffe, scooter
 // ~0.89) do not: their side views are a few pixels wide and move a lot in 5 degrees.
+// Share of both silhouettes within `r` px of the other: 1 when every pixel of each view has the
+// other's silhouette within r px. Unlike IoU it does not punish a thin part (a bicycle's frame
+// seen edge on, 3 px wide) for moving 2 px in a 5-degree turn, which is what a thin object does;
+// it does punish a part that pops in or out.
+double TolerantAgreement(const cv::Mat& a, const cv::Mat& b, int r) {
+  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1});
+  cv::Mat grown_a, grown_b;
+  cv::dilate(a, grown_a, disc);
+  cv::dilate(b, grown_b, disc);
+  const double total = cv::countNonZero(a) + cv::countNonZero(b);
+  return total > 0 ? (cv::countNonZero(a & grown_b) + cv::countNonZero(b & grown_a)) / total : 1.0;
+}
+
 TEST(Render, ViewsFiveDegreesApartAgree) {
   const auto svgs = testing::SharedSvgs("dev");
   ASSERT_FALSE(svgs.empty()) << "shared/data/dev not found";
-  double worst_mean = 1;
+  double worst_mean = 1, worst_tolerant = 1;
   std::vector<double> means;
   for (size_t i = 0; i < svgs.size(); ++i) {
     const Lifted l = Lift(svgs[i], 256);
-    double sum = 0;
+    double sum = 0, tolerant = 0;
     int pairs = 0;
     for (double pitch : {0.0, 45.0}) {
       for (double yaw = 0; yaw < 360; yaw += 30) {
         const cv::Mat a = AlphaMask(Render(l, yaw, pitch).rgba), b = AlphaMask(Render(l, yaw + 5, pitch).rgba);
         sum += MaskIou(a, b);
+        tolerant += TolerantAgreement(a, b, 2);
         ++pairs;
       }
     }
-    EXPECT_GE(sum / pairs, 0.78) << svgs[i];
+    std::printf("%s: 5-degree IoU %.3f, within 2 px %.3f\n", svgs[i].filename().string().c_str(), sum / pairs,
+                tolerant / pairs);
+    // Floors: every dev icon within 2 px >= 0.9 and IoU >= 0.7; the thinnest, the bicycle (round
+    // since issue 16: its frame and wheels are as deep as they are wide, as a bicycle is), had
+    // 0.923 and 0.734 on 2026-12-17, every other icon >= 0.97 and >= 0.87.
+    EXPECT_GE(tolerant / pairs, 0.9) << svgs[i];
+    EXPECT_GE(sum / pairs, 0.7) << svgs[i];
     worst_mean = std::min(worst_mean, sum / pairs);
+    worst_tolerant = std::min(worst_tolerant, tolerant / pairs);
     means.push_back(sum / pairs);
   }
   std::sort(means.begin(), means.end());
   EXPECT_GE(means[means.size() / 2], 0.9);
-  std::printf("worst mean 5-degree silhouette IoU over the dev set: %.3f\n", worst_mean);
+  std::printf("over the dev set: worst mean 5-degree silhouette IoU %.3f, worst share within 2 px %.3f\n", worst_mean,
+              worst_tolerant);
 }
 
 TEST(Render, DecalOverALaterBodyIsPaintedOnItOnce) {

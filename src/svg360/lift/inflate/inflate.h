@@ -64,15 +64,20 @@ struct InflateOptions {
   // Default object: on ../shared/data/gt3d it is what brings side views to the object's depth
   // (docs/novel-views.md).
   DepthModel depth_model = DepthModel::kObject;
-  // Object model, extrude (a box): its depth as a fraction of the silhouette's smaller side.
-  // Default 0.75: the frontal box-like gt3d models (house, well, bell tower, sink, couch, two
-  // drawers) are 0.54-0.95 of it deep, mean 0.74.
-  double box_depth = 0.75;
-  // Object model, extrude: the box's bevel width as a fraction of its depth. Default 0.25: it
-  // rounds a drawer seen from the side into a lens, but sharp boxes scored worse on gt3d (0.03:
-  // bathroom sink 0.723 -> 0.573, drawer 0.808 -> 0.797), since thin parts (a pedestal, legs)
-  // then get the box's full depth.
-  double box_bevel = 0.25;
+  // Object model, extrude (a box seen from the front): its depth as a fraction of the geometric
+  // mean sqrt(width x height) of the silhouette's bounding box. A furniture or building front
+  // is about as deep as the mean of its two sides, not as its smaller side: gt3d's bell tower
+  // (width 0.46 x height), couch (2.6 x), two drawers (1.3 x, 2.1 x) and sink are 0.59-0.63 of
+  // sqrt(w h) deep measured at yaw 90, which min(w, h) misses by 2x on the tall tower and the
+  // long couch. Default 0.5 (mean silhouette IoU over views 1-50 on those seven models with a
+  // 0.05 bevel: 0.6 -> 0.836, 0.5 -> 0.843, 0.45 -> 0.838; min side x 0.75, the old rule, 0.784).
+  double box_depth = 0.5;
+  // Object model, extrude: the box's bevel width as a fraction of its depth. Default 0.05: a
+  // 0.25 bevel turned every part of the front shorter than the bevel (a roof, a drawer, a
+  // well's stone base) into a lens seen from the side (on the seven frontal boxes at depth 0.5:
+  // bevel 0.25 0.790, 0.05 0.843); thin parts (a pedestal, legs) keep a rod's depth anyway
+  // (kThinPartRadius).
+  double box_bevel = 0.05;
   // Object model, extrude of a profile (mirror symmetry < 0.85, as a vehicle seen side-on): the
   // box's depth as a fraction of the silhouette's height, and its bevel as a fraction of that
   // depth. Defaults 1.5 and 0.05: on gt3d's tanks 1.2 / 0.05 scored 0.766 / 0.770, 1.5 / 0.05

@@ -169,8 +169,8 @@ TEST(Inflate, ObjectSurfaceShowsTheTopLayerInFrontAndTheFirstLayerBehind) {
 }
 
 TEST(Inflate, FrontalBoxIsAsDeepAsTheBoxDepth) {
-  // A mirror-symmetric, straight-edged drawing (a cabinet front): auto makes a box 0.75 x its
-  // smaller side deep.
+  // A mirror-symmetric, straight-edged drawing (a cabinet front, 60 x 40 of 100 units): auto
+  // makes a box 0.5 x sqrt(width x height) deep.
   const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
       <rect x="20" y="30" width="60" height="40" fill="#a73"/>
       <rect x="30" y="40" width="40" height="8" fill="#530"/></svg>)SVG",
@@ -178,7 +178,7 @@ TEST(Inflate, FrontalBoxIsAsDeepAsTheBoxDepth) {
   LiftReport report;
   const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
   EXPECT_EQ(report.shape, ShapePrior::kExtrude) << report.shape_reason;
-  EXPECT_NEAR(MaxDepthIn(asset, -0.1, 0.1, -0.1, 0.1), 0.5 * 0.75 * 0.4, 0.01);
+  EXPECT_NEAR(MaxDepthIn(asset, -0.1, 0.1, -0.1, 0.1), 0.5 * 0.5 * std::sqrt(0.6 * 0.4), 0.01);
 }
 
 TEST(Inflate, LongCompactProfileIsABoxAsDeepAsItsHeightTimesTheProfileDepth) {

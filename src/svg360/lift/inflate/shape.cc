@@ -35,6 +35,7 @@ std::string ToString(ShapePrior shape) {
 
 nlohmann::json ShapeCues::ToJson() const {
   return {{"mirror_symmetry", mirror_symmetry},
+          {"centred_mirror_symmetry", centred_mirror_symmetry},
           {"symmetric_bands", symmetric_bands},
           {"straight_outline", straight_outline},
           {"dominant_color", dominant_color},
@@ -93,6 +94,30 @@ double StraightOutline(const cv::Mat& silhouette) {
 }  // namespace
 
 namespace {
+// The mirror IoU about the best vertical axis within 20 % of the box's width of its centre: a
+// crank beside a well or a handle beside a mug moves the box's centre off the object's axis.
+// Searched in half-pixel steps on the box's crop, at most 128 px wide (then refined at full
+// resolution around the best axis), so it costs a few milliseconds at 512 px.
+double BestMirrorIou(const cv::Mat& silhouette, const cv::Rect& box) {
+  const cv::Mat crop = silhouette(box);
+  const double scale = std::min(1.0, 128.0 / std::max(box.width, box.height));
+  cv::Mat small = crop;
+  if (scale < 1) {
+    cv::resize(crop, small, {}, scale, scale, cv::INTER_AREA);
+    small = small >= 128;
+  }
+  const double centre = small.cols / 2.0, reach = 0.2 * small.cols;
+  double best_axis = centre, best = -1;
+  for (double a = centre - reach; a <= centre + reach + 1e-9; a += 0.5) {
+    const double iou = MirrorIou(small, a);
+    if (iou > best) best = iou, best_axis = a;
+  }
+  const double axis = box.x + best_axis / scale;  // full resolution, refined over +-1 px
+  best = 0;
+  for (double a = axis - 1 / scale; a <= axis + 1 / scale + 1e-9; a += 0.5) best = std::max(best, MirrorIou(silhouette, a));
+  return best;
+}
+
 // IoU of a mask (cropped to its bounding box) with its quarter-turned self, both centred on a
 // square canvas.
 double QuarterTurnIou(const cv::Mat& cropped) {
@@ -114,7 +139,8 @@ ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal
   const cv::Rect box = cv::boundingRect(silhouette);
   if (box.area() == 0) return cues;
   const double axis = box.x + box.width / 2.0;
-  cues.mirror_symmetry = MirrorIou(silhouette, axis);
+  cues.centred_mirror_symmetry = MirrorIou(silhouette, axis);
+  cues.mirror_symmetry = std::max(cues.centred_mirror_symmetry, BestMirrorIou(silhouette, box));
   // Silhouette extent of every row.
   std::vector<int> row_left(silhouette.rows, -1), row_right(silhouette.rows, -1);
   for (int y = 0; y < silhouette.rows; ++y)
@@ -205,9 +231,11 @@ ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason) {
 }
 
 bool IsLongCompactProfile(const ShapeCues& cues) {
-  return cues.mirror_symmetry < kFrontalSymmetry && cues.aspect >= kLongProfileAspect && cues.box_fill >= 0.6 &&
+  return cues.centred_mirror_symmetry < kFrontalSymmetry && cues.aspect >= kLongProfileAspect && cues.box_fill >= 0.6 &&
          cues.convexity >= 0.75;
 }
+
+bool IsProfile(const ShapeCues& cues) { return cues.mirror_symmetry < kFrontalSymmetry || IsLongCompactProfile(cues); }
 
 ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
   char text[240];
@@ -215,6 +243,13 @@ ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
     if (reason) *reason = text;
     return shape;
   };
+  if (IsLongCompactProfile(cues)) {
+    std::snprintf(text, sizeof text,
+                  "a profile (centred mirror symmetry %.2f < %.2f), long (aspect %.2f >= %.2f) and compact (box fill "
+                  "%.2f, convexity %.2f): a vehicle side-on, a box",
+                  cues.centred_mirror_symmetry, kFrontalSymmetry, cues.aspect, kLongProfileAspect, cues.box_fill, cues.convexity);
+    return decide(ShapePrior::kExtrude);
+  }
   const bool frontal = cues.mirror_symmetry >= kFrontalSymmetry;
   const bool rounded_solid = cues.convexity >= 0.95 && cues.box_fill < 0.85;
   if (frontal && cues.straight_outline >= 0.4 && !rounded_solid) {
@@ -227,25 +262,24 @@ ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
                   cues.mirror_symmetry, cues.symmetric_bands);
     return decide(ShapePrior::kRevolve);
   }
+  if (frontal && cues.symmetric_bands < 0.8 && !rounded_solid) {
+    std::snprintf(text, sizeof text,
+                  "seen from the front (mirror symmetry %.2f), curved outline, no bands, not a rounded solid: round "
+                  "(each part as deep as it is wide)",
+                  cues.mirror_symmetry);
+    return decide(ShapePrior::kRound);
+  }
   if (frontal) {
     std::snprintf(text, sizeof text,
                   "seen from the front (mirror symmetry %.2f), %s: inflated",
                   cues.mirror_symmetry,
                   cues.symmetric_bands >= 0.8 ? "symmetric bands but a quarter turn leaves it as it is (a disc seen face on)"
-                  : rounded_solid             ? "convex and not filling its box (a rounded solid)"
-                                              : "curved outline, no bands");
+                                              : "convex and not filling its box (a rounded solid)");
     return decide(ShapePrior::kInflate);
   }
-  if (IsLongCompactProfile(cues)) {
-    std::snprintf(text, sizeof text,
-                  "a profile (mirror symmetry %.2f < %.2f), long (aspect %.2f >= %.2f) and compact (box fill %.2f, "
-                  "convexity %.2f): a vehicle side-on, a box",
-                  cues.mirror_symmetry, kFrontalSymmetry, cues.aspect, kLongProfileAspect, cues.box_fill, cues.convexity);
-    return decide(ShapePrior::kExtrude);
-  }
-  std::snprintf(text, sizeof text, "a profile (mirror symmetry %.2f < %.2f): inflated", cues.mirror_symmetry,
-                kFrontalSymmetry);
-  return decide(ShapePrior::kInflate);
+  std::snprintf(text, sizeof text, "a profile (mirror symmetry %.2f < %.2f): round (a torso as deep as it is tall)",
+                cues.mirror_symmetry, kFrontalSymmetry);
+  return decide(ShapePrior::kRound);
 }
 
 }  // namespace svg360

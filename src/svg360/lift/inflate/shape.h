@@ -22,11 +22,16 @@ std::string ToString(ShapePrior shape);
 
 // What ChooseShape looks at, all in [0, 1] but the aspect.
 struct ShapeCues {
-  // IoU of the silhouette (alpha >= 0.5) with its mirror image about the vertical line through
-  // the centre of its bounding box.
+  // IoU of the silhouette (alpha >= 0.5) with its mirror image about the best vertical line
+  // within 20 % of its bounding box's width of the box's centre (a crank beside a well, a handle
+  // beside a mug moves the centre off the object's axis).
   double mirror_symmetry = 0;
+  // The same about the box's centre line: a long drawing symmetric only once its axis moves (a
+  // tank's hull with its gun out to one side) is a profile, a couch is symmetric about its centre.
+  double centred_mirror_symmetry = 0;
   // Horizontal bands, as in a burger or a cake: over the bodies (parts that are not decals),
-  // area-weighted, 0 for a body not mirror symmetric (IoU < 0.8) about that same axis, else the
+  // area-weighted, 0 for a body not mirror symmetric (IoU < 0.8) about the vertical line through
+  // the centre of the silhouette's bounding box, else the
   // mean over its rows of its extent / the silhouette's extent in that row.
   double symmetric_bands = 0;
   // Share of the silhouette's outline on straight runs (polygon edges longer than 1/10 of the
@@ -55,16 +60,20 @@ ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal
 // `reason` says which cue decided.
 ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason = nullptr);
 
-// The object depth model's rule (issue 16), from the drawing's cues, in order: a mirror-symmetric
+// The object depth model's rule (issue 16), from the drawing's cues, in order: a long, compact
+// profile (IsLongCompactProfile: a vehicle seen side-on) is a box; a mirror-symmetric
 // drawing is seen from the front: with a straight outline it is a box (extrude) unless it is
 // convex without filling its box (a half coconut: a rounded solid); with symmetric horizontal
 // bands (a burger, a cake) it is revolved, unless its outline is as symmetric under a quarter
-// turn (>= 0.9: a disc seen face on, whose depth revolving would make its width); a long,
-// compact profile (IsLongCompactProfile: a vehicle seen side-on) is a box; anything else,
-// profiles included, is inflated as a whole (Poisson on the silhouette, capped). Set on
-// ../shared/data/gt3d (docs/novel-views.md): inflate beat round on animals and vehicles and
-// revolve on the double axe; the profile box lifted the tanks from 0.53 / 0.55 to 0.85 / 0.81
-// (a rule set on two models: say so where it is reported).
+// turn (>= 0.9: a disc seen face on, whose depth revolving would make its width); a rounded
+// solid or such a disc is inflated; any other frontal drawing (curved, no bands: a double axe,
+// a trophy) is round, so each part is as deep as it is wide; any other profile is round (a torso
+// as deep as it is tall, legs as deep as they are wide). Set on ../shared/data/gt3d
+// (docs/novel-views.md): round beat inflate on four of the five animals (deer 0.790 -> 0.830),
+// the revolver (0.771 -> 0.824) and the double axe (0.703 -> 0.794), lost on the turbot (-0.004)
+// and the cruise ship (-0.021); the profile box lifted the tanks from 0.53 / 0.55 to 0.85 / 0.81
+// (a rule set on two models: say so where it is reported). LiftObjectSurface may still revolve a
+// profile standing on a single stalk (a tree).
 ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason = nullptr);
 // The mirror symmetry at or above which a drawing is taken as seen from the front.
 inline constexpr double kFrontalSymmetry = 0.85;
@@ -73,10 +82,12 @@ inline constexpr double kFrontalSymmetry = 0.85;
 // box as deep as 1.5 times their height came out deeper than they are long (an SUV 0.96 of its
 // length), and its elephant, turtle, snail, sushi and croissant (1.06-1.25) are not either.
 inline constexpr double kLongProfileAspect = 2.0;
-// A profile (mirror symmetry < kFrontalSymmetry), long (aspect >= kLongProfileAspect) and
-// compact (box fill >= 0.6, convexity >= 0.75): a vehicle seen side-on, whose depth follows its
-// height, not its local width.
+// A profile (centred mirror symmetry < kFrontalSymmetry), long (aspect >= kLongProfileAspect)
+// and compact (box fill >= 0.6, convexity >= 0.75): a vehicle seen side-on, whose depth follows
+// its height, not its local width. Tested before the frontal rules.
 bool IsLongCompactProfile(const ShapeCues& cues);
+// Seen side-on: not mirror symmetric about any near-central axis, or a long compact profile.
+bool IsProfile(const ShapeCues& cues);
 
 // A layer's mask (alpha >= 0.5) on the full raster of `size`.
 cv::Mat LayerMaskOnRaster(const Layer& layer, cv::Size size);
