@@ -9,6 +9,7 @@
 #include "svg360/lift/export.h"
 #include "svg360/lift/inflate/inflate.h"
 #include "svg360/util/error.h"
+#include "svg360/util/image.h"
 #include "svg360/util/testing.h"
 
 namespace svg360 {
@@ -36,6 +37,7 @@ const Lifted& Dolphin() {
 const std::vector<ViewAngle> kViews = {{0, 0}, {90, 0}, {45, 45}, {180, 0}, {0, -90}, {225, 0}};
 
 struct Agreement {
+  double within_1px = 0;  // share of both silhouettes within 1 px of the other's
   double iou = 0, mean_delta_e = 0;
 };
 // Alpha (>= 50 %) IoU of two renders and the mean CIEDE2000 over the pixels both cover.
@@ -56,14 +58,16 @@ Agreement Compare(const cv::Mat& a, const cv::Mat& b) {
     }
   const std::vector<Lab> la = ToLab(ca), lb = ToLab(cb);
   for (size_t i = 0; i < la.size(); ++i) delta += DeltaE2000(la[i], lb[i]);
-  return {uni ? double(inter) / uni : 0, la.empty() ? 0 : delta / la.size()};
+  return {MaskAgreementWithin(AlphaMask(a), AlphaMask(b), 1), uni ? double(inter) / uni : 0,
+          la.empty() ? 0 : delta / la.size()};
 }
 
 // Renders `imported` in the direct asset's frame (both are in object units aligned with the
 // input) and compares every test view with the direct render. `recentre_depth`: the direct
 // asset moved along z so that its box is centred there, as a foreign asset's import is.
+// `min_within_1px` (when > 0): the least share of both silhouettes within 1 px of the other.
 void ExpectRendersMatch(Asset3D imported, double min_iou, double max_delta_e, bool recentre_depth = false,
-                        SplatFilter filter = SplatFilter::kAntialiased) {
+                        SplatFilter filter = SplatFilter::kAntialiased, double min_within_1px = 0) {
   Asset3D direct = Dolphin().asset;
   if (recentre_depth) {
     Eigen::AlignedBox3f box;
@@ -75,17 +79,20 @@ void ExpectRendersMatch(Asset3D imported, double min_iou, double max_delta_e, bo
   RenderOptions options;
   RenderOptions splat = options;
   splat.splat_filter = filter;
-  double worst_iou = 1, worst_delta_e = 0;
+  double worst_iou = 1, worst_delta_e = 0, worst_within = 1;
   for (const ViewAngle& v : kViews) {
     const ViewRender a = RenderView(direct, CameraFor(direct, v), options);
     const ViewRender b = RenderView(imported, CameraFor(imported, v), splat);
     const Agreement agreement = Compare(a.rgba, b.rgba);
     EXPECT_GE(agreement.iou, min_iou) << "yaw " << v.yaw << " pitch " << v.pitch;
+    EXPECT_GE(agreement.within_1px, min_within_1px) << "yaw " << v.yaw << " pitch " << v.pitch;
     EXPECT_LE(agreement.mean_delta_e, max_delta_e) << "yaw " << v.yaw << " pitch " << v.pitch;
     worst_iou = std::min(worst_iou, agreement.iou);
+    worst_within = std::min(worst_within, agreement.within_1px);
     worst_delta_e = std::max(worst_delta_e, agreement.mean_delta_e);
   }
-  std::printf("  %zu views: worst silhouette IoU %.4f, worst mean dE00 %.3f\n", kViews.size(), worst_iou, worst_delta_e);
+  std::printf("  %zu views: worst silhouette IoU %.4f, within 1 px %.4f, worst mean dE00 %.3f\n", kViews.size(),
+              worst_iou, worst_within, worst_delta_e);
 }
 
 Asset3D Import(const std::string& spec, ImportReport* report, ImportOptions options = {}) {
@@ -104,10 +111,14 @@ TEST(Import, OurGaussianPlyRoundTripsToTheDirectRender) {
   EXPECT_TRUE(report.alignment.own_frame);
   EXPECT_GE(report.alignment.iou, 0.98);
   EXPECT_GT(asset.gaussians.size(), 150000u);
-  ExpectRendersMatch(asset, 0.98, 2.0);
+  // The dolphin is round and capped in depth since issue 16 (0.70 of its round depth): seen from
+  // the side (yaw 90) it is a narrow silhouette, where a one-pixel boundary error costs more IoU
+  // than it did on the fatter lift (0.977 there on 2026-12-17). So the boundary is checked as
+  // such: nearly all of both silhouettes within 1 px of the other.
+  ExpectRendersMatch(asset, 0.97, 2.0, false, SplatFilter::kAntialiased, 0.995);
   // The reference filter's 0.3 px^2 dilates the folds where the discs are seen edge-on by about
   // a pixel: still close, which is what a foreign file fitted under that filter gets.
-  ExpectRendersMatch(asset, 0.97, 2.0, false, SplatFilter::kReference);
+  ExpectRendersMatch(asset, 0.955, 2.0, false, SplatFilter::kReference, 0.99);
 }
 
 TEST(Import, OurGlbRoundTripsExactlyAndKeepsThePartIds) {

@@ -41,12 +41,33 @@ ViewRender Render(const Lifted& l, double yaw, double pitch) {
 }
 
 // Foreground pixels enclosed by the silhouette but not covered (holes), via flood fill from the border.
-int CountHoles(const cv::Mat& rgba) {
+// Pixels of cracks: transparent regions enclosed by the silhouette that are nowhere wider than
+// 3 px (no pixel of them further than 1.5 px from the foreground). A crack between triangles or
+// sheets is a line one or two pixels wide along its whole length; a real gap (between a
+// scooter's two mirrors, twinned on either side of the mid-plane, where they meet at their
+// stem) is wider somewhere.
+int CountCrackPixels(const cv::Mat& rgba) {
   cv::Mat fg = AlphaMask(rgba, 1);
   cv::Mat padded;
   cv::copyMakeBorder(fg, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, 0);
   cv::floodFill(padded, {0, 0}, 128);
-  return cv::countNonZero(padded == 0);
+  const cv::Mat holes = padded == 0;
+  cv::Mat labels, distance;
+  const int count = cv::connectedComponents(holes, labels, 8, CV_32S);
+  cv::distanceTransform(holes, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  std::vector<float> widest(count, 0.f);
+  std::vector<int> pixels(count, 0);
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) {
+      const int c = labels.at<int>(y, x);
+      if (c == 0) continue;
+      widest[c] = std::max(widest[c], distance.at<float>(y, x));
+      ++pixels[c];
+    }
+  int cracks = 0;
+  for (int c = 1; c < count; ++c)
+    if (widest[c] <= 1.5f) cracks += pixels[c];
+  return cracks;
 }
 
 TEST(Render, FrontViewReproducesTheInputOnTheDevSet) {
@@ -100,12 +121,12 @@ TEST(Render, BackViewIsTheMirroredSilhouette) {
   }
 }
 
-TEST(Render, SideViewsHaveNoHoles) {
+TEST(Render, SideViewsHaveNoCracks) {
   const auto svgs = testing::SharedSvgs("dev");
   ASSERT_FALSE(svgs.empty()) << "shared/data/dev not found";
   for (size_t i = 0; i < svgs.size(); i += 2) {
     const Lifted l = Lift(svgs[i]);
-    EXPECT_EQ(CountHoles(Render(l, 90, 0).rgba), 0) << svgs[i];
+    EXPECT_EQ(CountCrackPixels(Render(l, 90, 0).rgba), 0) << svgs[i];
   }
 }
 
@@ -113,19 +134,6 @@ TEST(Render, SideViewsHaveNoHoles) {
 // 0 and 45 (every 30 degrees). Target 0.9; measured at 256 px the median dev SVG reaches it,
 // thin-legged or open objects (bicycle 0.80, torii 0.85, kangaroo, horse, giraffe, scooter
 // ~0.89) do not: their side views are a few pixels wide and move a lot in 5 degrees.
-// Share of both silhouettes within `r` px of the other: 1 when every pixel of each view has the
-// other's silhouette within r px. Unlike IoU it does not punish a thin part (a bicycle's frame
-// seen edge on, 3 px wide) for moving 2 px in a 5-degree turn, which is what a thin object does;
-// it does punish a part that pops in or out.
-double TolerantAgreement(const cv::Mat& a, const cv::Mat& b, int r) {
-  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1});
-  cv::Mat grown_a, grown_b;
-  cv::dilate(a, grown_a, disc);
-  cv::dilate(b, grown_b, disc);
-  const double total = cv::countNonZero(a) + cv::countNonZero(b);
-  return total > 0 ? (cv::countNonZero(a & grown_b) + cv::countNonZero(b & grown_a)) / total : 1.0;
-}
-
 TEST(Render, ViewsFiveDegreesApartAgree) {
   const auto svgs = testing::SharedSvgs("dev");
   ASSERT_FALSE(svgs.empty()) << "shared/data/dev not found";
@@ -139,7 +147,7 @@ TEST(Render, ViewsFiveDegreesApartAgree) {
       for (double yaw = 0; yaw < 360; yaw += 30) {
         const cv::Mat a = AlphaMask(Render(l, yaw, pitch).rgba), b = AlphaMask(Render(l, yaw + 5, pitch).rgba);
         sum += MaskIou(a, b);
-        tolerant += TolerantAgreement(a, b, 2);
+        tolerant += MaskAgreementWithin(a, b, 2);  // a thin part moving 2 px still agrees
         ++pairs;
       }
     }

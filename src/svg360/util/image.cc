@@ -105,6 +105,17 @@ double MaskIou(const cv::Mat& a, const cv::Mat& b) {
   return uni == 0 ? 1.0 : inter / uni;
 }
 
+double MaskAgreementWithin(const cv::Mat& a, const cv::Mat& b, int r) {
+  CheckInvariant(a.size() == b.size(), "MaskAgreementWithin: size mismatch");
+  const cv::Mat ia = a != 0, ib = b != 0;
+  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * r + 1, 2 * r + 1});
+  cv::Mat grown_a, grown_b;
+  cv::dilate(ia, grown_a, disc);
+  cv::dilate(ib, grown_b, disc);
+  const double total = cv::countNonZero(ia) + cv::countNonZero(ib);
+  return total > 0 ? (cv::countNonZero(ia & grown_b) + cv::countNonZero(ib & grown_a)) / total : 1.0;
+}
+
 cv::Mat AlphaMask(const cv::Mat& rgba, int threshold) {
   CheckInvariant(rgba.type() == CV_8UC4, "AlphaMask expects CV_8UC4");
   cv::Mat alpha;

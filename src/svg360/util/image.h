@@ -34,6 +34,12 @@ cv::Mat CompositeOver(const cv::Mat& rgba, cv::Vec3b background);
 // Intersection over union of two binary masks (non-zero = inside). 1 when both are empty.
 double MaskIou(const cv::Mat& a, const cv::Mat& b);
 
+// Share of both masks' pixels within `r` px of the other mask: 1 when every pixel of each has
+// the other within r px (1 when both are empty). Unlike IoU it does not grow worse as a shape
+// grows thinner for the same boundary error: a thin part moved or dilated by a pixel still
+// agrees within 1 px, a part that pops in or out does not.
+double MaskAgreementWithin(const cv::Mat& a, const cv::Mat& b, int r);
+
 // Alpha >= threshold (0..255) as a CV_8U 0/255 mask.
 cv::Mat AlphaMask(const cv::Mat& rgba, int threshold = 128);
 

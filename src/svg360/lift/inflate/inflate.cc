@@ -245,6 +245,7 @@ void InflateOptions::Check() const {
   CheckOption(bevel >= 0 && bevel <= 1, "--bevel", "must be in [0, 1]");
   CheckOption(box_depth > 0 && box_depth <= 4, "--box-depth", "must be in (0, 4]");
   CheckOption(box_bevel >= 0 && box_bevel <= 1, "--box-bevel", "must be in [0, 1]");
+  CheckOption(max_side_area >= 0 && max_side_area <= 4, "--max-side-area", "must be in [0, 4] (0 = no cap)");
   CheckOption(profile_box_depth > 0 && profile_box_depth <= 4, "--profile-box-depth", "must be in (0, 4]");
   CheckOption(profile_box_bevel >= 0 && profile_box_bevel <= 1, "--profile-box-bevel", "must be in [0, 1]");
   for (const auto& [id, shape] : part_shapes)
@@ -260,6 +261,7 @@ nlohmann::json InflateOptions::ToJson() const {
           {"depth_model", ToString(depth_model)},
           {"box_depth", box_depth},
           {"box_bevel", box_bevel},
+          {"max_side_area", max_side_area},
           {"profile_box_depth", profile_box_depth},
           {"profile_box_bevel", profile_box_bevel},
           {"far_side_twins", far_side_twins},
@@ -290,6 +292,8 @@ nlohmann::json LiftReport::ToJson() const {
           {"shape", ToString(shape)},
           {"shape_reason", shape_reason},
           {"cues", cues.ToJson()},
+          {"side_over_front_area", side_over_front_area},
+          {"side_area_scale", side_area_scale},
           {"parts", parts_json},
           {"seconds", {{"layers", seconds_layers}, {"solve", seconds_solve}, {"mesh", seconds_mesh}}}};
 }
@@ -951,6 +955,30 @@ struct ObjectField {
   std::vector<float> half;
 };
 
+// The side silhouette's area over the drawing's, of a surface symmetric about the mid-plane: each
+// grid row is as wide, seen from the side, as twice its largest half thickness.
+double SideOverFrontArea(const BodyGrid& grid, const LiftFrame& frame, const std::vector<float>& half) {
+  std::vector<float> row_max(grid.h, 0.f);
+  for (size_t u = 0; u < grid.inside_points.size(); ++u) {
+    float& m = row_max[grid.inside_points[u] / grid.w];
+    m = std::max(m, half[u]);
+  }
+  double side = 0;
+  for (float m : row_max) side += 2 * m / frame.spacing;
+  return grid.inside_points.empty() ? 0 : side / double(grid.inside_points.size());
+}
+
+// InflateOptions::max_side_area: the surface scaled in depth so that, turned a quarter, it
+// covers at most that share of the drawing's area.
+void CapSideArea(const BodyGrid& grid, const LiftFrame& frame, double max_side_area, LiftReport& rep,
+                 std::vector<float>& half) {
+  rep.side_over_front_area = SideOverFrontArea(grid, frame, half);
+  rep.side_area_scale = 1;
+  if (max_side_area <= 0 || rep.side_over_front_area <= max_side_area) return;
+  rep.side_area_scale = max_side_area / rep.side_over_front_area;
+  for (float& h : half) h *= float(rep.side_area_scale);
+}
+
 // Step 3 of the object model: the half thickness under the drawing's prior, parts given their
 // own shape (--part-shape) following theirs.
 void SolveObjectHalfThickness(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
@@ -958,6 +986,7 @@ void SolveObjectHalfThickness(const Drawing& drawing, const BodyPlan& plan, cons
                               float slab_half, LiftReport& rep, ObjectField& field) {
   field.half = HalfThickness(rep.shape, field.grid, field.crossing, frame, options, cap, slab_half, true);
   ApplyPartShapes(drawing, plan, field.owner, field.grid, frame, options, body_shape, cap, slab_half, rep, field.half);
+  if (rep.shape == ShapePrior::kRound) CapSideArea(field.grid, frame, options.max_side_area, rep, field.half);
 }
 
 // Step 4 (profiles): the limbs to twin on the far side. A profile standing on one stalk under

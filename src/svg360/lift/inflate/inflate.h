@@ -84,6 +84,14 @@ struct InflateOptions {
   // 0.847 / 0.813, 1.5 / 0.1 0.799 / 0.783 (a wide bevel turns the box into a lens side-on).
   double profile_box_depth = 1.5;
   double profile_box_bevel = 0.05;
+  // Object model, round prior: the most the lifted object's side silhouette (its widest depth in
+  // every row, summed) may cover, as a fraction of the drawing's silhouette; a deeper lift is
+  // scaled in depth to it. A drawing shows its object from the side that shows most of it (a
+  // fish, a deer, an axe are drawn side-on), so turned a quarter it shows less; round cross
+  // sections make a disc-shaped fish a ball (0.77 of the drawing's area). Default 0.4: on gt3d's
+  // seven round models the mean silhouette IoU over views 1-50 was 0.787 with no cap, 0.799 at
+  // 0.5, 0.805 at 0.4, 0.801 at 0.35 (turbot 0.721 -> 0.805, deer 0.830 -> 0.839). 0 = no cap.
+  double max_side_area = 0.4;
   // Object model, profiles (mirror symmetry < 0.85): thin limbs hanging below the body or
   // standing on it (legs, ears, antlers) get a twin on the far side of the mid-plane, so a deer
   // seen from the front stands on four legs. Default on.
@@ -119,6 +127,9 @@ struct LiftReport {
   ShapePrior shape = ShapePrior::kInflate;  // the drawing's prior (auto resolved)
   std::string shape_reason;                 // "--shape revolve" or the cue that decided
   ShapeCues cues;
+  // Round prior (object model): the side silhouette's area over the drawing's before the cap
+  // (InflateOptions::max_side_area), and the depth scale the cap applied (1 = none).
+  double side_over_front_area = 0, side_area_scale = 1;
   double seconds_layers = 0, seconds_solve = 0, seconds_mesh = 0;
   nlohmann::json ToJson() const;
 };

@@ -240,5 +240,81 @@ TEST(Inflate, ASingleStandingLimbIsNotTwinned) {
   EXPECT_EQ(report.far_side_twins, 0);
 }
 
+// A tree in profile whose crown leans off its one trunk (issue 16): the crown is revolved, so
+// seen from the side it is about as wide as from the front, instead of the thin relief the
+// profile's inflation gave.
+TEST(Inflate, ATreeOnOneTrunkIsRevolved) {
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <path d="M31 40 L35 40 L35 92 L31 92 Z" fill="#6d4c41"/>
+      <ellipse cx="50" cy="30" rx="28" ry="16" fill="#2e7d32"/>
+      <circle cx="72" cy="22" r="12" fill="#388e3c"/></svg>)SVG",
+                             256);
+  LiftReport report;
+  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
+  ASSERT_LT(report.cues.mirror_symmetry, kFrontalSymmetry) << report.cues.ToJson().dump();
+  EXPECT_EQ(report.shape, ShapePrior::kRevolve) << report.shape_reason;
+  EXPECT_NE(report.shape_reason.find("stalk"), std::string::npos) << report.shape_reason;
+  EXPECT_EQ(report.far_side_twins, 0);
+  EXPECT_EQ(asset.mesh.CountNonManifoldEdges(), 0);
+  // The crown row through the ellipse's centre (y = 30) is a circle: half of its ~56-unit run.
+  const double centre_x = (22 + 84) / 2.0, centre_y = (10 + 92) / 2.0;
+  const double y = (centre_y - 30) / 100.0;
+  EXPECT_GT(MaxDepthIn(asset, (40 - centre_x) / 100.0, (60 - centre_x) / 100.0, y - 0.01, y + 0.01), 0.8 * 0.28);
+  // With a prior given on the command line the stalk rule stays out of the way.
+  InflateOptions inflate;
+  inflate.shape = ShapePrior::kInflate;
+  LiftReport given;
+  InflateDrawing(d, inflate, &given);
+  EXPECT_EQ(given.shape, ShapePrior::kInflate);
+}
+
+// A round profile (a disc-shaped fish) is scaled in depth so that its side view covers at most
+// max_side_area of the drawing's area; without the cap its round cross sections make it a ball.
+TEST(Inflate, RoundProfileSideViewIsCappedInArea) {
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <ellipse cx="45" cy="50" rx="32" ry="30" fill="#7a6e4e"/>
+      <path d="M74 50 L94 34 L94 66 Z" fill="#7a6e4e"/>
+      <circle cx="30" cy="42" r="5" fill="#111"/></svg>)SVG",
+                             256);
+  LiftReport capped;
+  const Asset3D a = InflateDrawing(d, InflateOptions{}, &capped);
+  ASSERT_EQ(capped.shape, ShapePrior::kRound) << capped.shape_reason;
+  EXPECT_GT(capped.side_over_front_area, 0.5);  // a ball: about 0.8 before the cap
+  EXPECT_NEAR(capped.side_area_scale, 0.4 / capped.side_over_front_area, 1e-6);
+  InflateOptions no_cap;
+  no_cap.max_side_area = 0;
+  LiftReport uncapped;
+  const Asset3D b = InflateDrawing(d, no_cap, &uncapped);
+  EXPECT_EQ(uncapped.side_area_scale, 1);
+  const double deep_capped = MaxDepthIn(a, -0.1, 0.1, -0.1, 0.1), deep = MaxDepthIn(b, -0.1, 0.1, -0.1, 0.1);
+  EXPECT_NEAR(deep_capped / deep, capped.side_area_scale, 0.02);
+  // The front is the drawing either way: the cap only changes depth.
+  double widest_a = 0, widest_b = 0;
+  for (const Eigen::Vector3f& p : a.mesh.positions) widest_a = std::max(widest_a, double(std::abs(p.x())));
+  for (const Eigen::Vector3f& p : b.mesh.positions) widest_b = std::max(widest_b, double(std::abs(p.x())));
+  EXPECT_NEAR(widest_a, widest_b, 1e-6);
+}
+
+// A straight-edged front that fills its box is a box even when a lean-to on one side breaks its
+// mirror symmetry (a house with a shed, a chimney), and it gets a front box's depth, not a
+// vehicle's.
+TEST(Inflate, BoxFrontWithALeanToIsABox) {
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="15" y="25" width="55" height="60" fill="#c8a46e"/>
+      <rect x="70" y="50" width="20" height="35" fill="#a0522d"/>
+      <rect x="30" y="45" width="14" height="20" fill="#5b3a1a"/></svg>)SVG",
+                             256);
+  LiftReport report;
+  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
+  ASSERT_LT(report.cues.mirror_symmetry, kFrontalSymmetry) << report.cues.ToJson().dump();
+  EXPECT_TRUE(IsBoxFront(report.cues)) << report.cues.ToJson().dump();
+  EXPECT_FALSE(IsProfile(report.cues));
+  EXPECT_EQ(report.shape, ShapePrior::kExtrude) << report.shape_reason;
+  EXPECT_EQ(report.far_side_twins, 0);
+  // 0.5 x sqrt(75 x 60) units deep at the house's centre (x = 42.5, y = 55 in drawing units).
+  const double cx = (42.5 - 52.5) / 100.0, cy = (55 - 55) / 100.0;
+  EXPECT_NEAR(MaxDepthIn(asset, cx - 0.05, cx + 0.05, cy - 0.05, cy + 0.05), 0.5 * 0.5 * std::sqrt(0.75 * 0.6), 0.01);
+}
+
 }  // namespace
 }  // namespace svg360

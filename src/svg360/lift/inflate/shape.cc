@@ -235,7 +235,13 @@ bool IsLongCompactProfile(const ShapeCues& cues) {
          cues.convexity >= 0.75;
 }
 
-bool IsProfile(const ShapeCues& cues) { return cues.mirror_symmetry < kFrontalSymmetry || IsLongCompactProfile(cues); }
+bool IsBoxFront(const ShapeCues& cues) {
+  return cues.straight_outline >= 0.6 && cues.box_fill >= 0.7 && cues.aspect < kLongProfileAspect;
+}
+
+bool IsProfile(const ShapeCues& cues) {
+  return IsLongCompactProfile(cues) || (cues.mirror_symmetry < kFrontalSymmetry && !IsBoxFront(cues));
+}
 
 ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
   char text[240];
@@ -250,8 +256,15 @@ ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
                   cues.centred_mirror_symmetry, kFrontalSymmetry, cues.aspect, kLongProfileAspect, cues.box_fill, cues.convexity);
     return decide(ShapePrior::kExtrude);
   }
-  const bool frontal = cues.mirror_symmetry >= kFrontalSymmetry;
+  const bool frontal = !IsProfile(cues);
   const bool rounded_solid = cues.convexity >= 0.95 && cues.box_fill < 0.85;
+  if (frontal && cues.mirror_symmetry < kFrontalSymmetry) {
+    std::snprintf(text, sizeof text,
+                  "a box front (straight outline %.2f >= 0.60, box fill %.2f >= 0.70, aspect %.2f) whose mirror "
+                  "symmetry %.2f a detail breaks: a box",
+                  cues.straight_outline, cues.box_fill, cues.aspect, cues.mirror_symmetry);
+    return decide(ShapePrior::kExtrude);
+  }
   if (frontal && cues.straight_outline >= 0.4 && !rounded_solid) {
     std::snprintf(text, sizeof text, "seen from the front (mirror symmetry %.2f >= %.2f), straight outline %.2f >= 0.40: a box",
                   cues.mirror_symmetry, kFrontalSymmetry, cues.straight_outline);

@@ -86,7 +86,14 @@ inline constexpr double kLongProfileAspect = 2.0;
 // and compact (box fill >= 0.6, convexity >= 0.75): a vehicle seen side-on, whose depth follows
 // its height, not its local width. Tested before the frontal rules.
 bool IsLongCompactProfile(const ShapeCues& cues);
-// Seen side-on: not mirror symmetric about any near-central axis, or a long compact profile.
+// A straight-edged outline (straight outline >= 0.6) that fills its box (box fill >= 0.7) and is
+// not long (aspect < kLongProfileAspect): a house or a cabinet seen from the front, even where a
+// detail (a chimney, a handle) breaks its mirror symmetry. On gt3d the house with its chimney
+// (mirror symmetry 0.82) went from 0.813 (round) to 0.859 as a box; no dev or stress drawing
+// that is not mirror symmetric has such an outline.
+bool IsBoxFront(const ShapeCues& cues);
+// Seen side-on: a long compact profile, or not mirror symmetric about any near-central axis and
+// not a box front.
 bool IsProfile(const ShapeCues& cues);
 
 // A layer's mask (alpha >= 0.5) on the full raster of `size`.

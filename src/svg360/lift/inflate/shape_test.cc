@@ -95,5 +95,20 @@ TEST(Shape, AutoChoiceMatchesTheHandMadeTableOnTheDevSet) {
   EXPECT_GE(accuracy, 0.75) << wrong.str();
 }
 
+// A crank beside a well moves its bounding box's centre off the well's axis: the mirror symmetry
+// is measured about the best axis near the centre, the centred one about the box's centre.
+TEST(Shape, MirrorSymmetryFindsTheAxisBesideACrank) {
+  const Drawing well = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="35" y="20" width="50" height="12" fill="#7b2d26"/>
+      <rect x="38" y="32" width="4" height="40" fill="#6d4c41"/>
+      <rect x="78" y="32" width="4" height="40" fill="#6d4c41"/>
+      <rect x="35" y="60" width="50" height="30" fill="#888"/>
+      <rect x="10" y="50" width="28" height="3" fill="#6d4c41"/></svg>)SVG");
+  const ShapeCues cues = MeasureShapeCues(well, ClassifyDecals(well, 0.95));
+  EXPECT_LT(cues.centred_mirror_symmetry, 0.85) << cues.ToJson().dump();
+  EXPECT_GE(cues.mirror_symmetry, 0.9) << cues.ToJson().dump();
+  EXPECT_EQ(ChooseObjectShape(cues), ShapePrior::kExtrude) << cues.ToJson().dump();
+}
+
 }  // namespace
 }  // namespace svg360
