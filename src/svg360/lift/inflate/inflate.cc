@@ -156,6 +156,11 @@ std::vector<float> RevolvedHalfThickness(const BodyGrid& grid, const std::vector
 // 0.826 / 0.790, the seven frontal boxes unchanged; 0.35 cut into the tanks' turrets (0.830,
 // 0.777).
 constexpr double kThinPartRadius = 0.2;
+// The same for a box seen from the front. 0.35: a torii gate's posts and tie beam (a tenth of its
+// width) stay rods instead of slabs across the whole box, where 0.2 made the gate a red block;
+// on gt3d's seven frontal boxes it moved the mean IoU from 0.852 to 0.850 (sink 0.763 -> 0.777,
+// bell tower 0.863 -> 0.851); 0.5 cost 0.005.
+constexpr double kFrontThinPartRadius = 0.35;
 
 // Extrude: a slab of half thickness `slab_half` with a smoothstep bevel `bevel` x its
 // thickness wide. With `thin_radius` > 0 (the object model's boxes), parts of the outline no
@@ -474,12 +479,12 @@ std::vector<float> RoundHalfThickness(const BodyGrid& grid, double spacing) {
 // (revolve per row run, the box's own bevel) rather than one body's.
 std::vector<float> HalfThickness(ShapePrior shape, const BodyGrid& grid, const std::vector<std::array<float, 4>>& crossing,
                                  const LiftFrame& frame, const InflateOptions& options, float cap, float slab_half,
-                                 bool object) {
+                                 bool object, double thin_radius = kThinPartRadius) {
   switch (shape) {
     case ShapePrior::kRound: return RoundHalfThickness(grid, frame.spacing);
     case ShapePrior::kRevolve: return RevolvedHalfThickness(grid, crossing, frame.g, frame.size, object);
     case ShapePrior::kExtrude:
-      return object ? ExtrudedHalfThickness(grid, frame.spacing, slab_half, options.box_bevel, kThinPartRadius * slab_half)
+      return object ? ExtrudedHalfThickness(grid, frame.spacing, slab_half, options.box_bevel, thin_radius * slab_half)
                     : ExtrudedHalfThickness(grid, frame.spacing, slab_half, options.bevel);
     default: return InflatedHalfThickness(grid, crossing, frame.spacing, options.depth, cap);
   }
@@ -984,7 +989,8 @@ void CapSideArea(const BodyGrid& grid, const LiftFrame& frame, double max_side_a
 void SolveObjectHalfThickness(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
                               const InflateOptions& options, const std::function<ShapePrior(int)>& body_shape, float cap,
                               float slab_half, LiftReport& rep, ObjectField& field) {
-  field.half = HalfThickness(rep.shape, field.grid, field.crossing, frame, options, cap, slab_half, true);
+  field.half = HalfThickness(rep.shape, field.grid, field.crossing, frame, options, cap, slab_half, true,
+                             IsProfile(rep.cues) ? kThinPartRadius : kFrontThinPartRadius);
   ApplyPartShapes(drawing, plan, field.owner, field.grid, frame, options, body_shape, cap, slab_half, rep, field.half);
   if (rep.shape == ShapePrior::kRound) CapSideArea(field.grid, frame, options.max_side_area, rep, field.half);
 }

@@ -66,17 +66,17 @@ struct InflateOptions {
   DepthModel depth_model = DepthModel::kObject;
   // Object model, extrude (a box seen from the front): its depth as a fraction of the geometric
   // mean sqrt(width x height) of the silhouette's bounding box. A furniture or building front
-  // is about as deep as the mean of its two sides, not as its smaller side: gt3d's bell tower
-  // (width 0.46 x height), couch (2.6 x), two drawers (1.3 x, 2.1 x) and sink are 0.59-0.63 of
-  // sqrt(w h) deep measured at yaw 90, which min(w, h) misses by 2x on the tall tower and the
-  // long couch. Default 0.5 (mean silhouette IoU over views 1-50 on those seven models with a
-  // 0.05 bevel: 0.6 -> 0.836, 0.5 -> 0.843, 0.45 -> 0.838; min side x 0.75, the old rule, 0.784).
+  // is about as deep as the mean of its two sides, not as its smaller side: min(w, h) misses by
+  // far on gt3d's tall bell tower (width 0.46 x its height) and long couch (2.6 x). Default 0.5:
+  // mean silhouette IoU over views 1-50 of gt3d's six frontal boxes then (bell tower, well, sink,
+  // couch, two drawers), 0.05 bevel: 0.6 -> 0.832, 0.5 -> 0.850, 0.45 -> 0.843; the old rule,
+  // 0.75 x the smaller side with a 0.25 bevel, 0.774.
   double box_depth = 0.5;
   // Object model, extrude: the box's bevel width as a fraction of its depth. Default 0.05: a
   // 0.25 bevel turned every part of the front shorter than the bevel (a roof, a drawer, a
-  // well's stone base) into a lens seen from the side (on the seven frontal boxes at depth 0.5:
-  // bevel 0.25 0.790, 0.05 0.843); thin parts (a pedestal, legs) keep a rod's depth anyway
-  // (kThinPartRadius).
+  // well's stone base) into a lens seen from the side (the same six boxes at 0.75 x the smaller
+  // side: 0.25 -> 0.774, 0.05 -> 0.805); thin parts (a pedestal, legs, a gate's posts) keep a
+  // rod's depth anyway (kThinPartRadius, kFrontThinPartRadius).
   double box_bevel = 0.05;
   // Object model, extrude of a profile (mirror symmetry < 0.85, as a vehicle seen side-on): the
   // box's depth as a fraction of the silhouette's height, and its bevel as a fraction of that
@@ -89,8 +89,9 @@ struct InflateOptions {
   // scaled in depth to it. A drawing shows its object from the side that shows most of it (a
   // fish, a deer, an axe are drawn side-on), so turned a quarter it shows less; round cross
   // sections make a disc-shaped fish a ball (0.77 of the drawing's area). Default 0.4: on gt3d's
-  // seven round models the mean silhouette IoU over views 1-50 was 0.787 with no cap, 0.799 at
-  // 0.5, 0.805 at 0.4, 0.801 at 0.35 (turbot 0.721 -> 0.805, deer 0.830 -> 0.839). 0 = no cap.
+  // eight round models (five animals, the axe, the revolver, the cruise ship) the mean silhouette
+  // IoU over views 1-50 was 0.783 with no cap, 0.794 at 0.5, 0.798 at 0.4, 0.794 at 0.35 (turbot
+  // 0.721 -> 0.805, deer 0.830 -> 0.839, axe 0.794 -> 0.809). 0 = no cap.
   double max_side_area = 0.4;
   // Object model, profiles (mirror symmetry < 0.85): thin limbs hanging below the body or
   // standing on it (legs, ears, antlers) get a twin on the far side of the mid-plane, so a deer
