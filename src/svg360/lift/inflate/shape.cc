@@ -99,22 +99,26 @@ namespace {
 // Searched in half-pixel steps on the box's crop, at most 128 px wide (then refined at full
 // resolution around the best axis), so it costs a few milliseconds at 512 px.
 double BestMirrorIou(const cv::Mat& silhouette, const cv::Rect& box) {
-  const cv::Mat crop = silhouette(box);
-  const double scale = std::min(1.0, 128.0 / std::max(box.width, box.height));
-  cv::Mat small = crop;
+  // The box's rows, widened so that every mirror image about an axis searched lies inside: then
+  // the IoU on this region is the IoU on the whole raster.
+  const int pad = box.width / 2 + 2;
+  const int x0 = std::max(0, box.x - pad), x1 = std::min(silhouette.cols, box.x + box.width + pad);
+  const cv::Mat region = silhouette(cv::Rect(x0, box.y, x1 - x0, box.height));
+  const double scale = std::min(1.0, 128.0 / std::max(region.cols, region.rows));
+  cv::Mat small = region;
   if (scale < 1) {
-    cv::resize(crop, small, {}, scale, scale, cv::INTER_AREA);
+    cv::resize(region, small, {}, scale, scale, cv::INTER_AREA);
     small = small >= 128;
   }
-  const double centre = small.cols / 2.0, reach = 0.2 * small.cols;
+  const double centre = (box.x + box.width / 2.0 - x0) * scale, reach = 0.2 * box.width * scale;
   double best_axis = centre, best = -1;
   for (double a = centre - reach; a <= centre + reach + 1e-9; a += 0.5) {
     const double iou = MirrorIou(small, a);
     if (iou > best) best = iou, best_axis = a;
   }
-  const double axis = box.x + best_axis / scale;  // full resolution, refined over +-1 px
+  const double axis = best_axis / scale;  // full resolution, refined over +-1 px
   best = 0;
-  for (double a = axis - 1 / scale; a <= axis + 1 / scale + 1e-9; a += 0.5) best = std::max(best, MirrorIou(silhouette, a));
+  for (double a = axis - 1 / scale; a <= axis + 1 / scale + 1e-9; a += 0.5) best = std::max(best, MirrorIou(region, a));
   return best;
 }
 
