@@ -97,7 +97,7 @@ test-asan: deps
 # set and the two longest whole-family checks (they run unsanitized in `make test`; their stages
 # have unit tests that do run sanitized; the full sanitized suite takes ~9 min more).
 test-asan-ci:
-	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewZeroIsTheInputOnItsOwnCanvas|ViewsFiveDegreesApartAgree|SideViewsHaveNoHoles|EveryStressSvg|cli_contract|browser_viewer|SpatialPropagationRecoversThePartIds|RoundTripMatchesTheRenderedViews|batch_catalogue|install_library|k8s_indexed_job"'
+	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewZeroIsTheInputOnItsOwnCanvas|ViewsFiveDegreesApartAgree|EveryStressSvg|cli_contract|browser_viewer|SpatialPropagationRecoversThePartIds|RoundTripMatchesTheRenderedViews|batch_catalogue|install_library|k8s_indexed_job"'
 
 fuzz: deps
 	@bash scripts/install-deps.sh --fuzz
