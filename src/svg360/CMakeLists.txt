@@ -1,5 +1,5 @@
 # Stage libraries, stacked in dependency order (each may use only those above it):
-# util → color → svg → camera → lift → render → import → segment → vectorize → refine → pipeline → exe
+# util → color → svg → camera → lift → render → import → segment → vectorize → lines → refine → pipeline → exe
 # (batch, beside them on util only, drives svg360 run in child processes)
 add_subdirectory(util)
 add_subdirectory(color)
@@ -10,6 +10,7 @@ add_subdirectory(render)
 add_subdirectory(import)
 add_subdirectory(segment)
 add_subdirectory(vectorize)
+add_subdirectory(lines)
 add_subdirectory(refine)
 add_subdirectory(eval)
 add_subdirectory(pipeline)

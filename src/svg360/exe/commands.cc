@@ -45,7 +45,7 @@ RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with
   struct State {
     std::string parts = "elements", back = "mirror", shading = "flat", frame = "canvas";
     std::string export_mesh, export_gaussians, export_views, export_sprites, segmentation = "labels", memory_read = "auto", shape = "auto";
-    std::string depth_model = "object";
+    std::string depth_model = "object", style = "auto";
     std::string axes = "detect", splat_filter = "auto";
     bool keep_file_axes = false;
     std::vector<std::string> part_shapes;
@@ -55,6 +55,12 @@ RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with
   RunOptions& o = state->options;
   const size_t first_option = cmd.get_options().size();
   AddInputOptions(cmd, o.input, state->parts);
+  cmd.add_option("--style", state->style,
+                 "auto (lines when most of the ink is stroke) | fills | lines (line icons: strokes in, stroked "
+                 "centre lines out)")
+      ->capture_default_str();
+  cmd.add_option("--crease-degrees", o.lines.crease_degrees, "lines: draw a crease where the surface turns more (0 = none)")
+      ->capture_default_str();
   cmd.add_option("--grid", o.grid, "views: default (51) | yaw=A:B:S,pitch=C:D:S | Y/P;Y/P;...")->capture_default_str();
   cmd.add_option("--max-views", o.max_views, "refuse grids with more views")->capture_default_str();
   cmd.add_option("--max-memory", o.max_memory, "refuse runs that plan to use more bytes")->capture_default_str();
@@ -154,6 +160,7 @@ RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with
     options.output.export_views = state->export_views;
     options.output.export_sprites = state->export_sprites;
     options.input.parts = ParsePartMode(state->parts);
+    options.lines.style = ParseDrawingStyle(state->style);
     options.lift.back = ParseBackMode(state->back);
     options.render.shading = ParseShading(state->shading);
     options.render.splat_filter = ParseSplatFilter(state->splat_filter);

@@ -6,5 +6,5 @@ add_custom_command(
   COMMENT "Embedding the turntable viewer")
 svg360_library(pipeline
   SOURCES options.cc pipeline.cc sprites.cc view_canvas.cc viewer.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_template.cc
-  DEPS svg360_eval svg360_segment svg360_import
+  DEPS svg360_eval svg360_segment svg360_import svg360_lines
   TESTS pipeline_test.cc)

@@ -30,6 +30,7 @@ void RunOptions::CheckMemory(int views, int view_size) const {
 
 void RunOptions::Check() const {
   input.Check();
+  lines.Check();
   ParseLifter(lifter);  // throws on a bad spec
   import.Check();
   lift.Check();
@@ -70,6 +71,14 @@ nlohmann::json RunOptions::ToJson() const {
           {"import", {{"axes", ToString(import.axes)}, {"align", import.align}, {"align_size", import.align_size},
                       {"warn_iou", import.warn_iou}, {"trust_own_frame", import.trust_own_frame}}},
           {"max_views", max_views},
+          {"lines",
+           {{"style", ToString(lines.style)},
+            {"min_stroke_ink", lines.min_stroke_ink},
+            {"min_body_area_widths", lines.min_body_area_widths},
+            {"min_branch_widths", lines.min_branch_widths},
+            {"crease_degrees", lines.crease_degrees},
+            {"simplify_px", lines.simplify_px},
+            {"smooth_widths", lines.smooth_widths}}},
           {"lift", lift.ToJson()},
           {"frame", ToString(frame)},
           {"render",

@@ -9,6 +9,7 @@
 #include "svg360/camera/camera.h"
 #include "svg360/import/import.h"
 #include "svg360/lift/inflate/inflate.h"
+#include "svg360/lines/lines.h"
 #include "svg360/refine/refine.h"
 #include "svg360/render/rasterizer.h"
 #include "svg360/segment/segment.h"
@@ -36,6 +37,8 @@ struct OutputOptions {
 
 struct RunOptions {
   InputOptions input;
+  // Fills or line icons (--style): a drawing mostly of strokes takes the line path (lines/lines.h).
+  LineOptions lines;
   // Camera grid: "default" (51 views), "yaw=A:B:S,pitch=C:D:S" or "Y/P;Y/P;...".
   std::string grid = "default";
   // Most views a grid may have (default 1000).

@@ -45,6 +45,18 @@ void WriteJson(const fs::path& path, const nlohmann::json& j) {
 }
 
 
+// Stages 4-5 of one view: part-wise tracing and refinement, or on the line path its line icon
+// (stroked centre lines need no refinement: their colours are the input's strokes).
+void VectorizeAndRefine(StageResults& r, size_t i, const RunOptions& options, const VectorizeOptions& vectorize) {
+  if (r.lines.active) {
+    r.vectors[i] = TraceLineView(r.renders[i], r.lines, options.lines, vectorize.frame, r.asset.scale);
+    r.refine_stats[i] = {};
+    return;
+  }
+  r.vectors[i] = VectorizeView(r.renders[i], r.parts, vectorize);
+  r.refine_stats[i] = RefineView(r.vectors[i], r.drawing.palette, options.refine);
+}
+
 // Stages 3-5 per view, in parallel: render, vectorize part by part, refine.
 void RenderAndVectorize(StageResults& r, const RunOptions& options, const VectorizeOptions& vectorize) {
   const auto t = Clock::now();
@@ -60,8 +72,7 @@ void RenderAndVectorize(StageResults& r, const RunOptions& options, const Vector
       r.renders[i] = RenderView(r.asset, CameraFor(r.asset, r.views[i]), options.render);
       render_seconds[i] = Since(tv);
       tv = Clock::now();
-      r.vectors[i] = VectorizeView(r.renders[i], r.parts, vectorize);
-      r.refine_stats[i] = RefineView(r.vectors[i], r.drawing.palette, options.refine);
+      VectorizeAndRefine(r, i, options, vectorize);
       r.renders[i].sample_labels.release();
       vectorize_seconds[i] = Since(tv);
       progress.Tick();
@@ -199,8 +210,7 @@ void PropagateAndVectorize(StageResults& r, const RunOptions& options, Vectorize
       ViewRender& view = r.renders[i];
       view.labels = r.segmentation.labels[i];
       view.sample_labels = SampleLabelsFrom(view.labels, coverage[i]);
-      r.vectors[i] = VectorizeView(view, r.parts, vectorize);
-      r.refine_stats[i] = RefineView(r.vectors[i], r.drawing.palette, options.refine);
+      VectorizeAndRefine(r, i, options, vectorize);
       view.sample_labels.release();
       coverage[i].release();
       vectorize_seconds[i] = Since(tv);
@@ -284,6 +294,7 @@ void InputAndLift(StageResults& r, const fs::path& input, const RunOptions& opti
     throw InputError(input.string() + ": nothing is drawn (no visible pixel at " + std::to_string(r.drawing.size()) +
                      " px), so there is nothing to lift");
   }
+  if (UsesLinePath(r.drawing, options.lines)) r.lines = SolidifyLines(r.drawing, options.lines);
   r.seconds.input = Since(t);
   spdlog::info("input: {} parts, {} palette colours, canvas {}x{}", r.drawing.parts.size(), r.drawing.palette.size(),
                r.drawing.size(), r.drawing.size());
@@ -378,7 +389,7 @@ namespace {
 // The input stage's files (input.png, partmap.png, parts.json) and, with --debug-dir, its dump
 // and the lift's (or import's) report.
 void WriteInputFiles(const fs::path& out, const StageResults& r, const fs::path& debug) {
-  WritePng(out / "input.png", r.drawing.raster);
+  WritePng(out / "input.png", r.lines.active ? r.lines.input_raster : r.drawing.raster);
   WritePng(out / "partmap.png", ColorizeLabels(r.drawing.part_map));
   WriteJson(out / "parts.json", {{"parts", PartsToJson(r.drawing)}, {"palette", PaletteToJson(r.drawing)}});
   if (debug.empty()) return;
@@ -519,6 +530,8 @@ nlohmann::json FamilyManifest(const fs::path& input, const StageResults& r, cons
     manifest["import"] = r.import_report.ToJson();
   }
   if (!r.segmentation.labels.empty()) manifest["segmentation"] = SegmentationToJson(r);
+  manifest["style"] = r.lines.active ? "lines" : "fills";
+  if (r.lines.active) manifest["lines"] = r.lines.ToJson();
   return manifest;
 }
 

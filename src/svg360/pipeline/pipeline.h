@@ -19,7 +19,9 @@ struct StageTimes {
 
 // Everything the stages made for one input.
 struct StageResults {
+  // The input; on the line path, solidified (lines.h): bodies and strokes as filled parts.
   Drawing drawing;
+  LineDrawing lines;  // lines.active on the line path
   LifterSpec lifter;
   LiftReport lift_report;      // the built-in lifter
   ImportReport import_report;  // ply:, mesh: and views: lifters

@@ -87,7 +87,7 @@ RefineStats RefineView(VectorView& view, const std::vector<PaletteEntry>& palett
     }
     part.layers = std::move(kept);
   }
-  view.parts.erase(std::remove_if(view.parts.begin(), view.parts.end(), [](const PartVector& p) { return p.layers.empty(); }),
+  view.parts.erase(std::remove_if(view.parts.begin(), view.parts.end(), [](const PartVector& p) { return p.layers.empty() && p.strokes.empty(); }),
                    view.parts.end());
   return stats;
 }

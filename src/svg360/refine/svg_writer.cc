@@ -41,6 +41,16 @@ std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts,
       }
       out << "/>\n";
     }
+    for (const StrokeLayer& stroke : part.strokes) {
+      out << "    <path d=\"";
+      for (size_t i = 0; i < stroke.subpaths.size(); ++i) out << (i ? " " : "") << stroke.subpaths[i];
+      const double width = outline ? view.size * f.units_per_pixel / 256.0 : stroke.width;
+      out << "\" fill=\"none\" stroke=\"" << (outline ? "#000000" : ToHex(stroke.color)) << "\" stroke-width=\""
+          << FormatNumber(width, decimals) << "\" stroke-linecap=\"" << XmlEscape(stroke.linecap)
+          << "\" stroke-linejoin=\"" << XmlEscape(stroke.linejoin) << "\"";
+      if (!outline && stroke.opacity < 0.999) out << " stroke-opacity=\"" << FormatNumber(stroke.opacity, 3) << "\"";
+      out << "/>\n";
+    }
     out << "  </g>\n";
   }
   out << "</svg>\n";

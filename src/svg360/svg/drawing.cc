@@ -145,6 +145,9 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
     if (style.stroke.kind == Paint::Kind::kColor && style.stroke_width > 0) {
       part.stroke = style.stroke.color;
       part.stroke_width = style.stroke_width;
+      part.stroke_opacity = style.opacity * style.stroke_opacity;
+      part.stroke_linecap = style.stroke_linecap;
+      part.stroke_linejoin = style.stroke_linejoin;
     }
     const std::optional<Rgb> measured = MeanColor(layer);
     if (style.fill.kind == Paint::Kind::kColor) {
@@ -163,6 +166,12 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
     drawing.layers.push_back(std::move(layer));
   }
 
+  FinishDrawing(drawing);
+  drawing.doc = std::move(doc);
+  return drawing;
+}
+
+void FinishDrawing(Drawing& drawing) {
   drawing.part_map = ComputePartMap(drawing.layers, drawing.raster);
   std::vector<int64_t> counts(drawing.parts.size() + 1, 0);
   for (int y = 0; y < drawing.part_map.rows; ++y) {
@@ -171,6 +180,7 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
   }
   for (Part& part : drawing.parts) part.visible_area = counts[part.label];
 
+  drawing.palette.clear();
   // Palette: distinct fill colours weighted by visible area; a gradient adds its stops.
   std::map<Rgb, double> weights;
   for (const Part& part : drawing.parts) {
@@ -184,8 +194,6 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
   for (const auto& [color, weight] : weights) drawing.palette.push_back({color, weight});
   std::stable_sort(drawing.palette.begin(), drawing.palette.end(),
                    [](const PaletteEntry& a, const PaletteEntry& b) { return a.weight > b.weight; });
-  drawing.doc = std::move(doc);
-  return drawing;
 }
 
 Drawing LoadDrawing(const std::filesystem::path& path, const InputOptions& options) {

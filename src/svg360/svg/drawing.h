@@ -41,7 +41,9 @@ struct Part {
   Rgb color;
   double opacity = 1.0;  // opacity x fill-opacity (x colour alpha), as resolved
   std::optional<Rgb> stroke;
-  double stroke_width = 0;
+  double stroke_width = 0;  // user units of the element (before its transforms)
+  double stroke_opacity = 1.0;  // opacity x stroke-opacity
+  std::string stroke_linecap = "butt", stroke_linejoin = "miter";
   int64_t visible_area = 0;   // pixels where this part wins the part map
   int64_t coverage_area = 0;  // pixels its own layer covers (alpha > 0), also where hidden
   cv::Rect bbox;              // of its coverage, in raster pixels
@@ -83,6 +85,10 @@ Drawing BuildDrawing(Document doc, const InputOptions& options);
 // The part map rule alone: labels (1-based layer index) from layers in paint order. Pixels with
 // `foreground` alpha 0 are background; foreground pixels no layer covers take the nearest label.
 cv::Mat ComputePartMap(const std::vector<Layer>& layers, const cv::Mat& raster);
+
+// Recomputes what follows from the layers: the part map, every part's visible area and the
+// palette (distinct fill colours weighted by visible area; a gradient adds its stops).
+void FinishDrawing(Drawing& drawing);
 
 nlohmann::json PartsToJson(const Drawing& drawing);
 nlohmann::json PaletteToJson(const Drawing& drawing);

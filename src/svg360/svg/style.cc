@@ -21,7 +21,7 @@ std::string Trim(std::string s) {
 std::map<std::string, std::string> Declarations(const pugi::xml_node& node) {
   static const char* kProperties[] = {"fill",         "stroke", "fill-opacity", "stroke-opacity",
                                       "stroke-width", "opacity", "fill-rule",   "color",
-                                      "stop-color",   "stop-opacity"};
+                                      "stop-color",   "stop-opacity", "stroke-linecap", "stroke-linejoin"};
   std::map<std::string, std::string> out;
   for (const char* p : kProperties) {
     if (pugi::xml_attribute a = node.attribute(p)) out[p] = Trim(a.value());
@@ -148,6 +148,11 @@ ComputedStyle Apply(const Document& doc, const pugi::xml_node& node, const Compu
     if (auto n = ParseNumber(*v)) style.stroke_width = std::max(0.0, *n);
   }
   if (auto v = get("fill-rule"); v && (*v == "evenodd" || *v == "nonzero")) style.fill_rule = *v;
+  if (auto v = get("stroke-linecap"); v && (*v == "butt" || *v == "round" || *v == "square")) style.stroke_linecap = *v;
+  if (auto v = get("stroke-linejoin");
+      v && (*v == "miter" || *v == "round" || *v == "bevel" || *v == "arcs" || *v == "miter-clip")) {
+    style.stroke_linejoin = *v;
+  }
   if (auto v = get("opacity")) {
     if (auto n = ParseNumber(*v)) style.opacity = parent.opacity * std::clamp(*n, 0.0, 1.0);
   }

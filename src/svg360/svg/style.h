@@ -35,6 +35,9 @@ struct ComputedStyle {
   // composes through groups).
   double opacity = 1.0;
   std::string fill_rule = "nonzero";
+  // Inherited like the paints; their initial values are SVG's.
+  std::string stroke_linecap = "butt";    // butt | round | square
+  std::string stroke_linejoin = "miter";  // miter | round | bevel | arcs | miter-clip
   Rgb color{0, 0, 0};  // the `color` property, for currentColor
 };
 

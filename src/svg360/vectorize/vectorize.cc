@@ -104,7 +104,7 @@ void VectorizeOptions::Check() const {
 
 int VectorView::PathCount() const {
   int n = 0;
-  for (const PartVector& p : parts) n += static_cast<int>(p.layers.size());
+  for (const PartVector& p : parts) n += static_cast<int>(p.layers.size() + p.strokes.size());
   return n;
 }
 

@@ -43,10 +43,21 @@ struct ColorLayer {
   int64_t pixels = 0;             // pixels of the view this layer shows (not counting layers on top)
 };
 
+// A part drawn as lines (line icons, lines/lines.h): centre-line subpaths stroked as the input's
+// element was, never filled. One <path>.
+struct StrokeLayer {
+  Rgb color;
+  double opacity = 1.0;
+  double width = 1.0;  // in the view's frame units (the input's user units in a run)
+  std::string linecap = "round", linejoin = "round";
+  std::vector<std::string> subpaths;  // "M x y L ..." (open) or "... Z" (closed)
+};
+
 struct PartVector {
   int label = 0;                  // part label (1-based, as in the part table)
   double opacity = 1.0;           // from the part table
   std::vector<ColorLayer> layers;  // bottom to top; each covers the ones above it
+  std::vector<StrokeLayer> strokes;  // line icons: drawn over the layers (none for fills)
   int64_t visible_pixels = 0;
   // Filled with a gradient: its layer colours sample a ramp, they are not palette colours.
   bool gradient = false;

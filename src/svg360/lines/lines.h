@@ -1,0 +1,108 @@
+// Line icons (issue 18): drawings whose ink is mostly stroke (`fill="none"`, one stroke width,
+// round caps: Tabler, Lucide, Feather, ...). The paper names open strokes as its limitation; this
+// stage gives them their own path through the same lift, render and part ids:
+//
+//   1. SolidifyLines (input side): the regions the strokes enclose become filled bodies, lifted
+//      like the parts of a fills drawing; strokes that enclose nothing stay strokes (decals on
+//      the body they lie on, thin tubes where they stand free).
+//   2. TraceLineView (per view): a line icon of the same object from that viewpoint — every
+//      body's visible outline and silhouette, the carried lines as centre lines, creases where
+//      the lifted surface folds — written as stroked centre-line paths with the input's stroke.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "svg360/render/rasterizer.h"
+#include "svg360/svg/drawing.h"
+#include "svg360/vectorize/vectorize.h"
+
+namespace svg360 {
+
+// --style: how the input is drawn.
+enum class DrawingStyle { kAuto, kFills, kLines };
+std::string ToString(DrawingStyle style);
+DrawingStyle ParseDrawingStyle(const std::string& text);  // InputError on anything else
+
+struct LineOptions {
+  // auto (default): lines when at least `min_stroke_ink` of the drawing's ink comes from elements
+  // that are stroked and not filled; fills / lines force the path.
+  DrawingStyle style = DrawingStyle::kAuto;
+  double min_stroke_ink = 0.5;
+  // Enclosed regions smaller than this fraction of the stroke width squared are ink, not bodies
+  // (the slivers where two strokes nearly touch). Default 0.05: the bowl of a small "D" (0.2 of
+  // the square in Tabler's automatic-gearbox) is a body.
+  double min_body_area_widths = 0.05;
+  // Skeleton branches shorter than this many stroke widths are the spurs a thick stroke's corners
+  // leave, not lines (default 0.6).
+  double min_branch_widths = 0.6;
+  // A crease is drawn where the surface normal turns by more than this many degrees between
+  // pixels two apart on one body (default 50; 0 = no creases).
+  double crease_degrees = 50;
+  // Most distance (pixels) a written centre line strays from the traced one (Douglas-Peucker;
+  // default 0.6).
+  double simplify_px = 0.6;
+  // Traced lines are smoothed along their length with a Gaussian of this many stroke widths
+  // (default 0.12): the facets of the lifted mesh's silhouette vanish under a stroke that wide.
+  double smooth_widths = 0.12;
+
+  void Check() const;
+};
+
+// What one part of the solidified drawing is to the line path.
+enum class LineRole {
+  kBody,   // a region the strokes enclose: drawn as its visible outline
+  kDecal,  // a stroke lying on a body (a mane, an eye): drawn as its centre line
+  kFree,   // a stroke standing free (steam, spokes, a tail): a thin tube, drawn as its centre line
+};
+std::string ToString(LineRole role);
+
+// How every line of one part is stroked: the input element's stroke, as resolved.
+struct LineStroke {
+  Rgb color;
+  double opacity = 1.0;
+  double width = 1.0;  // user units of the input
+  std::string linecap = "round", linejoin = "round";
+};
+
+struct LinePart {
+  LineRole role = LineRole::kBody;
+  int host = 0;  // kDecal: the label of the body it lies on
+  LineStroke stroke;
+  std::string element;  // the input element whose strokes made it
+};
+
+// What SolidifyLines found, kept for every view and the manifest.
+struct LineDrawing {
+  bool active = false;
+  double stroke_ink = 0;       // fraction of the ink from stroke-only elements
+  double width_px = 0;         // the stroke width in input raster pixels
+  int input_paths = 0;         // stroked elements of the input (the paths view 0 should have)
+  cv::Mat input_raster;        // the strokes as drawn (the solid drawing replaces the raster)
+  std::vector<LinePart> parts;  // per part of the solidified drawing (label - 1)
+
+  nlohmann::json ToJson() const;
+};
+
+// Fraction of the drawing's visible ink painted by elements that are stroked and not filled.
+double StrokeInkFraction(const Drawing& drawing);
+// Whether `drawing` takes the line path under `options` (auto: StrokeInkFraction).
+bool UsesLinePath(const Drawing& drawing, const LineOptions& options);
+
+// Replaces the drawing's parts, layers, raster, part map and palette by solid ones: one body per
+// region the strokes enclose (grown to the strokes' centre lines, holes filled, outer bodies
+// painted first), then one part per connected run of stroke that separates nothing (decal when a
+// body holds it, free otherwise). Part ids are those of the input element whose strokes made the
+// part (suffixed -2, -3 where one element makes several). The document and canvas are kept.
+LineDrawing SolidifyLines(Drawing& drawing, const LineOptions& options);
+
+// One view as a line icon: per visible part, the centre lines it owns (a body its outline where
+// it borders the background or a part behind it, and its creases; a decal or tube its skeleton),
+// in `frame` units, stroked as the input. `pixels_per_unit`: the view's pixels per unit of its
+// depth (the camera's scale), for the creases.
+VectorView TraceLineView(const ViewRender& view, const LineDrawing& lines, const LineOptions& options,
+                         const PathFrame& frame, double pixels_per_unit);
+
+}  // namespace svg360

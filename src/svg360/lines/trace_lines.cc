@@ -1,0 +1,519 @@
+// The view side of the line path: one rendered view (part ids and depth) as a line icon.
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc.hpp>
+#include <set>
+
+#include "svg360/lines/lines.h"
+#include "svg360/segment/segment.h"
+
+namespace svg360 {
+
+namespace {
+
+using Polyline = std::vector<cv::Point2f>;
+
+// A stroke part wider than this many stroke widths in a view is drawn by its outline.
+constexpr double kWideStroke = 1.6;
+
+struct TracedLine {
+  Polyline points;
+  bool closed = false;
+};
+
+const LinePart& RoleOf(const std::vector<LinePart>& parts, int label) {
+  static const LinePart kDiscovered;  // a part propagation found: drawn as a body
+  return label >= 1 && label <= static_cast<int>(parts.size()) ? parts[label - 1] : kDiscovered;
+}
+
+// The view's labels with every stroke part replaced by what lies under it: a decal by its host
+// body, a free tube by the nearest pixel that is not a tube (a body or the background), so
+// bodies' outlines run on under the lines drawn over them.
+cv::Mat BodyLabels(const cv::Mat& labels, const std::vector<LinePart>& parts) {
+  cv::Mat body = labels.clone();
+  constexpr uint16_t kBackground = 65535;  // background stand-in while filling from the nearest
+  cv::Mat free_mask(labels.size(), CV_8U, cv::Scalar(0));
+  bool any_free = false;
+  for (int y = 0; y < labels.rows; ++y) {
+    uint16_t* b = body.ptr<uint16_t>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      const LinePart& part = RoleOf(parts, b[x]);
+      if (b[x] == 0) {
+        b[x] = kBackground;
+      } else if (part.role == LineRole::kDecal && part.host > 0) {
+        b[x] = static_cast<uint16_t>(part.host);
+      } else if (part.role != LineRole::kBody) {
+        b[x] = 0;
+        free_mask.at<uint8_t>(y, x) = 255;
+        any_free = true;
+      }
+    }
+  }
+  if (any_free) FillFromNearest(body, free_mask);
+  body.setTo(0, body == kBackground);
+  return body;
+}
+
+// The parts' roles in one view: a stroke part seen much wider than its stroke (a tube seen end
+// on, a line revolved into a disc) is drawn as a body, by its outline: its skeleton would be a
+// tangle of spurs.
+std::vector<LinePart> ViewRoles(const cv::Mat& labels, const std::vector<LinePart>& parts, double px_per_unit) {
+  std::vector<LinePart> roles = parts;
+  for (size_t i = 0; i < roles.size(); ++i) {
+    if (roles[i].role == LineRole::kBody) continue;
+    const cv::Mat mask = labels == static_cast<int>(i + 1);
+    const cv::Rect box = (cv::boundingRect(mask) - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
+    if (box.area() == 0) continue;
+    cv::Mat inside;
+    cv::distanceTransform(mask(box), inside, cv::DIST_L2, cv::DIST_MASK_5);
+    double widest = 0;
+    cv::minMaxLoc(inside, nullptr, &widest);
+    if (2 * widest > kWideStroke * roles[i].stroke.width * px_per_unit) roles[i].role = LineRole::kBody;
+  }
+  return roles;
+}
+
+// Back-to-front rank of every body in the view (PartOrder on the body labels).
+std::map<int, int> FrontRank(const cv::Mat& body, const ViewRender& view) {
+  ViewRender bodies;
+  bodies.labels = body;
+  bodies.depth = view.depth;
+  bodies.rgba = view.rgba;
+  std::map<int, int> rank;
+  const std::vector<int> order = PartOrder(bodies);
+  for (size_t i = 0; i < order.size(); ++i) rank[order[i]] = static_cast<int>(i);
+  return rank;
+}
+
+// Splits a closed chain of boundary pixels into the runs where `keep` holds. A chain kept
+// whole stays closed.
+std::vector<TracedLine> KeptRuns(const std::vector<cv::Point>& chain, const std::vector<bool>& keep) {
+  std::vector<TracedLine> runs;
+  const size_t n = chain.size();
+  auto centre = [](cv::Point p) { return cv::Point2f(p.x + 0.5f, p.y + 0.5f); };
+  const size_t first_dropped = std::find(keep.begin(), keep.end(), false) - keep.begin();
+  if (first_dropped == n) {
+    TracedLine line;
+    for (const cv::Point& p : chain) line.points.push_back(centre(p));
+    line.closed = true;
+    runs.push_back(std::move(line));
+    return runs;
+  }
+  TracedLine current;
+  for (size_t k = 1; k <= n; ++k) {  // start just after a dropped point so no run wraps
+    const size_t i = (first_dropped + k) % n;
+    if (keep[i]) {
+      current.points.push_back(centre(chain[i]));
+    } else if (!current.points.empty()) {
+      runs.push_back(std::move(current));
+      current = {};
+    }
+  }
+  if (!current.points.empty()) runs.push_back(std::move(current));
+  return runs;
+}
+
+// The outline a body draws: its boundary pixels where the pixel across is the background or a
+// body behind it (the body in front owns a shared outline, so it is drawn once).
+// Runs shorter than `min_run_px` (a pixel or two where a neighbour's outline grazes) are left out.
+std::vector<TracedLine> BodyOutline(const cv::Mat& body, int label, const std::map<int, int>& rank, double min_run_px) {
+  const cv::Mat mask = body == label;
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  const int own_rank = rank.count(label) ? rank.at(label) : 0;
+  const cv::Rect frame(0, 0, body.cols, body.rows);
+  std::vector<TracedLine> lines;
+  for (const auto& chain : contours) {
+    std::vector<bool> keep(chain.size(), false);
+    for (size_t i = 0; i < chain.size(); ++i) {
+      for (const cv::Point d : {cv::Point(1, 0), cv::Point(-1, 0), cv::Point(0, 1), cv::Point(0, -1)}) {
+        const cv::Point q = chain[i] + d;
+        const int other = frame.contains(q) ? body.at<uint16_t>(q) : 0;
+        if (other == label) continue;
+        const int other_rank = rank.count(other) ? rank.at(other) : -1;
+        if (other == 0 || other_rank < own_rank || (other_rank == own_rank && other < label)) keep[i] = true;
+      }
+    }
+    for (TracedLine& run : KeptRuns(chain, keep))
+      if (run.closed || cv::arcLength(run.points, false) >= min_run_px) lines.push_back(std::move(run));
+  }
+  return lines;
+}
+
+// ---- skeletons: the centre lines of a stroke's visible pixels ----
+
+// The 8-neighbours of `p` on the skeleton, 4-neighbours first (a walk along a staircase then
+// visits every pixel of it).
+std::vector<cv::Point> SkeletonNeighbours(const cv::Mat& skeleton, cv::Point p) {
+  static const cv::Point kOrder[] = {{1, 0}, {0, 1}, {-1, 0}, {0, -1}, {1, 1}, {-1, 1}, {-1, -1}, {1, -1}};
+  std::vector<cv::Point> out;
+  for (const cv::Point& d : kOrder) {
+    const cv::Point q = p + d;
+    if (q.x >= 0 && q.y >= 0 && q.x < skeleton.cols && q.y < skeleton.rows && skeleton.at<uint8_t>(q)) out.push_back(q);
+  }
+  return out;
+}
+
+// The crossing number of `p`: how many separate runs of skeleton pixels its 8-neighbourhood
+// holds (1 at an end, 2 along a line, 3 or more at a junction) — unlike the neighbour count it
+// is 2 on the staircases thinning leaves.
+int CrossingNumber(const cv::Mat& skeleton, cv::Point p) {
+  static const cv::Point kCycle[] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+  auto on = [&](int k) {
+    const cv::Point q = p + kCycle[k % 8];
+    return q.x >= 0 && q.y >= 0 && q.x < skeleton.cols && q.y < skeleton.rows && skeleton.at<uint8_t>(q) != 0;
+  };
+  int runs = 0;
+  for (int k = 0; k < 8; ++k) runs += on(k) && !on(k + 1);
+  return runs;
+}
+
+struct Branch {
+  std::vector<cv::Point> pixels;  // from node `a` to node `b` (both included)
+  int a = -1, b = -1;             // node indices; -1 on a loop
+  bool removed = false;
+};
+
+using NodeIndex = std::map<std::pair<int, int>, int>;
+
+// Walks from node `start` through `first` until a node (or pixels already walked).
+Branch WalkBranch(const cv::Mat& skeleton, const NodeIndex& nodes, cv::Mat& visited, cv::Point start, cv::Point first) {
+  auto node_of = [&](cv::Point p) {
+    auto it = nodes.find({p.x, p.y});
+    return it == nodes.end() ? -1 : it->second;
+  };
+  Branch branch;
+  branch.pixels = {start};
+  branch.a = node_of(start);
+  cv::Point previous = start, current = first;
+  while (true) {
+    branch.pixels.push_back(current);
+    if (node_of(current) >= 0) {
+      branch.b = node_of(current);
+      break;
+    }
+    visited.at<uint8_t>(current) = 1;
+    // A node ends the branch (but not the start node in the first steps, which is only the
+    // staircase turning back); else the next unwalked pixel.
+    cv::Point next(-1, -1);
+    for (const cv::Point& q : SkeletonNeighbours(skeleton, current)) {
+      if (q == previous || node_of(q) < 0 || (q == start && branch.pixels.size() <= 3)) continue;
+      next = q;
+      break;
+    }
+    if (next.x < 0) {
+      for (const cv::Point& q : SkeletonNeighbours(skeleton, current)) {
+        if (q == previous || node_of(q) >= 0 || visited.at<uint8_t>(q)) continue;
+        next = q;
+        break;
+      }
+    }
+    if (next.x < 0) break;  // ran into pixels already walked
+    previous = current;
+    current = next;
+  }
+  if (branch.b < 0) branch.b = branch.a;
+  return branch;
+}
+
+// The skeleton as branches between nodes (ends and junctions, by crossing number) and loops
+// without nodes.
+std::vector<Branch> SkeletonBranches(const cv::Mat& skeleton, NodeIndex& nodes) {
+  std::vector<cv::Point> pixels;
+  cv::findNonZero(skeleton, pixels);
+  std::sort(pixels.begin(), pixels.end(), [](cv::Point a, cv::Point b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+  for (const cv::Point& p : pixels)
+    if (CrossingNumber(skeleton, p) != 2) nodes.emplace(std::make_pair(p.x, p.y), int(nodes.size()));
+  cv::Mat visited(skeleton.size(), CV_8U, cv::Scalar(0));
+  auto is_node = [&](cv::Point p) { return nodes.count({p.x, p.y}) > 0; };
+  std::vector<Branch> branches;
+  for (const cv::Point& p : pixels) {
+    if (!is_node(p)) continue;
+    const std::vector<cv::Point> neighbours = SkeletonNeighbours(skeleton, p);
+    if (neighbours.empty()) branches.push_back({{p}, nodes.at({p.x, p.y}), nodes.at({p.x, p.y})});
+    for (const cv::Point& first : neighbours) {
+      if (is_node(first)) {  // two adjacent nodes: a one-step branch, walked once
+        if (nodes.at({first.x, first.y}) > nodes.at({p.x, p.y}))
+          branches.push_back({{p, first}, nodes.at({p.x, p.y}), nodes.at({first.x, first.y})});
+        continue;
+      }
+      if (visited.at<uint8_t>(first)) continue;
+      branches.push_back(WalkBranch(skeleton, nodes, visited, p, first));
+    }
+  }
+  // Loops: no node started them. Leftovers of a few pixels are staircase corners.
+  for (const cv::Point& p : pixels) {
+    if (is_node(p) || visited.at<uint8_t>(p)) continue;
+    Branch loop;
+    cv::Point previous(-1, -1), current = p;
+    while (true) {
+      loop.pixels.push_back(current);
+      visited.at<uint8_t>(current) = 1;
+      cv::Point next(-1, -1);
+      for (const cv::Point& q : SkeletonNeighbours(skeleton, current))
+        if (q != previous && !visited.at<uint8_t>(q) && !is_node(q)) {
+          next = q;
+          break;
+        }
+      if (next.x < 0) break;
+      previous = current;
+      current = next;
+    }
+    if (loop.pixels.size() > 3) branches.push_back(std::move(loop));
+  }
+  return branches;
+}
+
+// Centre lines of `mask`: its skeleton's branches, less the spurs (branches from a free end
+// shorter than `min_branch_px`), joined through the junctions where only two branches meet.
+// A mask whose skeleton is all spur (a dot) is one point at its centroid.
+std::vector<TracedLine> CentreLines(const cv::Mat& mask, double min_branch_px) {
+  cv::Mat skeleton;
+  cv::ximgproc::thinning(mask, skeleton, cv::ximgproc::THINNING_ZHANGSUEN);
+  NodeIndex node_index;
+  std::vector<Branch> branches = SkeletonBranches(skeleton, node_index);
+  if (branches.empty()) return {};
+  std::vector<int> degree(node_index.size(), 0);
+  for (const Branch& b : branches)
+    if (b.a >= 0 && b.a != b.b) degree[b.a]++, degree[b.b]++;
+  // Prune spurs once: a branch with a free end (degree 1) and a junction at the other.
+  for (Branch& b : branches) {
+    if (b.a < 0 || b.a == b.b) continue;
+    const bool free_end = degree[b.a] == 1 || degree[b.b] == 1;
+    const bool junction = degree[b.a] >= 3 || degree[b.b] >= 3;
+    if (free_end && junction && cv::arcLength(b.pixels, false) < min_branch_px) b.removed = true;
+  }
+  std::vector<TracedLine> lines;
+  std::vector<int> live(node_index.size(), 0);
+  for (const Branch& b : branches)
+    if (!b.removed && b.a >= 0 && b.a != b.b) live[b.a]++, live[b.b]++;
+  // Join chains through nodes where exactly two live branches meet.
+  std::vector<bool> used(branches.size(), false);
+  auto centre = [](cv::Point p) { return cv::Point2f(p.x + 0.5f, p.y + 0.5f); };
+  for (size_t i = 0; i < branches.size(); ++i) {
+    if (used[i] || branches[i].removed) continue;
+    used[i] = true;
+    std::vector<cv::Point> chain = branches[i].pixels;
+    int head = branches[i].a, tail = branches[i].b;
+    bool closed = branches[i].a < 0;
+    for (int side = 0; side < 2 && !closed; ++side) {
+      while (tail >= 0 && live[tail] == 2) {
+        size_t next = branches.size();
+        for (size_t j = 0; j < branches.size(); ++j)
+          if (!used[j] && !branches[j].removed && (branches[j].a == tail || branches[j].b == tail)) next = j;
+        if (next == branches.size()) break;
+        used[next] = true;
+        std::vector<cv::Point> more = branches[next].pixels;
+        int other = branches[next].b;
+        if (branches[next].a != tail) std::reverse(more.begin(), more.end()), other = branches[next].a;
+        chain.insert(chain.end(), more.begin() + 1, more.end());
+        tail = other;
+        if (tail == head) {
+          closed = true;
+          break;
+        }
+      }
+      std::reverse(chain.begin(), chain.end());
+      std::swap(head, tail);
+    }
+    TracedLine line;
+    for (const cv::Point& p : chain) line.points.push_back(centre(p));
+    line.closed = closed && line.points.size() > 2;
+    lines.push_back(std::move(line));
+  }
+  if (lines.empty()) {  // all spur: a dot
+    const cv::Moments m = cv::moments(mask, true);
+    if (m.m00 > 0) lines.push_back({{cv::Point2f(float(m.m10 / m.m00), float(m.m01 / m.m00))}, false});
+  }
+  return lines;
+}
+
+// ---- creases: where the lifted surface folds ----
+
+// Per pixel, the surface normal from the depth (in pixels: orthographic views), by central
+// differences within one body; (0, 0, 0) where a neighbour lies on another body or nothing.
+cv::Mat DepthNormals(const cv::Mat& body, const cv::Mat& depth, double pixels_per_unit) {
+  cv::Mat normals(body.size(), CV_32FC3, cv::Scalar(0, 0, 0));
+  for (int y = 1; y + 1 < body.rows; ++y) {
+    for (int x = 1; x + 1 < body.cols; ++x) {
+      const uint16_t k = body.at<uint16_t>(y, x);
+      if (!k || body.at<uint16_t>(y, x - 1) != k || body.at<uint16_t>(y, x + 1) != k || body.at<uint16_t>(y - 1, x) != k ||
+          body.at<uint16_t>(y + 1, x) != k)
+        continue;
+      const float l = depth.at<float>(y, x - 1), r = depth.at<float>(y, x + 1);
+      const float u = depth.at<float>(y - 1, x), d = depth.at<float>(y + 1, x);
+      if (!std::isfinite(l) || !std::isfinite(r) || !std::isfinite(u) || !std::isfinite(d)) continue;
+      const float gx = 0.5f * (r - l) * float(pixels_per_unit), gy = 0.5f * (d - u) * float(pixels_per_unit);
+      const float norm = std::sqrt(gx * gx + gy * gy + 1.f);
+      normals.at<cv::Vec3f>(y, x) = cv::Vec3f(-gx / norm, -gy / norm, 1.f / norm);
+    }
+  }
+  return normals;
+}
+
+// The creases of every body: pixels where the normals `step` pixels to either side (across,
+// along or diagonally) turn by more than `degrees`, at least `clearance_px` inside the body's
+// outline (nearer, the outline's stroke covers them). An occluding fold of a body over itself
+// (a near leg over the far one) turns its normals as sharply and is found the same way.
+cv::Mat CreaseMask(const cv::Mat& body, const cv::Mat& depth, double pixels_per_unit, double degrees, double clearance_px) {
+  cv::Mat crease(body.size(), CV_8U, cv::Scalar(0));
+  if (degrees <= 0 || depth.empty()) return crease;
+  const cv::Mat normals = DepthNormals(body, depth, pixels_per_unit);
+  // Distance to the nearest pixel of another body (or the background).
+  cv::Mat edge(body.size(), CV_8U, cv::Scalar(255));
+  for (int y = 0; y < body.rows; ++y)
+    for (int x = 0; x < body.cols; ++x) {
+      const uint16_t k = body.at<uint16_t>(y, x);
+      const bool border = !k || (x + 1 < body.cols && body.at<uint16_t>(y, x + 1) != k) ||
+                          (y + 1 < body.rows && body.at<uint16_t>(y + 1, x) != k) ||
+                          (x > 0 && body.at<uint16_t>(y, x - 1) != k) || (y > 0 && body.at<uint16_t>(y - 1, x) != k);
+      if (border) edge.at<uint8_t>(y, x) = 0;
+    }
+  cv::Mat clearance;
+  cv::distanceTransform(edge, clearance, cv::DIST_L2, cv::DIST_MASK_5);
+  const float min_cos = static_cast<float>(std::cos(degrees * CV_PI / 180.0));
+  constexpr int kStep = 3;
+  const cv::Point steps[] = {{kStep, 0}, {0, kStep}, {kStep, kStep}, {kStep, -kStep}};
+  const cv::Rect frame(0, 0, body.cols, body.rows);
+  for (int y = 0; y < body.rows; ++y) {
+    for (int x = 0; x < body.cols; ++x) {
+      if (clearance.at<float>(y, x) < clearance_px) continue;
+      for (const cv::Point& e : steps) {
+        const cv::Point a(x - e.x, y - e.y), b(x + e.x, y + e.y);
+        if (!frame.contains(a) || !frame.contains(b)) continue;
+        const cv::Vec3f& na = normals.at<cv::Vec3f>(a);
+        const cv::Vec3f& nb = normals.at<cv::Vec3f>(b);
+        if (na[2] == 0 || nb[2] == 0) continue;
+        if (na.dot(nb) < min_cos) {
+          crease.at<uint8_t>(y, x) = 255;
+          break;
+        }
+      }
+    }
+  }
+  return crease;
+}
+
+// The centre lines of the crease pixels on body `label`, in view pixels.
+std::vector<TracedLine> BodyCreases(const cv::Mat& crease, const cv::Mat& body, int label, double min_branch_px) {
+  const cv::Mat mask = crease & (body == label);
+  const cv::Rect box = (cv::boundingRect(mask) - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
+  if (box.area() == 0 || cv::countNonZero(mask(box)) == 0) return {};
+  std::vector<TracedLine> lines = CentreLines(mask(box).clone(), min_branch_px);
+  for (TracedLine& line : lines)
+    for (cv::Point2f& p : line.points) p += cv::Point2f(float(box.x), float(box.y));
+  // A crease shorter than the stroke is wide is a bump, not a fold.
+  lines.erase(std::remove_if(lines.begin(), lines.end(),
+                             [&](const TracedLine& l) { return l.points.size() < 2 || cv::arcLength(l.points, false) < min_branch_px; }),
+              lines.end());
+  return lines;
+}
+
+// ---- writing ----
+
+// Smooths the pixel staircase and the mesh's facets (a Gaussian of `sigma_px` along the line;
+// open ends stay put) and simplifies (Douglas-Peucker within `tolerance_px`).
+Polyline SmoothAndSimplify(const TracedLine& line, double sigma_px, double tolerance_px) {
+  const Polyline& p = line.points;
+  const int n = static_cast<int>(p.size());
+  if (n < 3) return p;
+  const int radius = std::min(n / 2, static_cast<int>(std::ceil(2.5 * sigma_px)));
+  std::vector<float> weights(2 * radius + 1, 1.f);
+  for (int k = -radius; k <= radius && sigma_px > 0; ++k) weights[k + radius] = std::exp(-0.5f * k * k / float(sigma_px * sigma_px));
+  Polyline smooth(n);
+  for (int i = 0; i < n; ++i) {
+    // An open line's window shrinks towards its ends so they do not move.
+    const int r = line.closed ? radius : std::min({radius, i, n - 1 - i});
+    cv::Point2f sum(0, 0);
+    float total = 0;
+    for (int k = -r; k <= r; ++k) {
+      const float w = weights[k + radius];
+      sum += w * p[((i + k) % n + n) % n];
+      total += w;
+    }
+    smooth[i] = sum / total;
+  }
+  if (tolerance_px <= 0) return smooth;
+  Polyline simple;
+  cv::approxPolyDP(smooth, simple, tolerance_px, line.closed);
+  return simple;
+}
+
+std::string PathData(const Polyline& points, bool closed, const PathFrame& frame, int decimals) {
+  auto x = [&](float v) { return FormatNumber(frame.origin_x + frame.units_per_pixel * v, decimals); };
+  auto y = [&](float v) { return FormatNumber(frame.origin_y + frame.units_per_pixel * v, decimals); };
+  std::string d = "M" + x(points[0].x) + " " + y(points[0].y);
+  if (points.size() == 1) return d + "h" + FormatNumber(frame.units_per_pixel, decimals);  // a dot: one pixel long
+  d += "L";
+  for (size_t i = 1; i < points.size(); ++i) d += (i > 1 ? " " : "") + x(points[i].x) + " " + y(points[i].y);
+  if (closed) d += "Z";
+  return d;
+}
+
+}  // namespace
+
+VectorView TraceLineView(const ViewRender& view, const LineDrawing& lines, const LineOptions& options,
+                         const PathFrame& frame, double pixels_per_unit) {
+  VectorView out;
+  out.size = view.labels.cols;
+  out.frame = frame;
+  if (view.labels.empty()) return out;
+  // Steps: what each part is in this view; the bodies under the lines and who is in front; per
+  // visible part, its lines; the parts back to front as stroked paths.
+  const double view_px_per_unit = 1.0 / frame.units_per_pixel;
+  const std::vector<LinePart> parts = ViewRoles(view.labels, lines.parts, view_px_per_unit);
+  const cv::Mat body = BodyLabels(view.labels, parts);
+  const std::map<int, int> rank = FrontRank(body, view);
+  const int decimals = frame.Decimals(2);
+
+  std::map<int, std::vector<TracedLine>> traced;
+  const double width0_px = (parts.empty() ? 1.0 : parts[0].stroke.width) * view_px_per_unit;
+  const cv::Mat crease = CreaseMask(body, view.depth, pixels_per_unit, options.crease_degrees, 0.5 * width0_px);
+  for (const auto& [label, r] : rank) {
+    const double width_px = RoleOf(parts, label).stroke.width * view_px_per_unit;
+    traced[label] = BodyOutline(body, label, rank, 0.25 * width_px);
+    for (TracedLine& line : BodyCreases(crease, body, label, width_px)) traced[label].push_back(std::move(line));
+  }
+  std::set<int> strokes_visible;
+  for (int y = 0; y < view.labels.rows; ++y) {
+    const uint16_t* l = view.labels.ptr<uint16_t>(y);
+    for (int x = 0; x < view.labels.cols; ++x)
+      if (l[x] && RoleOf(parts, l[x]).role != LineRole::kBody) strokes_visible.insert(l[x]);
+  }
+  for (int label : strokes_visible) {
+    const double width_px = RoleOf(parts, label).stroke.width * view_px_per_unit;
+    // Thinning costs per pixel of the image it is given: the part's box with a pixel of margin.
+    const cv::Mat mask = view.labels == label;
+    const cv::Rect box = (cv::boundingRect(mask) - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
+    for (TracedLine& line : CentreLines(mask(box).clone(), options.min_branch_widths * width_px)) {
+      for (cv::Point2f& p : line.points) p += cv::Point2f(float(box.x), float(box.y));
+      traced[label].push_back(std::move(line));
+    }
+  }
+
+  for (int label : PartOrder(view)) {
+    auto it = traced.find(label);
+    if (it == traced.end() || it->second.empty()) continue;
+    const LinePart& part = RoleOf(parts, label);
+    StrokeLayer stroke;
+    stroke.color = part.stroke.color;
+    stroke.opacity = part.stroke.opacity;
+    stroke.width = part.stroke.width;
+    stroke.linecap = part.stroke.linecap;
+    stroke.linejoin = part.stroke.linejoin;
+    const double width_px = part.stroke.width * view_px_per_unit;
+    for (const TracedLine& line : it->second) {
+      const Polyline simple = SmoothAndSimplify(line, options.smooth_widths * width_px, options.simplify_px);
+      if (!simple.empty()) stroke.subpaths.push_back(PathData(simple, line.closed, frame, decimals));
+    }
+    PartVector vector;
+    vector.label = label;
+    vector.strokes.push_back(std::move(stroke));
+    out.parts.push_back(std::move(vector));
+  }
+  return out;
+}
+
+}  // namespace svg360
