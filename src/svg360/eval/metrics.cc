@@ -22,6 +22,8 @@ namespace {
 struct ViewInfo {
   double yaw = 0, pitch = 0;
   int paths = 0;
+  int filled_paths = 0, stroked_paths = 0;  // paths with a fill colour; with fill none and a stroke
+  std::map<std::string, double> part_stroke_width;  // of each part's stroked path, in user units
   std::set<Rgb> colors;
   std::map<std::string, Rgb> part_color;  // bottom layer colour of each part
   cv::Mat raster;
@@ -73,6 +75,47 @@ std::vector<std::pair<int, int>> AdjacentViews(const std::vector<std::pair<doubl
   return pairs;
 }
 
+// What a line family (issue 18) must hold: view 0's strokes against the input's (the front
+// alpha IoU, over the input's canvas at its own scale: 512 px for a 512 px run), its path count
+// against the input's stroked elements, one stroke width in every view, no filled path.
+nlohmann::json LineFamilyMetrics(const nlohmann::json& manifest, const std::vector<ViewInfo>& views,
+                                 const nlohmann::json& family) {
+  const int input_paths = manifest.value("lines", nlohmann::json::object()).value("input_paths", 0);
+  std::set<double> widths;
+  std::map<std::string, std::set<double>> part_widths;
+  int filled = 0;
+  std::vector<double> paths;
+  for (const ViewInfo& v : views) {
+    for (const auto& [part, width] : v.part_stroke_width) {
+      widths.insert(width);
+      part_widths[part].insert(width);
+    }
+    filled += v.filled_paths;
+    paths.push_back(v.paths);
+  }
+  bool constant = true;  // every part strokes with one width in every view
+  for (const auto& [part, w] : part_widths) constant = constant && w.size() == 1;
+  nlohmann::json out = {{"input_paths", input_paths},
+                        {"view0_paths", views[0].paths},
+                        {"view0_paths_minus_input", views[0].paths - input_paths},
+                        {"paths_per_view", Summary(paths)},
+                        {"stroke_widths", std::vector<double>(widths.begin(), widths.end())},
+                        {"stroke_width_constant", constant},
+                        {"filled_paths", filled}};
+  if (family.contains("front")) out["view0_stroke_iou"] = family["front"]["alpha_iou"];
+  // Adjacent views of thin lines barely overlap when they move by a stroke width, so their
+  // silhouette IoU says little: the share of ink within half a stroke width of the other view's.
+  const double width_px = manifest["lines"].value("stroke_width_px", 1.0);
+  const int radius = std::max(1, static_cast<int>(std::lround(0.5 * width_px)));
+  std::vector<std::pair<double, double>> angles;
+  for (const ViewInfo& v : views) angles.push_back({v.yaw, v.pitch});
+  std::vector<double> agreement;
+  for (const auto& [a, b] : AdjacentViews(angles))
+    agreement.push_back(MaskAgreementWithin(AlphaMask(views[a].raster), AlphaMask(views[b].raster), radius));
+  out["stroke_agreement_within_half_width_nbr"] = Summary(agreement);
+  return out;
+}
+
 nlohmann::json ReadManifest(const fs::path& folder) {
   const fs::path path = folder / "manifest.json";
   if (!fs::exists(path)) throw InputError(folder.string() + ": no manifest.json (not an svg360 output)");
@@ -118,8 +161,17 @@ nlohmann::json EvaluateFamily(const fs::path& folder) {
     // <g data-part>; other tracers' SVGs, as the baselines of the comparison, need not).
     for (const pugi::xpath_node& node : doc.select_nodes("//path")) {
       const pugi::xml_node path = node.node();
-      const auto c = ParseCssColor(path.attribute("fill").value());
-      if (!c) continue;
+      auto c = ParseCssColor(path.attribute("fill").value());
+      if (c) {
+        ++info.filled_paths;
+      } else {
+        // A stroked path (line icons): its colour is its stroke's.
+        c = ParseCssColor(path.attribute("stroke").value());
+        if (!c) continue;
+        ++info.stroked_paths;
+        const char* part = path.parent().attribute("data-part").value();
+        info.part_stroke_width[*part ? part : "?"] = path.attribute("stroke-width").as_double(1.0);
+      }
       ++info.paths;
       info.colors.insert(c->rgb);
       const pugi::xml_node g = path.parent();
@@ -203,6 +255,7 @@ nlohmann::json EvaluateFamily(const fs::path& folder) {
                       {"over", {canvas.x, canvas.y, canvas.width, canvas.height}}};
     }
   }
+  if (manifest.value("style", "fills") == "lines") out["lines"] = LineFamilyMetrics(manifest, views, out);
   return out;
 }
 

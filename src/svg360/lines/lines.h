@@ -35,9 +35,10 @@ struct LineOptions {
   // (the slivers where two strokes nearly touch). Default 0.05: the bowl of a small "D" (0.2 of
   // the square in Tabler's automatic-gearbox) is a body.
   double min_body_area_widths = 0.05;
-  // Skeleton branches shorter than this many stroke widths are the spurs a thick stroke's corners
-  // leave, not lines (default 0.6).
-  double min_branch_widths = 0.6;
+  // Skeleton branches from a junction to a free end shorter than this many stroke widths are the
+  // spurs a thick stroke's corners leave, not lines (default 0.3: the laces across Tabler's
+  // american football stand 0.5 widths out of their seam and stay).
+  double min_branch_widths = 0.3;
   // A crease is drawn where the surface normal turns by more than this many degrees between
   // pixels two apart on one body (default 50; 0 = no creases).
   double crease_degrees = 50;
@@ -104,5 +105,12 @@ LineDrawing SolidifyLines(Drawing& drawing, const LineOptions& options);
 // depth (the camera's scale), for the creases.
 VectorView TraceLineView(const ViewRender& view, const LineDrawing& lines, const LineOptions& options,
                          const PathFrame& frame, double pixels_per_unit);
+
+// The centre lines of one stroke's pixels (CV_8U mask), in its pixel coordinates (pixel (x, y)
+// centred at (x + 0.5, y + 0.5)): the Zhang-Suen skeleton as branches between ends and
+// junctions, less the spurs shorter than `min_branch_px`, joined through junctions where two
+// branches meet (through a sharp corner's apex: a stroke `width_px` wide forks before it). A dot
+// is one point. What TraceLineView draws for decals and tubes.
+std::vector<std::vector<cv::Point2f>> StrokeCentreLines(const cv::Mat& mask, double min_branch_px, double width_px);
 
 }  // namespace svg360

@@ -215,24 +215,41 @@ struct SolidPiece {
   int64_t area = 0;
 };
 
-// Connected runs of stroke ink (8-connected) of at least `min_area` pixels, each as a piece.
-void AddStrokePieces(const cv::Mat& mask, LineRole role, int host, double min_area, const cv::Mat& part_map,
+// An input element's own ink (its layer at least half opaque), raster-sized.
+cv::Mat ElementInk(const Layer& layer, cv::Size size) {
+  cv::Mat ink(size, CV_8U, cv::Scalar(0));
+  if (layer.roi.area() == 0) return ink;
+  cv::Mat alpha;
+  cv::extractChannel(layer.rgba, alpha, 3);
+  ink(layer.roi).setTo(255, alpha >= 128);
+  return ink;
+}
+
+// The stroke ink of one class (`mask`: the decals on one body, or the free strokes) as pieces:
+// per input element, each connected run of its own ink in the class. Every stroked element so
+// keeps its id (a fish-bone's ribs stay ribs, not one blob with their spine) and stays whole
+// where another crosses it (its own layer holds the crossing; the part map gives it to the one
+// on top). Runs under `min_area` pixels (the seams between ink classes) are left out.
+void AddStrokePieces(const cv::Mat& mask, LineRole role, int host, double min_area, const std::vector<Layer>& layers,
                      std::vector<SolidPiece>& pieces) {
-  cv::Mat components, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(mask, components, stats, centroids, 8, CV_32S);
-  for (int c = 1; c < n; ++c) {
-    if (stats.at<int>(c, cv::CC_STAT_AREA) < min_area) continue;
-    SolidPiece piece;
-    piece.mask = components == c;
-    piece.role = role;
-    piece.host_region = host;
-    piece.element = MajorityElement(part_map, piece.mask);
-    piece.area = stats.at<int>(c, cv::CC_STAT_AREA);
-    pieces.push_back(std::move(piece));
+  for (size_t e = 0; e < layers.size(); ++e) {
+    const cv::Mat own = mask & ElementInk(layers[e], mask.size());
+    cv::Mat components, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(own, components, stats, centroids, 8, CV_32S);
+    for (int c = 1; c < n; ++c) {
+      if (stats.at<int>(c, cv::CC_STAT_AREA) < min_area) continue;
+      SolidPiece piece;
+      piece.mask = components == c;
+      piece.role = role;
+      piece.host_region = host;
+      piece.element = static_cast<int>(e) + 1;
+      piece.area = stats.at<int>(c, cv::CC_STAT_AREA);
+      pieces.push_back(std::move(piece));
+    }
   }
 }
 
-// Stroke pieces that never stray more than 0.9 stroke widths from a body are the outer corners
+// Free stroke pieces that never stray more than 0.9 stroke widths from a body are the outer corners
 // of its outline (the round join at a sharp vertex pokes beyond the stroke's two sides), which
 // the outline redraws: they are dropped. A line standing out of an outline reaches further.
 // Measured on Tabler's icons: the burger bun's corners reach 0.80 widths, home-2's eaves (one
@@ -247,7 +264,7 @@ void DropOutlineCorners(std::vector<SolidPiece>& pieces, double width_px) {
   cv::distanceTransform(bodies == 0, distance, cv::DIST_L2, cv::DIST_MASK_5);
   pieces.erase(std::remove_if(pieces.begin(), pieces.end(),
                               [&](const SolidPiece& p) {
-                                if (p.role == LineRole::kBody) return false;
+                                if (p.role != LineRole::kFree) return false;  // decals lie on their body
                                 double farthest = 0;
                                 cv::minMaxLoc(distance, nullptr, &farthest, nullptr, nullptr, p.mask);
                                 return farthest < 0.9 * width_px;
@@ -373,8 +390,8 @@ LineDrawing SolidifyLines(Drawing& drawing, const LineOptions& options) {
   // zero-length stroke, pi/4 of the square) stays.
   const double min_stroke_area = 0.3 * w * w;
   for (int r = 1; r <= count; ++r)
-    AddStrokePieces(ink_class.decal == r, LineRole::kDecal, r, min_stroke_area, drawing.part_map, pieces);
-  AddStrokePieces(ink_class.free, LineRole::kFree, 0, min_stroke_area, drawing.part_map, pieces);
+    AddStrokePieces(ink_class.decal == r, LineRole::kDecal, r, min_stroke_area, drawing.layers, pieces);
+  AddStrokePieces(ink_class.free, LineRole::kFree, 0, min_stroke_area, drawing.layers, pieces);
   if (pieces.empty()) {
     throw InputError(drawing.doc.source + ": --style lines found no stroke to draw (no ink at " +
                      std::to_string(drawing.size()) + " px)");

@@ -21,6 +21,8 @@ constexpr double kWideStroke = 1.6;
 struct TracedLine {
   Polyline points;
   bool closed = false;
+  std::vector<size_t> corners;  // indices of points smoothing keeps in place (a sharp turn's apex)
+  bool free_front = false, free_back = false;  // an end of the stroke, not a junction
 };
 
 const LinePart& RoleOf(const std::vector<LinePart>& parts, int label) {
@@ -176,36 +178,41 @@ struct Branch {
   bool removed = false;
 };
 
+// Node pixels (ends and junctions) by position; the value is the node: a junction is often a
+// cluster of touching pixels, all one node.
 using NodeIndex = std::map<std::pair<int, int>, int>;
 
-// Walks from node `start` through `first` until a node (or pixels already walked).
+int NodeOf(const NodeIndex& nodes, cv::Point p) {
+  auto it = nodes.find({p.x, p.y});
+  return it == nodes.end() ? -1 : it->second;
+}
+
+// Walks from node pixel `start` through `first` until it reaches a node pixel: of another node,
+// or of its own after it has left it (a loop), or it runs into pixels already walked.
 Branch WalkBranch(const cv::Mat& skeleton, const NodeIndex& nodes, cv::Mat& visited, cv::Point start, cv::Point first) {
-  auto node_of = [&](cv::Point p) {
-    auto it = nodes.find({p.x, p.y});
-    return it == nodes.end() ? -1 : it->second;
-  };
   Branch branch;
   branch.pixels = {start};
-  branch.a = node_of(start);
+  branch.a = NodeOf(nodes, start);
   cv::Point previous = start, current = first;
   while (true) {
     branch.pixels.push_back(current);
-    if (node_of(current) >= 0) {
-      branch.b = node_of(current);
+    if (NodeOf(nodes, current) >= 0) {
+      branch.b = NodeOf(nodes, current);
       break;
     }
     visited.at<uint8_t>(current) = 1;
-    // A node ends the branch (but not the start node in the first steps, which is only the
-    // staircase turning back); else the next unwalked pixel.
+    // A node ends the branch, unless it is the start's own within the first steps (the pixels
+    // beside a junction touch it more than once); else the next pixel not walked yet.
     cv::Point next(-1, -1);
     for (const cv::Point& q : SkeletonNeighbours(skeleton, current)) {
-      if (q == previous || node_of(q) < 0 || (q == start && branch.pixels.size() <= 3)) continue;
+      const int node = NodeOf(nodes, q);
+      if (q == previous || node < 0 || (node == branch.a && branch.pixels.size() <= 4)) continue;
       next = q;
       break;
     }
     if (next.x < 0) {
       for (const cv::Point& q : SkeletonNeighbours(skeleton, current)) {
-        if (q == previous || node_of(q) >= 0 || visited.at<uint8_t>(q)) continue;
+        if (q == previous || NodeOf(nodes, q) >= 0 || visited.at<uint8_t>(q)) continue;
         next = q;
         break;
       }
@@ -218,34 +225,47 @@ Branch WalkBranch(const cv::Mat& skeleton, const NodeIndex& nodes, cv::Mat& visi
   return branch;
 }
 
-// The skeleton as branches between nodes (ends and junctions, by crossing number) and loops
-// without nodes.
-std::vector<Branch> SkeletonBranches(const cv::Mat& skeleton, NodeIndex& nodes) {
+// The skeleton as branches between nodes (ends and junctions, by crossing number; touching node
+// pixels are one node) and loops without nodes. Sets `node_count`.
+std::vector<Branch> SkeletonBranches(const cv::Mat& skeleton, NodeIndex& nodes, int& node_count) {
   std::vector<cv::Point> pixels;
   cv::findNonZero(skeleton, pixels);
   std::sort(pixels.begin(), pixels.end(), [](cv::Point a, cv::Point b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+  cv::Mat node_mask(skeleton.size(), CV_8U, cv::Scalar(0));
   for (const cv::Point& p : pixels)
-    if (CrossingNumber(skeleton, p) != 2) nodes.emplace(std::make_pair(p.x, p.y), int(nodes.size()));
+    if (CrossingNumber(skeleton, p) != 2) node_mask.at<uint8_t>(p) = 255;
+  cv::Mat clusters;
+  node_count = cv::connectedComponents(node_mask, clusters, 8, CV_32S) - 1;
+  for (const cv::Point& p : pixels)
+    if (node_mask.at<uint8_t>(p)) nodes.emplace(std::make_pair(p.x, p.y), clusters.at<int>(p) - 1);
   cv::Mat visited(skeleton.size(), CV_8U, cv::Scalar(0));
-  auto is_node = [&](cv::Point p) { return nodes.count({p.x, p.y}) > 0; };
   std::vector<Branch> branches;
+  std::vector<bool> isolated_done(node_count, false);
   for (const cv::Point& p : pixels) {
-    if (!is_node(p)) continue;
-    const std::vector<cv::Point> neighbours = SkeletonNeighbours(skeleton, p);
-    if (neighbours.empty()) branches.push_back({{p}, nodes.at({p.x, p.y}), nodes.at({p.x, p.y})});
-    for (const cv::Point& first : neighbours) {
-      if (is_node(first)) {  // two adjacent nodes: a one-step branch, walked once
-        if (nodes.at({first.x, first.y}) > nodes.at({p.x, p.y}))
-          branches.push_back({{p, first}, nodes.at({p.x, p.y}), nodes.at({first.x, first.y})});
-        continue;
-      }
+    const int node = NodeOf(nodes, p);
+    if (node < 0) continue;
+    for (const cv::Point& first : SkeletonNeighbours(skeleton, p)) {
+      const int other = NodeOf(nodes, first);
+      if (other >= 0) continue;  // its own cluster: touching node pixels are one node
       if (visited.at<uint8_t>(first)) continue;
-      branches.push_back(WalkBranch(skeleton, nodes, visited, p, first));
+      Branch b = WalkBranch(skeleton, nodes, visited, p, first);
+      if (b.a == b.b && b.pixels.size() <= 4) continue;  // back into its own junction
+      branches.push_back(std::move(b));
+    }
+  }
+  // A node no branch leaves (a dot, or a junction blob with no arms) is a branch of its own.
+  std::vector<int> arms(node_count, 0);
+  for (const Branch& b : branches) arms[b.a]++, arms[b.b]++;
+  for (const cv::Point& p : pixels) {
+    const int node = NodeOf(nodes, p);
+    if (node >= 0 && arms[node] == 0 && !isolated_done[node]) {
+      isolated_done[node] = true;
+      branches.push_back({{p}, node, node});
     }
   }
   // Loops: no node started them. Leftovers of a few pixels are staircase corners.
   for (const cv::Point& p : pixels) {
-    if (is_node(p) || visited.at<uint8_t>(p)) continue;
+    if (NodeOf(nodes, p) >= 0 || visited.at<uint8_t>(p)) continue;
     Branch loop;
     cv::Point previous(-1, -1), current = p;
     while (true) {
@@ -253,7 +273,7 @@ std::vector<Branch> SkeletonBranches(const cv::Mat& skeleton, NodeIndex& nodes) 
       visited.at<uint8_t>(current) = 1;
       cv::Point next(-1, -1);
       for (const cv::Point& q : SkeletonNeighbours(skeleton, current))
-        if (q != previous && !visited.at<uint8_t>(q) && !is_node(q)) {
+        if (q != previous && !visited.at<uint8_t>(q) && NodeOf(nodes, q) < 0) {
           next = q;
           break;
         }
@@ -266,36 +286,66 @@ std::vector<Branch> SkeletonBranches(const cv::Mat& skeleton, NodeIndex& nodes) 
   return branches;
 }
 
-// Centre lines of `mask`: its skeleton's branches, less the spurs (branches from a free end
-// shorter than `min_branch_px`), joined through the junctions where only two branches meet.
-// A mask whose skeleton is all spur (a dot) is one point at its centroid.
-std::vector<TracedLine> CentreLines(const cv::Mat& mask, double min_branch_px) {
-  cv::Mat skeleton;
-  cv::ximgproc::thinning(mask, skeleton, cv::ximgproc::THINNING_ZHANGSUEN);
-  NodeIndex node_index;
-  std::vector<Branch> branches = SkeletonBranches(skeleton, node_index);
-  if (branches.empty()) return {};
-  std::vector<int> degree(node_index.size(), 0);
+// Direction (unit) in which `b` leaves node `node`, over its first `reach` pixels.
+cv::Point2f LeavingDirection(const Branch& b, int node, double reach) {
+  std::vector<cv::Point> pixels = b.pixels;
+  if (b.a != node) std::reverse(pixels.begin(), pixels.end());
+  const size_t k = std::min(pixels.size() - 1, static_cast<size_t>(std::max(1.0, reach)));
+  const cv::Point2f d(float(pixels[k].x - pixels[0].x), float(pixels[k].y - pixels[0].y));
+  const float n = std::hypot(d.x, d.y);
+  return n > 0 ? d / n : cv::Point2f(0, 0);
+}
+
+// Removes the spurs: branches from a junction to a free end shorter than `min_branch_px`. At a
+// junction of three where the two long branches turn through a corner (under 135 degrees
+// apart), a free branch shorter than `width_px` is the corner's apex (the skeleton of a sharp
+// turn forks before it): removed too, its free end kept in `apex` so the joined line still
+// reaches the corner.
+void PruneSpurs(std::vector<Branch>& branches, int node_count, double min_branch_px, double width_px,
+                std::map<int, cv::Point>& apex) {
+  std::vector<int> degree(node_count, 0);
   for (const Branch& b : branches)
     if (b.a >= 0 && b.a != b.b) degree[b.a]++, degree[b.b]++;
-  // Prune spurs once: a branch with a free end (degree 1) and a junction at the other.
-  for (Branch& b : branches) {
+  for (size_t i = 0; i < branches.size(); ++i) {
+    Branch& b = branches[i];
     if (b.a < 0 || b.a == b.b) continue;
-    const bool free_end = degree[b.a] == 1 || degree[b.b] == 1;
-    const bool junction = degree[b.a] >= 3 || degree[b.b] >= 3;
-    if (free_end && junction && cv::arcLength(b.pixels, false) < min_branch_px) b.removed = true;
+    const bool a_free = degree[b.a] == 1, b_free = degree[b.b] == 1;
+    if (a_free == b_free) continue;  // not a branch from a junction to a free end
+    const int junction = a_free ? b.b : b.a;
+    const cv::Point tip = a_free ? b.pixels.front() : b.pixels.back();
+    const double length = cv::arcLength(b.pixels, false);
+    if (degree[junction] == 3 && length < width_px && !apex.count(junction)) {
+      std::vector<cv::Point2f> others;
+      for (size_t j = 0; j < branches.size(); ++j)
+        if (j != i && !branches[j].removed && branches[j].a != branches[j].b &&
+            (branches[j].a == junction || branches[j].b == junction))
+          others.push_back(LeavingDirection(branches[j], junction, 0.5 * width_px));
+      const double cos_135 = -0.7071;
+      if (others.size() == 2 && others[0].dot(others[1]) > cos_135) {
+        b.removed = true;
+        apex[junction] = tip;
+        continue;
+      }
+    }
+    if (length < min_branch_px) b.removed = true;
   }
-  std::vector<TracedLine> lines;
-  std::vector<int> live(node_index.size(), 0);
+}
+
+// Joins the live branches into lines through the nodes where exactly two of them meet (through
+// a corner's apex where PruneSpurs kept one).
+std::vector<TracedLine> JoinBranches(const std::vector<Branch>& branches, int node_count,
+                                     const std::map<int, cv::Point>& apex) {
+  std::vector<int> live(node_count, 0);
   for (const Branch& b : branches)
     if (!b.removed && b.a >= 0 && b.a != b.b) live[b.a]++, live[b.b]++;
-  // Join chains through nodes where exactly two live branches meet.
   std::vector<bool> used(branches.size(), false);
   auto centre = [](cv::Point p) { return cv::Point2f(p.x + 0.5f, p.y + 0.5f); };
+  std::vector<TracedLine> lines;
   for (size_t i = 0; i < branches.size(); ++i) {
     if (used[i] || branches[i].removed) continue;
     used[i] = true;
     std::vector<cv::Point> chain = branches[i].pixels;
+    std::vector<size_t> corners;
     int head = branches[i].a, tail = branches[i].b;
     bool closed = branches[i].a < 0;
     for (int side = 0; side < 2 && !closed; ++side) {
@@ -308,6 +358,10 @@ std::vector<TracedLine> CentreLines(const cv::Mat& mask, double min_branch_px) {
         std::vector<cv::Point> more = branches[next].pixels;
         int other = branches[next].b;
         if (branches[next].a != tail) std::reverse(more.begin(), more.end()), other = branches[next].a;
+        if (auto it = apex.find(tail); it != apex.end()) {
+          corners.push_back(chain.size());
+          chain.push_back(it->second);
+        }
         chain.insert(chain.end(), more.begin() + 1, more.end());
         tail = other;
         if (tail == head) {
@@ -316,14 +370,70 @@ std::vector<TracedLine> CentreLines(const cv::Mat& mask, double min_branch_px) {
         }
       }
       std::reverse(chain.begin(), chain.end());
+      for (size_t& c : corners) c = chain.size() - 1 - c;
       std::swap(head, tail);
     }
     TracedLine line;
+    line.free_front = !closed && head >= 0 && live[head] == 1;
+    line.free_back = !closed && tail >= 0 && live[tail] == 1;
+    line.corners = corners;
+    std::sort(line.corners.begin(), line.corners.end());
     for (const cv::Point& p : chain) line.points.push_back(centre(p));
     line.closed = closed && line.points.size() > 2;
     lines.push_back(std::move(line));
   }
-  if (lines.empty()) {  // all spur: a dot
+  return lines;
+}
+
+// Thinning eats into a stroke's free ends by about half its width; the true end lies one local
+// half width (the distance to the edge where the end is) short of where the mask ends, straight
+// on from the line's last `reach` pixels. Moves each free end there.
+void ExtendFreeEnds(TracedLine& line, const cv::Mat& mask, const cv::Mat& inside, double reach) {
+  auto extend = [&](bool front) {
+    Polyline& p = line.points;
+    if (p.size() < 2) return;
+    const cv::Point2f end = front ? p.front() : p.back();
+    const size_t k = std::min(p.size() - 1, static_cast<size_t>(std::max(1.0, reach)));
+    const cv::Point2f from = front ? p[k] : p[p.size() - 1 - k];
+    cv::Point2f d = end - from;
+    const float n = std::hypot(d.x, d.y);
+    if (n <= 0) return;
+    d /= n;
+    const cv::Point e(int(end.x), int(end.y));
+    if (!cv::Rect(0, 0, mask.cols, mask.rows).contains(e)) return;
+    const float radius = inside.at<float>(e);
+    float run = 0;
+    for (;; run += 0.5f) {
+      const cv::Point q(int(end.x + d.x * (run + 0.5f)), int(end.y + d.y * (run + 0.5f)));
+      if (!cv::Rect(0, 0, mask.cols, mask.rows).contains(q) || !mask.at<uint8_t>(q)) break;
+    }
+    const float gain = run - radius;
+    if (gain <= 0.5f) return;
+    if (front) p.insert(p.begin(), end + d * gain);
+    else p.push_back(end + d * gain);
+    if (front)
+      for (size_t& c : line.corners) ++c;
+  };
+  if (line.free_front) extend(true);
+  if (line.free_back) extend(false);
+}
+
+// Centre lines of `mask` (see StrokeCentreLines). A mask whose skeleton is all spur is one point
+// at its centroid.
+std::vector<TracedLine> CentreLines(const cv::Mat& mask, double min_branch_px, double width_px) {
+  cv::Mat skeleton;
+  cv::ximgproc::thinning(mask, skeleton, cv::ximgproc::THINNING_ZHANGSUEN);
+  NodeIndex node_index;
+  int node_count = 0;
+  std::vector<Branch> branches = SkeletonBranches(skeleton, node_index, node_count);
+  if (branches.empty()) return {};
+  std::map<int, cv::Point> apex;
+  PruneSpurs(branches, node_count, min_branch_px, width_px, apex);
+  std::vector<TracedLine> lines = JoinBranches(branches, node_count, apex);
+  cv::Mat inside;
+  cv::distanceTransform(mask, inside, cv::DIST_L2, cv::DIST_MASK_5);
+  for (TracedLine& line : lines) ExtendFreeEnds(line, mask, inside, 0.25 * width_px);
+  if (lines.empty()) {
     const cv::Moments m = cv::moments(mask, true);
     if (m.m00 > 0) lines.push_back({{cv::Point2f(float(m.m10 / m.m00), float(m.m01 / m.m00))}, false});
   }
@@ -401,7 +511,7 @@ std::vector<TracedLine> BodyCreases(const cv::Mat& crease, const cv::Mat& body, 
   const cv::Mat mask = crease & (body == label);
   const cv::Rect box = (cv::boundingRect(mask) - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
   if (box.area() == 0 || cv::countNonZero(mask(box)) == 0) return {};
-  std::vector<TracedLine> lines = CentreLines(mask(box).clone(), min_branch_px);
+  std::vector<TracedLine> lines = CentreLines(mask(box).clone(), 0.3 * min_branch_px, min_branch_px);
   for (TracedLine& line : lines)
     for (cv::Point2f& p : line.points) p += cv::Point2f(float(box.x), float(box.y));
   // A crease shorter than the stroke is wide is a bump, not a fold.
@@ -413,29 +523,46 @@ std::vector<TracedLine> BodyCreases(const cv::Mat& crease, const cv::Mat& body, 
 
 // ---- writing ----
 
-// Smooths the pixel staircase and the mesh's facets (a Gaussian of `sigma_px` along the line;
-// open ends stay put) and simplifies (Douglas-Peucker within `tolerance_px`).
-Polyline SmoothAndSimplify(const TracedLine& line, double sigma_px, double tolerance_px) {
-  const Polyline& p = line.points;
+// A Gaussian of `sigma_px` along `p`; open ends stay put (the window shrinks towards them).
+Polyline GaussianAlong(const Polyline& p, bool closed, double sigma_px) {
   const int n = static_cast<int>(p.size());
-  if (n < 3) return p;
+  if (n < 3 || sigma_px <= 0) return p;
   const int radius = std::min(n / 2, static_cast<int>(std::ceil(2.5 * sigma_px)));
-  std::vector<float> weights(2 * radius + 1, 1.f);
-  for (int k = -radius; k <= radius && sigma_px > 0; ++k) weights[k + radius] = std::exp(-0.5f * k * k / float(sigma_px * sigma_px));
+  std::vector<float> weights(2 * radius + 1);
+  for (int k = -radius; k <= radius; ++k) weights[k + radius] = std::exp(-0.5f * k * k / float(sigma_px * sigma_px));
   Polyline smooth(n);
   for (int i = 0; i < n; ++i) {
-    // An open line's window shrinks towards its ends so they do not move.
-    const int r = line.closed ? radius : std::min({radius, i, n - 1 - i});
+    const int r = closed ? radius : std::min({radius, i, n - 1 - i});
     cv::Point2f sum(0, 0);
     float total = 0;
     for (int k = -r; k <= r; ++k) {
-      const float w = weights[k + radius];
-      sum += w * p[((i + k) % n + n) % n];
-      total += w;
+      sum += weights[k + radius] * p[((i + k) % n + n) % n];
+      total += weights[k + radius];
     }
     smooth[i] = sum / total;
   }
-  if (tolerance_px <= 0) return smooth;
+  return smooth;
+}
+
+// Smooths the pixel staircase and the mesh's facets (GaussianAlong, each run between corners on
+// its own, so a sharp turn stays sharp) and simplifies (Douglas-Peucker within `tolerance_px`).
+Polyline SmoothAndSimplify(const TracedLine& line, double sigma_px, double tolerance_px) {
+  Polyline smooth;
+  if (line.corners.empty()) {
+    smooth = GaussianAlong(line.points, line.closed, sigma_px);
+  } else {
+    std::vector<size_t> cuts = {0};
+    for (size_t c : line.corners)
+      if (c > cuts.back() && c + 1 < line.points.size()) cuts.push_back(c);
+    cuts.push_back(line.points.size() - 1);
+    smooth.push_back(line.points.front());
+    for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+      const Polyline run(line.points.begin() + cuts[k], line.points.begin() + cuts[k + 1] + 1);
+      const Polyline s = GaussianAlong(run, false, sigma_px);
+      smooth.insert(smooth.end(), s.begin() + 1, s.end());
+    }
+  }
+  if (tolerance_px <= 0 || smooth.size() < 3) return smooth;
   Polyline simple;
   cv::approxPolyDP(smooth, simple, tolerance_px, line.closed);
   return simple;
@@ -453,6 +580,12 @@ std::string PathData(const Polyline& points, bool closed, const PathFrame& frame
 }
 
 }  // namespace
+
+std::vector<std::vector<cv::Point2f>> StrokeCentreLines(const cv::Mat& mask, double min_branch_px, double width_px) {
+  std::vector<std::vector<cv::Point2f>> out;
+  for (TracedLine& line : CentreLines(mask, min_branch_px, width_px)) out.push_back(std::move(line.points));
+  return out;
+}
 
 VectorView TraceLineView(const ViewRender& view, const LineDrawing& lines, const LineOptions& options,
                          const PathFrame& frame, double pixels_per_unit) {
@@ -487,7 +620,7 @@ VectorView TraceLineView(const ViewRender& view, const LineDrawing& lines, const
     // Thinning costs per pixel of the image it is given: the part's box with a pixel of margin.
     const cv::Mat mask = view.labels == label;
     const cv::Rect box = (cv::boundingRect(mask) - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
-    for (TracedLine& line : CentreLines(mask(box).clone(), options.min_branch_widths * width_px)) {
+    for (TracedLine& line : CentreLines(mask(box).clone(), options.min_branch_widths * width_px, width_px)) {
       for (cv::Point2f& p : line.points) p += cv::Point2f(float(box.x), float(box.y));
       traced[label].push_back(std::move(line));
     }

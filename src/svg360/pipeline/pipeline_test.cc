@@ -7,6 +7,7 @@
 #include <set>
 #include <nlohmann/json.hpp>
 
+#include "svg360/eval/metrics.h"
 #include "svg360/eval/novel_views.h"
 #include "svg360/eval/roundtrip.h"
 #include "svg360/pipeline/sprites.h"
@@ -338,6 +339,49 @@ TEST(Pipeline, SkinnedGltfIsPosedByItsJoints) {
     EXPECT_GE(score.color, 0.95) << "view " << name;
     std::printf("  view %s: IoU %.3f, colour %.3f\n", name.c_str(), score.iou, score.color);
   }
+}
+
+}  // namespace
+}  // namespace svg360
+
+namespace svg360 {
+namespace {
+
+// Issue 18: every line icon of ../shared/data/lines takes the line path and writes a family of
+// stroked views: no filled path, the input's stroke width in every view, view 0's strokes over
+// the input's (stroke-mask IoU at the input's 512 px), as many paths as the input has stroked
+// elements (within 2), and every part of view 0 under the same id in its neighbours.
+TEST(Pipeline, LineIconsBecomeFamiliesOfStrokedViews) {
+  const std::vector<fs::path> icons = testing::SharedSvgs("lines");
+  ASSERT_EQ(icons.size(), 20u);
+  // The two below 0.9, measured 2026-12-17: home-2 is revolved, so its roof's eave line shows
+  // in view 0 as the fold it is on the lifted shape; the fish-hook's barb turns at a sharp
+  // corner its skeleton forks before.
+  const std::map<std::string, double> floors = {{"tabler__home-2.svg", 0.84}, {"tabler__fish-hook.svg", 0.88}};
+  const fs::path dir = testing::TempDir("pipeline_lines");
+  RunOptions options;
+  options.grid = "0/0;15/0;45/0;90/0;180/0;0/15;0/45;0/90";
+  options.output.force = true;
+  double lowest = 1;
+  for (const fs::path& icon : icons) {
+    const std::string name = icon.filename().string();
+    SCOPED_TRACE(name);
+    RunPipeline(icon, dir / name, options);
+    const nlohmann::json manifest = ReadManifest(dir / name);
+    EXPECT_EQ(manifest["style"], "lines");
+    const nlohmann::json family = EvaluateFamily(dir / name);
+    const nlohmann::json& lines = family["lines"];
+    EXPECT_EQ(lines["filled_paths"], 0);
+    EXPECT_TRUE(lines["stroke_width_constant"].get<bool>());
+    EXPECT_EQ(lines["stroke_widths"], nlohmann::json::array({2.0}));
+    EXPECT_LE(std::abs(lines["view0_paths_minus_input"].get<int>()), 2);
+    EXPECT_GE(lines["paths_per_view"]["min"].get<double>(), 1);
+    const double iou = lines["view0_stroke_iou"].get<double>();
+    EXPECT_GE(iou, floors.count(name) ? floors.at(name) : 0.9);
+    lowest = std::min(lowest, iou);
+    EXPECT_GE(family["part_consistency_view0_nbr"]["mean"].get<double>(), 0.6);
+  }
+  std::cout << "lowest view-0 stroke IoU over the line icons: " << lowest << "\n";
 }
 
 }  // namespace
