@@ -94,10 +94,10 @@ test-asan: deps
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) $(ASAN_CTEST_ARGS)
 
 # CI's representative subset under the sanitizers: everything but the sweeps over the whole dev
-# set and the two longest whole-family checks (they run unsanitized in `make test`; their stages
+# set (and the 20 line icons) and the two longest whole-family checks (they run unsanitized in `make test`; their stages
 # have unit tests that do run sanitized; the full sanitized suite takes ~9 min more).
 test-asan-ci:
-	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewZeroIsTheInputOnItsOwnCanvas|ViewsFiveDegreesApartAgree|EveryStressSvg|cli_contract|browser_viewer|SpatialPropagationRecoversThePartIds|RoundTripMatchesTheRenderedViews|batch_catalogue|install_library|k8s_indexed_job"'
+	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewZeroIsTheInputOnItsOwnCanvas|ViewsFiveDegreesApartAgree|EveryStressSvg|cli_contract|browser_viewer|SpatialPropagationRecoversThePartIds|RoundTripMatchesTheRenderedViews|batch_catalogue|install_library|k8s_indexed_job|LineIconsBecomeFamiliesOfStrokedViews"'
 
 fuzz: deps
 	@bash scripts/install-deps.sh --fuzz

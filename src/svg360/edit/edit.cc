@@ -127,8 +127,11 @@ EditSummary EditFamily(const fs::path& folder, const std::vector<PartEdit>& requ
           const Rgb to = ParseFill(e.value, "--fill");
           current[e.part] = to;
           for (pugi::xml_node path : g.children("path")) {
-            const auto old = ParseCssColor(path.attribute("fill").value());
-            path.attribute("fill").set_value(ToHex(Recolor(old ? old->rgb : from, from, to)).c_str());
+            // A line family's paths are stroked, not filled: their stroke takes the colour.
+            const bool stroked = std::string(path.attribute("fill").value()) == "none" && path.attribute("stroke");
+            pugi::xml_attribute paint = path.attribute(stroked ? "stroke" : "fill");
+            const auto old = ParseCssColor(paint.value());
+            paint.set_value(ToHex(Recolor(old ? old->rgb : from, from, to)).c_str());
             ++summary.paths_changed;
           }
           break;

@@ -66,6 +66,28 @@ TEST(Edit, RecolourRenameAndRemoveReachEveryView) {
   }
 }
 
+// A line family (issue 18): a recolour changes the part's stroke in every view and never fills
+// a stroked path.
+TEST(Edit, RecolouringALinePartChangesItsStroke) {
+  const fs::path dir = testing::TempDir("edit_lines");
+  const fs::path svg = testing::WriteText(dir, "in.svg", R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 24 24"
+      fill="none" stroke="#222222" stroke-width="2" stroke-linecap="round" stroke-linejoin="round">
+      <circle id="wheel" cx="12" cy="13" r="7"/><path id="steam" d="M8 3c1 1 3 1 4 0"/></svg>)SVG");
+  RunOptions options;
+  options.input.size = 128;
+  options.grid = "0/0;45/0;0/45";
+  RunPipeline(svg, dir / "out", options);
+  const EditSummary s = EditFamily(dir / "out", {ParsePartEdit("wheel:fill=#00aa00")});
+  EXPECT_EQ(s.views_changed, 3);
+  const auto manifest = nlohmann::json::parse(Read(dir / "out" / "manifest.json"));
+  for (const auto& v : manifest["views"]) {
+    const std::string view = Read(dir / "out" / v["file"].get<std::string>());
+    EXPECT_NE(view.find("stroke=\"#00aa00\""), std::string::npos) << v["file"];
+    EXPECT_EQ(view.find("fill=\"#00aa00\""), std::string::npos) << v["file"];
+    EXPECT_NE(view.find("stroke=\"#222222\""), std::string::npos) << "the steam keeps its stroke";
+  }
+}
+
 TEST(Edit, BadEditsChangeNothing) {
   const fs::path out = MakeFamily("edit_bad");
   const std::string before = Read(out / "views" / "000_yaw000_pitch+00.svg");

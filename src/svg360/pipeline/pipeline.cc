@@ -473,15 +473,21 @@ void WriteSegmentSheet(const fs::path& debug, const StageResults& r, const std::
   WritePng(debug / "segment_contact.png", ContactSheet(predicted, captions, 160, 12, &truth));
 }
 
-// contact.png: each rendered view with the path visualization of its SVG under it.
+// contact.png: each rendered view with the path visualization of its SVG under it. A line
+// family shows its stroked SVGs on top (the rendered solid bodies are only what they were
+// traced from).
 void WriteContactSheet(const fs::path& out, const StageResults& r, const std::vector<std::string>& captions) {
-  std::vector<cv::Mat> views, outlines(r.vectors.size());
-  for (const ViewRender& render : r.renders) views.push_back(render.rgba);
+  std::vector<cv::Mat> views(r.vectors.size()), outlines(r.vectors.size());
   tbb::parallel_for(size_t(0), r.vectors.size(), [&](size_t i) {
     InputOptions thumb;
     thumb.size = 320;
     const Document doc = ParseSvg(WriteViewSvg(r.vectors[i], r.parts, {}, /*outline=*/true), "outline.svg", thumb.load);
     outlines[i] = SvgRenderer(doc, thumb.size).RenderDocument();
+    if (r.lines.active) {
+      views[i] = SvgRenderer(ParseSvg(WriteViewSvg(r.vectors[i], r.parts), "view.svg", thumb.load), thumb.size).RenderDocument();
+    } else {
+      views[i] = r.renders[i].rgba;
+    }
   });
   WritePng(out / "contact.png", ContactSheet(views, captions, 160, 12, &outlines));
 }
@@ -494,11 +500,14 @@ nlohmann::json FamilyManifest(const fs::path& input, const StageResults& r, cons
   const Asset3D& asset = r.asset;
   nlohmann::json parts = nlohmann::json::array();
   for (const Part& p : r.parts) {
+    // A line family's parts are seen as their strokes (the bodies' fills only guide the lift).
+    const bool line_part = r.lines.active && p.label <= static_cast<int>(r.lines.parts.size());
+    const Rgb color = line_part ? r.lines.parts[p.label - 1].stroke.color : AlignToPalette(p.color, drawing.palette, options.refine);
     parts.push_back({{"id", p.id},
                      {"element", PartElementId(p.id)},
                      {"name", p.name.empty() ? p.id : p.name},
                      {"tag", p.tag},
-                     {"color", ToHex(AlignToPalette(p.color, drawing.palette, options.refine))},
+                     {"color", ToHex(color)},
                      {"opacity", p.opacity},
                      {"role", r.roles[p.label - 1]},
                      {"shape", r.roles[p.label - 1] == "body" ? ToString(r.lift_report.parts[p.label - 1].shape) : "-"}});
