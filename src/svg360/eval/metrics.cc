@@ -75,6 +75,28 @@ std::vector<std::pair<int, int>> AdjacentViews(const std::vector<std::pair<doubl
   return pairs;
 }
 
+nlohmann::json ReadManifest(const fs::path& folder) {
+  const fs::path path = folder / "manifest.json";
+  if (!fs::exists(path)) throw InputError(folder.string() + ": no manifest.json (not an svg360 output)");
+  try {
+    return nlohmann::json::parse(ReadFileLimited(path, size_t{64} << 20));
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string() + ": not valid JSON (" + e.what() + ")");
+  }
+}
+
+cv::Rect InputCanvasPixels(const nlohmann::json& manifest, cv::Size raster) {
+  const cv::Rect all(0, 0, raster.width, raster.height);
+  const nlohmann::json rect = manifest.value("frame", nlohmann::json::object()).value("input_rect", nlohmann::json());
+  if (!rect.is_array() || rect.size() != 4) return all;
+  const cv::Rect r(int(std::lround(rect[0].get<double>())), int(std::lround(rect[1].get<double>())),
+                   int(std::lround(rect[2].get<double>())), int(std::lround(rect[3].get<double>())));
+  const cv::Rect inside = r & all;
+  return inside.area() > 0 ? inside : all;
+}
+
+namespace {
+
 // What a line family (issue 18) must hold: view 0's strokes against the input's (the front
 // alpha IoU, over the input's canvas at its own scale: 512 px for a 512 px run), its path count
 // against the input's stroked elements, one stroke width in every view, no filled path.
@@ -116,77 +138,45 @@ nlohmann::json LineFamilyMetrics(const nlohmann::json& manifest, const std::vect
   return out;
 }
 
-nlohmann::json ReadManifest(const fs::path& folder) {
-  const fs::path path = folder / "manifest.json";
-  if (!fs::exists(path)) throw InputError(folder.string() + ": no manifest.json (not an svg360 output)");
-  try {
-    return nlohmann::json::parse(ReadFileLimited(path, size_t{64} << 20));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path.string() + ": not valid JSON (" + e.what() + ")");
-  }
-}
-
-cv::Rect InputCanvasPixels(const nlohmann::json& manifest, cv::Size raster) {
-  const cv::Rect all(0, 0, raster.width, raster.height);
-  const nlohmann::json rect = manifest.value("frame", nlohmann::json::object()).value("input_rect", nlohmann::json());
-  if (!rect.is_array() || rect.size() != 4) return all;
-  const cv::Rect r(int(std::lround(rect[0].get<double>())), int(std::lround(rect[1].get<double>())),
-                   int(std::lround(rect[2].get<double>())), int(std::lround(rect[3].get<double>())));
-  const cv::Rect inside = r & all;
-  return inside.area() > 0 ? inside : all;
-}
-
-nlohmann::json EvaluateFamily(const fs::path& folder) {
-  const fs::path manifest_path = folder / "manifest.json";
-  const nlohmann::json manifest = ReadManifest(folder);
-  const int size = manifest["size"].get<int>();
-  std::map<std::string, Rgb> input_color;
-  int input_elements = 0;
-  for (const auto& p : manifest["parts"]) {
-    if (p.value("removed", false)) continue;
-    input_color[p["id"].get<std::string>()] = ParseCssColor(p["color"].get<std::string>())->rgb;
-    ++input_elements;
-  }
-
-  std::vector<ViewInfo> views;
-  for (const auto& v : manifest["views"]) {
-    ViewInfo info;
-    info.yaw = v["yaw"].get<double>();
-    info.pitch = v["pitch"].get<double>();
-    const fs::path file = folder / v["file"].get<std::string>();
-    const std::string text = ReadFileLimited(file, size_t{256} << 20);
-    pugi::xml_document doc;
-    if (!doc.load_string(text.c_str())) throw InputError(file.string() + ": not valid XML");
-    // Every filled <path> counts, wherever it is (our views group them by part in
-    // <g data-part>; other tracers' SVGs, as the baselines of the comparison, need not).
-    for (const pugi::xpath_node& node : doc.select_nodes("//path")) {
-      const pugi::xml_node path = node.node();
-      auto c = ParseCssColor(path.attribute("fill").value());
-      if (c) {
-        ++info.filled_paths;
-      } else {
-        // A stroked path (line icons): its colour is its stroke's.
-        c = ParseCssColor(path.attribute("stroke").value());
-        if (!c) continue;
-        ++info.stroked_paths;
-        const char* part = path.parent().attribute("data-part").value();
-        info.part_stroke_width[*part ? part : "?"] = path.attribute("stroke-width").as_double(1.0);
-      }
-      ++info.paths;
-      info.colors.insert(c->rgb);
-      const pugi::xml_node g = path.parent();
-      const char* part = g.attribute("data-part").value();
-      if (*part && g.child("path") == path) info.part_color[part] = c->rgb;
+// One view SVG of a family: its paths (every filled <path> and, in line families, every stroked
+// one, wherever it is: our views group them by part in <g data-part>; other tracers' SVGs, as
+// the baselines of the comparison, need not), their colours, and its librsvg raster.
+ViewInfo ReadView(const fs::path& folder, const nlohmann::json& v, int size) {
+  ViewInfo info;
+  info.yaw = v["yaw"].get<double>();
+  info.pitch = v["pitch"].get<double>();
+  const fs::path file = folder / v["file"].get<std::string>();
+  const std::string text = ReadFileLimited(file, size_t{256} << 20);
+  pugi::xml_document doc;
+  if (!doc.load_string(text.c_str())) throw InputError(file.string() + ": not valid XML");
+  for (const pugi::xpath_node& node : doc.select_nodes("//path")) {
+    const pugi::xml_node path = node.node();
+    auto c = ParseCssColor(path.attribute("fill").value());
+    if (c) {
+      ++info.filled_paths;
+    } else {
+      // A stroked path (line icons): its colour is its stroke's.
+      c = ParseCssColor(path.attribute("stroke").value());
+      if (!c) continue;
+      ++info.stroked_paths;
+      const char* part = path.parent().attribute("data-part").value();
+      info.part_stroke_width[*part ? part : "?"] = path.attribute("stroke-width").as_double(1.0);
     }
-    InputOptions options;
-    options.size = size;
-    info.raster = SvgRenderer(ParseSvg(text, file.string(), options.load), size).RenderDocument();
-    views.push_back(std::move(info));
+    ++info.paths;
+    info.colors.insert(c->rgb);
+    const pugi::xml_node g = path.parent();
+    const char* part = g.attribute("data-part").value();
+    if (*part && g.child("path") == path) info.part_color[part] = c->rgb;
   }
-  if (views.empty()) throw InputError(manifest_path.string() + ": no views");
+  InputOptions options;
+  options.size = size;
+  info.raster = SvgRenderer(ParseSvg(text, file.string(), options.load), size).RenderDocument();
+  return info;
+}
 
-  // RMSE_path: spread of per-view path counts around the family mean (the headline: a family
-  // whose views all have the same number of paths edits alike), and against the input's count.
+// RMSE_path: spread of per-view path counts around the family mean (the headline: a family
+// whose views all have the same number of paths edits alike), and against the input's count.
+nlohmann::json PathCountSpread(const std::vector<ViewInfo>& views, int input_elements) {
   double mean_paths = 0;
   for (const ViewInfo& v : views) mean_paths += v.paths;
   mean_paths /= views.size();
@@ -195,9 +185,17 @@ nlohmann::json EvaluateFamily(const fs::path& folder) {
     spread += std::pow(v.paths - mean_paths, 2);
     vs_input += std::pow(v.paths - input_elements, 2);
   }
-  spread = std::sqrt(spread / views.size());
-  vs_input = std::sqrt(vs_input / views.size());
+  return {{"headline", "spread_around_family_mean"},
+          {"spread_around_family_mean", std::sqrt(spread / views.size())},
+          {"vs_input_elements", std::sqrt(vs_input / views.size())},
+          {"input_elements", input_elements},
+          {"mean_paths_per_view", mean_paths}};
+}
 
+// Between adjacent views: colour count and palette drift, silhouette IoU and SSIM; per part its
+// colour in every view against the input's; the share of view 0's parts its neighbours keep.
+void NeighbourMetrics(const std::vector<ViewInfo>& views, const std::map<std::string, Rgb>& input_color,
+                      nlohmann::json& out) {
   std::vector<std::pair<double, double>> angles;
   for (const ViewInfo& v : views) angles.push_back({v.yaw, v.pitch});
   const auto pairs = AdjacentViews(angles);
@@ -208,14 +206,10 @@ nlohmann::json EvaluateFamily(const fs::path& folder) {
     silhouette_iou.push_back(MaskIou(AlphaMask(views[a].raster), AlphaMask(views[b].raster)));
     ssim.push_back(Ssim(views[a].raster, views[b].raster));
   }
-  // Per part: its colour in every view against the input colour.
   std::vector<double> part_drift;
-  for (const ViewInfo& v : views) {
-    for (const auto& [id, c] : v.part_color) {
-      if (input_color.count(id)) part_drift.push_back(DeltaE2000(c, input_color[id]));
-    }
-  }
-  // Part consistency: share of view 0's parts present with the same id in its neighbours.
+  for (const ViewInfo& v : views)
+    for (const auto& [id, c] : v.part_color)
+      if (input_color.count(id)) part_drift.push_back(DeltaE2000(c, input_color.at(id)));
   std::vector<double> consistency;
   for (const auto& [a, b] : pairs) {
     if (a != 0 && b != 0) continue;
@@ -224,37 +218,51 @@ nlohmann::json EvaluateFamily(const fs::path& folder) {
     for (const auto& [id, c] : views[0].part_color) kept += other.part_color.count(id);
     if (!views[0].part_color.empty()) consistency.push_back(double(kept) / views[0].part_color.size());
   }
-  nlohmann::json out = {
-      {"views", views.size()},
-      {"adjacent_pairs", pairs.size()},
-      {"rmse_path",
-       {{"headline", "spread_around_family_mean"},
-        {"spread_around_family_mean", spread},
-        {"vs_input_elements", vs_input},
-        {"input_elements", input_elements},
-        {"mean_paths_per_view", mean_paths}}},
-      {"delta_n_color_nbr", Summary(color_count_delta)},
-      {"delta_e2000_palette_drift_nbr", Summary(palette_drift)},
-      {"delta_e2000_part_vs_input", Summary(part_drift)},
-      {"continuity", {{"silhouette_iou_nbr", Summary(silhouette_iou)}, {"ssim_nbr", Summary(ssim)}}},
-      {"part_consistency_view0_nbr", Summary(consistency)},
-      {"not_computed", "DINOv2 and DreamSim need model weights that cannot be downloaded here"}};
-  // Front view against the input as seen in the views' frame, over the input's own canvas
-  // where the manifest says where that lies (issue 17 §1).
-  if (fs::exists(folder / "reference.png")) {
-    cv::Mat reference = ReadPngRgba(folder / "reference.png"), front = views[0].raster;
-    if (reference.size() == front.size()) {
-      const cv::Rect canvas = InputCanvasPixels(manifest, front.size());
-      reference = reference(canvas);
-      front = front(canvas);
-      const cv::Mat fa = AlphaMask(reference), fb = AlphaMask(front);
-      out["front"] = {{"ssim", Ssim(reference, front)},
-                      {"mean_delta_e2000_foreground", MeanDeltaE(reference, front, fa)},
-                      {"alpha_iou", MaskIou(fa, fb)},
-                      {"paths", views[0].paths},
-                      {"over", {canvas.x, canvas.y, canvas.width, canvas.height}}};
-    }
+  out["adjacent_pairs"] = pairs.size();
+  out["delta_n_color_nbr"] = Summary(color_count_delta);
+  out["delta_e2000_palette_drift_nbr"] = Summary(palette_drift);
+  out["delta_e2000_part_vs_input"] = Summary(part_drift);
+  out["continuity"] = {{"silhouette_iou_nbr", Summary(silhouette_iou)}, {"ssim_nbr", Summary(ssim)}};
+  out["part_consistency_view0_nbr"] = Summary(consistency);
+}
+
+// Front view against the input as seen in the views' frame (reference.png), over the input's
+// own canvas where the manifest says where that lies (issue 17 §1). Null without a reference.
+nlohmann::json FrontMetrics(const fs::path& folder, const nlohmann::json& manifest, const ViewInfo& view0) {
+  if (!fs::exists(folder / "reference.png")) return nullptr;
+  cv::Mat reference = ReadPngRgba(folder / "reference.png"), front = view0.raster;
+  if (reference.size() != front.size()) return nullptr;
+  const cv::Rect canvas = InputCanvasPixels(manifest, front.size());
+  reference = reference(canvas);
+  front = front(canvas);
+  const cv::Mat fa = AlphaMask(reference), fb = AlphaMask(front);
+  return {{"ssim", Ssim(reference, front)},
+          {"mean_delta_e2000_foreground", MeanDeltaE(reference, front, fa)},
+          {"alpha_iou", MaskIou(fa, fb)},
+          {"paths", view0.paths},
+          {"over", {canvas.x, canvas.y, canvas.width, canvas.height}}};
+}
+
+}  // namespace
+
+nlohmann::json EvaluateFamily(const fs::path& folder) {
+  const nlohmann::json manifest = ReadManifest(folder);
+  const int size = manifest["size"].get<int>();
+  std::map<std::string, Rgb> input_color;
+  int input_elements = 0;
+  for (const auto& p : manifest["parts"]) {
+    if (p.value("removed", false)) continue;
+    input_color[p["id"].get<std::string>()] = ParseCssColor(p["color"].get<std::string>())->rgb;
+    ++input_elements;
   }
+  std::vector<ViewInfo> views;
+  for (const auto& v : manifest["views"]) views.push_back(ReadView(folder, v, size));
+  if (views.empty()) throw InputError((folder / "manifest.json").string() + ": no views");
+
+  nlohmann::json out = {{"views", views.size()}, {"rmse_path", PathCountSpread(views, input_elements)}};
+  NeighbourMetrics(views, input_color, out);
+  out["not_computed"] = "DINOv2 and DreamSim need model weights that cannot be downloaded here";
+  if (nlohmann::json front = FrontMetrics(folder, manifest, views[0]); !front.is_null()) out["front"] = front;
   if (manifest.value("style", "fills") == "lines") out["lines"] = LineFamilyMetrics(manifest, views, out);
   return out;
 }

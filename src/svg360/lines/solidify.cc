@@ -124,18 +124,25 @@ struct InkClass {
   cv::Mat free;   // CV_8U: strokes separating nothing, outside every region
 };
 
-InkClass ClassifyInk(const cv::Mat& ink, const cv::Mat& regions, int count, double width_px) {
+// Per pixel, the two nearest components (regions 1..count, the outside as 0) and their
+// distances. Regions' distances are computed within their box grown by two stroke widths
+// (farther, no ink pixel cares).
+struct NearestTwo {
+  cv::Mat d1, d2;  // CV_32F
+  cv::Mat c1, c2;  // CV_32S, -1 = none
+};
+
+NearestTwo NearestComponents(const cv::Mat& ink, const cv::Mat& regions, int count, double width_px) {
   const cv::Size size = ink.size();
-  // The two nearest components (regions 1..count, the outside as 0) of every pixel.
-  cv::Mat d1(size, CV_32F, cv::Scalar(1e9f)), d2(size, CV_32F, cv::Scalar(1e9f));
-  cv::Mat c1(size, CV_32S, cv::Scalar(-1)), c2(size, CV_32S, cv::Scalar(-1));
+  NearestTwo n{cv::Mat(size, CV_32F, cv::Scalar(1e9f)), cv::Mat(size, CV_32F, cv::Scalar(1e9f)),
+               cv::Mat(size, CV_32S, cv::Scalar(-1)), cv::Mat(size, CV_32S, cv::Scalar(-1))};
   auto offer = [&](int component, const cv::Mat& distance, cv::Rect roi) {
     for (int y = 0; y < roi.height; ++y) {
       const float* d = distance.ptr<float>(y);
-      float* a = d1.ptr<float>(y + roi.y) + roi.x;
-      float* b = d2.ptr<float>(y + roi.y) + roi.x;
-      int* ca = c1.ptr<int>(y + roi.y) + roi.x;
-      int* cb = c2.ptr<int>(y + roi.y) + roi.x;
+      float* a = n.d1.ptr<float>(y + roi.y) + roi.x;
+      float* b = n.d2.ptr<float>(y + roi.y) + roi.x;
+      int* ca = n.c1.ptr<int>(y + roi.y) + roi.x;
+      int* cb = n.c2.ptr<int>(y + roi.y) + roi.x;
       for (int x = 0; x < roi.width; ++x) {
         if (d[x] < a[x]) {
           b[x] = a[x], cb[x] = ca[x];
@@ -158,7 +165,12 @@ InkClass ClassifyInk(const cv::Mat& ink, const cv::Mat& regions, int count, doub
     cv::distanceTransform(mask(roi) == 0, distance, cv::DIST_L2, cv::DIST_MASK_5);
     offer(r, distance, roi);
   }
+  return n;
+}
 
+InkClass ClassifyInk(const cv::Mat& ink, const cv::Mat& regions, int count, double width_px) {
+  const cv::Size size = ink.size();
+  const NearestTwo n = NearestComponents(ink, regions, count, width_px);
   InkClass c{cv::Mat(size, CV_32S, cv::Scalar(0)), cv::Mat(size, CV_32S, cv::Scalar(0)), cv::Mat(size, CV_8U, cv::Scalar(0))};
   // Across an outline the two sides lie one stroke width apart; the margin absorbs antialiasing.
   const float across = static_cast<float>(width_px + 1.5);
@@ -166,8 +178,8 @@ InkClass ClassifyInk(const cv::Mat& ink, const cv::Mat& regions, int count, doub
     const uint8_t* k = ink.ptr<uint8_t>(y);
     for (int x = 0; x < size.width; ++x) {
       if (!k[x]) continue;
-      const int nearest = c1.at<int>(y, x);
-      if (d2.at<float>(y, x) <= across && c2.at<int>(y, x) != nearest) {
+      const int nearest = n.c1.at<int>(y, x);
+      if (n.d2.at<float>(y, x) <= across && n.c2.at<int>(y, x) != nearest) {
         if (nearest > 0) c.body.at<int>(y, x) = nearest;  // else: the outer half of an outline
       } else if (nearest > 0) {
         c.decal.at<int>(y, x) = nearest;

@@ -225,6 +225,31 @@ Branch WalkBranch(const cv::Mat& skeleton, const NodeIndex& nodes, cv::Mat& visi
   return branch;
 }
 
+// The loops of a skeleton (pixels no walk from a node reached: every one has two neighbours) as
+// branches without nodes. Leftovers of a few pixels are staircase corners, left out.
+void AddLoops(const cv::Mat& skeleton, const NodeIndex& nodes, const std::vector<cv::Point>& pixels, cv::Mat& visited,
+              std::vector<Branch>& branches) {
+  for (const cv::Point& p : pixels) {
+    if (NodeOf(nodes, p) >= 0 || visited.at<uint8_t>(p)) continue;
+    Branch loop;
+    cv::Point previous(-1, -1), current = p;
+    while (true) {
+      loop.pixels.push_back(current);
+      visited.at<uint8_t>(current) = 1;
+      cv::Point next(-1, -1);
+      for (const cv::Point& q : SkeletonNeighbours(skeleton, current))
+        if (q != previous && !visited.at<uint8_t>(q) && NodeOf(nodes, q) < 0) {
+          next = q;
+          break;
+        }
+      if (next.x < 0) break;
+      previous = current;
+      current = next;
+    }
+    if (loop.pixels.size() > 3) branches.push_back(std::move(loop));
+  }
+}
+
 // The skeleton as branches between nodes (ends and junctions, by crossing number; touching node
 // pixels are one node) and loops without nodes. Sets `node_count`.
 std::vector<Branch> SkeletonBranches(const cv::Mat& skeleton, NodeIndex& nodes, int& node_count) {
@@ -263,26 +288,7 @@ std::vector<Branch> SkeletonBranches(const cv::Mat& skeleton, NodeIndex& nodes, 
       branches.push_back({{p}, node, node});
     }
   }
-  // Loops: no node started them. Leftovers of a few pixels are staircase corners.
-  for (const cv::Point& p : pixels) {
-    if (NodeOf(nodes, p) >= 0 || visited.at<uint8_t>(p)) continue;
-    Branch loop;
-    cv::Point previous(-1, -1), current = p;
-    while (true) {
-      loop.pixels.push_back(current);
-      visited.at<uint8_t>(current) = 1;
-      cv::Point next(-1, -1);
-      for (const cv::Point& q : SkeletonNeighbours(skeleton, current))
-        if (q != previous && !visited.at<uint8_t>(q) && NodeOf(nodes, q) < 0) {
-          next = q;
-          break;
-        }
-      if (next.x < 0) break;
-      previous = current;
-      current = next;
-    }
-    if (loop.pixels.size() > 3) branches.push_back(std::move(loop));
-  }
+  AddLoops(skeleton, nodes, pixels, visited, branches);
   return branches;
 }
 
