@@ -42,9 +42,10 @@ struct LineOptions {
   // A crease is drawn where the surface normal turns by more than this many degrees between
   // pixels two apart on one body (default 50; 0 = no creases).
   double crease_degrees = 50;
-  // Most distance (pixels) a written centre line strays from the traced one (Douglas-Peucker;
-  // default 0.6).
-  double simplify_px = 0.6;
+  // Most distance (pixels) the vertices of a written centre line leave the traced one
+  // (Douglas-Peucker; default 1.2). The line is written as smooth cubic Béziers through them,
+  // which follow an arc closer than its chords do.
+  double simplify_px = 1.2;
   // Traced lines are smoothed along their length with a Gaussian of this many stroke widths
   // (default 0.12): the facets of the lifted mesh's silhouette vanish under a stroke that wide.
   double smooth_widths = 0.12;

@@ -574,13 +574,52 @@ Polyline SmoothAndSimplify(const TracedLine& line, double sigma_px, double toler
   return simple;
 }
 
+// The unit tangent at vertex i of a polyline through its neighbours, or (0, 0) at a corner
+// (the line turns by more than `corner_degrees` there) and at an open line's ends.
+cv::Point2f VertexTangent(const Polyline& p, bool closed, size_t i, double corner_degrees) {
+  const size_t n = p.size();
+  if (!closed && (i == 0 || i + 1 == n)) return {0, 0};
+  const cv::Point2f in = p[i] - p[(i + n - 1) % n], out = p[(i + 1) % n] - p[i];
+  const float lin = std::hypot(in.x, in.y), lout = std::hypot(out.x, out.y);
+  if (lin <= 0 || lout <= 0) return {0, 0};
+  if (in.dot(out) / (lin * lout) < std::cos(corner_degrees * CV_PI / 180.0)) return {0, 0};
+  const cv::Point2f t = in / lin + out / lout;
+  const float lt = std::hypot(t.x, t.y);
+  return lt > 0 ? t / lt : cv::Point2f(0, 0);
+}
+
+// SVG path data through the simplified vertices: a smooth cubic Bézier through every vertex
+// (tangents from its neighbours, handles at most a third of the segments beside them, so
+// nothing overshoots), sharp at corners; one pixel long for a dot (round caps draw it).
 std::string PathData(const Polyline& points, bool closed, const PathFrame& frame, int decimals) {
+  constexpr double kCornerDegrees = 50;
   auto x = [&](float v) { return FormatNumber(frame.origin_x + frame.units_per_pixel * v, decimals); };
   auto y = [&](float v) { return FormatNumber(frame.origin_y + frame.units_per_pixel * v, decimals); };
-  std::string d = "M" + x(points[0].x) + " " + y(points[0].y);
-  if (points.size() == 1) return d + "h" + FormatNumber(frame.units_per_pixel, decimals);  // a dot: one pixel long
-  d += "L";
-  for (size_t i = 1; i < points.size(); ++i) d += (i > 1 ? " " : "") + x(points[i].x) + " " + y(points[i].y);
+  auto xy = [&](cv::Point2f p) { return x(p.x) + " " + y(p.y); };
+  std::string d = "M" + xy(points[0]);
+  if (points.size() == 1) return d + "h" + FormatNumber(frame.units_per_pixel, decimals);
+  const size_t n = points.size(), segments = closed ? n : n - 1;
+  for (size_t i = 0; i < segments; ++i) {
+    const cv::Point2f a = points[i], b = points[(i + 1) % n];
+    const cv::Point2f ta = VertexTangent(points, closed, i, kCornerDegrees);
+    const cv::Point2f tb = VertexTangent(points, closed, (i + 1) % n, kCornerDegrees);
+    if (ta == cv::Point2f(0, 0) && tb == cv::Point2f(0, 0)) {
+      d += "L" + xy(b);
+      continue;
+    }
+    // Each handle a third of the shorter of the two segments at its vertex: a long straight
+    // edge beside a tight turn stays straight instead of bowing out.
+    auto length = [&](size_t j) {  // of segment j -> j + 1 (0 past an open line's ends)
+      if (!closed && j + 1 >= n) return 0.f;
+      const cv::Point2f e = points[(j + 1) % n] - points[j % n];
+      return std::hypot(e.x, e.y);
+    };
+    const float here = length(i);
+    const float before = closed || i > 0 ? length((i + n - 1) % n) : here;
+    const float after = closed || i + 2 < n ? length((i + 1) % n) : here;
+    const float ha = std::min(here, before) / 3.f, hb = std::min(here, after) / 3.f;
+    d += "C" + xy(a + ta * ha) + " " + xy(b - tb * hb) + " " + xy(b);
+  }
   if (closed) d += "Z";
   return d;
 }

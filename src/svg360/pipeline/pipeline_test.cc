@@ -347,6 +347,11 @@ TEST(Pipeline, SkinnedGltfIsPosedByItsJoints) {
 namespace svg360 {
 namespace {
 
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
 // Issue 18: every line icon of ../shared/data/lines takes the line path and writes a family of
 // stroked views: no filled path, the input's stroke width in every view, view 0's strokes over
 // the input's (stroke-mask IoU at the input's 512 px), as many paths as the input has stroked
@@ -354,15 +359,15 @@ namespace {
 TEST(Pipeline, LineIconsBecomeFamiliesOfStrokedViews) {
   const std::vector<fs::path> icons = testing::SharedSvgs("lines");
   ASSERT_EQ(icons.size(), 20u);
-  // The two below 0.9, measured 2026-12-17: home-2 is revolved, so its roof's eave line shows
-  // in view 0 as the fold it is on the lifted shape; the fish-hook's barb turns at a sharp
-  // corner its skeleton forks before.
-  const std::map<std::string, double> floors = {{"tabler__home-2.svg", 0.84}, {"tabler__fish-hook.svg", 0.88}};
+  // The one below 0.9 (0.849, measured 2026-12-17): home-2 is revolved, so its roof's eave line
+  // shows in view 0 as the fold it is on the lifted shape.
+  const std::map<std::string, double> floors = {{"tabler__home-2.svg", 0.84}};
   const fs::path dir = testing::TempDir("pipeline_lines");
   RunOptions options;
   options.grid = "0/0;15/0;45/0;90/0;180/0;0/15;0/45;0/90";
   options.output.force = true;
   double lowest = 1;
+  std::vector<double> ious;
   for (const fs::path& icon : icons) {
     const std::string name = icon.filename().string();
     SCOPED_TRACE(name);
@@ -379,9 +384,10 @@ TEST(Pipeline, LineIconsBecomeFamiliesOfStrokedViews) {
     const double iou = lines["view0_stroke_iou"].get<double>();
     EXPECT_GE(iou, floors.count(name) ? floors.at(name) : 0.9);
     lowest = std::min(lowest, iou);
+    ious.push_back(iou);
     EXPECT_GE(family["part_consistency_view0_nbr"]["mean"].get<double>(), 0.6);
   }
-  std::cout << "lowest view-0 stroke IoU over the line icons: " << lowest << "\n";
+  std::cout << "lowest view-0 stroke IoU over the line icons: " << lowest << ", median " << Median(ious) << "\n";
 }
 
 }  // namespace
