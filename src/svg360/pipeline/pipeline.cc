@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <fstream>
+#include <mutex>
 #include <thread>
 
 #include "svg360/lift/export.h"
@@ -57,13 +58,33 @@ void VectorizeAndRefine(StageResults& r, size_t i, const RunOptions& options, co
   r.refine_stats[i] = RefineView(r.vectors[i], r.drawing.palette, options.refine);
 }
 
-// Stages 3-5 per view, in parallel: render, vectorize part by part, refine.
-void RenderAndVectorize(StageResults& r, const RunOptions& options, const VectorizeOptions& vectorize) {
-  const auto t = Clock::now();
+// A view is done: its thumbnail, the stream's turn, then (unless kept) its images go.
+void FinishView(StageResults& r, size_t i, const ViewStream& stream) {
+  const int thumb = ContactThumbPx(r.views.size());
+  cv::resize(r.renders[i].rgba, r.thumbnails[i], cv::Size(thumb, thumb), 0, 0, cv::INTER_AREA);
+  if (stream.on_view) stream.on_view(i, r);
+  if (stream.keep_renders) return;
+  ViewRender& v = r.renders[i];
+  v.rgba.release();
+  v.labels.release();
+  v.depth.release();
+  v.sample_labels.release();
+}
+
+void ResizeViewResults(StageResults& r) {
   const size_t n = r.views.size();
   r.renders.resize(n);
+  r.thumbnails.resize(n);
   r.vectors.resize(n);
   r.refine_stats.resize(n);
+}
+
+// Stages 3-5 per view, in parallel: render, vectorize part by part, refine.
+void RenderAndVectorize(StageResults& r, const RunOptions& options, const VectorizeOptions& vectorize,
+                        const ViewStream& stream) {
+  const auto t = Clock::now();
+  const size_t n = r.views.size();
+  ResizeViewResults(r);
   std::vector<double> render_seconds(n), vectorize_seconds(n);
   {
     Progress progress("render + vectorize + refine: views", static_cast<int>(n));
@@ -75,6 +96,7 @@ void RenderAndVectorize(StageResults& r, const RunOptions& options, const Vector
       VectorizeAndRefine(r, i, options, vectorize);
       r.renders[i].sample_labels.release();
       vectorize_seconds[i] = Since(tv);
+      FinishView(r, i, stream);
       progress.Tick();
     });
   }
@@ -137,12 +159,11 @@ cv::Mat SampleLabelsFrom(const cv::Mat& labels, const cv::Mat& coverage) {
 // The same stages when part ids are not taken from the asset: render every view (keeping only
 // colours, depth and per-sample coverage), propagate part ids from view 0 (SVG360 §3.2), then
 // vectorize and refine every view with the propagated ids.
-void PropagateAndVectorize(StageResults& r, const RunOptions& options, VectorizeOptions vectorize) {
+void PropagateAndVectorize(StageResults& r, const RunOptions& options, VectorizeOptions vectorize,
+                           const ViewStream& stream) {
   auto t = Clock::now();
   const size_t n = r.views.size();
-  r.renders.resize(n);
-  r.vectors.resize(n);
-  r.refine_stats.resize(n);
+  ResizeViewResults(r);
   std::vector<cv::Mat> coverage(n);
   std::vector<double> render_seconds(n), vectorize_seconds(n);
   if (r.lifter.kind == LifterKind::kViews) {
@@ -214,6 +235,7 @@ void PropagateAndVectorize(StageResults& r, const RunOptions& options, Vectorize
       view.sample_labels.release();
       coverage[i].release();
       vectorize_seconds[i] = Since(tv);
+      FinishView(r, i, stream);
       progress.Tick();
     });
   }
@@ -355,7 +377,9 @@ StageResults RunLiftAndRender(const fs::path& input, const RunOptions& options) 
   return r;
 }
 
-StageResults RunStages(const fs::path& input, const RunOptions& options) {
+int ContactThumbPx(size_t views) { return views <= 204 ? 160 : 64; }
+
+StageResults RunStages(const fs::path& input, const RunOptions& options, const ViewStream& stream) {
   options.Check();
   const auto start = Clock::now();
   StageResults r;
@@ -376,9 +400,9 @@ StageResults RunStages(const fs::path& input, const RunOptions& options) {
   vectorize.frame = UserUnitFrame(r.drawing.canvas, r.asset);
   vectorize.trust_part_colors = options.render.shading == Shading::kFlat;
   if (resolved.segment.mode == SegmentationMode::kLabels) {
-    RenderAndVectorize(r, resolved, vectorize);
+    RenderAndVectorize(r, resolved, vectorize, stream);
   } else {
-    PropagateAndVectorize(r, resolved, vectorize);
+    PropagateAndVectorize(r, resolved, vectorize, stream);
   }
   r.seconds.total = Since(start);
   return r;
@@ -415,39 +439,52 @@ struct ViewFiles {
   nlohmann::json manifest = nlohmann::json::array();
 };
 
-// Per view: views/STEM.svg, rasters/STEM.png (--keep-rasters) and the part-id dumps (--debug-dir).
-ViewFiles WriteViewFiles(const fs::path& out, const StageResults& r, const RunOptions& options) {
-  const fs::path& debug = options.debug_dir;
-  if (options.output.keep_rasters) fs::create_directories(out / "rasters");
+// The folders the per-view files go into, made before the views stream in.
+void MakeViewFolders(const fs::path& out, const RunOptions& options) {
   fs::create_directories(out / "views");
-  if (!debug.empty()) fs::create_directories(debug / "render");
-  const SvgSize svg_size = GrownSvgSize(r.drawing.doc, UserUnitFrame(r.drawing.canvas, r.asset), r.asset.view_size);
-  ViewFiles files;
-  for (size_t i = 0; i < r.renders.size(); ++i) {
-    const ViewRender& render = r.renders[i];
-    const std::string stem = ViewStem(int(i), render.view);
-    if (options.output.keep_rasters) WritePng(out / "rasters" / (stem + ".png"), render.rgba);
-    if (!debug.empty()) {
-      WritePng(debug / "render" / (stem + "_parts.png"), ColorizeLabels(render.labels));
-      cv::imwrite((debug / "render" / (stem + "_part_ids.png")).string(), render.labels);  // 16-bit ids
-      if (!r.true_labels.empty()) {
-        WritePng(debug / "render" / (stem + "_asset_parts.png"), ColorizeLabels(r.true_labels[i]));
-        cv::imwrite((debug / "render" / (stem + "_asset_part_ids.png")).string(), r.true_labels[i]);  // 16-bit ids
-      }
-    }
-    char caption[48];
-    std::snprintf(caption, sizeof caption, "%d: %+.0f/%+.0f", int(i), render.view.yaw, render.view.pitch);
-    files.captions.push_back(caption);
+  if (options.output.keep_rasters) fs::create_directories(out / "rasters");
+  if (!options.debug_dir.empty()) fs::create_directories(options.debug_dir / "render");
+}
 
-    const std::string file = "views/" + stem + ".svg";
-    files.svgs.push_back(WriteViewSvg(r.vectors[i], r.parts, svg_size));
-    std::ofstream(out / file) << files.svgs.back();
+// One view, as soon as it is done (on a worker thread): views/STEM.svg, rasters/STEM.png
+// (--keep-rasters) and the part-id dumps (--debug-dir). Returns the SVG text.
+std::string WriteOneView(const fs::path& out, const StageResults& r, size_t i, const RunOptions& options) {
+  const fs::path& debug = options.debug_dir;
+  const ViewRender& render = r.renders[i];
+  const std::string stem = ViewStem(int(i), render.view);
+  if (options.output.keep_rasters) WritePng(out / "rasters" / (stem + ".png"), render.rgba);
+  if (!debug.empty()) {
+    WritePng(debug / "render" / (stem + "_parts.png"), ColorizeLabels(render.labels));
+    cv::imwrite((debug / "render" / (stem + "_part_ids.png")).string(), render.labels);  // 16-bit ids
+    if (!r.true_labels.empty()) {
+      WritePng(debug / "render" / (stem + "_asset_parts.png"), ColorizeLabels(r.true_labels[i]));
+      cv::imwrite((debug / "render" / (stem + "_asset_part_ids.png")).string(), r.true_labels[i]);  // 16-bit ids
+    }
+  }
+  const SvgSize svg_size = GrownSvgSize(r.drawing.doc, UserUnitFrame(r.drawing.canvas, r.asset), r.asset.view_size);
+  std::string svg = WriteViewSvg(r.vectors[i], r.parts, svg_size);
+  std::ofstream file(out / "views" / (stem + ".svg"));
+  file << svg;
+  if (!file) throw std::runtime_error("cannot write " + (out / "views" / (stem + ".svg")).string());
+  return svg;
+}
+
+// Every view's caption and manifest entry, with the SVG texts the stream wrote.
+ViewFiles ListViewFiles(const StageResults& r, const RunOptions& options, std::vector<std::string> svgs) {
+  ViewFiles files;
+  files.svgs = std::move(svgs);
+  for (size_t i = 0; i < r.renders.size(); ++i) {
+    const ViewAngle& view = r.renders[i].view;
+    const std::string stem = ViewStem(int(i), view);
+    char caption[48];
+    std::snprintf(caption, sizeof caption, "%d: %+.0f/%+.0f", int(i), view.yaw, view.pitch);
+    files.captions.push_back(caption);
     nlohmann::json parts_visible = nlohmann::json::array();
     for (const PartVector& p : r.vectors[i].parts) parts_visible.push_back(r.parts[p.label - 1].id);
     nlohmann::json v = {{"index", i},
-                        {"yaw", render.view.yaw},
-                        {"pitch", render.view.pitch},
-                        {"file", file},
+                        {"yaw", view.yaw},
+                        {"pitch", view.pitch},
+                        {"file", "views/" + stem + ".svg"},
                         {"paths", r.vectors[i].PathCount()},
                         {"parts_visible", parts_visible}};
     if (options.output.keep_rasters) v["raster"] = "rasters/" + stem + ".png";
@@ -467,7 +504,7 @@ void WriteSegmentSheet(const fs::path& debug, const StageResults& r, const std::
     return out;
   };
   for (size_t i = 0; i < r.renders.size(); ++i) {
-    predicted.push_back(rgba(r.renders[i].labels));
+    predicted.push_back(rgba(r.segmentation.labels[i]));
     truth.push_back(rgba(r.true_labels[i]));
   }
   WritePng(debug / "segment_contact.png", ContactSheet(predicted, captions, 160, 12, &truth));
@@ -477,19 +514,22 @@ void WriteSegmentSheet(const fs::path& debug, const StageResults& r, const std::
 // family shows its stroked SVGs on top (the rendered solid bodies are only what they were
 // traced from).
 void WriteContactSheet(const fs::path& out, const StageResults& r, const std::vector<std::string>& captions) {
+  const int thumb = ContactThumbPx(r.vectors.size());
   std::vector<cv::Mat> views(r.vectors.size()), outlines(r.vectors.size());
   tbb::parallel_for(size_t(0), r.vectors.size(), [&](size_t i) {
-    InputOptions thumb;
-    thumb.size = 320;
-    const Document doc = ParseSvg(WriteViewSvg(r.vectors[i], r.parts, {}, /*outline=*/true), "outline.svg", thumb.load);
-    outlines[i] = SvgRenderer(doc, thumb.size).RenderDocument();
-    if (r.lines.active) {
-      views[i] = SvgRenderer(ParseSvg(WriteViewSvg(r.vectors[i], r.parts), "view.svg", thumb.load), thumb.size).RenderDocument();
-    } else {
-      views[i] = r.renders[i].rgba;
-    }
+    InputOptions load;
+    load.size = 320;
+    // Each drawing shrunk to its thumbnail at once, so the sheet never holds 320 px images.
+    const auto render_thumb = [&](const std::string& svg) {
+      cv::Mat small;
+      cv::resize(SvgRenderer(ParseSvg(svg, "view.svg", load.load), load.size).RenderDocument(), small,
+                 cv::Size(thumb, thumb), 0, 0, cv::INTER_AREA);
+      return small;
+    };
+    outlines[i] = render_thumb(WriteViewSvg(r.vectors[i], r.parts, {}, /*outline=*/true));
+    views[i] = r.lines.active ? render_thumb(WriteViewSvg(r.vectors[i], r.parts)) : r.thumbnails[i];
   });
-  WritePng(out / "contact.png", ContactSheet(views, captions, 160, 12, &outlines));
+  WritePng(out / "contact.png", ContactSheet(views, captions, thumb, 12, &outlines));
 }
 
 // manifest.json: the input, the shared frame, the grid, the part table, the views and what the
@@ -550,14 +590,24 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   options.Check();
   ThreadScope threads(options.threads);
   AtomicOutputDir out(output, options.output.force);
-  const StageResults r = RunStages(input, options);
+  // Views go to disk as they are done; only the exports need every render at the end.
+  MakeViewFolders(out.path(), options);
+  std::vector<std::string> svgs;
+  std::once_flag sized;  // the grid is known once the first view streams in (views: sets it)
+  ViewStream stream;
+  stream.keep_renders = !options.output.export_views.empty() || !options.output.export_sprites.empty();
+  stream.on_view = [&](size_t i, const StageResults& r) {
+    std::call_once(sized, [&] { svgs.resize(r.views.size()); });
+    svgs[i] = WriteOneView(out.path(), r, i, options);
+  };
+  const StageResults r = RunStages(input, options, stream);
 
   WriteInputFiles(out.path(), r, options.debug_dir);
   WriteExports(r, options.output);
   // The input as seen in the views' frame: what view (0, 0) reproduces.
   WritePng(out.path() / "reference.png",
            SvgRenderer(r.drawing.doc, ViewFrameTransform(r.drawing.canvas, r.asset)).RenderDocument());
-  const ViewFiles views = WriteViewFiles(out.path(), r, options);
+  const ViewFiles views = ListViewFiles(r, options, std::move(svgs));
   WriteSegmentSheet(options.debug_dir, r, views.captions);
   WriteContactSheet(out.path(), r, views.captions);
   const nlohmann::json manifest = FamilyManifest(input, r, options, views.manifest);

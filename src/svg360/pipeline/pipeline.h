@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "svg360/pipeline/options.h"
@@ -28,7 +29,10 @@ struct StageResults {
   Asset3D asset;               // for views:, only the frame (size, scale, centres)
   bool views_have_depth = true;
   std::vector<ViewAngle> views;
-  std::vector<ViewRender> renders;  // per view, without the per-sample buffers; labels as vectorized
+  // Per view, without the per-sample buffers; labels as vectorized. With a ViewStream that does
+  // not keep renders, only each view's angle is left once the view is done.
+  std::vector<ViewRender> renders;
+  std::vector<cv::Mat> thumbnails;  // per view, its RGBA at ContactThumbPx(views) px (contact sheet)
   // The family's part table (the input's parts, plus those propagation discovered) and each
   // part's lift role ("discovered" for new ones).
   std::vector<Part> parts;
@@ -55,8 +59,22 @@ struct KeyFrame {
 };
 KeyFrame KeyFrameFor(const Drawing& drawing, const Asset3D& asset, const cv::Mat& view0_rgba, const SegmentOptions& options);
 
+// The contact sheet's thumbnail side for a grid of `views`: 160 px, 64 px past 204 views (the
+// sheet of 816 views at 160 px would be 180 MB).
+int ContactThumbPx(size_t views);
+
+// What the per-view loop hands on as each view is done, so a family is streamed to disk rather
+// than held (issue 20: memory must not grow with the grid). `on_view` runs on worker threads,
+// once per view, after vectorize and refine, while r.renders[i] still holds the full render and
+// r.vectors[i] the refined paths; then, unless `keep_renders`, r.renders[i] drops its images.
+// With a propagating --segmentation every view is rendered before any is vectorized anyway.
+struct ViewStream {
+  std::function<void(size_t view, const StageResults& r)> on_view;
+  bool keep_renders = true;
+};
+
 // Runs every stage in memory: input → lift → (render → vectorize → refine) per view.
-StageResults RunStages(const std::filesystem::path& input, const RunOptions& options);
+StageResults RunStages(const std::filesystem::path& input, const RunOptions& options, const ViewStream& stream = {});
 
 // Stages 1-2 and the rendered views alone, without part ids or tracing (what the lift makes, for
 // `svg360 bench-3d`): r.renders hold every view's RGBA, labels and depth; r.vectors stay empty.

@@ -24,11 +24,17 @@ struct ScreenVertex {
   float z;
 };
 
-struct SampleBuffer {
-  int n;
+// The samples of one tile of a view: depth and the index of the visible face seen there
+// (-1 = none). Tiles are cache-sized, so a view never holds a full-resolution sample buffer.
+struct TileBuffer {
+  cv::Rect rect;  // in samples
   std::vector<float> depth;
   std::vector<int> face;
-  explicit SampleBuffer(int n_) : n(n_), depth(size_t(n_) * n_, std::numeric_limits<float>::infinity()), face(size_t(n_) * n_, -1) {}
+  void Reset(const cv::Rect& r) {
+    rect = r;
+    depth.assign(size_t(r.area()), std::numeric_limits<float>::infinity());
+    face.assign(size_t(r.area()), -1);
+  }
 };
 
 int64_t Edge(const ScreenVertex& a, const ScreenVertex& b, int64_t px, int64_t py) {
@@ -42,23 +48,23 @@ bool OwnsEdge(const ScreenVertex& a, const ScreenVertex& b) {
   return dy > 0 || (dy == 0 && dx < 0);
 }
 
-// Rasterizes one triangle into `buffer`. `test_depth_limit` (if non-null) additionally requires
-// the sample to be closer than that buffer's depth (transparent pass). Returns nothing; writes
-// depth and face index where the triangle is the closest so far.
-void RasterizeTriangle(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, int face, SampleBuffer& buffer,
-                       const SampleBuffer* closer_than) {
+// Rasterizes one triangle into the samples of `tile` it covers. Where it is the closest so far
+// (and, with `closer_than`, closer than that tile's depth: the see-through pass), writes its
+// depth and `slot`. Edge functions in fixed point, so coverage does not depend on the tiling.
+void RasterizeTriangle(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, int slot, TileBuffer& tile,
+                       const TileBuffer* closer_than) {
   int64_t area = Edge(v0, v1, v2.x, v2.y);
   if (area == 0) return;
   if (area < 0) {
     std::swap(v1, v2);
     area = -area;
   }
-  const int n = buffer.n;
+  const cv::Rect& r = tile.rect;
   const auto to_sample = [](int64_t v) { return int(v >> kSubBits); };
-  int x0 = std::max(0, to_sample(std::min({v0.x, v1.x, v2.x})));
-  int x1 = std::min(n - 1, to_sample(std::max({v0.x, v1.x, v2.x})));
-  int y0 = std::max(0, to_sample(std::min({v0.y, v1.y, v2.y})));
-  int y1 = std::min(n - 1, to_sample(std::max({v0.y, v1.y, v2.y})));
+  const int x0 = std::max(r.x, to_sample(std::min({v0.x, v1.x, v2.x})));
+  const int x1 = std::min(r.x + r.width - 1, to_sample(std::max({v0.x, v1.x, v2.x})));
+  const int y0 = std::max(r.y, to_sample(std::min({v0.y, v1.y, v2.y})));
+  const int y1 = std::min(r.y + r.height - 1, to_sample(std::max({v0.y, v1.y, v2.y})));
   if (x0 > x1 || y0 > y1) return;
   const int64_t bias0 = OwnsEdge(v1, v2) ? 0 : -1, bias1 = OwnsEdge(v2, v0) ? 0 : -1, bias2 = OwnsEdge(v0, v1) ? 0 : -1;
   const double inv_area = 1.0 / double(area);
@@ -71,15 +77,16 @@ void RasterizeTriangle(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, int fa
   int64_t row0 = Edge(v1, v2, px0, py0), row1 = Edge(v2, v0, px0, py0), row2 = Edge(v0, v1, px0, py0);
   for (int y = y0; y <= y1; ++y) {
     int64_t e0 = row0, e1 = row1, e2 = row2;
-    float* depth = buffer.depth.data() + size_t(y) * n;
-    int* faces = buffer.face.data() + size_t(y) * n;
-    const float* limit = closer_than ? closer_than->depth.data() + size_t(y) * n : nullptr;
-    for (int x = x0; x <= x1; ++x) {
+    const size_t row = size_t(y - r.y) * r.width + (x0 - r.x);
+    float* depth = tile.depth.data() + row;
+    int* faces = tile.face.data() + row;
+    const float* limit = closer_than ? closer_than->depth.data() + row : nullptr;
+    for (int i = 0, count = x1 - x0 + 1; i < count; ++i) {
       if ((e0 + bias0) >= 0 && (e1 + bias1) >= 0 && (e2 + bias2) >= 0) {
         const float z = float((e0 * double(v0.z) + e1 * double(v1.z) + e2 * double(v2.z)) * inv_area);
-        if (z < depth[x] && (!limit || z < limit[x])) {
-          depth[x] = z;
-          faces[x] = face;
+        if (z < depth[i] && (!limit || z < limit[i])) {
+          depth[i] = z;
+          faces[i] = slot;
         }
       }
       e0 += a12;
@@ -164,28 +171,92 @@ std::vector<ScreenVertex> ProjectVertices(const Mesh& mesh, const Camera& camera
   return screen;
 }
 
-// The surface seen at each sample: the nearest opaque face, and the nearest see-through face in
-// front of it (one layer of blending). The see-through buffer (n x n depths and faces, 32 MiB at
-// 670 px x 3) is only allocated when the mesh has see-through faces: most drawings have none.
-struct SampleLayers {
-  SampleBuffer opaque{0}, clear{0};
-  bool any_clear = false;
+// A face's opacity: its body's, or an imported material's alpha.
+float FaceOpacity(const Asset3D& asset, int f) {
+  return asset.bodies.empty() ? asset.materials[asset.mesh.face_material[f]].base_color[3]
+                              : asset.bodies[asset.mesh.face_body[f]].opacity;
+}
+
+// The faces a view can see, in face order, each with its slot (the index here): front-facing
+// (our meshes are closed, faces counter-clockwise from outside, which is positive area in image
+// coordinates, y down), on screen. Imported meshes need not be closed or consistently wound: no
+// culling there, the z-buffer decides. See-through faces (opacity < 0.98) are blended over the
+// nearest opaque one in a second pass.
+struct VisibleFaces {
+  std::vector<int> face;       // slot -> mesh face
+  std::vector<cv::Rect> box;   // slot -> bounding box in samples, clipped to the view
+  std::vector<uint8_t> clear;  // slot -> see-through
 };
+
+VisibleFaces SelectVisibleFaces(const Asset3D& asset, const std::vector<ScreenVertex>& screen, int n) {
+  const Mesh& mesh = asset.mesh;
+  const bool cull = !asset.bodies.empty();
+  VisibleFaces out;
+  out.face.reserve(mesh.faces.size() / 2 + 16);  // a closed mesh shows about half its faces
+  out.box.reserve(mesh.faces.size() / 2 + 16);
+  out.clear.reserve(mesh.faces.size() / 2 + 16);
+  const cv::Rect view(0, 0, n, n);
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const Eigen::Vector3i& face = mesh.faces[f];
+    const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
+    const int64_t area = Edge(a, b, c.x, c.y);
+    if (area == 0 || (cull && area < 0)) continue;
+    const int x0 = int(std::min({a.x, b.x, c.x}) >> kSubBits), x1 = int(std::max({a.x, b.x, c.x}) >> kSubBits);
+    const int y0 = int(std::min({a.y, b.y, c.y}) >> kSubBits), y1 = int(std::max({a.y, b.y, c.y}) >> kSubBits);
+    const cv::Rect box = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) & view;
+    if (box.empty()) continue;
+    out.face.push_back(int(f));
+    out.box.push_back(box);
+    out.clear.push_back(FaceOpacity(asset, int(f)) < 0.98f);
+  }
+  return out;
+}
+
+// The view cut into square tiles of `tile` samples; per tile, the slots whose box touches it,
+// ascending, so depth ties resolve in face order exactly as without tiles.
+struct TileBins {
+  int tile = 0, columns = 0, rows = 0;
+  std::vector<int> start;  // per tile (row-major), + 1 at the end: its range in `slots`
+  std::vector<int> slots;
+  cv::Rect Rect(int t, int n) const {
+    return cv::Rect((t % columns) * tile, (t / columns) * tile, tile, tile) & cv::Rect(0, 0, n, n);
+  }
+};
+
+TileBins BinFaces(const VisibleFaces& faces, int n, int tile) {
+  TileBins bins;
+  bins.tile = tile;
+  bins.columns = bins.rows = (n + tile - 1) / tile;
+  const size_t tiles = size_t(bins.columns) * bins.rows;
+  std::vector<int> count(tiles + 1, 0);
+  const auto for_tiles = [&](const cv::Rect& box, auto&& f) {
+    for (int ty = box.y / tile; ty <= (box.y + box.height - 1) / tile; ++ty)
+      for (int tx = box.x / tile; tx <= (box.x + box.width - 1) / tile; ++tx) f(size_t(ty) * bins.columns + tx);
+  };
+  for (const cv::Rect& box : faces.box) for_tiles(box, [&](size_t t) { ++count[t + 1]; });
+  for (size_t t = 0; t < tiles; ++t) count[t + 1] += count[t];
+  bins.start = count;
+  bins.slots.resize(size_t(count[tiles]));
+  for (size_t s = 0; s < faces.box.size(); ++s) for_tiles(faces.box[s], [&](size_t t) { bins.slots[size_t(count[t]++)] = int(s); });
+  return bins;
+}
 
 // What the renderer reads of a surface: per face, everything a sample needs (barycentric set-up,
 // texture coordinates, texture, opacity) gathered once per view, so the per-sample read touches
 // one record instead of the face, three vertices, three uvs and the body.
 class SurfaceReader {
  public:
-  SurfaceReader(const Asset3D& asset, const std::vector<ScreenVertex>& screen, const Camera& camera,
-                const RenderOptions& options)
+  SurfaceReader(const Asset3D& asset, const std::vector<ScreenVertex>& screen, const VisibleFaces& visible,
+                const Camera& camera, const RenderOptions& options)
       : asset_(asset), mesh_(asset.mesh), options_(options), imported_(asset.bodies.empty()),
         to_camera_(camera.ToCamera()) {
-    setups_.resize(mesh_.faces.size());
-    for (size_t f = 0; f < mesh_.faces.size(); ++f) {
+    setups_.resize(visible.face.size());
+    for (size_t slot = 0; slot < visible.face.size(); ++slot) {
+      const int f = visible.face[slot];
       const Eigen::Vector3i& face = mesh_.faces[f];
       const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
-      FaceSetup& s = setups_[f];
+      FaceSetup& s = setups_[slot];
+      s.face = f;
       s.ax = a.fx;
       s.ay = a.fy;
       s.bax = b.fx - a.fx;
@@ -193,9 +264,9 @@ class SurfaceReader {
       s.cax = c.fx - a.fx;
       s.cay = c.fy - a.fy;
       s.area = s.bax * s.cay - s.bay * s.cax;
-      s.opacity = imported_ ? asset.materials[mesh_.face_material[f]].base_color[3] : asset.bodies[mesh_.face_body[f]].opacity;
+      s.opacity = FaceOpacity(asset, f);
       if (!imported_) {
-        for (int k = 0; k < 3; ++k) s.uv[k] = mesh_.uvs[face[k]];
+        SetUpTexturePlane(s, mesh_.uvs[face[0]], mesh_.uvs[face[1]], mesh_.uvs[face[2]]);
         const BodyTexture& tex = asset.bodies[mesh_.face_body[f]];
         const bool back = mesh_.face_back[f];
         s.roi = tex.roi;
@@ -205,40 +276,76 @@ class SurfaceReader {
     }
   }
 
-  bool imported() const { return imported_; }
-  // A body's opacity, or an imported material's alpha.
-  float Opacity(int f) const { return setups_[f].opacity; }
+  // The opacity of the face in `slot` (VisibleFaces).
+  float Opacity(int slot) const { return setups_[slot].opacity; }
 
-  // Colour and part id of face f at sample (sx, sy).
-  TexelRead Read(int f, int sx, int sy) const {
-    const FaceSetup& s = setups_[f];
+  // Whether every sample of the ss x ss block at sample (sx, sy) reads the same texel of the face
+  // in `slot` (our bodies only). Texture coordinates are affine, so the block's four corner
+  // samples decide.
+  bool SameTexel(int slot, int sx, int sy, int ss) const {
+    if (imported_) return false;
+    const FaceSetup& s = setups_[slot];
+    const double px = sx + 0.5, py = sy + 0.5, d = ss - 1;
+    const auto texel = [&](double x, double y) {
+      return std::make_pair(std::floor(s.u0 + s.ux * x + s.uy * y), std::floor(s.v0 + s.vx * x + s.vy * y));
+    };
+    const auto t = texel(px, py);
+    return texel(px + d, py) == t && texel(px, py + d) == t && texel(px + d, py + d) == t;
+  }
+
+  // Colour and part id of the face in `slot` at sample (sx, sy).
+  TexelRead Read(int slot, int sx, int sy) const {
+    const FaceSetup& s = setups_[slot];
     const double px = sx + 0.5, py = sy + 0.5;
-    double w1 = 0, w2 = 0;
+    if (imported_) return ReadImported(s, px, py);
+    // The camera is orthographic, so texture coordinates are affine in screen space.
+    const double u = s.u0 + s.ux * px + s.uy * py, v = s.v0 + s.vx * px + s.vy * py;
+    const int tx = std::clamp(int(std::floor(u)) - s.roi.x, 0, s.roi.width - 1);
+    const int ty = std::clamp(int(std::floor(v)) - s.roi.y, 0, s.roi.height - 1);
+    const cv::Vec4b t = s.rgba->at<cv::Vec4b>(ty, tx);
+    const int label = s.labels->at<uint16_t>(ty, tx);
+    return {Shade(s.face, cv::Vec3f(t[0], t[1], t[2])), label};
+  }
+
+ private:
+  struct FaceSetup {
+    double ax, ay, bax, bay, cax, cay, area;  // vertex a and the edges a->b, a->c in sample space
+    int face;
+    float opacity;
+    double u0, ux, uy, v0, vx, vy;  // our bodies: texture position u = u0 + ux x + uy y (samples)
+    cv::Rect roi;
+    const cv::Mat* rgba = nullptr;
+    const cv::Mat* labels = nullptr;
+  };
+
+  // Barycentric weights of sample centre (px, py), clamped into the face.
+  static void Barycentrics(const FaceSetup& s, double px, double py, double& w0, double& w1, double& w2) {
+    w1 = w2 = 0;
     if (std::abs(s.area) > 1e-12) {
       w1 = ((px - s.ax) * s.cay - (py - s.ay) * s.cax) / s.area;
       w2 = (s.bax * (py - s.ay) - s.bay * (px - s.ax)) / s.area;
     }
     w1 = std::clamp(w1, 0.0, 1.0);
     w2 = std::clamp(w2, 0.0, 1.0 - w1);
-    const double w0 = 1.0 - w1 - w2;
-    if (imported_) return ReadImported(f, w0, w1, w2);
-    const Eigen::Vector2f uv = (s.uv[0] * float(w0) + s.uv[1] * float(w1) + s.uv[2] * float(w2));
-    const int tx = std::clamp(int(std::floor(uv.x())) - s.roi.x, 0, s.roi.width - 1);
-    const int ty = std::clamp(int(std::floor(uv.y())) - s.roi.y, 0, s.roi.height - 1);
-    const cv::Vec4b t = s.rgba->at<cv::Vec4b>(ty, tx);
-    const int label = s.labels->at<uint16_t>(ty, tx);
-    return {Shade(f, cv::Vec3f(t[0], t[1], t[2])), label};
+    w0 = 1.0 - w1 - w2;
   }
 
- private:
-  struct FaceSetup {
-    double ax, ay, bax, bay, cax, cay, area;  // vertex a and the edges a->b, a->c in sample space
-    float opacity;
-    Eigen::Vector2f uv[3];
-    cv::Rect roi;
-    const cv::Mat* rgba = nullptr;
-    const cv::Mat* labels = nullptr;
-  };
+  // The face's texture coordinates as a plane over the screen: one multiply-add per axis per
+  // sample instead of barycentrics (two divisions) and a blend of three uvs.
+  static void SetUpTexturePlane(FaceSetup& s, const Eigen::Vector2f& uv0, const Eigen::Vector2f& uv1,
+                                const Eigen::Vector2f& uv2) {
+    const double du1 = uv1.x() - uv0.x(), du2 = uv2.x() - uv0.x(), dv1 = uv1.y() - uv0.y(), dv2 = uv2.y() - uv0.y();
+    s.ux = s.uy = s.vx = s.vy = 0;
+    if (std::abs(s.area) > 1e-12) {
+      // w1 = ((x - ax) cay - (y - ay) cax) / area, w2 = (bax (y - ay) - bay (x - ax)) / area.
+      s.ux = (du1 * s.cay - du2 * s.bay) / s.area;
+      s.uy = (du2 * s.bax - du1 * s.cax) / s.area;
+      s.vx = (dv1 * s.cay - dv2 * s.bay) / s.area;
+      s.vy = (dv2 * s.bax - dv1 * s.cax) / s.area;
+    }
+    s.u0 = uv0.x() - s.ux * s.ax - s.uy * s.ay;
+    s.v0 = uv0.y() - s.vx * s.ax - s.vy * s.ay;
+  }
 
   // --shading toon: faces turned away from the camera past the threshold are darkened.
   cv::Vec3f Shade(int f, const cv::Vec3f& color) const {
@@ -253,7 +360,10 @@ class SurfaceReader {
   }
 
   // An imported mesh: material colour x vertex colour x texture (glTF's model).
-  TexelRead ReadImported(int f, double w0, double w1, double w2) const {
+  TexelRead ReadImported(const FaceSetup& s, double px, double py) const {
+    const int f = s.face;
+    double w0, w1, w2;
+    Barycentrics(s, px, py, w0, w1, w2);
     const Eigen::Vector3i& face = mesh_.faces[f];
     const MeshMaterial& m = asset_.materials[mesh_.face_material[f]];
     cv::Vec4f factor = m.base_color;
@@ -287,126 +397,206 @@ class SurfaceReader {
   std::vector<FaceSetup> setups_;
 };
 
-SampleLayers RasterizeLayers(const Mesh& mesh, const std::vector<ScreenVertex>& screen, const SurfaceReader& reader,
-                             int n) {
-  SampleLayers layers;
-  layers.opaque = SampleBuffer(n);
-  // Back-face culling: faces are counter-clockwise from outside, which is positive area in
-  // image coordinates (y down). The mesh is closed, so culled faces are hidden anyway.
-  // Imported meshes need not be closed or consistently wound: no culling, the z-buffer decides.
-  const auto culled = [&](const ScreenVertex& a, const ScreenVertex& b, const ScreenVertex& c) {
-    return !reader.imported() && Edge(a, b, c.x, c.y) <= 0;
+// The two surfaces a sample can show, for one tile: the nearest opaque face, and the nearest
+// see-through face in front of it (one layer of blending; only filled where the tile has any).
+struct TileLayers {
+  TileBuffer opaque, clear;
+  bool any_clear = false;
+};
+
+void RasterizeTile(const TileBins& bins, int t, int n, const VisibleFaces& visible, const Mesh& mesh,
+                   const std::vector<ScreenVertex>& screen, TileLayers& layers) {
+  const cv::Rect rect = bins.Rect(t, n);
+  layers.opaque.Reset(rect);
+  layers.any_clear = false;
+  const auto triangle = [&](int slot, TileBuffer& into, const TileBuffer* closer_than) {
+    const Eigen::Vector3i& face = mesh.faces[visible.face[slot]];
+    RasterizeTriangle(screen[face[0]], screen[face[1]], screen[face[2]], slot, into, closer_than);
   };
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    const Eigen::Vector3i& face = mesh.faces[f];
-    const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
-    if (culled(a, b, c)) continue;
-    if (reader.Opacity(int(f)) < 0.98f) {
-      layers.any_clear = true;
-      continue;
-    }
-    RasterizeTriangle(a, b, c, int(f), layers.opaque, nullptr);
+  for (int i = bins.start[t]; i < bins.start[t + 1]; ++i) {
+    const int slot = bins.slots[i];
+    if (visible.clear[slot]) layers.any_clear = true;
+    else triangle(slot, layers.opaque, nullptr);
   }
-  if (!layers.any_clear) return layers;
-  layers.clear = SampleBuffer(n);
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
-    if (reader.Opacity(int(f)) >= 0.98f) continue;
-    const Eigen::Vector3i& face = mesh.faces[f];
-    const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
-    if (culled(a, b, c)) continue;
-    RasterizeTriangle(a, b, c, int(f), layers.clear, &layers.opaque);
+  if (!layers.any_clear) return;
+  layers.clear.Reset(rect);
+  for (int i = bins.start[t]; i < bins.start[t + 1]; ++i) {
+    const int slot = bins.slots[i];
+    if (visible.clear[slot]) triangle(slot, layers.clear, &layers.opaque);
   }
-  return layers;
 }
 
-// One output pixel from its ss x ss samples: colour averaged by coverage, alpha = coverage,
-// depth = the nearest sample's, label = the majority of the samples' labels (ties to the label
-// seen first, in scan order).
-void ResolvePixel(const SampleLayers& layers, const SurfaceReader& reader, int x, int y, int ss, int n,
-                  bool keep_samples, std::vector<std::pair<int, float>>& votes, ViewRender& out) {
-  cv::Vec3f sum(0, 0, 0);
+// What a pixel's samples add up to: colour weighted by coverage, coverage, nearest depth and the
+// votes for its label.
+struct PixelSum {
+  cv::Vec3f color{0, 0, 0};
   float coverage = 0, min_depth = std::numeric_limits<float>::infinity();
-  votes.clear();
-  auto vote = [&](int label, float weight) {
+  std::vector<std::pair<int, float>> votes;
+  void Clear() {
+    color = {0, 0, 0};
+    coverage = 0;
+    min_depth = std::numeric_limits<float>::infinity();
+    votes.clear();
+  }
+  void Vote(int label, float weight) {
     for (auto& v : votes)
       if (v.first == label) {
         v.second += weight;
         return;
       }
     votes.emplace_back(label, weight);
-  };
-  for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
-    for (int sx = x * ss; sx < (x + 1) * ss; ++sx) {
-      const size_t idx = size_t(sy) * n + sx;
-      const int fo = layers.opaque.face[idx], fc = layers.any_clear ? layers.clear.face[idx] : -1;
-      if (fo < 0 && fc < 0) continue;
-      cv::Vec3f color(0, 0, 0);
-      float alpha = 0;
-      if (fo >= 0) {
-        const TexelRead r = reader.Read(fo, sx, sy);
-        color = r.color;
-        alpha = 1;
-        min_depth = std::min(min_depth, layers.opaque.depth[idx]);
-        int label = r.label;
-        if (fc >= 0) {
-          const TexelRead t = reader.Read(fc, sx, sy);
-          const float a = reader.Opacity(fc);
-          color = t.color * a + color * (1 - a);
-          if (a > 0.5f) label = t.label;
-          min_depth = std::min(min_depth, layers.clear.depth[idx]);
-        }
-        vote(label, 1);
-        if (keep_samples) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(label);
-      } else {
-        const TexelRead t = reader.Read(fc, sx, sy);
-        const float a = reader.Opacity(fc);
-        color = t.color;  // straight colour; coverage carries the opacity
-        alpha = a;
-        vote(t.label, 1);
-        if (keep_samples && a > 0.5f) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(t.label);
-        min_depth = std::min(min_depth, layers.clear.depth[idx]);
-      }
-      sum += color * alpha;
-      coverage += alpha;
-    }
   }
-  if (coverage <= 0) return;
-  const float samples = float(ss * ss);
-  const cv::Vec3f c = sum / coverage;
-  out.rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
-                                  cv::saturate_cast<uint8_t>(c[2]),
-                                  cv::saturate_cast<uint8_t>(coverage / samples * 255.f)};
-  out.depth.at<float>(y, x) = min_depth;
-  int best = 0;
-  float best_w = -1;
-  for (const auto& v : votes)
-    if (v.second > best_w) {
-      best_w = v.second;
-      best = v.first;
-    }
-  out.labels.at<uint16_t>(y, x) = static_cast<uint16_t>(best);
+  // The label with the most weight (ties to the one seen first, in scan order).
+  int Majority() const {
+    int best = 0;
+    float best_w = -1;
+    for (const auto& v : votes)
+      if (v.second > best_w) {
+        best_w = v.second;
+        best = v.first;
+      }
+    return best;
+  }
+};
+
+// Adds sample (sx, sy) of the tile to `sum`; returns the part id it shows (0 = none).
+int AddSample(const TileLayers& layers, const SurfaceReader& reader, int sx, int sy, PixelSum& sum) {
+  const cv::Rect& rect = layers.opaque.rect;
+  const size_t idx = size_t(sy - rect.y) * rect.width + (sx - rect.x);
+  const int fo = layers.opaque.face[idx], fc = layers.any_clear ? layers.clear.face[idx] : -1;
+  if (fo < 0 && fc < 0) return 0;
+  if (fo < 0) {  // see-through over background: straight colour, coverage carries the opacity
+    const TexelRead t = reader.Read(fc, sx, sy);
+    const float a = reader.Opacity(fc);
+    sum.Vote(t.label, 1);
+    sum.min_depth = std::min(sum.min_depth, layers.clear.depth[idx]);
+    sum.color += t.color * a;
+    sum.coverage += a;
+    return a > 0.5f ? t.label : 0;
+  }
+  const TexelRead r = reader.Read(fo, sx, sy);
+  cv::Vec3f color = r.color;
+  int label = r.label;
+  sum.min_depth = std::min(sum.min_depth, layers.opaque.depth[idx]);
+  if (fc >= 0) {
+    const TexelRead t = reader.Read(fc, sx, sy);
+    const float a = reader.Opacity(fc);
+    color = t.color * a + color * (1 - a);
+    if (a > 0.5f) label = t.label;
+    sum.min_depth = std::min(sum.min_depth, layers.clear.depth[idx]);
+  }
+  sum.Vote(label, 1);
+  sum.color += color;
+  sum.coverage += 1;
+  return label;
 }
 
-}  // namespace
+// The common pixel, inside one opaque face with no see-through face over it, all of whose
+// samples read one texel: one texture read instead of ss^2, the same sums. Returns false
+// (nothing added) for any other pixel.
+bool AddUniformPixel(const TileLayers& layers, const SurfaceReader& reader, int x, int y, int ss, PixelSum& sum,
+                     int& label) {
+  const cv::Rect& rect = layers.opaque.rect;
+  const int sx0 = x * ss, sy0 = y * ss;
+  const int* faces = layers.opaque.face.data() + size_t(sy0 - rect.y) * rect.width + (sx0 - rect.x);
+  const int f = faces[0];
+  if (f < 0) return false;
+  for (int j = 0; j < ss; ++j)
+    for (int i = 0; i < ss; ++i)
+      if (faces[size_t(j) * rect.width + i] != f) return false;
+  if (layers.any_clear)
+    for (int j = 0; j < ss; ++j)
+      for (int i = 0; i < ss; ++i)
+        if (layers.clear.face[size_t(sy0 - rect.y + j) * rect.width + (sx0 - rect.x + i)] >= 0) return false;
+  if (!reader.SameTexel(f, sx0, sy0, ss)) return false;
+  const TexelRead r = reader.Read(f, sx0, sy0);
+  const float* depth = layers.opaque.depth.data() + size_t(sy0 - rect.y) * rect.width + (sx0 - rect.x);
+  for (int j = 0; j < ss; ++j)
+    for (int i = 0; i < ss; ++i) {
+      sum.min_depth = std::min(sum.min_depth, depth[size_t(j) * rect.width + i]);
+      sum.color += r.color;
+    }
+  sum.coverage = float(ss * ss);
+  sum.Vote(r.label, float(ss * ss));
+  label = r.label;
+  return true;
+}
 
-ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options) {
-  options.Check();
-  if (IsGaussianAsset(asset)) return SplatView(asset.gaussians, camera, options);
-  const int size = camera.size(), ss = options.supersample, n = size * ss;
-  const std::vector<ScreenVertex> screen = ProjectVertices(asset.mesh, camera, ss);
-  const SurfaceReader reader(asset, screen, camera, options);
-  const SampleLayers layers = RasterizeLayers(asset.mesh, screen, reader, n);
+// One output pixel from its ss x ss samples (all inside the tile): colour averaged by coverage,
+// alpha = coverage, depth = the nearest sample's, label = the majority of the samples' labels.
+// With keep_samples, writes every sample's part id (0 where it shows none).
+void ResolvePixel(const TileLayers& layers, const SurfaceReader& reader, int x, int y, int ss, bool keep_samples,
+                  PixelSum& sum, ViewRender& out) {
+  sum.Clear();
+  int uniform_label = 0;
+  if (AddUniformPixel(layers, reader, x, y, ss, sum, uniform_label)) {
+    if (keep_samples)
+      for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
+        uint16_t* row = out.sample_labels.ptr<uint16_t>(sy) + x * ss;
+        std::fill(row, row + ss, uint16_t(uniform_label));
+      }
+  } else {
+    for (int sy = y * ss; sy < (y + 1) * ss; ++sy)
+      for (int sx = x * ss; sx < (x + 1) * ss; ++sx) {
+        const int label = AddSample(layers, reader, sx, sy, sum);
+        if (keep_samples) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(label);
+      }
+  }
+  if (sum.coverage <= 0) return;
+  const float samples = float(ss * ss);
+  const cv::Vec3f c = sum.color / sum.coverage;
+  out.rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
+                                  cv::saturate_cast<uint8_t>(c[2]),
+                                  cv::saturate_cast<uint8_t>(sum.coverage / samples * 255.f)};
+  out.depth.at<float>(y, x) = sum.min_depth;
+  out.labels.at<uint16_t>(y, x) = static_cast<uint16_t>(sum.Majority());
+}
 
+// Tiles of 32 x 32 pixels: at 3 x 3 samples their two sample layers (72 KiB each) stay in cache,
+// where a whole view's (32 MiB at 670 px) was written and page-faulted for every view.
+constexpr int kTilePixels = 32;
+
+ViewRender BlankView(const Camera& camera, int ss, bool keep_samples) {
+  const int size = camera.size();
   ViewRender out;
   out.view = camera.view();
   out.rgba = cv::Mat(size, size, CV_8UC4, cv::Scalar::all(0));
   out.labels = cv::Mat(size, size, CV_16U, cv::Scalar(0));
   out.depth = cv::Mat(size, size, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
   out.supersample = ss;
-  if (options.keep_samples) out.sample_labels = cv::Mat(n, n, CV_16U, cv::Scalar(0));
-  std::vector<std::pair<int, float>> votes;
-  for (int y = 0; y < size; ++y)
-    for (int x = 0; x < size; ++x) ResolvePixel(layers, reader, x, y, ss, n, options.keep_samples, votes, out);
+  // Not cleared here: ResolvePixel writes every sample of a tile with faces, RenderView clears
+  // the others (the buffer is 9 x a view's pixels; writing it twice was 7 % of a run).
+  if (keep_samples) out.sample_labels.create(size * ss, size * ss, CV_16U);
+  return out;
+}
+
+}  // namespace
+
+// The z-buffer renderer, per view: project, keep the faces the view sees, bin them into tiles,
+// then per tile rasterize (opaque, then see-through) and resolve its pixels.
+ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options) {
+  options.Check();
+  if (IsGaussianAsset(asset)) return SplatView(asset.gaussians, camera, options);
+  const int size = camera.size(), ss = options.supersample, n = size * ss;
+  const std::vector<ScreenVertex> screen = ProjectVertices(asset.mesh, camera, ss);
+  const VisibleFaces visible = SelectVisibleFaces(asset, screen, n);
+  const SurfaceReader reader(asset, screen, visible, camera, options);
+  const TileBins bins = BinFaces(visible, n, kTilePixels * ss);
+
+  ViewRender out = BlankView(camera, ss, options.keep_samples);
+  TileLayers layers;
+  PixelSum sum;
+  for (int t = 0; t < bins.columns * bins.rows; ++t) {
+    if (bins.start[t] == bins.start[t + 1]) {  // nothing there: background
+      if (options.keep_samples) out.sample_labels(bins.Rect(t, n)).setTo(0);
+      continue;
+    }
+    RasterizeTile(bins, t, n, visible, asset.mesh, screen, layers);
+    const cv::Rect rect = layers.opaque.rect;
+    for (int y = rect.y / ss; y < (rect.y + rect.height) / ss; ++y)
+      for (int x = rect.x / ss; x < (rect.x + rect.width) / ss; ++x)
+        ResolvePixel(layers, reader, x, y, ss, options.keep_samples, sum, out);
+  }
   return out;
 }
 
