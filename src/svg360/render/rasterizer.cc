@@ -99,6 +99,12 @@ void RasterizeTriangle(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, int sl
   }
 }
 
+// floor(x) as an int for |x| < 2^30, without a libm call (the baseline x86-64 has no roundsd).
+inline int FloorIndex(double x) {
+  const int i = int(x);  // truncates toward zero
+  return i - (x < i);
+}
+
 struct TexelRead {
   cv::Vec3f color;
   int label;
@@ -279,18 +285,18 @@ class SurfaceReader {
   // The opacity of the face in `slot` (VisibleFaces).
   float Opacity(int slot) const { return setups_[slot].opacity; }
 
-  // Whether every sample of the ss x ss block at sample (sx, sy) reads the same texel of the face
-  // in `slot` (our bodies only). Texture coordinates are affine, so the block's four corner
-  // samples decide.
-  bool SameTexel(int slot, int sx, int sy, int ss) const {
-    if (imported_) return false;
+  // Whether RawTexel is the whole read: our own bodies, flat shading.
+  bool ReadsRawTexels() const { return !imported_ && options_.shading == Shading::kFlat; }
+  // The texel of the face in `slot` at sample (sx, sy) (our bodies): its RGBA and part id. The
+  // camera is orthographic, so texture coordinates are affine in screen space.
+  void RawTexel(int slot, int sx, int sy, cv::Vec4b& rgba, uint16_t& label) const {
     const FaceSetup& s = setups_[slot];
-    const double px = sx + 0.5, py = sy + 0.5, d = ss - 1;
-    const auto texel = [&](double x, double y) {
-      return std::make_pair(std::floor(s.u0 + s.ux * x + s.uy * y), std::floor(s.v0 + s.vx * x + s.vy * y));
-    };
-    const auto t = texel(px, py);
-    return texel(px + d, py) == t && texel(px, py + d) == t && texel(px + d, py + d) == t;
+    const double px = sx + 0.5, py = sy + 0.5;
+    const double u = s.u0 + s.ux * px + s.uy * py, v = s.v0 + s.vx * px + s.vy * py;
+    const int tx = std::clamp(FloorIndex(u) - s.roi.x, 0, s.roi.width - 1);
+    const int ty = std::clamp(FloorIndex(v) - s.roi.y, 0, s.roi.height - 1);
+    rgba = s.rgba->at<cv::Vec4b>(ty, tx);
+    label = s.labels->at<uint16_t>(ty, tx);
   }
 
   // Colour and part id of the face in `slot` at sample (sx, sy).
@@ -298,12 +304,9 @@ class SurfaceReader {
     const FaceSetup& s = setups_[slot];
     const double px = sx + 0.5, py = sy + 0.5;
     if (imported_) return ReadImported(s, px, py);
-    // The camera is orthographic, so texture coordinates are affine in screen space.
-    const double u = s.u0 + s.ux * px + s.uy * py, v = s.v0 + s.vx * px + s.vy * py;
-    const int tx = std::clamp(int(std::floor(u)) - s.roi.x, 0, s.roi.width - 1);
-    const int ty = std::clamp(int(std::floor(v)) - s.roi.y, 0, s.roi.height - 1);
-    const cv::Vec4b t = s.rgba->at<cv::Vec4b>(ty, tx);
-    const int label = s.labels->at<uint16_t>(ty, tx);
+    cv::Vec4b t;
+    uint16_t label;
+    RawTexel(slot, sx, sy, t, label);
     return {Shade(s.face, cv::Vec3f(t[0], t[1], t[2])), label};
   }
 
@@ -491,57 +494,17 @@ int AddSample(const TileLayers& layers, const SurfaceReader& reader, int sx, int
   return label;
 }
 
-// The common pixel, inside one opaque face with no see-through face over it, all of whose
-// samples read one texel: one texture read instead of ss^2, the same sums. Returns false
-// (nothing added) for any other pixel.
-bool AddUniformPixel(const TileLayers& layers, const SurfaceReader& reader, int x, int y, int ss, PixelSum& sum,
-                     int& label) {
-  const cv::Rect& rect = layers.opaque.rect;
-  const int sx0 = x * ss, sy0 = y * ss;
-  const int* faces = layers.opaque.face.data() + size_t(sy0 - rect.y) * rect.width + (sx0 - rect.x);
-  const int f = faces[0];
-  if (f < 0) return false;
-  for (int j = 0; j < ss; ++j)
-    for (int i = 0; i < ss; ++i)
-      if (faces[size_t(j) * rect.width + i] != f) return false;
-  if (layers.any_clear)
-    for (int j = 0; j < ss; ++j)
-      for (int i = 0; i < ss; ++i)
-        if (layers.clear.face[size_t(sy0 - rect.y + j) * rect.width + (sx0 - rect.x + i)] >= 0) return false;
-  if (!reader.SameTexel(f, sx0, sy0, ss)) return false;
-  const TexelRead r = reader.Read(f, sx0, sy0);
-  const float* depth = layers.opaque.depth.data() + size_t(sy0 - rect.y) * rect.width + (sx0 - rect.x);
-  for (int j = 0; j < ss; ++j)
-    for (int i = 0; i < ss; ++i) {
-      sum.min_depth = std::min(sum.min_depth, depth[size_t(j) * rect.width + i]);
-      sum.color += r.color;
-    }
-  sum.coverage = float(ss * ss);
-  sum.Vote(r.label, float(ss * ss));
-  label = r.label;
-  return true;
-}
-
 // One output pixel from its ss x ss samples (all inside the tile): colour averaged by coverage,
 // alpha = coverage, depth = the nearest sample's, label = the majority of the samples' labels.
 // With keep_samples, writes every sample's part id (0 where it shows none).
 void ResolvePixel(const TileLayers& layers, const SurfaceReader& reader, int x, int y, int ss, bool keep_samples,
                   PixelSum& sum, ViewRender& out) {
   sum.Clear();
-  int uniform_label = 0;
-  if (AddUniformPixel(layers, reader, x, y, ss, sum, uniform_label)) {
-    if (keep_samples)
-      for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
-        uint16_t* row = out.sample_labels.ptr<uint16_t>(sy) + x * ss;
-        std::fill(row, row + ss, uint16_t(uniform_label));
-      }
-  } else {
-    for (int sy = y * ss; sy < (y + 1) * ss; ++sy)
-      for (int sx = x * ss; sx < (x + 1) * ss; ++sx) {
-        const int label = AddSample(layers, reader, sx, sy, sum);
-        if (keep_samples) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(label);
-      }
-  }
+  for (int sy = y * ss; sy < (y + 1) * ss; ++sy)
+    for (int sx = x * ss; sx < (x + 1) * ss; ++sx) {
+      const int label = AddSample(layers, reader, sx, sy, sum);
+      if (keep_samples) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(label);
+    }
   if (sum.coverage <= 0) return;
   const float samples = float(ss * ss);
   const cv::Vec3f c = sum.color / sum.coverage;
@@ -550,6 +513,72 @@ void ResolvePixel(const TileLayers& layers, const SurfaceReader& reader, int x, 
                                   cv::saturate_cast<uint8_t>(sum.coverage / samples * 255.f)};
   out.depth.at<float>(y, x) = sum.min_depth;
   out.labels.at<uint16_t>(y, x) = static_cast<uint16_t>(sum.Majority());
+}
+
+// Per-sample texels of one tile, for ResolveRawTile.
+struct TileTexels {
+  std::vector<cv::Vec4b> rgba;
+  std::vector<uint16_t> label;
+};
+
+// The usual tile (our own bodies, flat shading, nothing see-through) in two tight passes: every
+// covered sample's texel, then every pixel's sums over its samples. The sums are ResolvePixel's
+// (colours are whole texel values, exact in float; votes in the same scan order), so the bytes
+// are the same; it only skips the per-sample blending and re-reading.
+void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int ss, bool keep_samples,
+                    TileTexels& texels, ViewRender& out) {
+  const TileBuffer& tile = layers.opaque;
+  const cv::Rect& rect = tile.rect;
+  texels.rgba.resize(size_t(rect.area()));
+  texels.label.resize(size_t(rect.area()));
+  for (int j = 0; j < rect.height; ++j)
+    for (int i = 0; i < rect.width; ++i) {
+      const size_t idx = size_t(j) * rect.width + i;
+      const int slot = tile.face[idx];
+      if (slot < 0) {
+        texels.label[idx] = 0;
+        continue;
+      }
+      reader.RawTexel(slot, rect.x + i, rect.y + j, texels.rgba[idx], texels.label[idx]);
+    }
+  if (keep_samples)
+    for (int j = 0; j < rect.height; ++j)
+      std::copy_n(texels.label.data() + size_t(j) * rect.width, rect.width,
+                  out.sample_labels.ptr<uint16_t>(rect.y + j) + rect.x);
+  const float samples = float(ss * ss);
+  std::pair<uint16_t, int> votes[64];
+  for (int y = rect.y / ss; y < (rect.y + rect.height) / ss; ++y)
+    for (int x = rect.x / ss; x < (rect.x + rect.width) / ss; ++x) {
+      int sum[3] = {0, 0, 0}, covered = 0, kinds = 0;
+      float min_depth = std::numeric_limits<float>::infinity();
+      for (int j = y * ss - rect.y; j < (y + 1) * ss - rect.y; ++j)
+        for (int i = x * ss - rect.x; i < (x + 1) * ss - rect.x; ++i) {
+          const size_t idx = size_t(j) * rect.width + i;
+          if (tile.face[idx] < 0) continue;
+          const cv::Vec4b& c = texels.rgba[idx];
+          sum[0] += c[0];
+          sum[1] += c[1];
+          sum[2] += c[2];
+          ++covered;
+          min_depth = std::min(min_depth, tile.depth[idx]);
+          const uint16_t label = texels.label[idx];
+          int k = 0;
+          while (k < kinds && votes[k].first != label) ++k;
+          if (k == kinds) votes[kinds++] = {label, 0};
+          ++votes[k].second;
+        }
+      if (covered == 0) continue;
+      const float coverage = float(covered);
+      out.rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(float(sum[0]) / coverage),
+                                      cv::saturate_cast<uint8_t>(float(sum[1]) / coverage),
+                                      cv::saturate_cast<uint8_t>(float(sum[2]) / coverage),
+                                      cv::saturate_cast<uint8_t>(coverage / samples * 255.f)};
+      out.depth.at<float>(y, x) = min_depth;
+      int best = 0;
+      for (int k = 1; k < kinds; ++k)
+        if (votes[k].second > votes[best].second) best = k;
+      out.labels.at<uint16_t>(y, x) = votes[best].first;
+    }
 }
 
 // Tiles of 32 x 32 pixels: at 3 x 3 samples their two sample layers (72 KiB each) stay in cache,
@@ -585,6 +614,7 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
 
   ViewRender out = BlankView(camera, ss, options.keep_samples);
   TileLayers layers;
+  TileTexels texels;
   PixelSum sum;
   for (int t = 0; t < bins.columns * bins.rows; ++t) {
     if (bins.start[t] == bins.start[t + 1]) {  // nothing there: background
@@ -592,6 +622,10 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
       continue;
     }
     RasterizeTile(bins, t, n, visible, asset.mesh, screen, layers);
+    if (!layers.any_clear && reader.ReadsRawTexels()) {
+      ResolveRawTile(layers, reader, ss, options.keep_samples, texels, out);
+      continue;
+    }
     const cv::Rect rect = layers.opaque.rect;
     for (int y = rect.y / ss; y < (rect.y + rect.height) / ss; ++y)
       for (int x = rect.x / ss; x < (rect.x + rect.width) / ss; ++x)

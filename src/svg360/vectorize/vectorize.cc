@@ -264,10 +264,19 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
       layer.color = ToRgb(clusters[r].center);
       cv::Mat mask;
       if (r == 0) {
-        // Bottom layer: the whole part, extended under the parts in front of it.
-        cv::Mat grown;
-        cv::dilate(shape, grown, kernel);
-        mask = shape | (grown & front_box);
+        // Bottom layer: the whole part, extended under the parts in front of it (none in front
+        // of it here: nothing to extend under, and the dilation is the costliest step).
+        // Only where parts in front are: dilated over their box (+ the radius it reads from).
+        mask = shape.clone();
+        const cv::Rect front = cv::boundingRect(front_box);
+        if (front.area() > 0) {
+          const cv::Rect all(0, 0, shape.cols, shape.rows);
+          const cv::Rect read = (front - cv::Point(radius, radius) + cv::Size(2 * radius, 2 * radius)) & all;
+          cv::Mat grown;
+          cv::dilate(shape(read), grown, kernel);
+          const cv::Rect inner = front - read.tl();
+          mask(front) |= grown(inner) & front_box(front);
+        }
       } else {
         mask = shape & (layer_of_box >= uint8_t(r)) & (layer_of_box != 255);
       }
