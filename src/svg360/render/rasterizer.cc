@@ -48,54 +48,68 @@ bool OwnsEdge(const ScreenVertex& a, const ScreenVertex& b) {
   return dy > 0 || (dy == 0 && dx < 0);
 }
 
-// Rasterizes one triangle into the samples of `tile` it covers. Where it is the closest so far
-// (and, with `closer_than`, closer than that tile's depth: the see-through pass), writes its
-// depth and `slot`. Edge functions in fixed point, so coverage does not depend on the tiling.
-void RasterizeTriangle(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, int slot, TileBuffer& tile,
-                       const TileBuffer* closer_than) {
+// A face set up once per view for the edge-function loop: oriented counter-clockwise on screen,
+// each edge function E_k(x, y) = c_k + a_k x + b_k y over sample indices (fixed point, exact), a
+// sample inside when E_k > limit_k for all three (the limits carry the ownership rule), its
+// depth the barycentric blend of the vertex depths.
+struct TriangleSetup {
+  int64_t c[3], a[3], b[3], limit[3];
+  double z[3], inv_area;
+  cv::Rect box;  // samples, clipped to the view
+};
+
+// Returns false for a face with no area.
+bool SetUpTriangle(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, const cv::Rect& box, TriangleSetup& t) {
   int64_t area = Edge(v0, v1, v2.x, v2.y);
-  if (area == 0) return;
+  if (area == 0) return false;
   if (area < 0) {
     std::swap(v1, v2);
     area = -area;
   }
-  const cv::Rect& r = tile.rect;
-  const auto to_sample = [](int64_t v) { return int(v >> kSubBits); };
-  const int x0 = std::max(r.x, to_sample(std::min({v0.x, v1.x, v2.x})));
-  const int x1 = std::min(r.x + r.width - 1, to_sample(std::max({v0.x, v1.x, v2.x})));
-  const int y0 = std::max(r.y, to_sample(std::min({v0.y, v1.y, v2.y})));
-  const int y1 = std::min(r.y + r.height - 1, to_sample(std::max({v0.y, v1.y, v2.y})));
-  if (x0 > x1 || y0 > y1) return;
-  const int64_t bias0 = OwnsEdge(v1, v2) ? 0 : -1, bias1 = OwnsEdge(v2, v0) ? 0 : -1, bias2 = OwnsEdge(v0, v1) ? 0 : -1;
-  const double inv_area = 1.0 / double(area);
+  const ScreenVertex* v[3] = {&v0, &v1, &v2};
   const int64_t half = kOne / 2;
-  // Edge function steps per sample in x and y.
-  const int64_t a12 = -(v2.y - v1.y) * kOne, b12 = (v2.x - v1.x) * kOne;
-  const int64_t a20 = -(v0.y - v2.y) * kOne, b20 = (v0.x - v2.x) * kOne;
-  const int64_t a01 = -(v1.y - v0.y) * kOne, b01 = (v1.x - v0.x) * kOne;
-  const int64_t px0 = x0 * kOne + half, py0 = y0 * kOne + half;
-  int64_t row0 = Edge(v1, v2, px0, py0), row1 = Edge(v2, v0, px0, py0), row2 = Edge(v0, v1, px0, py0);
-  for (int y = y0; y <= y1; ++y) {
-    int64_t e0 = row0, e1 = row1, e2 = row2;
-    const size_t row = size_t(y - r.y) * r.width + (x0 - r.x);
-    float* depth = tile.depth.data() + row;
-    int* faces = tile.face.data() + row;
-    const float* limit = closer_than ? closer_than->depth.data() + row : nullptr;
-    for (int i = 0, count = x1 - x0 + 1; i < count; ++i) {
-      if ((e0 + bias0) >= 0 && (e1 + bias1) >= 0 && (e2 + bias2) >= 0) {
-        const float z = float((e0 * double(v0.z) + e1 * double(v1.z) + e2 * double(v2.z)) * inv_area);
+  for (int k = 0; k < 3; ++k) {
+    // Edge k runs from vertex k+1 to k+2, opposite vertex k (whose weight it is).
+    const ScreenVertex &p = *v[(k + 1) % 3], &q = *v[(k + 2) % 3];
+    t.a[k] = -(q.y - p.y) * kOne;
+    t.b[k] = (q.x - p.x) * kOne;
+    t.c[k] = Edge(p, q, half, half);
+    t.limit[k] = OwnsEdge(p, q) ? -1 : 0;
+    t.z[k] = double(v[k]->z);
+  }
+  t.inv_area = 1.0 / double(area);
+  t.box = box;
+  return true;
+}
+
+// Rasterizes one set-up triangle into the samples of `tile` it covers. Where it is the closest
+// so far (and, with `closer_than`, closer than that tile's depth: the see-through pass), writes
+// its depth and `slot`.
+void RasterizeTriangle(const TriangleSetup& t, int slot, TileBuffer& tile, const TileBuffer* closer_than) {
+  const cv::Rect r = t.box & tile.rect;
+  if (r.empty()) return;
+  const cv::Rect& rect = tile.rect;
+  int64_t row[3];
+  for (int k = 0; k < 3; ++k) row[k] = t.c[k] + t.a[k] * r.x + t.b[k] * r.y;
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    int64_t e0 = row[0], e1 = row[1], e2 = row[2];
+    const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
+    float* depth = tile.depth.data() + offset;
+    int* faces = tile.face.data() + offset;
+    const float* limit = closer_than ? closer_than->depth.data() + offset : nullptr;
+    for (int i = 0; i < r.width; ++i) {
+      if (e0 > t.limit[0] && e1 > t.limit[1] && e2 > t.limit[2]) {
+        const float z = float((e0 * t.z[0] + e1 * t.z[1] + e2 * t.z[2]) * t.inv_area);
         if (z < depth[i] && (!limit || z < limit[i])) {
           depth[i] = z;
           faces[i] = slot;
         }
       }
-      e0 += a12;
-      e1 += a20;
-      e2 += a01;
+      e0 += t.a[0];
+      e1 += t.a[1];
+      e2 += t.a[2];
     }
-    row0 += b12;
-    row1 += b20;
-    row2 += b01;
+    for (int k = 0; k < 3; ++k) row[k] += t.b[k];
   }
 }
 
@@ -189,9 +203,9 @@ float FaceOpacity(const Asset3D& asset, int f) {
 // culling there, the z-buffer decides. See-through faces (opacity < 0.98) are blended over the
 // nearest opaque one in a second pass.
 struct VisibleFaces {
-  std::vector<int> face;       // slot -> mesh face
-  std::vector<cv::Rect> box;   // slot -> bounding box in samples, clipped to the view
-  std::vector<uint8_t> clear;  // slot -> see-through
+  std::vector<int> face;                   // slot -> mesh face
+  std::vector<TriangleSetup> triangle;     // slot -> its edge functions and box
+  std::vector<uint8_t> clear;              // slot -> see-through
 };
 
 VisibleFaces SelectVisibleFaces(const Asset3D& asset, const std::vector<ScreenVertex>& screen, int n) {
@@ -199,7 +213,7 @@ VisibleFaces SelectVisibleFaces(const Asset3D& asset, const std::vector<ScreenVe
   const bool cull = !asset.bodies.empty();
   VisibleFaces out;
   out.face.reserve(mesh.faces.size() / 2 + 16);  // a closed mesh shows about half its faces
-  out.box.reserve(mesh.faces.size() / 2 + 16);
+  out.triangle.reserve(mesh.faces.size() / 2 + 16);
   out.clear.reserve(mesh.faces.size() / 2 + 16);
   const cv::Rect view(0, 0, n, n);
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
@@ -211,8 +225,10 @@ VisibleFaces SelectVisibleFaces(const Asset3D& asset, const std::vector<ScreenVe
     const int y0 = int(std::min({a.y, b.y, c.y}) >> kSubBits), y1 = int(std::max({a.y, b.y, c.y}) >> kSubBits);
     const cv::Rect box = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) & view;
     if (box.empty()) continue;
+    TriangleSetup t;
+    SetUpTriangle(a, b, c, box, t);
     out.face.push_back(int(f));
-    out.box.push_back(box);
+    out.triangle.push_back(t);
     out.clear.push_back(FaceOpacity(asset, int(f)) < 0.98f);
   }
   return out;
@@ -239,11 +255,12 @@ TileBins BinFaces(const VisibleFaces& faces, int n, int tile) {
     for (int ty = box.y / tile; ty <= (box.y + box.height - 1) / tile; ++ty)
       for (int tx = box.x / tile; tx <= (box.x + box.width - 1) / tile; ++tx) f(size_t(ty) * bins.columns + tx);
   };
-  for (const cv::Rect& box : faces.box) for_tiles(box, [&](size_t t) { ++count[t + 1]; });
+  for (const TriangleSetup& tri : faces.triangle) for_tiles(tri.box, [&](size_t t) { ++count[t + 1]; });
   for (size_t t = 0; t < tiles; ++t) count[t + 1] += count[t];
   bins.start = count;
   bins.slots.resize(size_t(count[tiles]));
-  for (size_t s = 0; s < faces.box.size(); ++s) for_tiles(faces.box[s], [&](size_t t) { bins.slots[size_t(count[t]++)] = int(s); });
+  for (size_t s = 0; s < faces.triangle.size(); ++s)
+    for_tiles(faces.triangle[s].box, [&](size_t t) { bins.slots[size_t(count[t]++)] = int(s); });
   return bins;
 }
 
@@ -407,14 +424,12 @@ struct TileLayers {
   bool any_clear = false;
 };
 
-void RasterizeTile(const TileBins& bins, int t, int n, const VisibleFaces& visible, const Mesh& mesh,
-                   const std::vector<ScreenVertex>& screen, TileLayers& layers) {
+void RasterizeTile(const TileBins& bins, int t, int n, const VisibleFaces& visible, TileLayers& layers) {
   const cv::Rect rect = bins.Rect(t, n);
   layers.opaque.Reset(rect);
   layers.any_clear = false;
   const auto triangle = [&](int slot, TileBuffer& into, const TileBuffer* closer_than) {
-    const Eigen::Vector3i& face = mesh.faces[visible.face[slot]];
-    RasterizeTriangle(screen[face[0]], screen[face[1]], screen[face[2]], slot, into, closer_than);
+    RasterizeTriangle(visible.triangle[slot], slot, into, closer_than);
   };
   for (int i = bins.start[t]; i < bins.start[t + 1]; ++i) {
     const int slot = bins.slots[i];
@@ -621,7 +636,7 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
       if (options.keep_samples) out.sample_labels(bins.Rect(t, n)).setTo(0);
       continue;
     }
-    RasterizeTile(bins, t, n, visible, asset.mesh, screen, layers);
+    RasterizeTile(bins, t, n, visible, layers);
     if (!layers.any_clear && reader.ReadsRawTexels()) {
       ResolveRawTile(layers, reader, ss, options.keep_samples, texels, out);
       continue;
