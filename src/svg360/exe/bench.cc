@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <iostream>
 #include <fstream>
+#include <cmath>
 #include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "svg360/eval/roundtrip.h"
@@ -44,15 +46,33 @@ std::vector<fs::path> CollectSvgFiles(const std::vector<std::string>& inputs, co
 
 namespace {
 
+// One file through RunStages as `svg360 run` streams it (renders dropped as views finish, so the
+// peak memory is run's), keeping the renders of every `roundtrip_every`-th view for the round
+// trips, which are scored after the timed stages.
 nlohmann::json MeasureOne(const fs::path& file, const RunOptions& options, int roundtrip_every) {
   ThreadScope threads(options.threads);
-  const StageResults r = RunStages(file, options);
+  std::mutex mutex;
+  std::map<size_t, ViewRender> kept;
+  ViewStream stream;
+  stream.keep_renders = false;
+  stream.on_view = [&](size_t i, const StageResults& r) {
+    if (roundtrip_every <= 0 || i % size_t(roundtrip_every) != 0) return;
+    const std::lock_guard<std::mutex> lock(mutex);
+    kept[i] = r.renders[i];  // shares the images, which then outlive the stream's release
+  };
+  const StageResults r = RunStages(file, options, stream);
+  std::vector<RoundTrip> trips;
+  for (const auto& [i, render] : kept)
+    trips.push_back(CompareRoundTrip(WriteViewSvg(r.vectors[i], r.drawing.parts), render, r.drawing.parts));
+  // Samples the rasterizer filled: every view's pixels x supersample^2.
+  const double samples = double(r.views.size()) * std::pow(double(r.asset.view_size) * options.render.supersample, 2);
   nlohmann::json j = {{"file", file.filename().string()},
                       {"parts", r.drawing.parts.size()},
                       {"triangles", r.asset.mesh.faces.size()},
                       {"views", r.views.size()},
                       {"view_px", r.asset.view_size},
                       {"paths_per_view", double(r.PathCount()) / r.views.size()},
+                      {"render_msamples_per_cpu_s", r.seconds.render_cpu > 0 ? samples / r.seconds.render_cpu / 1e6 : 0},
                       {"seconds",
                        {{"input", r.seconds.input},
                         {"lift", r.seconds.lift},
@@ -61,18 +81,16 @@ nlohmann::json MeasureOne(const fs::path& file, const RunOptions& options, int r
                         {"render_cpu", r.seconds.render_cpu},
                         {"vectorize_refine_cpu", r.seconds.vectorize_cpu},
                         {"total", r.seconds.total}}}};
-  if (roundtrip_every > 0) {
+  if (!trips.empty()) {
     double min_iou = 1, weighted = 0, delta = 0, cracks = 0;
-    int count = 0;
-    for (size_t i = 0; i < r.views.size(); i += roundtrip_every) {
-      const RoundTrip rt = CompareRoundTrip(WriteViewSvg(r.vectors[i], r.drawing.parts), r.renders[i], r.drawing.parts);
+    for (const RoundTrip& rt : trips) {
       min_iou = std::min(min_iou, rt.min_part_iou);
       weighted += rt.weighted_part_iou;
       delta += rt.mean_delta_e;
       cracks = std::max(cracks, rt.crack_fraction);
-      ++count;
     }
-    j["roundtrip"] = {{"views", count},
+    const double count = double(trips.size());
+    j["roundtrip"] = {{"views", trips.size()},
                       {"min_part_iou", min_iou},
                       {"mean_weighted_part_iou", weighted / count},
                       {"mean_delta_e", delta / count},
@@ -123,6 +141,84 @@ nlohmann::json MeasureInChild(const fs::path& file, const RunOptions& options, i
   return j;
 }
 
+std::string ShellQuote(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// --baseline: the same file through another svg360 binary's `bench` (an earlier commit's build),
+// in the same run, so the two are timed under the same load. Its figures, or null on failure.
+nlohmann::json MeasureBaseline(const std::string& binary, const fs::path& file, const RunOptions& options,
+                               const std::string& frame) {
+  const fs::path json = fs::temp_directory_path() / ("svg360-baseline-" + std::to_string(getpid()) + ".json");
+  const std::string command = ShellQuote(binary) + " --threads " + std::to_string(options.threads) + " bench " +
+                              ShellQuote(file.string()) + " --size " + std::to_string(options.input.size) + " --grid " +
+                              ShellQuote(options.grid) + " --frame " + ShellQuote(frame) + " --roundtrip-every 0 --json " +
+                              ShellQuote(json.string()) + " >/dev/null 2>&1";
+  nlohmann::json out = nullptr;
+  if (std::system(command.c_str()) == 0) {
+    std::ifstream in(json);
+    const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+    if (j.is_object() && j.contains("files") && !j["files"].empty() && !j["files"][0].contains("error")) out = j["files"][0];
+  }
+  std::error_code ignored;
+  fs::remove(json, ignored);
+  return out;
+}
+
+void PrintHeader(bool baseline) {
+  std::printf("%-36s %5s %7s %6s %6s %6s %6s %9s %7s %7s %6s %7s%s\n", "file", "parts", "tris", "viewpx", "paths", "input",
+              "lift", "lift+rend", "render", "vector", "total", "peakMiB", baseline ? "  base  speedup" : "");
+}
+
+void PrintRow(const nlohmann::json& j) {
+  const auto& s = j["seconds"];
+  std::printf("%-36s %5d %7d %6d %6.1f %6.2f %6.2f %9.2f %7.2f %7.2f %6.2f %7.0f", j["file"].get<std::string>().substr(0, 36).c_str(),
+              j["parts"].get<int>(), j["triangles"].get<int>(), j["view_px"].get<int>(), j["paths_per_view"].get<double>(),
+              s["input"].get<double>(), s["lift"].get<double>(), s["lift_render_wall"].get<double>(),
+              s["render_cpu"].get<double>(), s["vectorize_refine_cpu"].get<double>(), s["total"].get<double>(),
+              j["peak_mib"].get<double>());
+  if (j.contains("baseline") && !j["baseline"].is_null()) {
+    std::printf(" %6.2f %7.2fx", j["baseline"]["seconds"]["total"].get<double>(), j["speedup"].get<double>());
+  }
+  std::printf("\n");
+}
+
+// The figures of one file that go into the summary's medians.
+void AddColumns(const nlohmann::json& j, std::map<std::string, std::vector<double>>& columns) {
+  const auto& s = j["seconds"];
+  for (const char* key : {"input", "lift", "lift_render_wall", "views_wall", "render_cpu", "vectorize_refine_cpu", "total"})
+    columns[key].push_back(s[key].get<double>());
+  for (const char* key : {"peak_mib", "view_px", "paths_per_view", "render_msamples_per_cpu_s"})
+    columns[key].push_back(j[key].get<double>());
+  if (j.contains("roundtrip")) {
+    for (const char* key : {"min_part_iou", "mean_weighted_part_iou", "mean_delta_e", "max_crack_fraction"})
+      columns[std::string("rt_") + key].push_back(j["roundtrip"][key].get<double>());
+  }
+  if (j.contains("baseline") && !j["baseline"].is_null()) {
+    columns["baseline_total"].push_back(j["baseline"]["seconds"]["total"].get<double>());
+    columns["baseline_peak_mib"].push_back(j["baseline"]["peak_mib"].get<double>());
+    columns["speedup"].push_back(j["speedup"].get<double>());
+  }
+}
+
+nlohmann::json PrintSummary(const std::map<std::string, std::vector<double>>& columns, size_t files) {
+  std::printf("\n%-26s %10s %10s %10s\n", "figure", "median", "max", "min");
+  nlohmann::json summary;
+  for (const auto& [key, values] : columns) {
+    const double med = Median(values), mx = *std::max_element(values.begin(), values.end()),
+                 mn = *std::min_element(values.begin(), values.end());
+    std::printf("%-26s %10.3f %10.3f %10.3f\n", key.c_str(), med, mx, mn);
+    summary[key] = {{"median", med}, {"max", mx}, {"min", mn}};
+  }
+  std::printf("(%zu files; seconds are wall time unless _cpu; lift_render_wall = lift + the per-view loop; "
+              "render_msamples_per_cpu_s = views x (view px x supersample)^2 / render CPU s / 1e6; speedup = baseline "
+              "total / total, per file)\n",
+              files);
+  return summary;
+}
+
 }  // namespace
 
 Action AddBenchCommand(CLI::App& cmd, const GlobalOptions& global) {
@@ -132,6 +228,7 @@ Action AddBenchCommand(CLI::App& cmd, const GlobalOptions& global) {
     int roundtrip_every = 5;
     std::string json_out;
     std::string frame = "canvas";
+    std::string baseline;
   };
   auto state = std::make_shared<State>();
   cmd.add_option("inputs", state->inputs, "SVG files or folders of SVGs")->required();
@@ -141,50 +238,35 @@ Action AddBenchCommand(CLI::App& cmd, const GlobalOptions& global) {
       ->capture_default_str();
   cmd.add_option("--json", state->json_out, "also write all figures to this JSON file");
   cmd.add_option("--frame", state->frame, "view frame (see svg360 run --help)")->capture_default_str();
+  cmd.add_option("--baseline", state->baseline,
+                 "another svg360 binary (an earlier build) timed on every file in the same run; adds its total and the speedup");
   return [state, &global]() {
     const std::vector<fs::path> files = CollectSvgFiles(state->inputs, "bench");
     state->options.frame = ParseFrameMode(state->frame);
     state->options.threads = global.threads;
     state->options.Check();
-    std::printf("%-36s %5s %7s %6s %6s %6s %6s %9s %7s %7s %6s %7s\n", "file", "parts", "tris", "viewpx", "paths", "input", "lift",
-                "lift+rend", "render", "vector", "total", "peakMiB");
+    if (!state->baseline.empty() && !fs::exists(state->baseline)) {
+      throw InputError("--baseline " + state->baseline + ": no such file");
+    }
+    PrintHeader(!state->baseline.empty());
     nlohmann::json all = nlohmann::json::array();
     std::map<std::string, std::vector<double>> columns;
     for (const fs::path& file : files) {
-      const nlohmann::json j = MeasureInChild(file, state->options, state->roundtrip_every);
-      all.push_back(j);
+      nlohmann::json j = MeasureInChild(file, state->options, state->roundtrip_every);
       if (j.contains("error")) {
-        std::printf("%-36s error: %s\n", file.filename().string().substr(0, 36).c_str(),
-                    j["error"].get<std::string>().c_str());
+        all.push_back(j);
+        std::printf("%-36s error: %s\n", file.filename().string().substr(0, 36).c_str(), j["error"].get<std::string>().c_str());
         continue;
       }
-      const auto& s = j["seconds"];
-      std::printf("%-36s %5d %7d %6d %6.1f %6.2f %6.2f %9.2f %7.2f %7.2f %6.2f %7.0f\n",
-                  file.filename().string().substr(0, 36).c_str(), j["parts"].get<int>(), j["triangles"].get<int>(),
-                  j["view_px"].get<int>(),
-                  j["paths_per_view"].get<double>(), s["input"].get<double>(), s["lift"].get<double>(),
-                  s["lift_render_wall"].get<double>(), s["render_cpu"].get<double>(),
-                  s["vectorize_refine_cpu"].get<double>(), s["total"].get<double>(), j["peak_mib"].get<double>());
-      for (const char* key : {"input", "lift", "lift_render_wall", "views_wall", "render_cpu", "vectorize_refine_cpu", "total"})
-        columns[key].push_back(s[key].get<double>());
-      columns["peak_mib"].push_back(j["peak_mib"].get<double>());
-      columns["view_px"].push_back(j["view_px"].get<double>());
-      columns["paths_per_view"].push_back(j["paths_per_view"].get<double>());
-      if (j.contains("roundtrip")) {
-        for (const char* key : {"min_part_iou", "mean_weighted_part_iou", "mean_delta_e", "max_crack_fraction"})
-          columns[std::string("rt_") + key].push_back(j["roundtrip"][key].get<double>());
+      if (!state->baseline.empty()) {
+        j["baseline"] = MeasureBaseline(state->baseline, file, state->options, state->frame);
+        if (!j["baseline"].is_null()) j["speedup"] = j["baseline"]["seconds"]["total"].get<double>() / j["seconds"]["total"].get<double>();
       }
+      all.push_back(j);
+      PrintRow(j);
+      AddColumns(j, columns);
     }
-    std::printf("\n%-26s %10s %10s %10s\n", "figure", "median", "max", "min");
-    nlohmann::json summary;
-    for (const auto& [key, values] : columns) {
-      const double med = Median(values), mx = *std::max_element(values.begin(), values.end()),
-                   mn = *std::min_element(values.begin(), values.end());
-      std::printf("%-26s %10.3f %10.3f %10.3f\n", key.c_str(), med, mx, mn);
-      summary[key] = {{"median", med}, {"max", mx}, {"min", mn}};
-    }
-    std::printf("(%zu files; seconds are wall time unless _cpu; lift_render_wall = lift + the per-view loop)\n",
-                files.size());
+    const nlohmann::json summary = PrintSummary(columns, files.size());
     if (!state->json_out.empty()) {
       std::ofstream(state->json_out) << nlohmann::json{{"files", all}, {"summary", summary}}.dump(2) << "\n";
     }
