@@ -39,6 +39,52 @@ uint32_t SortableDepth(float depth) {
   return (bits & 0x80000000u) ? ~bits : bits | 0x80000000u;
 }
 
+// One pixel's front-to-back blend (the reference's: alpha capped at 0.99, stop once the
+// transmittance would fall below 1e-4): colour, transmittance, the depth where it crosses 0.5
+// and the weight of every part seen.
+struct PixelBlend {
+  float transmittance = 1.f, median_depth = std::numeric_limits<float>::infinity();
+  cv::Vec3f color{0, 0, 0};
+  std::vector<std::pair<uint16_t, float>> votes;
+  bool done = false;
+  void Clear() {
+    transmittance = 1.f;
+    median_depth = std::numeric_limits<float>::infinity();
+    color = {0, 0, 0};
+    votes.clear();
+    done = false;
+  }
+  // Blends splat `s` at `alpha` behind what is there; returns true when the pixel just became
+  // opaque (and takes nothing more).
+  bool Add(const Splat& s, float alpha) {
+    const float next = transmittance * (1 - alpha);
+    if (next < kMinTransmittance) return done = true;
+    const float weight = alpha * transmittance;
+    color += s.color * weight;
+    bool found = false;
+    for (auto& v : votes)
+      if (v.first == s.label) v.second += weight, found = true;
+    if (!found) votes.emplace_back(s.label, weight);
+    if (transmittance >= 0.5f && next < 0.5f) median_depth = s.depth;
+    transmittance = next;
+    return false;
+  }
+  void Write(int x, int y, ViewRender& out) const {
+    const float coverage = 1 - transmittance;
+    if (coverage < kMinAlpha) return;
+    const cv::Vec3f c = color / coverage * 255.f;
+    out.rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
+                                    cv::saturate_cast<uint8_t>(c[2]), cv::saturate_cast<uint8_t>(coverage * 255.f)};
+    if (coverage < 0.5f) return;
+    out.depth.at<float>(y, x) = median_depth;
+    uint16_t best = 0;
+    float best_weight = -1;
+    for (const auto& v : votes)
+      if (v.second > best_weight) best_weight = v.second, best = v.first;
+    out.labels.at<uint16_t>(y, x) = best;
+  }
+};
+
 }  // namespace
 
 Eigen::Vector3f GaussianColor(const GaussianCloud& g, size_t index, const Eigen::Vector3f& direction) {
@@ -145,10 +191,18 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
         for (int tx = r[0]; tx < r[2]; ++tx) entries[k++] = {(uint64_t(ty * tiles_x + tx) << 32) | depth, uint32_t(i)};
     }
   });
-  tbb::parallel_sort(entries.begin(), entries.end());
-  std::vector<size_t> tile_begin(tiles + 1, entries.size());
-  for (size_t k = entries.size(); k-- > 0;) tile_begin[entries[k].key >> 32] = k;
-  for (int t = tiles - 1; t >= 0; --t) tile_begin[t] = std::min(tile_begin[t], tile_begin[t + 1]);
+  // Bucketed by tile (stable, linear), then each tile sorted on its own: the order of one global
+  // sort of (key, gaussian), at a fraction of its cost.
+  std::vector<size_t> tile_begin(tiles + 1, 0);
+  for (const TileEntry& e : entries) ++tile_begin[(e.key >> 32) + 1];
+  for (int t = 0; t < tiles; ++t) tile_begin[t + 1] += tile_begin[t];
+  {
+    std::vector<TileEntry> bucketed(entries.size());
+    std::vector<size_t> next(tile_begin.begin(), tile_begin.end() - 1);
+    for (const TileEntry& e : entries) bucketed[next[e.key >> 32]++] = e;
+    entries.swap(bucketed);
+  }
+  tbb::parallel_for(0, tiles, [&](int t) { std::sort(entries.begin() + tile_begin[t], entries.begin() + tile_begin[t + 1]); });
 
   // 3. Blend front to back, tile by tile.
   ViewRender out;
@@ -159,7 +213,6 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
   out.supersample = 1;
   tbb::parallel_for(0, tiles, [&](int tile) {
     const int tx = tile % tiles_x, ty = tile / tiles_x;
-    std::vector<std::pair<uint16_t, float>> votes;
     // The tile's splats gathered in depth order, and per row of the tile the ones whose 3 sigma
     // box reaches it, so a pixel only visits what can touch its row (same order, same result).
     std::vector<Splat> local;
@@ -167,6 +220,9 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
     std::vector<std::vector<uint32_t>> rows(kTile);
     const int y_first = ty * kTile, y_end = std::min(size, (ty + 1) * kTile);
     for (size_t k = tile_begin[tile]; k < tile_begin[tile + 1]; ++k) {
+      // Depth order is memory-random over the splats (tens of MB): fetch a few entries ahead,
+      // or every gather waits on a cache miss (it was most of the blending time).
+      if (k + 16 < tile_begin[tile + 1]) __builtin_prefetch(&splats[entries[k + 16].gaussian]);
       const Splat& s = splats[entries[k].gaussian];
       const int r0 = std::max(y_first, int(std::ceil(s.y - s.extent_y - 0.5f)));
       const int r1 = std::min(y_end - 1, int(std::floor(s.y + s.extent_y - 0.5f)));
@@ -174,45 +230,33 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
       for (int r = r0; r <= r1; ++r) rows[r - y_first].push_back(uint32_t(local.size()));
       local.push_back(s);
     }
+    // Per row, splat by splat in depth order over the pixels its box covers (each pixel blends
+    // the same splats in the same order as a per-pixel loop, so the same sums; but a splat
+    // visits only its few pixels instead of every pixel of the tile testing it).
+    const int x_first = tx * kTile, x_end = std::min(size, (tx + 1) * kTile), width = x_end - x_first;
+    PixelBlend blend[kTile];
     for (int y = y_first; y < y_end; ++y) {
-      const std::vector<uint32_t>& row = rows[y - y_first];
-      for (int x = tx * kTile; x < std::min(size, (tx + 1) * kTile); ++x) {
-        const float px = x + 0.5f, py = y + 0.5f;
-        float transmittance = 1.f, median_depth = std::numeric_limits<float>::infinity();
-        cv::Vec3f color(0, 0, 0);
-        votes.clear();
-        for (const uint32_t k : row) {
-          const Splat& s = local[k];
-          const float dx = s.x - px, dy = s.y - py;
+      const float py = y + 0.5f;
+      for (int i = 0; i < width; ++i) blend[i].Clear();
+      int open = width;  // pixels not yet opaque
+      for (const uint32_t k : rows[y - y_first]) {
+        const Splat& s = local[k];
+        const int i0 = std::max(0, int(std::ceil(s.x - s.extent_x - 0.5f)) - x_first - 1);
+        const int i1 = std::min(width - 1, int(std::floor(s.x + s.extent_x - 0.5f)) - x_first + 1);
+        for (int i = i0; i <= i1; ++i) {
+          PixelBlend& p = blend[i];
+          if (p.done) continue;
+          const float dx = s.x - (x_first + i + 0.5f), dy = s.y - py;
           if (std::abs(dx) > s.extent_x) continue;
           const float power = -0.5f * (s.conic_a * dx * dx + s.conic_c * dy * dy) - s.conic_b * dx * dy;
           if (power > 0 || power < s.min_power) continue;
           const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
           if (alpha < kMinAlpha) continue;
-          const float next = transmittance * (1 - alpha);
-          if (next < kMinTransmittance) break;
-          const float weight = alpha * transmittance;
-          color += s.color * weight;
-          bool found = false;
-          for (auto& v : votes)
-            if (v.first == s.label) v.second += weight, found = true;
-          if (!found) votes.emplace_back(s.label, weight);
-          if (transmittance >= 0.5f && next < 0.5f) median_depth = s.depth;
-          transmittance = next;
+          if (p.Add(s, alpha)) --open;
         }
-        const float coverage = 1 - transmittance;
-        if (coverage < kMinAlpha) continue;
-        const cv::Vec3f c = color / coverage * 255.f;
-        out.rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(c[0]), cv::saturate_cast<uint8_t>(c[1]),
-                                        cv::saturate_cast<uint8_t>(c[2]), cv::saturate_cast<uint8_t>(coverage * 255.f)};
-        if (coverage < 0.5f) continue;
-        out.depth.at<float>(y, x) = median_depth;
-        uint16_t best = 0;
-        float best_weight = -1;
-        for (const auto& v : votes)
-          if (v.second > best_weight) best_weight = v.second, best = v.first;
-        out.labels.at<uint16_t>(y, x) = best;
+        if (open == 0) break;
       }
+      for (int i = 0; i < width; ++i) blend[i].Write(x_first + i, y, out);
     }
   });
   if (options.keep_samples) out.sample_labels = out.labels.clone();
