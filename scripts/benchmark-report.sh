@@ -6,7 +6,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 DEV=../shared/data/dev
 mkdir -p bench
-build/svg360 bench "$DEV" --json bench/results.json
+# BASELINE: an earlier svg360 binary timed on every file in the same run (scripts/build-baseline.sh
+# builds one from a commit into build-baseline/); the report then gives the speedup.
+BASELINE=${BASELINE:-$([ -x build-baseline/svg360 ] && echo build-baseline/svg360 || true)}
+build/svg360 bench "$DEV" --json bench/results.json ${BASELINE:+--baseline "$BASELINE"}
+bash scripts/scaling.sh examples/dolphin.svg build/svg360
+if command -v perf >/dev/null; then bash scripts/profile.sh examples/dolphin.svg build/svg360 >/dev/null; fi
 bash scripts/single-view-comparison.sh "$DEV" docs/single-view.md >/dev/null
 MULTIVIEW_SVGS=${MULTIVIEW_SVGS:-"$DEV/twemoji-file__dolphin.svg $DEV/fluent-emoji-flat__automobile.svg $DEV/fluent-emoji-flat__hamburger.svg $DEV/noto__teapot.svg $DEV/twemoji-file__penguin.svg $DEV/fluent-emoji-flat__butterfly.svg $DEV/noto__guitar.svg $DEV/twemoji-file__trophy.svg"}
 # shellcheck disable=SC2086

@@ -72,10 +72,40 @@ out.append("| figure | median | max |")
 out.append("|---|---|---|")
 for key, label in [("total", "whole run, s"), ("input", "input, s"), ("lift", "lift, s"), ("views_wall", "render + vectorize loop (wall), s"),
                    ("render_cpu", "render, CPU s"), ("vectorize_refine_cpu", "vectorize + refine, CPU s"),
+                   ("render_msamples_per_cpu_s", "render throughput, M samples per CPU s"),
                    ("peak_mib", "peak memory, MiB"), ("paths_per_view", "paths per view"),
+                   ("baseline_total", "baseline build: whole run, s"), ("baseline_peak_mib", "baseline build: peak memory, MiB"),
+                   ("speedup", "speedup (baseline total / total, per file)"),
                    ("rt_mean_weighted_part_iou", "round trip: area-weighted part IoU"), ("rt_mean_delta_e", "round trip: mean ΔE00")]:
     if key in s:
         out.append(f"| {label} | {fmt(s[key]['median'])} | {fmt(s[key]['max'])} |")
+if "speedup" in s:
+    out.append("")
+    out.append("The baseline is an earlier build (`scripts/build-baseline.sh REV`, then `make bench`), timed by "
+               "`svg360 bench --baseline` on every file right after the current build, under the same load.")
+scaling_path = os.path.join(root, "bench/scaling.json")
+if os.path.exists(scaling_path):
+    sc = json.load(open(scaling_path))
+    out.append("")
+    out.append(f"## Scaling (`scripts/scaling.sh`, `svg360 run {sc['svg']}`, whole command)")
+    out.append("")
+    out.append("Wall time and peak resident memory of the whole `svg360 run` (GNU time), by input size at the default "
+               "51 views and by grid size at 512 px (204 = 12 yaws x 17 pitches, 816 = 48 x 17). Views are streamed "
+               "to disk as they finish, so memory does not grow with the grid.")
+    out.append("")
+    out.append("| --size | views | view px | wall, s | ms per view | render CPU s | vectorize CPU s | peak MiB |")
+    out.append("|---|---|---|---|---|---|---|---|")
+    for r in sc["rows"]:
+        out.append(f"| {r['size']} | {r['views']} | {r['view_px']} | {fmt(r['wall_s'], 2)} | {fmt(1000 * r['wall_s'] / r['views'], 0)} | "
+                   f"{fmt(r['render_cpu_s'], 2)} | {fmt(r['vectorize_cpu_s'], 2)} | {r['peak_mib']} |")
+profile_path = os.path.join(root, "bench/profile.txt")
+if os.path.exists(profile_path):
+    out.append("")
+    out.append("## Profile (`scripts/profile.sh`)")
+    out.append("")
+    out.append("```")
+    out.extend(line.rstrip("\n") for line in open(profile_path))
+    out.append("```")
 out.append("")
 out.append("## Single view: raster to SVG (the paper's Table 3)")
 out.append("")
