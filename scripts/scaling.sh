@@ -2,11 +2,14 @@
 # The scaling table of docs/benchmarks.md (issue 20): `svg360 run` on one SVG at --size 256 / 512 /
 # 1024 / 2048 with the default 51 views, and at 512 px with grids of 51 / 204 / 816 views; wall
 # time and peak resident memory of the whole command (GNU time), written to bench/scaling.json.
-# usage: scripts/scaling.sh [SVG] [SVG360 BINARY]   (defaults: examples/dolphin.svg, build/svg360)
+# usage: scripts/scaling.sh [SVG] [SVG360 BINARY] [JSON]
+#   (defaults: examples/dolphin.svg, build/svg360, bench/scaling.json; make bench also runs the
+#   baseline build, if there is one, into bench/scaling-baseline.json)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SVG=${1:-examples/dolphin.svg}
 BIN=${2:-build/svg360}
+JSON=${3:-bench/scaling.json}
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 GRID_204="yaw=0:360:30,pitch=-80:80:10"   # 12 yaws x 17 pitches
@@ -32,5 +35,5 @@ mkdir -p bench
   echo "{\"svg\": \"$(basename "$SVG")\", \"rows\": ["
   (IFS=,; echo "${rows[*]}")
   echo "]}"
-} | python3 -m json.tool >bench/scaling.json
-echo "wrote bench/scaling.json" >&2
+} | python3 -m json.tool >"$JSON"
+echo "wrote $JSON" >&2

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <set>
 #include <nlohmann/json.hpp>
 
@@ -71,6 +72,39 @@ TEST(Pipeline, SameInputAndOptionsWriteTheSameBytes) {
 // input (alpha IoU >= 0.99, mean CIEDE2000 <= 1 over the input's foreground, gradients
 // included), and the canvas grew enough that no view of the default grid has foreground on its
 // outermost pixels.
+// Issue 20: a streamed run hands every view on once, with its full render, then drops the
+// render's images; what it traces is exactly what a run that keeps every render traces.
+TEST(Pipeline, ViewsAreStreamedOnceThenDropped) {
+  const fs::path dir = testing::TempDir("pipeline-stream");
+  const fs::path svg = testing::WriteText(
+      dir, "two.svg",
+      R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10"><rect width="10" height="5" fill="red"/><circle cx="5" cy="5" r="3" fill="blue"/></svg>)SVG");
+  RunOptions options;
+  options.input.size = 96;
+  options.grid = "yaw=0:360:45,pitch=0";
+  const StageResults kept = RunStages(svg, options);
+  std::mutex mutex;
+  std::vector<int> calls(kept.views.size(), 0);
+  ViewStream stream;
+  stream.keep_renders = false;
+  stream.on_view = [&](size_t i, const StageResults& r) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    ++calls[i];
+    // While the view is handed on, its render is whole and matches the kept run's.
+    EXPECT_EQ(r.renders[i].rgba.size(), kept.renders[i].rgba.size());
+    EXPECT_EQ(cv::norm(r.renders[i].rgba, kept.renders[i].rgba, cv::NORM_INF), 0) << "view " << i;
+  };
+  const StageResults streamed = RunStages(svg, options, stream);
+  ASSERT_EQ(streamed.views.size(), 8u);
+  for (size_t i = 0; i < streamed.views.size(); ++i) {
+    EXPECT_EQ(calls[i], 1) << "view " << i;
+    EXPECT_TRUE(streamed.renders[i].rgba.empty()) << "view " << i << " kept its image";
+    EXPECT_TRUE(streamed.renders[i].depth.empty());
+    EXPECT_EQ(streamed.thumbnails[i].cols, ContactThumbPx(streamed.views.size()));
+    EXPECT_EQ(WriteViewSvg(streamed.vectors[i], streamed.parts), WriteViewSvg(kept.vectors[i], kept.parts)) << "view " << i;
+  }
+}
+
 TEST(Pipeline, ViewZeroIsTheInputOnItsOwnCanvas) {
   std::vector<fs::path> inputs;
   for (const auto& entry : fs::directory_iterator(testing::SharedDataDir() / "dev")) {

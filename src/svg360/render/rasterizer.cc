@@ -289,7 +289,7 @@ class SurfaceReader {
       s.area = s.bax * s.cay - s.bay * s.cax;
       s.opacity = FaceOpacity(asset, f);
       if (!imported_) {
-        SetUpTexturePlane(s, mesh_.uvs[face[0]], mesh_.uvs[face[1]], mesh_.uvs[face[2]]);
+        for (int k = 0; k < 3; ++k) s.uv[k] = mesh_.uvs[face[k]];
         const BodyTexture& tex = asset.bodies[mesh_.face_body[f]];
         const bool back = mesh_.face_back[f];
         s.roi = tex.roi;
@@ -304,14 +304,17 @@ class SurfaceReader {
 
   // Whether RawTexel is the whole read: our own bodies, flat shading.
   bool ReadsRawTexels() const { return !imported_ && options_.shading == Shading::kFlat; }
-  // The texel of the face in `slot` at sample (sx, sy) (our bodies): its RGBA and part id. The
-  // camera is orthographic, so texture coordinates are affine in screen space.
+  // The texel of the face in `slot` at sample (sx, sy) (our bodies): its RGBA and part id, at
+  // the barycentric blend of the face's texture coordinates. (A texture plane, one multiply-add
+  // per axis, was 10 % faster but moved ~1 pixel in 3 million by float rounding at texel edges;
+  // the renderer keeps its bytes.)
   void RawTexel(int slot, int sx, int sy, cv::Vec4b& rgba, uint16_t& label) const {
     const FaceSetup& s = setups_[slot];
-    const double px = sx + 0.5, py = sy + 0.5;
-    const double u = s.u0 + s.ux * px + s.uy * py, v = s.v0 + s.vx * px + s.vy * py;
-    const int tx = std::clamp(FloorIndex(u) - s.roi.x, 0, s.roi.width - 1);
-    const int ty = std::clamp(FloorIndex(v) - s.roi.y, 0, s.roi.height - 1);
+    double w0, w1, w2;
+    Barycentrics(s, sx + 0.5, sy + 0.5, w0, w1, w2);
+    const Eigen::Vector2f uv = (s.uv[0] * float(w0) + s.uv[1] * float(w1) + s.uv[2] * float(w2));
+    const int tx = std::clamp(FloorIndex(uv.x()) - s.roi.x, 0, s.roi.width - 1);
+    const int ty = std::clamp(FloorIndex(uv.y()) - s.roi.y, 0, s.roi.height - 1);
     rgba = s.rgba->at<cv::Vec4b>(ty, tx);
     label = s.labels->at<uint16_t>(ty, tx);
   }
@@ -332,7 +335,7 @@ class SurfaceReader {
     double ax, ay, bax, bay, cax, cay, area;  // vertex a and the edges a->b, a->c in sample space
     int face;
     float opacity;
-    double u0, ux, uy, v0, vx, vy;  // our bodies: texture position u = u0 + ux x + uy y (samples)
+    Eigen::Vector2f uv[3];  // our bodies: the vertices' texture coordinates
     cv::Rect roi;
     const cv::Mat* rgba = nullptr;
     const cv::Mat* labels = nullptr;
@@ -348,23 +351,6 @@ class SurfaceReader {
     w1 = std::clamp(w1, 0.0, 1.0);
     w2 = std::clamp(w2, 0.0, 1.0 - w1);
     w0 = 1.0 - w1 - w2;
-  }
-
-  // The face's texture coordinates as a plane over the screen: one multiply-add per axis per
-  // sample instead of barycentrics (two divisions) and a blend of three uvs.
-  static void SetUpTexturePlane(FaceSetup& s, const Eigen::Vector2f& uv0, const Eigen::Vector2f& uv1,
-                                const Eigen::Vector2f& uv2) {
-    const double du1 = uv1.x() - uv0.x(), du2 = uv2.x() - uv0.x(), dv1 = uv1.y() - uv0.y(), dv2 = uv2.y() - uv0.y();
-    s.ux = s.uy = s.vx = s.vy = 0;
-    if (std::abs(s.area) > 1e-12) {
-      // w1 = ((x - ax) cay - (y - ay) cax) / area, w2 = (bax (y - ay) - bay (x - ax)) / area.
-      s.ux = (du1 * s.cay - du2 * s.bay) / s.area;
-      s.uy = (du2 * s.bax - du1 * s.cax) / s.area;
-      s.vx = (dv1 * s.cay - dv2 * s.bay) / s.area;
-      s.vy = (dv2 * s.bax - dv1 * s.cax) / s.area;
-    }
-    s.u0 = uv0.x() - s.ux * s.ax - s.uy * s.ay;
-    s.v0 = uv0.y() - s.vx * s.ax - s.vy * s.ay;
   }
 
   // --shading toon: faces turned away from the camera past the threshold are darkened.
