@@ -2,7 +2,10 @@
 
 #include <potracelib.h>
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <string_view>
 #include <cstdio>
 #include <memory>
 
@@ -21,14 +24,17 @@ std::string FormatNumber(double value, int precision) {
   const double scale = std::pow(10.0, precision);
   double rounded = std::round(value * scale) / scale;
   if (rounded == 0) rounded = 0;  // no "-0"
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.*f", precision, rounded);
-  std::string s = buffer;
-  if (s.find('.') != std::string::npos) {
-    while (!s.empty() && s.back() == '0') s.pop_back();
-    if (!s.empty() && s.back() == '.') s.pop_back();
+  // std::to_chars: the same correctly rounded digits as printf("%.*f"), without the locale and
+  // format parsing (it was 4 % of a run on path-heavy drawings).
+  char buffer[400];
+  const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, rounded, std::chars_format::fixed, precision);
+  if (error != std::errc()) return std::to_string(rounded);  // not reached for finite doubles
+  std::string_view s(buffer, size_t(end - buffer));
+  if (s.find('.') != std::string_view::npos) {
+    while (!s.empty() && s.back() == '0') s.remove_suffix(1);
+    if (!s.empty() && s.back() == '.') s.remove_suffix(1);
   }
-  return s;
+  return std::string(s);
 }
 
 int PathFrame::Decimals(int precision) const {
@@ -47,8 +53,12 @@ std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const Tr
   for (int y = 0; y < h; ++y) {
     const uint8_t* row = mask.ptr<uint8_t>(y);
     potrace_word* line = words.data() + size_t(y) * dy;
-    for (int x = 0; x < w; ++x) {
-      if (row[x]) line[x / kBits] |= potrace_word(1) << (kBits - 1 - x % kBits);
+    // One word at a time, leftmost pixel in the top bit (potrace's layout), without branches.
+    for (int wi = 0; wi < dy; ++wi) {
+      const int x0 = wi * kBits, x1 = std::min(w, x0 + kBits);
+      potrace_word word = 0;
+      for (int x = x0; x < x1; ++x) word = (word << 1) | potrace_word(row[x] != 0);
+      line[wi] = word << (kBits - (x1 - x0));
     }
   }
   potrace_bitmap_t bitmap{w, h, dy, words.data()};
