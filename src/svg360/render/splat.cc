@@ -114,11 +114,21 @@ Eigen::Vector3f GaussianColor(const GaussianCloud& g, size_t index, const Eigen:
   return (c.array() + 0.5f).max(0.f).matrix();
 }
 
-ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderOptions& options, SplatStats* stats,
-                     uint16_t unlabelled_label) {
-  options.Check();
+namespace {
+
+// Every Gaussian projected for the camera (SVG360 §3.1, the 3DGS reference's EWA splatting):
+// its 2D ellipse, colour for the view direction and the tiles its footprint touches.
+struct ProjectedSplats {
+  int tiles_x = 0;
+  std::vector<Splat> splats;
+  std::vector<int> tile_rect;     // x0 y0 x1 y1 (exclusive) per Gaussian, empty when x0 >= x1
+  std::vector<uint32_t> touched;  // tiles per Gaussian, 0 = not drawn
+};
+
+ProjectedSplats ProjectSplats(const GaussianCloud& g, const Camera& camera, const RenderOptions& options,
+                              uint16_t unlabelled_label) {
   const int size = camera.size();
-  const int tiles_x = (size + kTile - 1) / kTile, tiles = tiles_x * tiles_x;
+  const int tiles_x = (size + kTile - 1) / kTile;
   const size_t n = g.size();
   const Eigen::Matrix3f axes = camera.axes().cast<float>();
   const Eigen::Vector3f right = axes.col(0), up = axes.col(1), view_dir = -axes.col(2);
@@ -127,11 +137,14 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
   Eigen::Matrix<float, 2, 3> jacobian;
   jacobian.row(0) = scale * right.transpose();
   jacobian.row(1) = -scale * up.transpose();
-
-  // 1. Project every Gaussian; count the tiles it touches.
-  std::vector<Splat> splats(n);
-  std::vector<int> tile_rect(n * 4, 0);  // x0 y0 x1 y1 (exclusive), empty when x0 >= x1
-  std::vector<uint32_t> touched(n, 0);
+  ProjectedSplats out;
+  out.tiles_x = tiles_x;
+  out.splats.resize(n);
+  out.tile_rect.assign(n * 4, 0);
+  out.touched.assign(n, 0);
+  std::vector<Splat>& splats = out.splats;
+  std::vector<int>& tile_rect = out.tile_rect;
+  std::vector<uint32_t>& touched = out.touched;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
     for (size_t i = range.begin(); i < range.end(); ++i) {
       if (g.opacities[i] < kMinAlpha) continue;
@@ -177,7 +190,17 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
     }
   });
 
-  // 2. (tile, depth) keys for every footprint, sorted: the per-tile front-to-back lists.
+  return out;
+}
+
+// The per-tile front-to-back lists: (tile, depth) keys for every footprint, bucketed by tile
+// and sorted within each. `tile_begin[t]` .. `tile_begin[t + 1]` is tile t's range.
+std::vector<TileEntry> SortIntoTiles(const ProjectedSplats& projected, int tiles, std::vector<size_t>& tile_begin) {
+  const size_t n = projected.splats.size();
+  const int tiles_x = projected.tiles_x;
+  const std::vector<Splat>& splats = projected.splats;
+  const std::vector<int>& tile_rect = projected.tile_rect;
+  const std::vector<uint32_t>& touched = projected.touched;
   std::vector<size_t> offset(n + 1, 0);
   for (size_t i = 0; i < n; ++i) offset[i + 1] = offset[i] + touched[i];
   std::vector<TileEntry> entries(offset[n]);
@@ -193,7 +216,7 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
   });
   // Bucketed by tile (stable, linear), then each tile sorted on its own: the order of one global
   // sort of (key, gaussian), at a fraction of its cost.
-  std::vector<size_t> tile_begin(tiles + 1, 0);
+  tile_begin.assign(size_t(tiles) + 1, 0);
   for (const TileEntry& e : entries) ++tile_begin[(e.key >> 32) + 1];
   for (int t = 0; t < tiles; ++t) tile_begin[t + 1] += tile_begin[t];
   {
@@ -204,14 +227,14 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
   }
   tbb::parallel_for(0, tiles, [&](int t) { std::sort(entries.begin() + tile_begin[t], entries.begin() + tile_begin[t + 1]); });
 
-  // 3. Blend front to back, tile by tile.
-  ViewRender out;
-  out.view = camera.view();
-  out.rgba = cv::Mat(size, size, CV_8UC4, cv::Scalar::all(0));
-  out.labels = cv::Mat(size, size, CV_16U, cv::Scalar(0));
-  out.depth = cv::Mat(size, size, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
-  out.supersample = 1;
-  tbb::parallel_for(0, tiles, [&](int tile) {
+  return entries;
+}
+
+// Blends tile `tile` of the view front to back into `out` (the reference's per-pixel loop).
+void BlendTile(int tile, int size, const ProjectedSplats& projected, const std::vector<TileEntry>& entries,
+               const std::vector<size_t>& tile_begin, ViewRender& out) {
+  const int tiles_x = projected.tiles_x;
+  const std::vector<Splat>& splats = projected.splats;
     const int tx = tile % tiles_x, ty = tile / tiles_x;
     // The tile's splats gathered in depth order, and per row of the tile the ones whose 3 sigma
     // box reaches it, so a pixel only visits what can touch its row (same order, same result).
@@ -258,11 +281,30 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
       }
       for (int i = 0; i < width; ++i) blend[i].Write(x_first + i, y, out);
     }
-  });
+}
+
+}  // namespace
+
+// Splats every Gaussian into the view: project, sort into tiles, blend each tile (in parallel).
+ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderOptions& options, SplatStats* stats,
+                     uint16_t unlabelled_label) {
+  options.Check();
+  const int size = camera.size();
+  const int tiles_x = (size + kTile - 1) / kTile, tiles = tiles_x * tiles_x;
+  const ProjectedSplats projected = ProjectSplats(g, camera, options, unlabelled_label);
+  std::vector<size_t> tile_begin;
+  const std::vector<TileEntry> entries = SortIntoTiles(projected, tiles, tile_begin);
+  ViewRender out;
+  out.view = camera.view();
+  out.rgba = cv::Mat(size, size, CV_8UC4, cv::Scalar::all(0));
+  out.labels = cv::Mat(size, size, CV_16U, cv::Scalar(0));
+  out.depth = cv::Mat(size, size, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
+  out.supersample = 1;
+  tbb::parallel_for(0, tiles, [&](int tile) { BlendTile(tile, size, projected, entries, tile_begin, out); });
   if (options.keep_samples) out.sample_labels = out.labels.clone();
   if (stats) {
     stats->tile_entries = entries.size();
-    stats->visible = size_t(std::count_if(touched.begin(), touched.end(), [](uint32_t t) { return t > 0; }));
+    stats->visible = size_t(std::count_if(projected.touched.begin(), projected.touched.end(), [](uint32_t t) { return t > 0; }));
   }
   return out;
 }
