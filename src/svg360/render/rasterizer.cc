@@ -251,9 +251,15 @@ TileBins BinFaces(const VisibleFaces& faces, int n, int tile) {
   bins.columns = bins.rows = (n + tile - 1) / tile;
   const size_t tiles = size_t(bins.columns) * bins.rows;
   std::vector<int> count(tiles + 1, 0);
+  // v / tile by a multiply and a shift: exact for v < 2^32 / tile (44 M samples at tile 96),
+  // where four integer divisions per face per pass were 4 % of a run.
+  const uint64_t reciprocal = (uint64_t(1) << 32) / uint64_t(tile) + 1;
+  CheckInvariant(uint64_t(n) < (uint64_t(1) << 32) / uint64_t(tile), "BinFaces: view too large for the tile division");
+  const auto tile_of = [&](int v) { return int((uint64_t(v) * reciprocal) >> 32); };
   const auto for_tiles = [&](const cv::Rect& box, auto&& f) {
-    for (int ty = box.y / tile; ty <= (box.y + box.height - 1) / tile; ++ty)
-      for (int tx = box.x / tile; tx <= (box.x + box.width - 1) / tile; ++tx) f(size_t(ty) * bins.columns + tx);
+    const int tx0 = tile_of(box.x), tx1 = tile_of(box.x + box.width - 1);
+    for (int ty = tile_of(box.y); ty <= tile_of(box.y + box.height - 1); ++ty)
+      for (int tx = tx0; tx <= tx1; ++tx) f(size_t(ty) * bins.columns + tx);
   };
   for (const TriangleSetup& tri : faces.triangle) for_tiles(tri.box, [&](size_t t) { ++count[t + 1]; });
   for (size_t t = 0; t < tiles; ++t) count[t + 1] += count[t];
