@@ -115,6 +115,12 @@ if os.path.exists(profile_path):
     out.append("")
     out.append("## Profile (`scripts/profile.sh`)")
     out.append("")
+    out.append("How to read it: `ResolveRawTile` reads every sample's texel and sums pixels, `RasterizeTriangle` "
+               "runs the edge functions, `SelectVisibleFaces`, `BinFaces` and `SurfaceReader` set up every face "
+               "once per view (the lift's mesh has ~130 k faces of ~2 px², so per-face work is about half the "
+               "render), `TraceMask` and potrace's symbols are the vectorizer; `pvm_irq_enable` is the kernel "
+               "handling page faults.")
+    out.append("")
     out.append("```")
     out.extend(line.rstrip("\n") for line in open(profile_path))
     out.append("```")

@@ -14,6 +14,6 @@ mkdir -p bench
 {
   echo "perf record, svg360 --threads 1 run $(basename "$SVG") (51 views, 512 px); self time by symbol:"
   perf report -i "$TMP/perf.data" --no-children --sort dso,symbol --stdio 2>/dev/null |
-    grep -E '^ +[0-9]+\.[0-9]+%' | awk 'NR <= 20' | sed -E 's/ +/ /g; s/\(svg360::.*//; s/^ //; s/ - -$//' | cut -c1-110
+    grep -E '^ +[0-9]+\.[0-9]+%' | awk 'NR <= 20' | sed -E 's/ +/ /g; s/\(svg360::.*//; s/^ //; s/ - - *$//' | cut -c1-110
 } >bench/profile.txt
 cat bench/profile.txt
