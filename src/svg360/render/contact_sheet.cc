@@ -24,7 +24,10 @@ cv::Mat ContactSheet(const std::vector<cv::Mat>& rgba_views, const std::vector<s
     paste(rgba_views[i], cell);
     if (below && i < static_cast<int>(below->size())) paste((*below)[i], cell + cv::Point(0, thumb));
     if (i < static_cast<int>(captions.size())) {
-      cv::putText(sheet, captions[i], {cell.x + 4, cell.y + images * thumb + 13}, cv::FONT_HERSHEY_SIMPLEX, 0.38,
+      // Small thumbnails (grids past 204 views) show the caption up to its ':' (the view's
+      // index): the angles would run into the next cell.
+      const std::string text = thumb < 120 ? captions[i].substr(0, captions[i].find(':')) : captions[i];
+      cv::putText(sheet, text, {cell.x + 4, cell.y + images * thumb + 13}, cv::FONT_HERSHEY_SIMPLEX, 0.38,
                   cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
     }
   }
