@@ -44,7 +44,7 @@ test: build browser-deps
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # The benchmark report: svg360 bench, the single-view comparison with VTracer, imagetracerjs and
-# potrace, the multiview comparison; regenerates docs/benchmarks.md (about 20 minutes).
+# potrace, the multiview comparison; regenerates docs/benchmarks.md (about 25 minutes; 35 with build-baseline/).
 bench: build
 	bash scripts/benchmark-report.sh
 
