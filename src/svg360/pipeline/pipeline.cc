@@ -448,7 +448,8 @@ void MakeViewFolders(const fs::path& out, const RunOptions& options) {
 
 // One view, as soon as it is done (on a worker thread): views/STEM.svg, rasters/STEM.png
 // (--keep-rasters) and the part-id dumps (--debug-dir). Returns the SVG text.
-std::string WriteOneView(const fs::path& out, const StageResults& r, size_t i, const RunOptions& options) {
+std::string WriteOneView(const fs::path& out, const StageResults& r, size_t i, const SvgSize& svg_size,
+                         const RunOptions& options) {
   const fs::path& debug = options.debug_dir;
   const ViewRender& render = r.renders[i];
   const std::string stem = ViewStem(int(i), render.view);
@@ -461,7 +462,6 @@ std::string WriteOneView(const fs::path& out, const StageResults& r, size_t i, c
       cv::imwrite((debug / "render" / (stem + "_asset_part_ids.png")).string(), r.true_labels[i]);  // 16-bit ids
     }
   }
-  const SvgSize svg_size = GrownSvgSize(r.drawing.doc, UserUnitFrame(r.drawing.canvas, r.asset), r.asset.view_size);
   std::string svg = WriteViewSvg(r.vectors[i], r.parts, svg_size);
   std::ofstream file(out / "views" / (stem + ".svg"));
   file << svg;
@@ -593,12 +593,17 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   // Views go to disk as they are done; only the exports need every render at the end.
   MakeViewFolders(out.path(), options);
   std::vector<std::string> svgs;
-  std::once_flag sized;  // the grid is known once the first view streams in (views: sets it)
+  SvgSize svg_size;
+  // The grid and the frame are known once the first view streams in (views: sets the grid).
+  std::once_flag sized;
   ViewStream stream;
   stream.keep_renders = !options.output.export_views.empty() || !options.output.export_sprites.empty();
   stream.on_view = [&](size_t i, const StageResults& r) {
-    std::call_once(sized, [&] { svgs.resize(r.views.size()); });
-    svgs[i] = WriteOneView(out.path(), r, i, options);
+    std::call_once(sized, [&] {
+      svgs.resize(r.views.size());
+      svg_size = GrownSvgSize(r.drawing.doc, UserUnitFrame(r.drawing.canvas, r.asset), r.asset.view_size);
+    });
+    svgs[i] = WriteOneView(out.path(), r, i, svg_size, options);
   };
   const StageResults r = RunStages(input, options, stream);
 
