@@ -80,6 +80,9 @@ RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with
   cmd.add_option("--decal-inside", o.lift.decal_inside, "a part this much inside an earlier one is a decal")
       ->capture_default_str();
   cmd.add_option("--grid-px", o.lift.grid_px, "lift grid spacing in pixels, 0 = size/256")->capture_default_str();
+  cmd.add_option("--merge-tolerance", o.lift.merge_tolerance_px,
+                 "lift mesh: depth error in pixels up to which flat grid cells merge into larger triangles, 0 = none")
+      ->capture_default_str();
   cmd.add_option("--back", state->back, "back of bodies: mirror | base")->capture_default_str();
   cmd.add_option("--frame", state->frame, "view frame: canvas (the input's canvas, grown so no view is clipped) | fit (shrunk to fit the input's canvas) | input (the input's canvas, clipped)")
       ->capture_default_str();

@@ -55,6 +55,7 @@ bool OwnsEdge(const ScreenVertex& a, const ScreenVertex& b) {
 struct TriangleSetup {
   int64_t c[3], a[3], b[3], limit[3];
   double z[3], inv_area;
+  double z_step;  // the depth's change per sample to the right
   cv::Rect box;  // samples, clipped to the view
 };
 
@@ -78,8 +79,33 @@ bool SetUpTriangle(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, const cv::
     t.z[k] = double(v[k]->z);
   }
   t.inv_area = 1.0 / double(area);
+  t.z_step = (double(t.a[0]) * t.z[0] + double(t.a[1]) * t.z[1] + double(t.a[2]) * t.z[2]) * t.inv_area;
   t.box = box;
   return true;
+}
+
+// Narrows [begin, end) to the samples i of a row where edge function row + a i exceeds `limit`.
+// The boundary is guessed in double (exact integers below 2^53, the quotient off by at most one)
+// and settled with the exact test, so the span is the per-sample test's, without its
+// mispredicted branches at every row's two ends (they were most of the rasterizer's time).
+inline void ClipSpan(int64_t row, int64_t a, int64_t limit, int& begin, int& end) {
+  const auto inside = [&](int64_t i) { return row + a * i > limit; };
+  if (a == 0) {
+    if (row <= limit) end = begin;
+    return;
+  }
+  const double bound = double(limit - row) / double(a);  // the edge crosses the row at i = bound
+  if (a > 0) {  // inside from the first i > bound on
+    int64_t i = int64_t(std::clamp(std::floor(bound) + 1, double(begin), double(end)));
+    while (i > begin && inside(i - 1)) --i;
+    while (i < end && !inside(i)) ++i;
+    begin = int(i);
+  } else {  // inside up to the last i < bound
+    int64_t i = int64_t(std::clamp(std::ceil(bound), double(begin), double(end)));
+    while (i > begin && !inside(i - 1)) --i;
+    while (i < end && inside(i)) ++i;
+    end = int(i);
+  }
 }
 
 // Rasterizes one set-up triangle into the samples of `tile` it covers. Where it is the closest
@@ -92,22 +118,22 @@ void RasterizeTriangle(const TriangleSetup& t, int slot, TileBuffer& tile, const
   int64_t row[3];
   for (int k = 0; k < 3; ++k) row[k] = t.c[k] + t.a[k] * r.x + t.b[k] * r.y;
   for (int y = r.y; y < r.y + r.height; ++y) {
-    int64_t e0 = row[0], e1 = row[1], e2 = row[2];
-    const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
-    float* depth = tile.depth.data() + offset;
-    int* faces = tile.face.data() + offset;
-    const float* limit = closer_than ? closer_than->depth.data() + offset : nullptr;
-    for (int i = 0; i < r.width; ++i) {
-      if (e0 > t.limit[0] && e1 > t.limit[1] && e2 > t.limit[2]) {
-        const float z = float((e0 * t.z[0] + e1 * t.z[1] + e2 * t.z[2]) * t.inv_area);
+    int begin = 0, end = r.width;
+    for (int k = 0; k < 3 && begin < end; ++k) ClipSpan(row[k], t.a[k], t.limit[k], begin, end);
+    if (begin < end) {
+      const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
+      float* depth = tile.depth.data() + offset;
+      int* faces = tile.face.data() + offset;
+      const float* limit = closer_than ? closer_than->depth.data() + offset : nullptr;
+      // Depth is affine along the row: exact at its start, then one multiply-add per sample.
+      const double z_row = (double(row[0]) * t.z[0] + double(row[1]) * t.z[1] + double(row[2]) * t.z[2]) * t.inv_area;
+      for (int i = begin; i < end; ++i) {
+        const float z = float(z_row + t.z_step * i);
         if (z < depth[i] && (!limit || z < limit[i])) {
           depth[i] = z;
           faces[i] = slot;
         }
       }
-      e0 += t.a[0];
-      e1 += t.a[1];
-      e2 += t.a[2];
     }
     for (int k = 0; k < 3; ++k) row[k] += t.b[k];
   }
@@ -295,12 +321,10 @@ class SurfaceReader {
       s.area = s.bax * s.cay - s.bay * s.cax;
       s.opacity = FaceOpacity(asset, f);
       if (!imported_) {
-        for (int k = 0; k < 3; ++k) s.uv[k] = mesh_.uvs[face[k]];
         const BodyTexture& tex = asset.bodies[mesh_.face_body[f]];
         const bool back = mesh_.face_back[f];
-        s.roi = tex.roi;
-        s.rgba = back ? &tex.back_rgba : &tex.front_rgba;
-        s.labels = back ? &tex.back_labels : &tex.front_labels;
+        s.texture = PlaneOf(s, mesh_.uvs[face[0]], mesh_.uvs[face[1]], mesh_.uvs[face[2]], tex.roi,
+                            back ? tex.back_rgba : tex.front_rgba, back ? tex.back_labels : tex.front_labels);
       }
     }
   }
@@ -308,21 +332,15 @@ class SurfaceReader {
   // The opacity of the face in `slot` (VisibleFaces).
   float Opacity(int slot) const { return setups_[slot].opacity; }
 
+  // Whether the face in `slot` shows one texel value over the n x n samples from (sx, sy).
+  bool UniformTexel(int slot, int sx, int sy, int n, const cv::Vec4b*& rgba, uint16_t& label) const {
+    return setups_[slot].texture.UniformOver(sx, sy, n, rgba, label);
+  }
   // Whether RawTexel is the whole read: our own bodies, flat shading.
   bool ReadsRawTexels() const { return !imported_ && options_.shading == Shading::kFlat; }
-  // The texel of the face in `slot` at sample (sx, sy) (our bodies): its RGBA and part id, at
-  // the barycentric blend of the face's texture coordinates. (A texture plane, one multiply-add
-  // per axis, was 10 % faster but moved ~1 pixel in 3 million by float rounding at texel edges;
-  // the renderer keeps its bytes.)
-  void RawTexel(int slot, int sx, int sy, cv::Vec4b& rgba, uint16_t& label) const {
-    const FaceSetup& s = setups_[slot];
-    double w0, w1, w2;
-    Barycentrics(s, sx + 0.5, sy + 0.5, w0, w1, w2);
-    const Eigen::Vector2f uv = (s.uv[0] * float(w0) + s.uv[1] * float(w1) + s.uv[2] * float(w2));
-    const int tx = std::clamp(FloorIndex(uv.x()) - s.roi.x, 0, s.roi.width - 1);
-    const int ty = std::clamp(FloorIndex(uv.y()) - s.roi.y, 0, s.roi.height - 1);
-    rgba = s.rgba->at<cv::Vec4b>(ty, tx);
-    label = s.labels->at<uint16_t>(ty, tx);
+  // The texel of the face in `slot` at sample (sx, sy) (our bodies): its RGBA and part id.
+  void RawTexel(int slot, int sx, int sy, const cv::Vec4b*& rgba, uint16_t& label) const {
+    setups_[slot].texture.Read(sx, sy, rgba, label);
   }
 
   // Colour and part id of the face in `slot` at sample (sx, sy).
@@ -330,22 +348,89 @@ class SurfaceReader {
     const FaceSetup& s = setups_[slot];
     const double px = sx + 0.5, py = sy + 0.5;
     if (imported_) return ReadImported(s, px, py);
-    cv::Vec4b t;
+    const cv::Vec4b* t;
     uint16_t label;
     RawTexel(slot, sx, sy, t, label);
-    return {Shade(s.face, cv::Vec3f(t[0], t[1], t[2])), label};
+    return {Shade(s.face, cv::Vec3f((*t)[0], (*t)[1], (*t)[2])), label};
   }
 
  private:
+  // Our bodies' texture over one face: texel coordinates are affine in the sample indices on a
+  // flat triangle under an orthographic camera, so a sample's texel is two multiply-adds per
+  // axis from its index (the barycentric blend with two divisions per sample was the single
+  // largest cost of a render).
+  struct TexturePlane {
+    double u0 = 0, ux = 0, uy = 0, v0 = 0, vx = 0, vy = 0;  // texel coordinates at sample (0, 0), per sample step
+    int x0 = 0, y0 = 0, width = 1, height = 1;           // the texture's region (texel coordinates)
+    const cv::Vec4b* rgba = nullptr;
+    const uint16_t* labels = nullptr;
+    size_t rgba_stride = 0, label_stride = 0;  // elements per row
+    // The texel sample (sx, sy) shows (clamped into the region): its colour and part id.
+    void Read(int sx, int sy, const cv::Vec4b*& color, uint16_t& label) const {
+      const int tx = std::clamp(FloorIndex(u0 + ux * sx + uy * sy) - x0, 0, width - 1);
+      const int ty = std::clamp(FloorIndex(v0 + vx * sx + vy * sy) - y0, 0, height - 1);
+      color = rgba + size_t(ty) * rgba_stride + size_t(tx);
+      label = labels[size_t(ty) * label_stride + size_t(tx)];
+    }
+    // Whether the n x n samples from (sx, sy) all show one texel value (colour and part id),
+    // and which. The texel coordinates are affine in the sample indices, so the samples' texels
+    // lie within the span of the four corner samples' (floor and the clamp are monotone); where
+    // that span is at most 2 x 2 texels of one value, every sample reads that value. Flat
+    // icons are mostly such areas: four reads instead of n^2 (the resolve's largest cost).
+    bool UniformOver(int sx, int sy, int n, const cv::Vec4b*& color, uint16_t& label) const {
+      int tx0 = std::numeric_limits<int>::max(), tx1 = -1, ty0 = tx0, ty1 = -1;
+      for (int corner = 0; corner < 4; ++corner) {
+        const int x = sx + (corner & 1) * (n - 1), y = sy + (corner >> 1) * (n - 1);
+        const int tx = std::clamp(FloorIndex(u0 + ux * x + uy * y) - x0, 0, width - 1);
+        const int ty = std::clamp(FloorIndex(v0 + vx * x + vy * y) - y0, 0, height - 1);
+        tx0 = std::min(tx0, tx);
+        tx1 = std::max(tx1, tx);
+        ty0 = std::min(ty0, ty);
+        ty1 = std::max(ty1, ty);
+      }
+      if (tx1 - tx0 > 1 || ty1 - ty0 > 1) return false;
+      color = rgba + size_t(ty0) * rgba_stride + size_t(tx0);
+      label = labels[size_t(ty0) * label_stride + size_t(tx0)];
+      for (int ty = ty0; ty <= ty1; ++ty)
+        for (int tx = tx0; tx <= tx1; ++tx)
+          if (rgba[size_t(ty) * rgba_stride + size_t(tx)] != *color || labels[size_t(ty) * label_stride + size_t(tx)] != label)
+            return false;
+      return true;
+    }
+  };
   struct FaceSetup {
     double ax, ay, bax, bay, cax, cay, area;  // vertex a and the edges a->b, a->c in sample space
     int face;
     float opacity;
-    Eigen::Vector2f uv[3];  // our bodies: the vertices' texture coordinates
-    cv::Rect roi;
-    const cv::Mat* rgba = nullptr;
-    const cv::Mat* labels = nullptr;
+    TexturePlane texture;  // our bodies
   };
+
+  // The plane through the three vertices' texture coordinates, in sample indices (sample
+  // (sx, sy) is at sx + 0.5, sy + 0.5).
+  static TexturePlane PlaneOf(const FaceSetup& s, const Eigen::Vector2f& t0, const Eigen::Vector2f& t1,
+                              const Eigen::Vector2f& t2, const cv::Rect& roi, const cv::Mat& rgba, const cv::Mat& labels) {
+    TexturePlane p;
+    if (std::abs(s.area) > 1e-12) {
+      const double du1 = double(t1.x()) - t0.x(), du2 = double(t2.x()) - t0.x();
+      const double dv1 = double(t1.y()) - t0.y(), dv2 = double(t2.y()) - t0.y();
+      // d w1 / d(x, y) = (cay, -cax) / area, d w2 / d(x, y) = (-bay, bax) / area.
+      p.ux = (s.cay * du1 - s.bay * du2) / s.area;
+      p.uy = (s.bax * du2 - s.cax * du1) / s.area;
+      p.vx = (s.cay * dv1 - s.bay * dv2) / s.area;
+      p.vy = (s.bax * dv2 - s.cax * dv1) / s.area;
+    }
+    p.u0 = t0.x() + p.ux * (0.5 - s.ax) + p.uy * (0.5 - s.ay);
+    p.v0 = t0.y() + p.vx * (0.5 - s.ax) + p.vy * (0.5 - s.ay);
+    p.x0 = roi.x;
+    p.y0 = roi.y;
+    p.width = roi.width;
+    p.height = roi.height;
+    p.rgba = rgba.ptr<cv::Vec4b>();
+    p.labels = labels.ptr<uint16_t>();
+    p.rgba_stride = rgba.step / sizeof(cv::Vec4b);
+    p.label_stride = labels.step / sizeof(uint16_t);
+    return p;
+  }
 
   // Barycentric weights of sample centre (px, py), clamped into the face.
   static void Barycentrics(const FaceSetup& s, double px, double py, double& w0, double& w1, double& w2) {
@@ -522,69 +607,95 @@ void ResolvePixel(const TileLayers& layers, const SurfaceReader& reader, int x, 
   out.labels.at<uint16_t>(y, x) = static_cast<uint16_t>(sum.Majority());
 }
 
-// Per-sample texels of one tile, for ResolveRawTile.
-struct TileTexels {
-  std::vector<cv::Vec4b> rgba;
-  std::vector<uint16_t> label;
-};
+// A pixel's resolved values: colour averaged over its covered samples, alpha = coverage, depth
+// = the nearest sample's, label = the majority of the samples' labels.
+void WriteResolvedPixel(int x, int y, const int sum[3], int covered, int samples, float min_depth, uint16_t label,
+                        ViewRender& out) {
+  const float coverage = float(covered);
+  out.rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(float(sum[0]) / coverage),
+                                  cv::saturate_cast<uint8_t>(float(sum[1]) / coverage),
+                                  cv::saturate_cast<uint8_t>(float(sum[2]) / coverage),
+                                  cv::saturate_cast<uint8_t>(coverage / float(samples) * 255.f)};
+  out.depth.at<float>(y, x) = min_depth;
+  out.labels.at<uint16_t>(y, x) = label;
+}
 
-// The usual tile (our own bodies, flat shading, nothing see-through) in two tight passes: every
-// covered sample's texel, then every pixel's sums over its samples. The sums are ResolvePixel's
-// (colours are whole texel values, exact in float; votes in the same scan order), so the bytes
-// are the same; it only skips the per-sample blending and re-reading.
-void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int ss, bool keep_samples,
-                    TileTexels& texels, ViewRender& out) {
-  const TileBuffer& tile = layers.opaque;
+// One pixel of a raw tile, sample by sample: each covered sample's texel summed straight from
+// the textures (colours are whole texel values, exact in integers; votes in scan order, as
+// ResolvePixel's).
+void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x, int y, int ss, bool keep_samples,
+                     ViewRender& out) {
   const cv::Rect& rect = tile.rect;
-  texels.rgba.resize(size_t(rect.area()));
-  texels.label.resize(size_t(rect.area()));
-  for (int j = 0; j < rect.height; ++j)
-    for (int i = 0; i < rect.width; ++i) {
-      const size_t idx = size_t(j) * rect.width + i;
-      const int slot = tile.face[idx];
+  std::pair<uint16_t, int> votes[64];
+  int sum[3] = {0, 0, 0}, covered = 0, kinds = 0;
+  float min_depth = std::numeric_limits<float>::infinity();
+  for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
+    const size_t row = size_t(sy - rect.y) * rect.width - rect.x;
+    uint16_t* kept = keep_samples ? out.sample_labels.ptr<uint16_t>(sy) : nullptr;
+    for (int sx = x * ss; sx < (x + 1) * ss; ++sx) {
+      const int slot = tile.face[row + sx];
       if (slot < 0) {
-        texels.label[idx] = 0;
+        if (kept) kept[sx] = 0;
         continue;
       }
-      reader.RawTexel(slot, rect.x + i, rect.y + j, texels.rgba[idx], texels.label[idx]);
+      const cv::Vec4b* c;
+      uint16_t label;
+      reader.RawTexel(slot, sx, sy, c, label);
+      if (kept) kept[sx] = label;
+      sum[0] += (*c)[0];
+      sum[1] += (*c)[1];
+      sum[2] += (*c)[2];
+      ++covered;
+      min_depth = std::min(min_depth, tile.depth[row + sx]);
+      int k = 0;
+      while (k < kinds && votes[k].first != label) ++k;
+      if (k == kinds) votes[kinds++] = {label, 0};
+      ++votes[k].second;
     }
-  if (keep_samples)
-    for (int j = 0; j < rect.height; ++j)
-      std::copy_n(texels.label.data() + size_t(j) * rect.width, rect.width,
-                  out.sample_labels.ptr<uint16_t>(rect.y + j) + rect.x);
-  const float samples = float(ss * ss);
-  std::pair<uint16_t, int> votes[64];
+  }
+  if (covered == 0) return;
+  int best = 0;
+  for (int k = 1; k < kinds; ++k)
+    if (votes[k].second > votes[best].second) best = k;
+  WriteResolvedPixel(x, y, sum, covered, ss * ss, min_depth, votes[best].first, out);
+}
+
+// The face seen at every sample of pixel (x, y), or -1 where they differ or some show none.
+int OneFaceOver(const TileBuffer& tile, int x, int y, int ss, float& min_depth) {
+  const cv::Rect& rect = tile.rect;
+  const size_t first = size_t(y * ss - rect.y) * rect.width + size_t(x * ss - rect.x);
+  const int slot = tile.face[first];
+  if (slot < 0) return -1;
+  min_depth = std::numeric_limits<float>::infinity();
+  for (int j = 0; j < ss; ++j)
+    for (int i = 0; i < ss; ++i) {
+      const size_t idx = first + size_t(j) * rect.width + size_t(i);
+      if (tile.face[idx] != slot) return -1;
+      min_depth = std::min(min_depth, tile.depth[idx]);
+    }
+  return slot;
+}
+
+// The usual tile (our own bodies, flat shading, nothing see-through). A pixel inside one face
+// over one texel value is that value (the same sums the samples would give); the others are
+// resolved sample by sample.
+void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int ss, bool keep_samples, ViewRender& out) {
+  const TileBuffer& tile = layers.opaque;
+  const cv::Rect& rect = tile.rect;
   for (int y = rect.y / ss; y < (rect.y + rect.height) / ss; ++y)
     for (int x = rect.x / ss; x < (rect.x + rect.width) / ss; ++x) {
-      int sum[3] = {0, 0, 0}, covered = 0, kinds = 0;
-      float min_depth = std::numeric_limits<float>::infinity();
-      for (int j = y * ss - rect.y; j < (y + 1) * ss - rect.y; ++j)
-        for (int i = x * ss - rect.x; i < (x + 1) * ss - rect.x; ++i) {
-          const size_t idx = size_t(j) * rect.width + i;
-          if (tile.face[idx] < 0) continue;
-          const cv::Vec4b& c = texels.rgba[idx];
-          sum[0] += c[0];
-          sum[1] += c[1];
-          sum[2] += c[2];
-          ++covered;
-          min_depth = std::min(min_depth, tile.depth[idx]);
-          const uint16_t label = texels.label[idx];
-          int k = 0;
-          while (k < kinds && votes[k].first != label) ++k;
-          if (k == kinds) votes[kinds++] = {label, 0};
-          ++votes[k].second;
-        }
-      if (covered == 0) continue;
-      const float coverage = float(covered);
-      out.rgba.at<cv::Vec4b>(y, x) = {cv::saturate_cast<uint8_t>(float(sum[0]) / coverage),
-                                      cv::saturate_cast<uint8_t>(float(sum[1]) / coverage),
-                                      cv::saturate_cast<uint8_t>(float(sum[2]) / coverage),
-                                      cv::saturate_cast<uint8_t>(coverage / samples * 255.f)};
-      out.depth.at<float>(y, x) = min_depth;
-      int best = 0;
-      for (int k = 1; k < kinds; ++k)
-        if (votes[k].second > votes[best].second) best = k;
-      out.labels.at<uint16_t>(y, x) = votes[best].first;
+      float min_depth;
+      const cv::Vec4b* c;
+      uint16_t label;
+      const int slot = OneFaceOver(tile, x, y, ss, min_depth);
+      if (slot < 0 || !reader.UniformTexel(slot, x * ss, y * ss, ss, c, label)) {
+        ResolveRawPixel(tile, reader, x, y, ss, keep_samples, out);
+        continue;
+      }
+      const int n = ss * ss, sum[3] = {(*c)[0] * n, (*c)[1] * n, (*c)[2] * n};
+      WriteResolvedPixel(x, y, sum, n, n, min_depth, label, out);
+      if (keep_samples)
+        for (int sy = y * ss; sy < (y + 1) * ss; ++sy) std::fill_n(out.sample_labels.ptr<uint16_t>(sy) + x * ss, ss, label);
     }
 }
 
@@ -621,7 +732,6 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
 
   ViewRender out = BlankView(camera, ss, options.keep_samples);
   TileLayers layers;
-  TileTexels texels;
   PixelSum sum;
   for (int t = 0; t < bins.columns * bins.rows; ++t) {
     if (bins.start[t] == bins.start[t + 1]) {  // nothing there: background
@@ -630,7 +740,7 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
     }
     RasterizeTile(bins, t, n, visible, layers);
     if (!layers.any_clear && reader.ReadsRawTexels()) {
-      ResolveRawTile(layers, reader, ss, options.keep_samples, texels, out);
+      ResolveRawTile(layers, reader, ss, options.keep_samples, out);
       continue;
     }
     const cv::Rect rect = layers.opaque.rect;

@@ -82,5 +82,44 @@ TEST(Shape, ExtrudedSquareIsASlabOfTheChosenThickness) {
   EXPECT_GE(MaskIou(Silhouette(asset, 0), AlphaMask(d.raster)), 0.99);
 }
 
+TEST(Shape, MergedMeshKeepsTheFullGridsLooks) {
+  // Issue 20's adaptive mesh: flat interior cells merge into blocks, the outline keeps the grid.
+  // Against the full grid: far fewer triangles, still closed, the front view's depth within the
+  // tolerance (plus the grids' own interpolation), silhouettes and part ids all but the same.
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <ellipse cx="50" cy="52" rx="40" ry="30" fill="#3a7"/>
+      <circle cx="35" cy="40" r="9" fill="#fd3"/>
+      <path d="M70 30 L95 10 L88 45 Z" fill="#e52"/></svg>)SVG",
+                             512);
+  InflateOptions full, merged;
+  full.shape = merged.shape = ShapePrior::kInflate;
+  full.merge_tolerance_px = 0;
+  merged.merge_tolerance_px = 0.25;
+  Asset3D a = InflateDrawing(d, full), b = InflateDrawing(d, merged);
+  FitFrame(a, FrameMode::kInput);
+  FitFrame(b, FrameMode::kInput);
+  EXPECT_EQ(b.mesh.CountNonManifoldEdges(), 0);
+  EXPECT_LT(double(b.mesh.faces.size()), 0.5 * double(a.mesh.faces.size()));
+  RenderOptions render;
+  render.keep_samples = false;
+  const double tolerance = 0.25 / 512;  // object units
+  for (const ViewAngle view : {ViewAngle{0, 0}, ViewAngle{90, 0}, ViewAngle{45, 30}, ViewAngle{180, 0}}) {
+    const ViewRender ra = RenderView(a, CameraFor(a, view), render), rb = RenderView(b, CameraFor(b, view), render);
+    EXPECT_GE(MaskIou(AlphaMask(ra.rgba), AlphaMask(rb.rgba)), 0.995) << view.yaw << " " << view.pitch;
+    const double same_labels = cv::countNonZero(ra.labels == rb.labels) / double(ra.labels.total());
+    EXPECT_GE(same_labels, 0.998) << view.yaw << " " << view.pitch;
+    if (view.yaw != 0) continue;
+    // Front view: depth is the surface's z wherever both cover a pixel fully.
+    cv::Mat inside;
+    cv::erode(AlphaMask(ra.rgba) & AlphaMask(rb.rgba), inside, cv::Mat(), {-1, -1}, 2);
+    double worst = 0;
+    for (int y = 0; y < inside.rows; ++y)
+      for (int x = 0; x < inside.cols; ++x)
+        if (inside.at<uint8_t>(y, x))
+          worst = std::max(worst, std::abs(double(ra.depth.at<float>(y, x)) - rb.depth.at<float>(y, x)));
+    EXPECT_LE(worst, 2 * tolerance);
+  }
+}
+
 }  // namespace
 }  // namespace svg360

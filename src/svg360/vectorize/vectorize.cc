@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <opencv2/imgproc.hpp>
 #include <set>
@@ -112,13 +113,13 @@ std::vector<int> PartOrder(const ViewRender& view) {
   const cv::Mat& labels = view.labels;
   const cv::Mat& depth = view.depth;
   const float tolerance = 3.0f / view.rgba.cols;  // object units: a few pixels of surface slope
-  std::set<int> present;
+  std::vector<uint8_t> seen(size_t(std::numeric_limits<uint16_t>::max()) + 1, 0);
   std::map<std::pair<int, int>, std::pair<double, int>> boundary;  // (a<b) -> sum(depth_a - depth_b), count
   for (int y = 0; y < labels.rows; ++y) {
     for (int x = 0; x < labels.cols; ++x) {
       const int a = labels.at<uint16_t>(y, x);
       if (a == 0) continue;
-      present.insert(a);
+      seen[size_t(a)] = 1;
       for (const cv::Point step : {cv::Point(1, 0), cv::Point(0, 1)}) {
         const int nx = x + step.x, ny = y + step.y;
         if (nx >= labels.cols || ny >= labels.rows) continue;
@@ -133,6 +134,9 @@ std::vector<int> PartOrder(const ViewRender& view) {
       }
     }
   }
+  std::vector<int> present;  // ascending
+  for (size_t a = 1; a < seen.size(); ++a)
+    if (seen[a]) present.push_back(int(a));
   // Edges behind -> front.
   std::map<int, std::vector<int>> front_of;
   std::map<int, int> indegree;
@@ -166,6 +170,117 @@ std::vector<int> PartOrder(const ViewRender& view) {
   return order;
 }
 
+namespace {
+
+// Where each part shows in a view: its solid pixels (coverage >= 0.5) counted and boxed in one
+// pass, so every later step works on the part's box instead of the whole view.
+struct PartExtent {
+  int64_t count = 0;
+  int x0 = std::numeric_limits<int>::max(), y0 = std::numeric_limits<int>::max(), x1 = -1, y1 = -1;
+  cv::Rect Box() const { return count ? cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) : cv::Rect(); }
+};
+
+std::vector<PartExtent> VisibleExtents(const cv::Mat& labels, const cv::Mat& solid, size_t parts) {
+  std::vector<PartExtent> extents(parts + 1);
+  for (int y = 0; y < labels.rows; ++y) {
+    const uint16_t* label = labels.ptr<uint16_t>(y);
+    const uint8_t* in = solid.ptr<uint8_t>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      if (!in[x] || label[x] == 0 || label[x] > parts) continue;
+      PartExtent& e = extents[label[x]];
+      ++e.count;
+      e.x0 = std::min(e.x0, x);
+      e.x1 = std::max(e.x1, x);
+      e.y0 = std::min(e.y0, y);
+      e.y1 = std::max(e.y1, y);
+    }
+  }
+  return extents;
+}
+
+// A part's colour layers: the clusters, largest first (the bottom layer covers the whole part),
+// and per pixel of its box the cluster it belongs to (255 where the part is not).
+struct PartColors {
+  std::vector<Cluster> clusters;
+  cv::Mat layer_of;  // CV_8U over the part's box
+};
+
+// A part painted with one solid colour renders with exactly that colour (flat shading), so it
+// is one layer; otherwise its interior colours are clustered (antialiased edges mix colours and
+// would ask for layers of their own) with as few clusters as hold 98 % of it within the ΔE.
+PartColors ClusterPartColors(const ViewRender& view, const Part& part, bool gradient, const cv::Mat& visible,
+                             const cv::Rect& box, int64_t count, const VectorizeOptions& options) {
+  PartColors out;
+  out.layer_of = cv::Mat(box.size(), CV_8U, cv::Scalar(255));
+  if (options.trust_part_colors && part.fill.kind == Paint::Kind::kColor) {
+    out.clusters.push_back({ToLab(part.color), double(count)});
+    out.layer_of.setTo(0, visible);
+    return out;
+  }
+  cv::Mat interior;
+  cv::erode(visible, interior, cv::Mat(), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
+  if (cv::countNonZero(interior) == 0 || cv::countNonZero(interior) < count / 4) interior = visible;
+  const cv::Mat rgba = view.rgba(box);
+  std::map<uint32_t, double> histogram;
+  for (int y = 0; y < box.height; ++y)
+    for (int x = 0; x < box.width; ++x)
+      if (interior.at<uint8_t>(y, x)) histogram[Pack(rgba.at<cv::Vec4b>(y, x))] += 1;
+  std::vector<Rgb> rgb;
+  std::vector<double> weights;
+  for (const auto& [packed, w] : histogram) {
+    rgb.push_back(Unpack(packed));
+    weights.push_back(w);
+  }
+  const std::vector<Lab> lab = ToLab(rgb);
+  // A gradient is a ramp: finer layers, or its front view shows bands.
+  const int max_layers = gradient ? std::max(options.max_layers, options.gradient_max_layers) : options.max_layers;
+  const double layer_delta_e = gradient ? std::min(options.layer_delta_e, options.gradient_layer_delta_e) : options.layer_delta_e;
+  std::vector<Cluster> clusters;
+  for (int k = 1; k <= max_layers; ++k) {
+    clusters = KMeans(lab, weights, k);
+    double within = 0, total = 0;
+    for (size_t i = 0; i < lab.size(); ++i) {
+      total += weights[i];
+      if (DeltaE2000(lab[i], clusters[Nearest(clusters, lab[i])].center) <= layer_delta_e) within += weights[i];
+    }
+    if (within >= 0.98 * total || int(clusters.size()) < k) break;
+  }
+  std::vector<int> rank(clusters.size());
+  for (size_t c = 0; c < rank.size(); ++c) rank[c] = int(c);
+  std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) { return clusters[a].weight > clusters[b].weight; });
+  for (int r : rank) out.clusters.push_back(clusters[r]);
+  std::map<uint32_t, int> lookup;
+  for (int y = 0; y < box.height; ++y)
+    for (int x = 0; x < box.width; ++x) {
+      if (!visible.at<uint8_t>(y, x)) continue;
+      const uint32_t packed = Pack(rgba.at<cv::Vec4b>(y, x));
+      auto found = lookup.find(packed);
+      if (found == lookup.end()) found = lookup.emplace(packed, Nearest(out.clusters, ToLab(Unpack(packed)))).first;
+      out.layer_of.at<uint8_t>(y, x) = uint8_t(found->second);
+    }
+  return out;
+}
+
+// The bottom layer: the whole part, extended under the parts in front of it (paper §3.4's
+// overlap, so no background shows through seams), dilated only over the front parts' box (plus
+// the radius it reads from): the dilation is the costliest step of a part.
+cv::Mat BottomLayerMask(const cv::Mat& shape, const cv::Mat& front_box, int radius, const cv::Mat& kernel) {
+  cv::Mat mask = shape.clone();
+  const cv::Rect front = cv::boundingRect(front_box);
+  if (front.area() == 0) return mask;
+  const cv::Rect all(0, 0, shape.cols, shape.rows);
+  const cv::Rect read = (front - cv::Point(radius, radius) + cv::Size(2 * radius, 2 * radius)) & all;
+  cv::Mat grown;
+  cv::dilate(shape(read), grown, kernel);
+  const cv::Rect inner = front - read.tl();
+  mask(front) |= grown(inner) & front_box(front);
+  return mask;
+}
+
+}  // namespace
+
+// Paper §3.4: each visible part of a view, back to front, becomes colour layers traced to
+// paths; the bottom layer runs under the parts in front.
 VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts, const VectorizeOptions& options) {
   options.Check();
   VectorView out;
@@ -180,107 +295,37 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
     cv::extractChannel(view.rgba, a, 3);
     return a >= 128;  // antialiased silhouette pixels belong to the shape at coverage >= 0.5
   }();
+  const std::vector<PartExtent> extents = VisibleExtents(view.labels, solid, parts.size());
   // Union of the parts in front of the current one (at tracing resolution), built from the front.
   cv::Mat in_front = cv::Mat::zeros(view.labels.size() * ss, CV_8U);
   const int radius = options.overlap_px * ss;
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1});
   const cv::Rect frame(0, 0, view.labels.cols, view.labels.rows);
+  const int margin = options.overlap_px + 2;
   std::vector<PartVector> reversed;
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     const int label = *it;
-    if (label < 1 || label > static_cast<int>(parts.size())) continue;
-    const cv::Mat visible = (view.labels == label) & solid;
-    const int64_t count = cv::countNonZero(visible);
-    if (count == 0) continue;
+    if (label < 1 || label > static_cast<int>(parts.size()) || extents[label].count == 0) continue;
     PartVector part;
     part.label = label;
     part.opacity = parts[label - 1].opacity;
-    part.visible_pixels = count;
+    part.visible_pixels = extents[label].count;
     part.gradient = parts[label - 1].fill.kind == Paint::Kind::kGradient;
-    const cv::Rect box = (cv::boundingRect(visible) - cv::Point(options.overlap_px + 2, options.overlap_px + 2) +
-                          cv::Size(2 * options.overlap_px + 4, 2 * options.overlap_px + 4)) & frame;
+    const cv::Rect box = (extents[label].Box() - cv::Point(margin, margin) + cv::Size(2 * margin, 2 * margin)) & frame;
     const cv::Rect box_hi(box.x * ss, box.y * ss, box.width * ss, box.height * ss);
-    const cv::Mat shape = hires ? cv::Mat(view.sample_labels(box_hi) == label) : cv::Mat(visible(box));
-
-    // Colour layers. A part painted with one solid colour renders with exactly that colour
-    // (flat shading), so it is one layer; otherwise cluster the interior colours (antialiased
-    // edges mix colours and would ask for layers of their own).
-    std::vector<Cluster> clusters;
-    cv::Mat layer_of(visible.size(), CV_8U, cv::Scalar(255));
-    if (options.trust_part_colors && parts[label - 1].fill.kind == Paint::Kind::kColor) {
-      clusters.push_back({ToLab(parts[label - 1].color), double(count)});
-      layer_of.setTo(0, visible);
-    } else {
-      cv::Mat interior;
-      cv::erode(visible, interior, cv::Mat(), {-1, -1}, 1, cv::BORDER_CONSTANT, 0);
-      if (cv::countNonZero(interior) == 0 || cv::countNonZero(interior) < count / 4) interior = visible;
-      std::map<uint32_t, double> histogram;
-      for (int y = box.y; y < box.y + box.height; ++y)
-        for (int x = box.x; x < box.x + box.width; ++x)
-          if (interior.at<uint8_t>(y, x)) histogram[Pack(view.rgba.at<cv::Vec4b>(y, x))] += 1;
-      std::vector<Rgb> rgb;
-      std::vector<double> weights;
-      for (const auto& [packed, w] : histogram) {
-        rgb.push_back(Unpack(packed));
-        weights.push_back(w);
-      }
-      const std::vector<Lab> lab = ToLab(rgb);
-      // A gradient is a ramp: finer layers, or its front view shows bands.
-      const int max_layers = part.gradient ? std::max(options.max_layers, options.gradient_max_layers) : options.max_layers;
-      const double layer_delta_e =
-          part.gradient ? std::min(options.layer_delta_e, options.gradient_layer_delta_e) : options.layer_delta_e;
-      for (int k = 1; k <= max_layers; ++k) {
-        clusters = KMeans(lab, weights, k);
-        double within = 0, total = 0;
-        for (size_t i = 0; i < lab.size(); ++i) {
-          total += weights[i];
-          if (DeltaE2000(lab[i], clusters[Nearest(clusters, lab[i])].center) <= layer_delta_e) within += weights[i];
-        }
-        if (within >= 0.98 * total || int(clusters.size()) < k) break;
-      }
-      // Largest cluster at the bottom (it covers the whole part), then by decreasing size.
-      std::vector<int> rank(clusters.size());
-      for (size_t c = 0; c < rank.size(); ++c) rank[c] = int(c);
-      std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) { return clusters[a].weight > clusters[b].weight; });
-      std::vector<Cluster> sorted;
-      for (int r : rank) sorted.push_back(clusters[r]);
-      clusters = sorted;
-      std::map<uint32_t, int> lookup;
-      for (int y = box.y; y < box.y + box.height; ++y) {
-        for (int x = box.x; x < box.x + box.width; ++x) {
-          if (!visible.at<uint8_t>(y, x)) continue;
-          const uint32_t packed = Pack(view.rgba.at<cv::Vec4b>(y, x));
-          auto found = lookup.find(packed);
-          if (found == lookup.end()) found = lookup.emplace(packed, Nearest(clusters, ToLab(Unpack(packed)))).first;
-          layer_of.at<uint8_t>(y, x) = uint8_t(found->second);
-        }
-      }
-    }
-    cv::Mat layer_of_box = layer_of(box);
-    if (hires) cv::resize(layer_of_box, layer_of_box, box_hi.size(), 0, 0, cv::INTER_NEAREST);
+    const cv::Mat visible = (view.labels(box) == label) & solid(box);
+    const cv::Mat shape = hires ? cv::Mat(view.sample_labels(box_hi) == label) : visible;
+    const PartColors colors =
+        ClusterPartColors(view, parts[label - 1], part.gradient, visible, box, part.visible_pixels, options);
+    cv::Mat layer_of_hi = colors.layer_of;  // only the upper layers read it, at tracing resolution
+    if (hires && colors.clusters.size() > 1) cv::resize(colors.layer_of, layer_of_hi, box_hi.size(), 0, 0, cv::INTER_NEAREST);
     cv::Mat front_box = in_front(box_hi);
-    for (size_t r = 0; r < clusters.size(); ++r) {
+    for (size_t r = 0; r < colors.clusters.size(); ++r) {
       ColorLayer layer;
-      layer.color = ToRgb(clusters[r].center);
-      cv::Mat mask;
-      if (r == 0) {
-        // Bottom layer: the whole part, extended under the parts in front of it (none in front
-        // of it here: nothing to extend under, and the dilation is the costliest step).
-        // Only where parts in front are: dilated over their box (+ the radius it reads from).
-        mask = shape.clone();
-        const cv::Rect front = cv::boundingRect(front_box);
-        if (front.area() > 0) {
-          const cv::Rect all(0, 0, shape.cols, shape.rows);
-          const cv::Rect read = (front - cv::Point(radius, radius) + cv::Size(2 * radius, 2 * radius)) & all;
-          cv::Mat grown;
-          cv::dilate(shape(read), grown, kernel);
-          const cv::Rect inner = front - read.tl();
-          mask(front) |= grown(inner) & front_box(front);
-        }
-      } else {
-        mask = shape & (layer_of_box >= uint8_t(r)) & (layer_of_box != 255);
-      }
-      layer.pixels = cv::countNonZero(layer_of(box) == uint8_t(r));
+      layer.color = ToRgb(colors.clusters[r].center);
+      const cv::Mat mask = r == 0 ? BottomLayerMask(shape, front_box, radius, kernel)
+                                  : cv::Mat(shape & (layer_of_hi >= uint8_t(r)) & (layer_of_hi != 255));
+      layer.pixels = cv::countNonZero(colors.layer_of == uint8_t(r));
       const cv::Rect tight = cv::boundingRect(mask);
       if (tight.area() > 0) {
         const cv::Rect padded = (tight - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);

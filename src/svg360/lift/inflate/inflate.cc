@@ -245,6 +245,7 @@ void InflateOptions::Check() const {
   CheckOption(max_half_thickness > 0 && max_half_thickness <= 1, "--max-thickness", "must be in (0, 1]");
   CheckOption(decal_inside > 0.5 && decal_inside <= 1, "--decal-inside", "must be in (0.5, 1]");
   CheckOption(grid_px >= 0 && grid_px <= 16, "--grid-px", "must be 0 (auto) to 16");
+  CheckOption(merge_tolerance_px >= 0 && merge_tolerance_px <= 8, "--merge-tolerance", "must be in [0, 8] pixels");
   CheckOption(max_triangles > 0, "--max-triangles", "must be positive");
   CheckOption(thickness > 0 && thickness <= 1, "--thickness", "must be in (0, 1]");
   CheckOption(bevel >= 0 && bevel <= 1, "--bevel", "must be in [0, 1]");
@@ -262,6 +263,7 @@ nlohmann::json InflateOptions::ToJson() const {
           {"max_half_thickness", max_half_thickness},
           {"decal_inside", decal_inside},
           {"grid_px", grid_px},
+          {"merge_tolerance_px", merge_tolerance_px},
           {"back", ToString(back)},
           {"depth_model", ToString(depth_model)},
           {"box_depth", box_depth},
@@ -719,23 +721,116 @@ BodyGrid ObjectGrid(const std::vector<int>& owner, const LiftFrame& frame) {
 class ObjectMesher {
  public:
   // `z_offset`: the mid-plane of this surface (0 for the object, +-s for a far-side twin).
+  // `merge_tolerance`: how far (object units) a merged block's surface may depart from the
+  // grid's (0: every cell on its own).
   ObjectMesher(const Drawing& drawing, const std::vector<int>& front_owner, const std::vector<int>& back_owner,
                const BodyGrid& grid, const std::vector<float>& half, const LiftFrame& frame, Mesh& mesh,
-               float z_offset = 0)
+               float merge_tolerance, float z_offset = 0)
       : drawing_(drawing), owner_{&front_owner, &back_owner}, grid_(grid), half_(half), frame_(frame), mesh_(mesh),
-        z_offset_(z_offset), silhouette_(silhouette_layer_) {}
+        merge_tolerance_(merge_tolerance), z_offset_(z_offset), silhouette_(silhouette_layer_) {}
 
-  // Meshes every cell of both sheets; body_index(label) gives the Asset3D body of a label.
+  // Meshes both sheets; body_index(label) gives the Asset3D body of a label.
   void Run(const std::function<int(int)>& body_index) {
     const int n = frame_.n;
     for (int sheet = 0; sheet < 2; ++sheet) {
       point_vertex_[sheet].assign(size_t(n) * n, -1);
+      PlanBlocks(sheet);
+      MarkCorners(sheet);
       for (int j = -1; j < n; ++j)
-        for (int i = -1; i < n; ++i) Cell(sheet, i, j, body_index);
+        for (int i = -1; i < n; ++i) {
+          const int block = cell_block_[CellIndex(i, j)];
+          if (block == 1) Cell(sheet, i, j, body_index);
+          else if (block > 1) Block(sheet, i, j, block, body_index);
+        }
     }
   }
 
  private:
+  // Adaptive mesh (issue 20): the grid has a cell per 2 px, which a view's outline needs (the
+  // inflated surface is steep there) but a smooth interior does not; per-face work was half of
+  // the render with the dolphin's 130 k triangles. Square blocks of 8, 4 or 2 cells, aligned to
+  // their size, become one polygon where all their points belong to one body on this sheet and
+  // the surface departs from the block's centre fan by at most merge_tolerance_. Coarsest first.
+  void PlanBlocks(int sheet) {
+    const int n = frame_.n;
+    cell_block_.assign(size_t(n + 1) * (n + 1), 1);
+    if (merge_tolerance_ <= 0) return;
+    for (int size : {8, 4, 2})
+      for (int j = 0; j + size < n; j += size)
+        for (int i = 0; i + size < n; i += size) {
+          if (cell_block_[CellIndex(i, j)] != 1 || !OneOwner(sheet, i, j, size) || !Flat(i, j, size)) continue;
+          for (int y = j; y < j + size; ++y)
+            for (int x = i; x < i + size; ++x) cell_block_[CellIndex(x, y)] = 0;
+          cell_block_[CellIndex(i, j)] = uint8_t(size);
+        }
+  }
+  bool OneOwner(int sheet, int i, int j, int size) const {
+    const int owner = Owner(sheet, i, j);
+    if (owner == 0) return false;
+    for (int y = j; y <= j + size; ++y)
+      for (int x = i; x <= i + size; ++x)
+        if (Owner(sheet, x, y) != owner) return false;
+    return true;
+  }
+  // Whether the fan of four triangles from the block's centre point to its corners stays
+  // within merge_tolerance_ of every grid point's half thickness (the sheets mirror each other,
+  // so one test serves both; the neighbours' extra points along a side only bring it closer).
+  bool Flat(int i, int j, int size) const {
+    const int h = size / 2;
+    const float centre = Half(i + h, j + h);
+    const float corner[4] = {Half(i, j), Half(i + size, j), Half(i + size, j + size), Half(i, j + size)};
+    for (int y = 0; y <= size; ++y)
+      for (int x = 0; x <= size; ++x) {
+        // Local coordinates from the centre, in half sides: the triangle is the quarter the
+        // point lies in (top, right, bottom, left), spanned by its two corners.
+        const float s = float(x - h) / h, t = float(y - h) / h;
+        int k;  // the quarter's first corner in walk order; k + 1 is its second
+        if (std::abs(t) >= std::abs(s)) k = t < 0 ? 0 : 2;
+        else k = s > 0 ? 1 : 3;
+        // Corner k and k + 1 at (cx, cy) and (dx, dy) in these coordinates; p = a c + b d.
+        const float cx = kCornerDx[k] * 2 - 1.f, cy = kCornerDy[k] * 2 - 1.f;
+        const float dx = kCornerDx[(k + 1) % 4] * 2 - 1.f, dy = kCornerDy[(k + 1) % 4] * 2 - 1.f;
+        const float det = cx * dy - cy * dx;
+        const float a = (s * dy - t * dx) / det, b = (cx * t - cy * s) / det;
+        const float fan = centre + a * (corner[k] - centre) + b * (corner[(k + 1) % 4] - centre);
+        if (std::abs(fan - Half(i + x, j + y)) > merge_tolerance_) return false;
+      }
+    return true;
+  }
+  // Every grid point that is a corner of a cell or block of this sheet: a block's side keeps
+  // them, so it meets smaller neighbours edge to edge (no T-junction, no crack).
+  void MarkCorners(int sheet) {
+    const int n = frame_.n;
+    corner_.assign(size_t(n) * n, 0);
+    const auto mark = [&](int i, int j) {
+      if (i >= 0 && j >= 0 && i < n && j < n) corner_[size_t(j) * n + i] = 1;
+    };
+    for (int j = -1; j < n; ++j)
+      for (int i = -1; i < n; ++i) {
+        const int block = cell_block_[CellIndex(i, j)];
+        if (block == 0) continue;
+        bool any = false;
+        for (int k = 0; k < 4; ++k) any |= Owner(sheet, i + kCornerDx[k] * block, j + kCornerDy[k] * block) != 0;
+        if (any)
+          for (int k = 0; k < 4; ++k) mark(i + kCornerDx[k] * block, j + kCornerDy[k] * block);
+      }
+  }
+  // A merged block: its centre point fanned to the marked points around its sides, walked in
+  // the cells' order (right, down, left, up).
+  void Block(int sheet, int i, int j, int size, const std::function<int(int)>& body_index) {
+    std::vector<int> polygon{PointVertex(sheet, i + size / 2, j + size / 2)};
+    for (int k = 0; k < 4; ++k) {
+      const int x0 = i + kCornerDx[k] * size, y0 = j + kCornerDy[k] * size;
+      for (int step = 0; step < size; ++step) {
+        const int x = x0 + kDx[k] * step, y = y0 + kDy[k] * step;
+        if (corner_[size_t(y) * frame_.n + x]) polygon.push_back(PointVertex(sheet, x, y));
+      }
+    }
+    polygon.push_back(polygon[1]);
+    AppendSheet(mesh_, polygon, sheet, body_index(Owner(sheet, i, j)));
+  }
+  size_t CellIndex(int i, int j) const { return size_t(j + 1) * (frame_.n + 1) + (i + 1); }
+
   int Owner(int sheet, int i, int j) const {
     return i >= 0 && j >= 0 && i < frame_.n && j < frame_.n ? (*owner_[sheet])[size_t(j) * frame_.n + i] : 0;
   }
@@ -830,7 +925,10 @@ class ObjectMesher {
   const std::vector<float>& half_;
   const LiftFrame& frame_;
   Mesh& mesh_;
+  float merge_tolerance_ = 0;
   float z_offset_ = 0;
+  std::vector<uint8_t> cell_block_;  // per cell (from -1): its block's side at its top-left cell, 1 alone, 0 inside
+  std::vector<uint8_t> corner_;      // per grid point: a corner of some cell or block (MarkCorners)
   Layer silhouette_layer_ = WholeDrawing(drawing_);
   LayerSampler silhouette_;
   std::vector<int> point_vertex_[2];
@@ -1018,17 +1116,19 @@ std::vector<Limb> PlanFarSide(const Drawing& drawing, const BodyPlan& plan, cons
 // Step 5 of the object model: the surface, less the twinned limbs, then each limb as a tube on
 // both sides of the mid-plane. `body_index` numbers bodies in the order the cells meet them.
 void MeshObject(const Drawing& drawing, const LiftFrame& frame, const ObjectField& field,
-                const std::vector<Limb>& limbs, const std::function<int(int)>& body_index, Mesh& mesh) {
+                const std::vector<Limb>& limbs, float merge_tolerance, const std::function<int(int)>& body_index,
+                Mesh& mesh) {
   std::vector<int> main_front = field.owner, main_back = field.back_owner;
   for (const Limb& limb : limbs)
     for (size_t k = 0; k < main_front.size(); ++k)
       if (limb.owner[k]) main_front[k] = main_back[k] = 0;
-  ObjectMesher(drawing, main_front, main_back, field.grid, field.half, frame, mesh).Run(body_index);
+  ObjectMesher(drawing, main_front, main_back, field.grid, field.half, frame, mesh, merge_tolerance).Run(body_index);
   for (const Limb& limb : limbs) {
     const BodyGrid limb_grid = ObjectGrid(limb.owner, frame);
     const std::vector<float> limb_half = RoundHalfThickness(limb_grid, frame.spacing);  // a tube
     for (float side : {1.f, -1.f})
-      ObjectMesher(drawing, limb.owner, limb.owner, limb_grid, limb_half, frame, mesh, side * limb.offset).Run(body_index);
+      ObjectMesher(drawing, limb.owner, limb.owner, limb_grid, limb_half, frame, mesh, merge_tolerance, side * limb.offset)
+          .Run(body_index);
   }
 }
 
@@ -1056,7 +1156,7 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
   auto tmesh = Clock::now();
   std::map<int, int> body_of_label;
   auto body_index = [&](int label) { return body_of_label.emplace(label, int(body_of_label.size())).first->second; };
-  MeshObject(drawing, frame, field, limbs, body_index, asset.mesh);
+  MeshObject(drawing, frame, field, limbs, float(options.merge_tolerance_px / frame.size), body_index, asset.mesh);
   rep.far_side_twins = static_cast<int>(limbs.size());
   CheckTriangleLimit(drawing, asset.mesh, options);
   std::vector<int> label_of_body(body_of_label.size());

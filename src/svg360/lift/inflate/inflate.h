@@ -60,6 +60,11 @@ struct InflateOptions {
   // Grid spacing for the Poisson solve and the mesh, in raster pixels; 0 = automatic
   // (size / 256, at least 1: 2 px at 512). Smaller is smoother and slower.
   int grid_px = 0;
+  // Object model: grid cells merge into blocks of up to 8 x 8 where one body owns them and the
+  // surface departs from the merged block's by at most this, in raster pixels (depth); 0 = the
+  // full grid everywhere. Default 0.25 px, below what a view's antialiasing shows: the dolphin's
+  // mesh goes from 130 k to 44 k triangles (0.5 px: 33 k, 1 px: 27 k; issue 20).
+  double merge_tolerance_px = 0.25;
   BackMode back = BackMode::kMirror;
   // Default object: on ../shared/data/gt3d it is what brings side views to the object's depth
   // (docs/novel-views.md).

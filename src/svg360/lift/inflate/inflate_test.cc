@@ -162,9 +162,9 @@ TEST(Inflate, ObjectSurfaceShowsTheTopLayerInFrontAndTheFirstLayerBehind) {
       front_patch += patch;
     }
   }
-  EXPECT_GT(front_checked, 100);
+  EXPECT_GT(front_checked, 20);  // faces there (flat cells merge into larger ones)
   EXPECT_EQ(front_patch, front_checked);
-  EXPECT_GT(back_checked, 100);
+  EXPECT_GT(back_checked, 20);
   EXPECT_EQ(back_patch, 0);
 }
 
