@@ -84,29 +84,52 @@ bool SetUpTriangle(ScreenVertex v0, ScreenVertex v1, ScreenVertex v2, const cv::
   return true;
 }
 
-// Narrows [begin, end) to the samples i of a row where edge function row + a i exceeds `limit`.
-// The boundary is guessed in double (exact integers below 2^53, the quotient off by at most one)
-// and settled with the exact test, so the span is the per-sample test's, without its
-// mispredicted branches at every row's two ends (they were most of the rasterizer's time).
-inline void ClipSpan(int64_t row, int64_t a, int64_t limit, int& begin, int& end) {
-  const auto inside = [&](int64_t i) { return row + a * i > limit; };
-  if (a == 0) {
-    if (row <= limit) end = begin;
-    return;
-  }
-  const double bound = double(limit - row) / double(a);  // the edge crosses the row at i = bound
-  if (a > 0) {  // inside from the first i > bound on
-    int64_t i = int64_t(std::clamp(std::floor(bound) + 1, double(begin), double(end)));
-    while (i > begin && inside(i - 1)) --i;
-    while (i < end && !inside(i)) ++i;
-    begin = int(i);
-  } else {  // inside up to the last i < bound
-    int64_t i = int64_t(std::clamp(std::ceil(bound), double(begin), double(end)));
-    while (i > begin && !inside(i - 1)) --i;
-    while (i < end && inside(i)) ++i;
-    end = int(i);
-  }
+// floor(n / d) for d > 0.
+inline int64_t FloorDiv(int64_t n, int64_t d) {
+  const int64_t q = n / d;
+  return q - ((n % d != 0) & (n < 0));
 }
+
+// One edge of a triangle walked row by row: the samples i of a row (from the clipped box's left)
+// where E(i) = row + a i > limit form i >= floor(N / a) + 1 (a > 0) or i < -floor(N / -a)
+// (a < 0), N = limit - row. N drops by b each row, so its quotient and remainder are carried
+// with one subtraction and a carry instead of a division: exact (the same samples as the
+// per-sample test, which mispredicted at both ends of every row; rows are ~4 samples long) and
+// a few instructions per row.
+struct EdgeWalk {
+  int sign = 0;             // of a: +1 bounds the span from the left, -1 from the right, 0 all or none
+  int64_t q = 0, r = 0;     // N = q |a| + r, 0 <= r < |a| (sign != 0); N itself when sign == 0
+  int64_t step_q = 0, step_r = 0, divisor = 1;  // b = step_q |a| + step_r
+  EdgeWalk(int64_t row, int64_t a, int64_t b, int64_t limit) {
+    const int64_t n = limit - row;
+    sign = a > 0 ? 1 : a < 0 ? -1 : 0;
+    if (sign == 0) {
+      q = n;
+      step_q = b;
+      return;
+    }
+    divisor = a > 0 ? a : -a;
+    q = FloorDiv(n, divisor);
+    r = n - q * divisor;
+    step_q = FloorDiv(b, divisor);
+    step_r = b - step_q * divisor;
+  }
+  // Narrows [begin, end) to this edge's inside on the current row.
+  void Clip(int& begin, int& end) const {
+    if (sign > 0) begin = int(std::max<int64_t>(begin, std::min<int64_t>(q + 1, end)));
+    else if (sign < 0) end = int(std::min<int64_t>(end, std::max<int64_t>(-q, begin)));
+    else if (q >= 0) end = begin;  // E = limit - N <= limit on the whole row
+  }
+  void NextRow() {
+    q -= step_q;
+    if (sign == 0) return;
+    r -= step_r;
+    if (r < 0) {
+      r += divisor;
+      --q;
+    }
+  }
+};
 
 // Rasterizes one set-up triangle into the samples of `tile` it covers. Where it is the closest
 // so far (and, with `closer_than`, closer than that tile's depth: the see-through pass), writes
@@ -117,22 +140,29 @@ void RasterizeTriangle(const TriangleSetup& t, int slot, TileBuffer& tile, const
   const cv::Rect& rect = tile.rect;
   int64_t row[3];
   for (int k = 0; k < 3; ++k) row[k] = t.c[k] + t.a[k] * r.x + t.b[k] * r.y;
+  EdgeWalk edges[3] = {{row[0], t.a[0], t.b[0], t.limit[0]}, {row[1], t.a[1], t.b[1], t.limit[1]},
+                       {row[2], t.a[2], t.b[2], t.limit[2]}};
   for (int y = r.y; y < r.y + r.height; ++y) {
     int begin = 0, end = r.width;
-    for (int k = 0; k < 3 && begin < end; ++k) ClipSpan(row[k], t.a[k], t.limit[k], begin, end);
-    if (begin < end) {
-      const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
-      float* depth = tile.depth.data() + offset;
-      int* faces = tile.face.data() + offset;
-      const float* limit = closer_than ? closer_than->depth.data() + offset : nullptr;
-      // Depth is affine along the row: exact at its start, then one multiply-add per sample.
-      const double z_row = (double(row[0]) * t.z[0] + double(row[1]) * t.z[1] + double(row[2]) * t.z[2]) * t.inv_area;
-      for (int i = begin; i < end; ++i) {
-        const float z = float(z_row + t.z_step * i);
-        if (z < depth[i] && (!limit || z < limit[i])) {
-          depth[i] = z;
-          faces[i] = slot;
-        }
+    for (EdgeWalk& e : edges) {
+      e.Clip(begin, end);
+      e.NextRow();
+    }
+    if (begin >= end) {
+      for (int k = 0; k < 3; ++k) row[k] += t.b[k];
+      continue;
+    }
+    const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
+    float* depth = tile.depth.data() + offset;
+    int* faces = tile.face.data() + offset;
+    const float* limit = closer_than ? closer_than->depth.data() + offset : nullptr;
+    // Depth is affine along the row: exact at its start, then one multiply-add per sample.
+    const double z_row = (double(row[0]) * t.z[0] + double(row[1]) * t.z[1] + double(row[2]) * t.z[2]) * t.inv_area;
+    for (int i = begin; i < end; ++i) {
+      const float z = float(z_row + t.z_step * i);
+      if (z < depth[i] && (!limit || z < limit[i])) {
+        depth[i] = z;
+        faces[i] = slot;
       }
     }
     for (int k = 0; k < 3; ++k) row[k] += t.b[k];
