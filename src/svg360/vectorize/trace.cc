@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <bit>
 #include <cmath>
+#include <cstring>
 #include <string_view>
 #include <cstdio>
 #include <memory>
@@ -42,6 +44,21 @@ int PathFrame::Decimals(int precision) const {
   return std::clamp(precision + static_cast<int>(std::ceil(std::log10(pixels_per_unit) - 1e-9)), 0, 9);
 }
 
+namespace {
+
+// Eight mask bytes as eight bits, the first byte in the top bit: each non-zero byte's top bit
+// set (SWAR), then gathered into one byte by a multiply whose partial products never overlap.
+inline uint8_t NonZeroBits(const uint8_t* bytes) {
+  uint64_t v;
+  std::memcpy(&v, bytes, sizeof v);  // little-endian: bytes[0] is the low byte
+  constexpr uint64_t kLow7 = 0x7F7F7F7F7F7F7F7FULL, kHigh = 0x8080808080808080ULL;
+  const uint64_t top = (((v & kLow7) + kLow7) | v) & kHigh;
+  // Byte j's bit (at 8 j after the shift) lands at bit 63 - j: the product's top byte.
+  return uint8_t(((top >> 7) * 0x8040201008040201ULL) >> 56);
+}
+
+}  // namespace
+
 std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const TraceOptions& options, double scale,
                                const PathFrame& frame) {
   CheckInvariant(mask.type() == CV_8UC1, "TraceMask expects CV_8UC1");
@@ -53,12 +70,16 @@ std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const Tr
   for (int y = 0; y < h; ++y) {
     const uint8_t* row = mask.ptr<uint8_t>(y);
     potrace_word* line = words.data() + size_t(y) * dy;
-    // One word at a time, leftmost pixel in the top bit (potrace's layout), without branches.
+    // One word at a time, leftmost pixel in the top bit (potrace's layout), eight pixels per
+    // step where a whole word is in the row.
     for (int wi = 0; wi < dy; ++wi) {
       const int x0 = wi * kBits, x1 = std::min(w, x0 + kBits);
       potrace_word word = 0;
-      for (int x = x0; x < x1; ++x) word = (word << 1) | potrace_word(row[x] != 0);
-      line[wi] = word << (kBits - (x1 - x0));
+      int x = x0;
+      if (std::endian::native == std::endian::little && x1 - x0 == kBits)
+        for (; x < x1; x += 8) word = (word << 8) | potrace_word(NonZeroBits(row + x));
+      for (; x < x1; ++x) word = (word << 1) | potrace_word(row[x] != 0);
+      line[wi] = x1 - x0 == kBits ? word : word << (kBits - (x1 - x0));
     }
   }
   potrace_bitmap_t bitmap{w, h, dy, words.data()};

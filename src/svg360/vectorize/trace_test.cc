@@ -32,6 +32,31 @@ TEST(Trace, SquareWithHoleGivesOuterAndHole) {
   EXPECT_EQ(paths[0].d.back(), 'Z');
 }
 
+TEST(Trace, AnyNonZeroByteIsInsideAtEveryColumn) {
+  // The bitmap is packed eight bytes at a time: every non-zero value counts as inside, in every
+  // column of a row wider than a word and with a ragged end (150 = 2 x 64 + 22).
+  cv::Mat shape = cv::Mat::zeros(60, 150, CV_8U);
+  cv::circle(shape, {70, 30}, 25, 255, -1);
+  cv::rectangle(shape, {120, 5}, {149, 40}, 255, -1);  // up to the last column
+  cv::rectangle(shape, {0, 45}, {9, 59}, 255, -1);     // from the first
+  cv::Mat values = shape.clone();
+  const uint8_t levels[] = {1, 127, 128, 255, 64, 200, 2, 129};
+  for (int y = 0; y < values.rows; ++y)
+    for (int x = 0; x < values.cols; ++x)
+      if (values.at<uint8_t>(y, x)) values.at<uint8_t>(y, x) = levels[(x * 7 + y) % 8];
+  TraceOptions options;
+  options.alphamax = 0;
+  const auto a = TraceMask(shape, {0, 0}, options), b = TraceMask(values, {0, 0}, options);
+  ASSERT_EQ(a.size(), 3u);
+  ASSERT_EQ(b.size(), a.size());
+  double area = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].d, b[i].d);
+    area += a[i].area;
+  }
+  EXPECT_DOUBLE_EQ(area, cv::countNonZero(shape));
+}
+
 TEST(Trace, EmptyMaskGivesNothingAndSpecklesAreDropped) {
   EXPECT_TRUE(TraceMask(cv::Mat::zeros(10, 10, CV_8U), {0, 0}, TraceOptions{}).empty());
   cv::Mat speck = cv::Mat::zeros(10, 10, CV_8U);
