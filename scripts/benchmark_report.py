@@ -115,11 +115,13 @@ if os.path.exists(profile_path):
     out.append("")
     out.append("## Profile (`scripts/profile.sh`)")
     out.append("")
-    out.append("How to read it: `ResolveRawTile` reads every sample's texel and sums pixels, `RasterizeTriangle` "
-               "runs the edge functions, `SelectVisibleFaces`, `BinFaces` and `SurfaceReader` set up every face "
-               "once per view (the lift's mesh has ~130 k faces of ~2 px², so per-face work is about half the "
-               "render), `TraceMask` and potrace's symbols are the vectorizer; `pvm_irq_enable` is the kernel "
-               "handling page faults.")
+    out.append("How to read it: `RasterizeTriangle` walks each face's rows (edge functions carried as quotient and "
+               "remainder) and z-tests its samples; `RenderView` is mostly the inlined resolve (`ResolveRawTile`: a "
+               "pixel inside one face over one texel value is read once, the others sample by sample); "
+               "`SelectVisibleFaces`, `BinFaces` and `SurfaceReader` set up every face once per view (the lift's mesh "
+               "merges flat interior cells, so what is left is mostly the fine band at the outlines, ~5 px² a face); "
+               "`TraceMask` and potrace's symbols are the vectorizer; `pvm_irq_enable` is the kernel handling page "
+               "faults; `do_lookup_x` and `_dl_relocate_object` the dynamic linker at start-up.")
     out.append("")
     out.append("```")
     out.extend(line.rstrip("\n") for line in open(profile_path))

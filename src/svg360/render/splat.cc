@@ -1,7 +1,6 @@
 #include "svg360/render/splat.h"
 
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_sort.h>
 
 #include <bit>
 #include <cmath>
@@ -30,7 +29,6 @@ struct Splat {
 struct TileEntry {
   uint64_t key;  // tile index << 32 | depth as an order-preserving uint32
   uint32_t gaussian;
-  bool operator<(const TileEntry& o) const { return key != o.key ? key < o.key : gaussian < o.gaussian; }
 };
 
 // Order-preserving map of a float to uint32 (negative depths included).
@@ -193,40 +191,57 @@ ProjectedSplats ProjectSplats(const GaussianCloud& g, const Camera& camera, cons
   return out;
 }
 
-// The per-tile front-to-back lists: (tile, depth) keys for every footprint, bucketed by tile
-// and sorted within each. `tile_begin[t]` .. `tile_begin[t + 1]` is tile t's range.
+// Sorts `order` by `keys` (parallel arrays), stably: least significant byte first, four
+// counting passes.
+void RadixSortByKey(std::vector<uint32_t>& keys, std::vector<uint32_t>& order) {
+  std::vector<uint32_t> keys_out(keys.size()), order_out(order.size());
+  for (int shift = 0; shift < 32; shift += 8) {
+    size_t start[257] = {0};
+    for (const uint32_t k : keys) ++start[((k >> shift) & 255) + 1];
+    for (int b = 0; b < 256; ++b) start[b + 1] += start[b];
+    for (size_t i = 0; i < keys.size(); ++i) {
+      const size_t at = start[(keys[i] >> shift) & 255]++;
+      keys_out[at] = keys[i];
+      order_out[at] = order[i];
+    }
+    keys.swap(keys_out);
+    order.swap(order_out);
+  }
+}
+
+// The per-tile front-to-back lists: every drawn Gaussian once in (depth, index) order (a radix
+// sort of their depths), dealt into the tiles its footprint touches, so each tile's range comes
+// out in the order of one global sort of (tile, depth, index) keys without sorting any tile.
+// `tile_begin[t]` .. `tile_begin[t + 1]` is tile t's range.
 std::vector<TileEntry> SortIntoTiles(const ProjectedSplats& projected, int tiles, std::vector<size_t>& tile_begin) {
   const size_t n = projected.splats.size();
   const int tiles_x = projected.tiles_x;
-  const std::vector<Splat>& splats = projected.splats;
   const std::vector<int>& tile_rect = projected.tile_rect;
   const std::vector<uint32_t>& touched = projected.touched;
-  std::vector<size_t> offset(n + 1, 0);
-  for (size_t i = 0; i < n; ++i) offset[i + 1] = offset[i] + touched[i];
-  std::vector<TileEntry> entries(offset[n]);
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
-    for (size_t i = range.begin(); i < range.end(); ++i) {
-      if (!touched[i]) continue;
-      const int* r = &tile_rect[i * 4];
-      const uint64_t depth = SortableDepth(splats[i].depth);
-      size_t k = offset[i];
-      for (int ty = r[1]; ty < r[3]; ++ty)
-        for (int tx = r[0]; tx < r[2]; ++tx) entries[k++] = {(uint64_t(ty * tiles_x + tx) << 32) | depth, uint32_t(i)};
-    }
-  });
-  // Bucketed by tile (stable, linear), then each tile sorted on its own: the order of one global
-  // sort of (key, gaussian), at a fraction of its cost.
+  std::vector<uint32_t> order, depth_keys;
+  order.reserve(n);
+  depth_keys.reserve(n);
   tile_begin.assign(size_t(tiles) + 1, 0);
-  for (const TileEntry& e : entries) ++tile_begin[(e.key >> 32) + 1];
-  for (int t = 0; t < tiles; ++t) tile_begin[t + 1] += tile_begin[t];
-  {
-    std::vector<TileEntry> bucketed(entries.size());
-    std::vector<size_t> next(tile_begin.begin(), tile_begin.end() - 1);
-    for (const TileEntry& e : entries) bucketed[next[e.key >> 32]++] = e;
-    entries.swap(bucketed);
+  for (size_t i = 0; i < n; ++i) {
+    if (!touched[i]) continue;
+    order.push_back(uint32_t(i));
+    depth_keys.push_back(SortableDepth(projected.splats[i].depth));
+    const int* r = &tile_rect[i * 4];
+    for (int ty = r[1]; ty < r[3]; ++ty)
+      for (int tx = r[0]; tx < r[2]; ++tx) ++tile_begin[size_t(ty * tiles_x + tx) + 1];
   }
-  tbb::parallel_for(0, tiles, [&](int t) { std::sort(entries.begin() + tile_begin[t], entries.begin() + tile_begin[t + 1]); });
-
+  RadixSortByKey(depth_keys, order);
+  for (int t = 0; t < tiles; ++t) tile_begin[t + 1] += tile_begin[t];
+  std::vector<TileEntry> entries(tile_begin[tiles]);
+  std::vector<size_t> next(tile_begin.begin(), tile_begin.end() - 1);
+  for (size_t k = 0; k < order.size(); ++k) {
+    const int* r = &tile_rect[size_t(order[k]) * 4];
+    for (int ty = r[1]; ty < r[3]; ++ty)
+      for (int tx = r[0]; tx < r[2]; ++tx) {
+        const int t = ty * tiles_x + tx;
+        entries[next[t]++] = {(uint64_t(t) << 32) | depth_keys[k], order[k]};
+      }
+  }
   return entries;
 }
 
