@@ -660,10 +660,11 @@ void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x,
   int sum[3] = {0, 0, 0}, covered = 0, kinds = 0;
   float min_depth = std::numeric_limits<float>::infinity();
   for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
-    const size_t row = size_t(sy - rect.y) * rect.width - rect.x;
+    const size_t row = size_t(sy - rect.y) * rect.width;
     uint16_t* kept = keep_samples ? out.sample_labels.ptr<uint16_t>(sy) : nullptr;
     for (int sx = x * ss; sx < (x + 1) * ss; ++sx) {
-      const int slot = tile.face[row + sx];
+      const size_t at = row + size_t(sx - rect.x);
+      const int slot = tile.face[at];
       if (slot < 0) {
         if (kept) kept[sx] = 0;
         continue;
@@ -676,7 +677,7 @@ void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x,
       sum[1] += (*c)[1];
       sum[2] += (*c)[2];
       ++covered;
-      min_depth = std::min(min_depth, tile.depth[row + sx]);
+      min_depth = std::min(min_depth, tile.depth[at]);
       int k = 0;
       while (k < kinds && votes[k].first != label) ++k;
       if (k == kinds) votes[kinds++] = {label, 0};
