@@ -120,14 +120,13 @@ struct EdgeWalk {
     else if (sign < 0) end = int(std::min<int64_t>(end, std::max<int64_t>(-q, begin)));
     else if (q >= 0) end = begin;  // E = limit - N <= limit on the whole row
   }
+  // Branch-free: the carry's sign is data-dependent (about every other row), and its
+  // mispredictions were the walk's largest cost. With sign == 0, r and step_r stay 0.
   void NextRow() {
-    q -= step_q;
-    if (sign == 0) return;
     r -= step_r;
-    if (r < 0) {
-      r += divisor;
-      --q;
-    }
+    const int64_t borrow = r >> 63;  // -1 where r went negative
+    r += divisor & borrow;
+    q += borrow - step_q;
   }
 };
 
