@@ -86,11 +86,12 @@ void RenderAndVectorize(StageResults& r, const RunOptions& options, const Vector
   const size_t n = r.views.size();
   ResizeViewResults(r);
   std::vector<double> render_seconds(n), vectorize_seconds(n);
+  const FaceTexels texels = SolidFaceTexels(r.asset);
   {
     Progress progress("render + vectorize + refine: views", static_cast<int>(n));
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
       auto tv = Clock::now();
-      r.renders[i] = RenderView(r.asset, CameraFor(r.asset, r.views[i]), options.render);
+      r.renders[i] = RenderView(r.asset, CameraFor(r.asset, r.views[i]), options.render, &texels);
       render_seconds[i] = Since(tv);
       tv = Clock::now();
       VectorizeAndRefine(r, i, options, vectorize);
@@ -170,10 +171,11 @@ void PropagateAndVectorize(StageResults& r, const RunOptions& options, Vectorize
     // Nothing to render: the imported views, their coverage at pixel resolution.
     for (size_t i = 0; i < n; ++i) coverage[i] = r.renders[i].labels != 0;
   } else {
+    const FaceTexels texels = SolidFaceTexels(r.asset);
     Progress progress("render: views", static_cast<int>(n));
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
       const auto tv = Clock::now();
-      r.renders[i] = RenderView(r.asset, CameraFor(r.asset, r.views[i]), options.render);
+      r.renders[i] = RenderView(r.asset, CameraFor(r.asset, r.views[i]), options.render, &texels);
       coverage[i] = r.renders[i].sample_labels != 0;
       r.renders[i].sample_labels.release();
       render_seconds[i] = Since(tv);

@@ -225,6 +225,51 @@ std::string ToString(SplatFilter filter) {
   return filter == SplatFilter::kAuto ? "auto" : filter == SplatFilter::kReference ? "reference" : "antialiased";
 }
 
+FaceTexels SolidFaceTexels(const Asset3D& asset) {
+  const Mesh& mesh = asset.mesh;
+  FaceTexels out;
+  out.rgba.assign(mesh.faces.size(), nullptr);
+  out.label.assign(mesh.faces.size(), 0);
+  if (asset.bodies.empty()) return out;  // imported: materials, read per sample
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+    const BodyTexture& body = asset.bodies[size_t(mesh.face_body[f])];
+    const bool back = mesh.face_back[f];
+    const cv::Mat& rgba = back ? body.back_rgba : body.front_rgba;
+    const cv::Mat& labels = back ? body.back_labels : body.front_labels;
+    if (rgba.empty()) continue;
+    // The texels a sample of the face can read (SurfaceReader's plane, floored and clamped into
+    // the texture): within its texture triangle's box, widened by half a texel for rounding.
+    float u0 = std::numeric_limits<float>::max(), u1 = -u0, v0 = u0, v1 = -u0;
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector2f& uv = mesh.uvs[size_t(mesh.faces[f][k])];
+      u0 = std::min(u0, uv.x());
+      u1 = std::max(u1, uv.x());
+      v0 = std::min(v0, uv.y());
+      v1 = std::max(v1, uv.y());
+    }
+    const cv::Rect& roi = body.roi;
+    const auto column = [&](double u) { return std::clamp(FloorIndex(u) - roi.x, 0, roi.width - 1); };
+    const auto row = [&](double v) { return std::clamp(FloorIndex(v) - roi.y, 0, roi.height - 1); };
+    const int x0 = column(u0 - 0.5), x1 = column(u1 + 0.5), y0 = row(v0 - 0.5), y1 = row(v1 + 0.5);
+    const cv::Vec4b value = rgba.at<cv::Vec4b>(y0, x0);
+    const uint16_t label = labels.at<uint16_t>(y0, x0);
+    bool solid = true;
+    for (int y = y0; y <= y1 && solid; ++y) {
+      const cv::Vec4b* c = rgba.ptr<cv::Vec4b>(y);
+      const uint16_t* l = labels.ptr<uint16_t>(y);
+      for (int x = x0; x <= x1; ++x)
+        if (c[x] != value || l[x] != label) {
+          solid = false;
+          break;
+        }
+    }
+    if (!solid) continue;
+    out.rgba[f] = &rgba.at<cv::Vec4b>(y0, x0);
+    out.label[f] = label;
+  }
+  return out;
+}
+
 Camera CameraFor(const Asset3D& asset, const ViewAngle& view) {
   return Camera(view, asset.view_size, asset.scale, asset.center.x(), asset.center.y());
 }
@@ -331,7 +376,7 @@ TileBins BinFaces(const VisibleFaces& faces, int n, int tile) {
 class SurfaceReader {
  public:
   SurfaceReader(const Asset3D& asset, const std::vector<ScreenVertex>& screen, const VisibleFaces& visible,
-                const Camera& camera, const RenderOptions& options)
+                const Camera& camera, const RenderOptions& options, const FaceTexels& texels)
       : asset_(asset), mesh_(asset.mesh), options_(options), imported_(asset.bodies.empty()),
         to_camera_(camera.ToCamera()) {
     setups_.resize(visible.face.size());
@@ -354,6 +399,14 @@ class SurfaceReader {
         const bool back = mesh_.face_back[f];
         s.texture = PlaneOf(s, mesh_.uvs[face[0]], mesh_.uvs[face[1]], mesh_.uvs[face[2]], tex.roi,
                             back ? tex.back_rgba : tex.front_rgba, back ? tex.back_labels : tex.front_labels);
+        // SolidFaceTexels allows half a texel past the face's texture triangle; a sample the
+        // fixed-point edges count inside lies within 1/256 sample of the face, which moves its
+        // texel by at most that much unless the face is a sliver seen edge-on.
+        const TexturePlane& t = s.texture;
+        if (std::abs(t.ux) + std::abs(t.uy) < 64 && std::abs(t.vx) + std::abs(t.vy) < 64) {
+          s.solid_rgba = texels.rgba[size_t(f)];
+          s.solid_label = texels.label[size_t(f)];
+        }
       }
     }
   }
@@ -363,7 +416,13 @@ class SurfaceReader {
 
   // Whether the face in `slot` shows one texel value over the n x n samples from (sx, sy).
   bool UniformTexel(int slot, int sx, int sy, int n, const cv::Vec4b*& rgba, uint16_t& label) const {
-    return setups_[slot].texture.UniformOver(sx, sy, n, rgba, label);
+    const FaceSetup& s = setups_[slot];
+    if (s.solid_rgba) {  // the same everywhere on the face
+      rgba = s.solid_rgba;
+      label = s.solid_label;
+      return true;
+    }
+    return s.texture.UniformOver(sx, sy, n, rgba, label);
   }
   // Whether RawTexel is the whole read: our own bodies, flat shading.
   bool ReadsRawTexels() const { return !imported_ && options_.shading == Shading::kFlat; }
@@ -432,6 +491,8 @@ class SurfaceReader {
     int face;
     float opacity;
     TexturePlane texture;  // our bodies
+    const cv::Vec4b* solid_rgba = nullptr;  // FaceTexels: the value it shows everywhere, if one
+    uint16_t solid_label = 0;
   };
 
   // The plane through the three vertices' texture coordinates, in sample indices (sample
@@ -690,42 +751,94 @@ void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x,
   WriteResolvedPixel(x, y, sum, covered, ss * ss, min_depth, votes[best].first, out);
 }
 
-// The face seen at every sample of pixel (x, y), or -1 where they differ or some show none.
-int OneFaceOver(const TileBuffer& tile, int x, int y, int ss, float& min_depth) {
+// The faces seen at the samples of one pixel: how many samples show any, the nearest depth
+// and the distinct faces (slots), or `many` where there are more than kMax of them.
+struct PixelFaces {
+  static constexpr int kMax = 6;
+  int slot[kMax];
+  int count = 0, covered = 0;
+  bool many = false;
+  float min_depth = std::numeric_limits<float>::infinity();
+};
+
+PixelFaces FacesOver(const TileBuffer& tile, int x, int y, int ss) {
   const cv::Rect& rect = tile.rect;
   const size_t first = size_t(y * ss - rect.y) * rect.width + size_t(x * ss - rect.x);
-  const int slot = tile.face[first];
-  if (slot < 0) return -1;
-  min_depth = std::numeric_limits<float>::infinity();
+  PixelFaces out;
   for (int j = 0; j < ss; ++j)
     for (int i = 0; i < ss; ++i) {
       const size_t idx = first + size_t(j) * rect.width + size_t(i);
-      if (tile.face[idx] != slot) return -1;
-      min_depth = std::min(min_depth, tile.depth[idx]);
+      const int slot = tile.face[idx];
+      if (slot < 0) continue;
+      ++out.covered;
+      out.min_depth = std::min(out.min_depth, tile.depth[idx]);
+      if (out.count > 0 && out.slot[out.count - 1] == slot) continue;
+      int k = 0;
+      while (k < out.count && out.slot[k] != slot) ++k;
+      if (k < out.count) continue;
+      if (out.count == PixelFaces::kMax) out.many = true;
+      else out.slot[out.count++] = slot;
     }
-  return slot;
+  return out;
 }
 
-// The usual tile (our own bodies, flat shading, nothing see-through). A pixel inside one face
-// over one texel value is that value (the same sums the samples would give); the others are
-// resolved sample by sample.
+// Whether every face seen in the pixel shows one and the same texel value over the pixel's
+// samples (each face's texel plane checked over the whole pixel, which bounds the samples it
+// covers), and which. Pixels that straddle mesh edges inside a flat part are most of a view's
+// pixels (faces are a few pixels across near the outline): one value, no per-sample reads.
+bool OneTexelOver(const PixelFaces& faces, const SurfaceReader& reader, int x, int y, int ss, const cv::Vec4b*& color,
+                  uint16_t& label) {
+  if (faces.many || faces.count == 0) return false;
+  for (int k = 0; k < faces.count; ++k) {
+    const cv::Vec4b* c;
+    uint16_t l;
+    if (!reader.UniformTexel(faces.slot[k], x * ss, y * ss, ss, c, l)) return false;
+    if (k == 0) {
+      color = c;
+      label = l;
+    } else if (*c != *color || l != label) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// The usual tile (our own bodies, flat shading, nothing see-through). A pixel whose faces all
+// show one texel value is that value over its covered samples (the same sums the samples would
+// give); the others are resolved sample by sample.
 void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int ss, bool keep_samples, ViewRender& out) {
   const TileBuffer& tile = layers.opaque;
   const cv::Rect& rect = tile.rect;
+  const int n = ss * ss;
   for (int y = rect.y / ss; y < (rect.y + rect.height) / ss; ++y)
     for (int x = rect.x / ss; x < (rect.x + rect.width) / ss; ++x) {
-      float min_depth;
+      const PixelFaces faces = FacesOver(tile, x, y, ss);
+      if (faces.covered == 0) {  // background
+        if (keep_samples)
+          for (int sy = y * ss; sy < (y + 1) * ss; ++sy) std::fill_n(out.sample_labels.ptr<uint16_t>(sy) + x * ss, ss, 0);
+        continue;
+      }
       const cv::Vec4b* c;
       uint16_t label;
-      const int slot = OneFaceOver(tile, x, y, ss, min_depth);
-      if (slot < 0 || !reader.UniformTexel(slot, x * ss, y * ss, ss, c, label)) {
+      if (!OneTexelOver(faces, reader, x, y, ss, c, label)) {
         ResolveRawPixel(tile, reader, x, y, ss, keep_samples, out);
         continue;
       }
-      const int n = ss * ss, sum[3] = {(*c)[0] * n, (*c)[1] * n, (*c)[2] * n};
-      WriteResolvedPixel(x, y, sum, n, n, min_depth, label, out);
-      if (keep_samples)
+      const int k = faces.covered;
+      // The mean of k equal texel values is the value (what WriteResolvedPixel's sums give).
+      out.rgba.at<cv::Vec4b>(y, x) = {(*c)[0], (*c)[1], (*c)[2], cv::saturate_cast<uint8_t>(float(k) / float(n) * 255.f)};
+      out.depth.at<float>(y, x) = faces.min_depth;
+      out.labels.at<uint16_t>(y, x) = label;
+      if (!keep_samples) continue;
+      if (k == n) {
         for (int sy = y * ss; sy < (y + 1) * ss; ++sy) std::fill_n(out.sample_labels.ptr<uint16_t>(sy) + x * ss, ss, label);
+        continue;
+      }
+      for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
+        const int* slot = tile.face.data() + size_t(sy - rect.y) * rect.width + size_t(x * ss - rect.x);
+        uint16_t* kept = out.sample_labels.ptr<uint16_t>(sy) + x * ss;
+        for (int i = 0; i < ss; ++i) kept[i] = slot[i] < 0 ? 0 : label;
+      }
     }
 }
 
@@ -751,13 +864,15 @@ ViewRender BlankView(const Camera& camera, int ss, bool keep_samples) {
 
 // The z-buffer renderer, per view: project, keep the faces the view sees, bin them into tiles,
 // then per tile rasterize (opaque, then see-through) and resolve its pixels.
-ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options) {
+ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options,
+                      const FaceTexels* texels) {
   options.Check();
   if (IsGaussianAsset(asset)) return SplatView(asset.gaussians, camera, options);
+  const FaceTexels own = texels ? FaceTexels{} : SolidFaceTexels(asset);
   const int size = camera.size(), ss = options.supersample, n = size * ss;
   const std::vector<ScreenVertex> screen = ProjectVertices(asset.mesh, camera, ss);
   const VisibleFaces visible = SelectVisibleFaces(asset, screen, n);
-  const SurfaceReader reader(asset, screen, visible, camera, options);
+  const SurfaceReader reader(asset, screen, visible, camera, options, texels ? *texels : own);
   const TileBins bins = BinFaces(visible, n, kTilePixels * ss);
 
   ViewRender out = BlankView(camera, ss, options.keep_samples);
@@ -785,9 +900,10 @@ std::vector<ViewRender> RenderViews(const Asset3D& asset, const std::vector<View
                                     const RenderOptions& options) {
   options.Check();
   std::vector<ViewRender> out(views.size());
+  const FaceTexels texels = SolidFaceTexels(asset);
   Progress progress("render: views", static_cast<int>(views.size()));
   tbb::parallel_for(size_t(0), views.size(), [&](size_t i) {
-    out[i] = RenderView(asset, CameraFor(asset, views[i]), options);
+    out[i] = RenderView(asset, CameraFor(asset, views[i]), options, &texels);
     progress.Tick();
   });
   return out;

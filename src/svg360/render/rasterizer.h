@@ -61,7 +61,19 @@ struct ViewRender {
 // object origin where the input drawing's centre is, so view (0, 0) overlays the input exactly.
 Camera CameraFor(const Asset3D& asset, const ViewAngle& view);
 
-ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options);
+// Per face of an asset's own bodies, the one texel value (colour and part id) it shows wherever
+// it is drawn, where it shows one: a property of the asset, not of a view, so it is found once
+// and shared by every view's resolve (a pixel whose faces all show one value needs no
+// per-sample texture reads). Pointers into the asset's textures: valid while the asset is.
+struct FaceTexels {
+  std::vector<const cv::Vec4b*> rgba;  // per face; nullptr where the face spans several values
+  std::vector<uint16_t> label;
+};
+FaceTexels SolidFaceTexels(const Asset3D& asset);
+
+// `texels`: SolidFaceTexels(asset) when the caller renders many views (else found here).
+ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options,
+                      const FaceTexels* texels = nullptr);
 // All views, in parallel; result i belongs to views[i].
 std::vector<ViewRender> RenderViews(const Asset3D& asset, const std::vector<ViewAngle>& views,
                                     const RenderOptions& options);

@@ -214,6 +214,31 @@ TEST(Render, FitFrameKeepsEveryViewInside) {
   }
 }
 
+// The flat-shading resolve takes shortcuts (a pixel whose faces all show one texel value, a face
+// that shows one value everywhere: SolidFaceTexels); toon shading that darkens nothing resolves
+// every sample by itself. Both must give the same bytes, views at odd angles included (slivers,
+// foreshortened texels, decals, part boundaries).
+TEST(Render, ShortcutsGiveTheSampleBySampleResult) {
+  const Lifted l = Lift(testing::SharedDataDir() / "dev" / "noto__horse.svg", 200);
+  RenderOptions flat, per_sample;
+  per_sample.shading = Shading::kToon;
+  per_sample.toon_darken = 1;
+  const FaceTexels texels = SolidFaceTexels(l.asset);
+  const size_t solid = size_t(std::count_if(texels.rgba.begin(), texels.rgba.end(), [](auto* p) { return p; }));
+  EXPECT_GT(solid, texels.rgba.size() / 4);   // flat parts: most faces show one value
+  EXPECT_LT(solid, texels.rgba.size());       // the ones over part and colour edges do not
+  for (const ViewAngle view : {ViewAngle{0, 0}, ViewAngle{37, 11}, ViewAngle{90, 0}, ViewAngle{143, -29},
+                               ViewAngle{200, 60}, ViewAngle{271, -5}}) {
+    const Camera camera = CameraFor(l.asset, view);
+    const ViewRender a = RenderView(l.asset, camera, flat, &texels), b = RenderView(l.asset, camera, per_sample);
+    SCOPED_TRACE(::testing::Message() << "yaw " << view.yaw << " pitch " << view.pitch);
+    EXPECT_EQ(cv::norm(a.rgba, b.rgba, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(a.labels, b.labels, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(a.sample_labels, b.sample_labels, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::countNonZero(a.depth != b.depth), 0);  // +inf == +inf: background agrees too
+  }
+}
+
 TEST(Render, SameBytesWhateverTheThreadCount) {
   const Lifted l = Lift(testing::SharedDataDir() / "dev" / "twemoji-file__dolphin.svg", 128);
   const std::vector<ViewAngle> views = DefaultGrid();
