@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "svg360/render/splat.h"
@@ -174,6 +175,20 @@ inline int FloorIndex(double x) {
   return i - (x < i);
 }
 
+// A texel value, colour and part id, as one comparable word (never 0): FaceTexels::value.
+inline uint64_t PackTexel(const cv::Vec4b& rgba, uint16_t label) {
+  uint32_t color;
+  std::memcpy(&color, rgba.val, sizeof color);
+  return (uint64_t{1} << 48) | (uint64_t{label} << 32) | color;
+}
+inline cv::Vec4b TexelColor(uint64_t texel) {
+  cv::Vec4b rgba;
+  const uint32_t color = uint32_t(texel);
+  std::memcpy(rgba.val, &color, sizeof color);
+  return rgba;
+}
+inline uint16_t TexelLabel(uint64_t texel) { return uint16_t(texel >> 32); }
+
 struct TexelRead {
   cv::Vec3f color;
   int label;
@@ -228,8 +243,7 @@ std::string ToString(SplatFilter filter) {
 FaceTexels SolidFaceTexels(const Asset3D& asset) {
   const Mesh& mesh = asset.mesh;
   FaceTexels out;
-  out.rgba.assign(mesh.faces.size(), nullptr);
-  out.label.assign(mesh.faces.size(), 0);
+  out.value.assign(mesh.faces.size(), 0);
   if (asset.bodies.empty()) return out;  // imported: materials, read per sample
   for (size_t f = 0; f < mesh.faces.size(); ++f) {
     const BodyTexture& body = asset.bodies[size_t(mesh.face_body[f])];
@@ -263,9 +277,7 @@ FaceTexels SolidFaceTexels(const Asset3D& asset) {
           break;
         }
     }
-    if (!solid) continue;
-    out.rgba[f] = &rgba.at<cv::Vec4b>(y0, x0);
-    out.label[f] = label;
+    if (solid) out.value[f] = PackTexel(value, label);
   }
   return out;
 }
@@ -370,6 +382,7 @@ TileBins BinFaces(const VisibleFaces& faces, int n, int tile) {
   return bins;
 }
 
+
 // What the renderer reads of a surface: per face, everything a sample needs (barycentric set-up,
 // texture coordinates, texture, opacity) gathered once per view, so the per-sample read touches
 // one record instead of the face, three vertices, three uvs and the body.
@@ -380,6 +393,7 @@ class SurfaceReader {
       : asset_(asset), mesh_(asset.mesh), options_(options), imported_(asset.bodies.empty()),
         to_camera_(camera.ToCamera()) {
     setups_.resize(visible.face.size());
+    solid_.assign(visible.face.size(), 0);
     for (size_t slot = 0; slot < visible.face.size(); ++slot) {
       const int f = visible.face[slot];
       const Eigen::Vector3i& face = mesh_.faces[f];
@@ -403,10 +417,7 @@ class SurfaceReader {
         // fixed-point edges count inside lies within 1/256 sample of the face, which moves its
         // texel by at most that much unless the face is a sliver seen edge-on.
         const TexturePlane& t = s.texture;
-        if (std::abs(t.ux) + std::abs(t.uy) < 64 && std::abs(t.vx) + std::abs(t.vy) < 64) {
-          s.solid_rgba = texels.rgba[size_t(f)];
-          s.solid_label = texels.label[size_t(f)];
-        }
+        if (std::abs(t.ux) + std::abs(t.uy) < 64 && std::abs(t.vx) + std::abs(t.vy) < 64) solid_[slot] = texels.value[size_t(f)];
       }
     }
   }
@@ -414,15 +425,13 @@ class SurfaceReader {
   // The opacity of the face in `slot` (VisibleFaces).
   float Opacity(int slot) const { return setups_[slot].opacity; }
 
-  // Whether the face in `slot` shows one texel value over the n x n samples from (sx, sy).
-  bool UniformTexel(int slot, int sx, int sy, int n, const cv::Vec4b*& rgba, uint16_t& label) const {
-    const FaceSetup& s = setups_[slot];
-    if (s.solid_rgba) {  // the same everywhere on the face
-      rgba = s.solid_rgba;
-      label = s.solid_label;
-      return true;
-    }
-    return s.texture.UniformOver(sx, sy, n, rgba, label);
+  // The one texel value (PackTexel) the face in `slot` shows over the n x n samples from
+  // (sx, sy), or 0 where it shows several.
+  uint64_t TexelOver(int slot, int sx, int sy, int n) const {
+    if (solid_[slot]) return solid_[slot];  // the same everywhere on the face
+    const cv::Vec4b* rgba;
+    uint16_t label;
+    return setups_[slot].texture.UniformOver(sx, sy, n, rgba, label) ? PackTexel(*rgba, label) : 0;
   }
   // Whether RawTexel is the whole read: our own bodies, flat shading.
   bool ReadsRawTexels() const { return !imported_ && options_.shading == Shading::kFlat; }
@@ -491,8 +500,6 @@ class SurfaceReader {
     int face;
     float opacity;
     TexturePlane texture;  // our bodies
-    const cv::Vec4b* solid_rgba = nullptr;  // FaceTexels: the value it shows everywhere, if one
-    uint16_t solid_label = 0;
   };
 
   // The plane through the three vertices' texture coordinates, in sample indices (sample
@@ -582,6 +589,9 @@ class SurfaceReader {
   bool imported_;
   Eigen::Vector3d to_camera_;
   std::vector<FaceSetup> setups_;
+  // Per slot, the value (PackTexel) the face shows everywhere (FaceTexels), else 0: apart from
+  // the 176-byte setups, which the resolve's per-pixel lookups missed in cache.
+  std::vector<uint64_t> solid_;
 };
 
 // The two surfaces a sample can show, for one tile: the nearest opaque face, and the nearest
@@ -765,42 +775,40 @@ PixelFaces FacesOver(const TileBuffer& tile, int x, int y, int ss) {
   const cv::Rect& rect = tile.rect;
   const size_t first = size_t(y * ss - rect.y) * rect.width + size_t(x * ss - rect.x);
   PixelFaces out;
+  int covered = 0, count = 0, last = -1;
+  float min_depth = out.min_depth;  // locals: kept in registers across the samples
   for (int j = 0; j < ss; ++j)
     for (int i = 0; i < ss; ++i) {
       const size_t idx = first + size_t(j) * rect.width + size_t(i);
       const int slot = tile.face[idx];
       if (slot < 0) continue;
-      ++out.covered;
-      out.min_depth = std::min(out.min_depth, tile.depth[idx]);
-      if (out.count > 0 && out.slot[out.count - 1] == slot) continue;
+      ++covered;
+      min_depth = std::min(min_depth, tile.depth[idx]);
+      if (slot == last) continue;
+      last = slot;
       int k = 0;
-      while (k < out.count && out.slot[k] != slot) ++k;
-      if (k < out.count) continue;
-      if (out.count == PixelFaces::kMax) out.many = true;
-      else out.slot[out.count++] = slot;
+      while (k < count && out.slot[k] != slot) ++k;
+      if (k < count) continue;
+      if (count == PixelFaces::kMax) out.many = true;
+      else out.slot[count++] = slot;
     }
+  out.covered = covered;
+  out.count = count;
+  out.min_depth = min_depth;
   return out;
 }
 
-// Whether every face seen in the pixel shows one and the same texel value over the pixel's
-// samples (each face's texel plane checked over the whole pixel, which bounds the samples it
-// covers), and which. Pixels that straddle mesh edges inside a flat part are most of a view's
-// pixels (faces are a few pixels across near the outline): one value, no per-sample reads.
-bool OneTexelOver(const PixelFaces& faces, const SurfaceReader& reader, int x, int y, int ss, const cv::Vec4b*& color,
-                  uint16_t& label) {
-  if (faces.many || faces.count == 0) return false;
-  for (int k = 0; k < faces.count; ++k) {
-    const cv::Vec4b* c;
-    uint16_t l;
-    if (!reader.UniformTexel(faces.slot[k], x * ss, y * ss, ss, c, l)) return false;
-    if (k == 0) {
-      color = c;
-      label = l;
-    } else if (*c != *color || l != label) {
-      return false;
-    }
-  }
-  return true;
+// The texel value (PackTexel) every face seen in the pixel shows over the pixel's samples, or 0
+// where they show more than one (each face's texel plane checked over the whole pixel, which
+// bounds the samples it covers). Pixels that straddle mesh edges inside a flat part are most of
+// a view's pixels (faces are a few pixels across near the outline): one value, no per-sample
+// reads.
+uint64_t OneTexelOver(const PixelFaces& faces, const SurfaceReader& reader, int x, int y, int ss) {
+  if (faces.many || faces.count == 0) return 0;
+  const uint64_t value = reader.TexelOver(faces.slot[0], x * ss, y * ss, ss);
+  for (int k = 1; k < faces.count && value; ++k)
+    if (reader.TexelOver(faces.slot[k], x * ss, y * ss, ss) != value) return 0;
+  return value;
 }
 
 // The usual tile (our own bodies, flat shading, nothing see-through). A pixel whose faces all
@@ -818,15 +826,16 @@ void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int s
           for (int sy = y * ss; sy < (y + 1) * ss; ++sy) std::fill_n(out.sample_labels.ptr<uint16_t>(sy) + x * ss, ss, 0);
         continue;
       }
-      const cv::Vec4b* c;
-      uint16_t label;
-      if (!OneTexelOver(faces, reader, x, y, ss, c, label)) {
+      const uint64_t texel = OneTexelOver(faces, reader, x, y, ss);
+      if (!texel) {
         ResolveRawPixel(tile, reader, x, y, ss, keep_samples, out);
         continue;
       }
       const int k = faces.covered;
+      const cv::Vec4b c = TexelColor(texel);
+      const uint16_t label = TexelLabel(texel);
       // The mean of k equal texel values is the value (what WriteResolvedPixel's sums give).
-      out.rgba.at<cv::Vec4b>(y, x) = {(*c)[0], (*c)[1], (*c)[2], cv::saturate_cast<uint8_t>(float(k) / float(n) * 255.f)};
+      out.rgba.at<cv::Vec4b>(y, x) = {c[0], c[1], c[2], cv::saturate_cast<uint8_t>(float(k) / float(n) * 255.f)};
       out.depth.at<float>(y, x) = faces.min_depth;
       out.labels.at<uint16_t>(y, x) = label;
       if (!keep_samples) continue;

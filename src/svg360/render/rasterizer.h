@@ -64,10 +64,11 @@ Camera CameraFor(const Asset3D& asset, const ViewAngle& view);
 // Per face of an asset's own bodies, the one texel value (colour and part id) it shows wherever
 // it is drawn, where it shows one: a property of the asset, not of a view, so it is found once
 // and shared by every view's resolve (a pixel whose faces all show one value needs no
-// per-sample texture reads). Pointers into the asset's textures: valid while the asset is.
+// per-sample texture reads).
 struct FaceTexels {
-  std::vector<const cv::Vec4b*> rgba;  // per face; nullptr where the face spans several values
-  std::vector<uint16_t> label;
+  // Per face: 1 << 48 | part id << 32 | the RGBA bytes (little-endian), or 0 where the face
+  // spans several values.
+  std::vector<uint64_t> value;
 };
 FaceTexels SolidFaceTexels(const Asset3D& asset);
 

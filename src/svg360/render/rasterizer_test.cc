@@ -224,9 +224,9 @@ TEST(Render, ShortcutsGiveTheSampleBySampleResult) {
   per_sample.shading = Shading::kToon;
   per_sample.toon_darken = 1;
   const FaceTexels texels = SolidFaceTexels(l.asset);
-  const size_t solid = size_t(std::count_if(texels.rgba.begin(), texels.rgba.end(), [](auto* p) { return p; }));
-  EXPECT_GT(solid, texels.rgba.size() / 4);   // flat parts: most faces show one value
-  EXPECT_LT(solid, texels.rgba.size());       // the ones over part and colour edges do not
+  const size_t solid = size_t(std::count_if(texels.value.begin(), texels.value.end(), [](uint64_t v) { return v; }));
+  EXPECT_GT(solid, texels.value.size() / 4);  // flat parts: most faces show one value
+  EXPECT_LT(solid, texels.value.size());      // the ones over part and colour edges do not
   for (const ViewAngle view : {ViewAngle{0, 0}, ViewAngle{37, 11}, ViewAngle{90, 0}, ViewAngle{143, -29},
                                ViewAngle{200, 60}, ViewAngle{271, -5}}) {
     const Camera camera = CameraFor(l.asset, view);
