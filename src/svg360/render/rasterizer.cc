@@ -417,7 +417,8 @@ class SurfaceReader {
         // fixed-point edges count inside lies within 1/256 sample of the face, which moves its
         // texel by at most that much unless the face is a sliver seen edge-on.
         const TexturePlane& t = s.texture;
-        if (std::abs(t.ux) + std::abs(t.uy) < 64 && std::abs(t.vx) + std::abs(t.vy) < 64) solid_[slot] = texels.value[size_t(f)];
+        if (std::abs(t.ux) + std::abs(t.uy) < 64 && std::abs(t.vx) + std::abs(t.vy) < 64)
+          solid_[slot] = texels.value[size_t(f)];
       }
     }
   }

@@ -22,21 +22,34 @@ void TraceOptions::Check() const {
   CheckOption(precision >= 0 && precision <= 6, "--precision", "must be 0 to 6 decimals");
 }
 
-std::string FormatNumber(double value, int precision) {
-  const double scale = std::pow(10.0, precision);
+namespace {
+
+// FormatNumber's digits appended to `out`; `scale` = 10^precision.
+void AppendNumber(std::string& out, double value, int precision, double scale) {
   double rounded = std::round(value * scale) / scale;
   if (rounded == 0) rounded = 0;  // no "-0"
   // std::to_chars: the same correctly rounded digits as printf("%.*f"), without the locale and
   // format parsing (it was 4 % of a run on path-heavy drawings).
   char buffer[400];
   const auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, rounded, std::chars_format::fixed, precision);
-  if (error != std::errc()) return std::to_string(rounded);  // not reached for finite doubles
+  if (error != std::errc()) {  // not reached for finite doubles
+    out += std::to_string(rounded);
+    return;
+  }
   std::string_view s(buffer, size_t(end - buffer));
   if (s.find('.') != std::string_view::npos) {
     while (!s.empty() && s.back() == '0') s.remove_suffix(1);
     if (!s.empty() && s.back() == '.') s.remove_suffix(1);
   }
-  return std::string(s);
+  out += s;
+}
+
+}  // namespace
+
+std::string FormatNumber(double value, int precision) {
+  std::string out;
+  AppendNumber(out, value, precision, std::pow(10.0, precision));
+  return out;
 }
 
 int PathFrame::Decimals(int precision) const {
@@ -63,10 +76,11 @@ std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const Tr
                                const PathFrame& frame) {
   CheckInvariant(mask.type() == CV_8UC1, "TraceMask expects CV_8UC1");
   std::vector<Subpath> out;
-  if (mask.empty() || cv::countNonZero(mask) == 0) return out;
+  if (mask.empty()) return out;
   constexpr int kBits = 8 * sizeof(potrace_word);
   const int w = mask.cols, h = mask.rows, dy = (w + kBits - 1) / kBits;
   std::vector<potrace_word> words(size_t(dy) * h, 0);
+  potrace_word any = 0;
   for (int y = 0; y < h; ++y) {
     const uint8_t* row = mask.ptr<uint8_t>(y);
     potrace_word* line = words.data() + size_t(y) * dy;
@@ -80,8 +94,10 @@ std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const Tr
         for (; x < x1; x += 8) word = (word << 8) | potrace_word(NonZeroBits(row + x));
       for (; x < x1; ++x) word = (word << 1) | potrace_word(row[x] != 0);
       line[wi] = x1 - x0 == kBits ? word : word << (kBits - (x1 - x0));
+      any |= word;
     }
   }
+  if (!any) return out;
   potrace_bitmap_t bitmap{w, h, dy, words.data()};
   std::unique_ptr<potrace_param_t, decltype(&potrace_param_free)> param(potrace_param_default(), potrace_param_free);
   CheckInvariant(param != nullptr, "potrace_param_default failed");
@@ -96,18 +112,29 @@ std::vector<Subpath> TraceMask(const cv::Mat& mask, cv::Point2d offset, const Tr
   const double k = frame.units_per_pixel / scale;
   // Potrace's y runs along our rows, so coordinates map directly (orientation of outer
   // boundaries and holes is mirrored, which even-odd filling does not care about).
-  auto point = [&](const potrace_dpoint_t& q) {
-    return FormatNumber(frame.origin_x + (q.x + offset.x) * k, p) + " " + FormatNumber(frame.origin_y + (q.y + offset.y) * k, p);
+  const double decimal_scale = std::pow(10.0, p);
+  // Appended in place: a temporary string per coordinate was most of this loop's cost.
+  auto point = [&](std::string& d, char command, const potrace_dpoint_t& q) {
+    if (command) d += command;
+    AppendNumber(d, frame.origin_x + (q.x + offset.x) * k, p, decimal_scale);
+    d += ' ';
+    AppendNumber(d, frame.origin_y + (q.y + offset.y) * k, p, decimal_scale);
   };
   for (const potrace_path_t* path = state->plist; path; path = path->next) {
     const potrace_curve_t& curve = path->curve;
     if (curve.n == 0) continue;
-    std::string d = "M" + point(curve.c[curve.n - 1][2]);
+    std::string d;
+    point(d, 'M', curve.c[curve.n - 1][2]);
     for (int i = 0; i < curve.n; ++i) {
       if (curve.tag[i] == POTRACE_CURVETO) {
-        d += "C" + point(curve.c[i][0]) + " " + point(curve.c[i][1]) + " " + point(curve.c[i][2]);
+        point(d, 'C', curve.c[i][0]);
+        d += ' ';
+        point(d, 0, curve.c[i][1]);
+        d += ' ';
+        point(d, 0, curve.c[i][2]);
       } else {
-        d += "L" + point(curve.c[i][1]) + "L" + point(curve.c[i][2]);
+        point(d, 'L', curve.c[i][1]);
+        point(d, 'L', curve.c[i][2]);
       }
     }
     d += "Z";

@@ -262,22 +262,67 @@ PartColors ClusterPartColors(const ViewRender& view, const Part& part, bool grad
 }
 
 // The bottom layer: the whole part, extended under the parts in front of it (paper §3.4's
-// overlap, so no background shows through seams), dilated only over the front parts' box (plus
-// the radius it reads from): the dilation is the costliest step of a part.
-cv::Mat BottomLayerMask(const cv::Mat& shape, const cv::Mat& front_box, int radius, const cv::Mat& kernel) {
+// overlap, so no background shows through seams), dilated only over the front parts' box: the
+// dilation is the costliest step of a part.
+cv::Mat BottomLayerMask(const cv::Mat& shape, const cv::Mat& front_box, int radius) {
   cv::Mat mask = shape.clone();
   const cv::Rect front = cv::boundingRect(front_box);
   if (front.area() == 0) return mask;
-  const cv::Rect all(0, 0, shape.cols, shape.rows);
-  const cv::Rect read = (front - cv::Point(radius, radius) + cv::Size(2 * radius, 2 * radius)) & all;
-  cv::Mat grown;
-  cv::dilate(shape(read), grown, kernel);
-  const cv::Rect inner = front - read.tl();
-  mask(front) |= grown(inner) & front_box(front);
+  mask(front) |= DilateByDisc(shape, front, radius) & front_box(front);
   return mask;
 }
 
 }  // namespace
+
+cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
+  CheckInvariant(mask.type() == CV_8UC1 && radius >= 0, "DilateByDisc: a CV_8U mask and a radius >= 0");
+  const cv::Rect rect = where & cv::Rect(0, 0, mask.cols, mask.rows);
+  cv::Mat out(where.size(), CV_8U, cv::Scalar(0));
+  if (rect.empty()) return out;
+  // The disc's rows: row j (offset j - radius) reaches reach[j] columns either side (-1: none).
+  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1});
+  const int rows = 2 * radius + 1;
+  std::vector<int> reach(size_t(rows), -1), level(size_t(radius + 1), -1);
+  for (int j = 0; j < rows; ++j)
+    for (int i = 0; i < rows; ++i)
+      if (disc.at<uint8_t>(j, i)) reach[size_t(j)] = std::max(reach[size_t(j)], std::abs(i - radius));
+  int levels = 0;  // the distinct reaches, each one horizontal dilation kept per mask row
+  for (int j = 0; j < rows; ++j)
+    if (reach[size_t(j)] >= 0 && level[size_t(reach[size_t(j)])] < 0) level[size_t(reach[size_t(j)])] = levels++;
+  // Per mask row (a ring of the last `rows` rows): the row dilated horizontally by each reach,
+  // over rect's columns, built by widening one column each side at a time (byte ORs, which the
+  // compiler vectorizes; cv::dilate made one pass per disc point).
+  const int width = rect.width;
+  std::vector<uint8_t> padded(static_cast<size_t>(width + 2 * radius)), grown(static_cast<size_t>(width));
+  std::vector<uint8_t> ring(size_t(rows) * size_t(levels) * size_t(width));
+  const auto at = [&](int y, int l) { return ring.data() + (size_t(y % rows) * size_t(levels) + size_t(l)) * size_t(width); };
+  const auto dilate_row = [&](int y) {
+    std::fill(padded.begin(), padded.end(), uint8_t(0));
+    const uint8_t* row = mask.ptr<uint8_t>(y);
+    for (int x = std::max(0, rect.x - radius); x < std::min(mask.cols, rect.x + width + radius); ++x)
+      padded[size_t(x - rect.x + radius)] = row[x] ? 255 : 0;
+    const uint8_t* centre = padded.data() + radius;
+    std::copy(centre, centre + width, grown.begin());
+    for (int k = 0; k <= radius; ++k) {
+      if (k > 0)
+        for (int x = 0; x < width; ++x) grown[size_t(x)] |= centre[x - k] | centre[x + k];
+      if (level[size_t(k)] >= 0) std::copy(grown.begin(), grown.end(), at(y, level[size_t(k)]));
+    }
+  };
+  const int y0 = std::max(0, rect.y - radius), y1 = std::min(mask.rows, rect.y + rect.height + radius);
+  int next = y0;  // the first mask row not dilated yet
+  for (int y = rect.y; y < rect.y + rect.height; ++y) {
+    for (; next < std::min(y1, y + radius + 1); ++next) dilate_row(next);
+    uint8_t* o = out.ptr<uint8_t>(y - where.y) + (rect.x - where.x);
+    for (int j = 0; j < rows; ++j) {
+      const int from = y + j - radius;
+      if (reach[size_t(j)] < 0 || from < y0 || from >= y1) continue;
+      const uint8_t* h = at(from, level[size_t(reach[size_t(j)])]);
+      for (int x = 0; x < width; ++x) o[x] |= h[x];
+    }
+  }
+  return out;
+}
 
 // Paper §3.4: each visible part of a view, back to front, becomes colour layers traced to
 // paths; the bottom layer runs under the parts in front.
@@ -299,7 +344,6 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
   // Union of the parts in front of the current one (at tracing resolution), built from the front.
   cv::Mat in_front = cv::Mat::zeros(view.labels.size() * ss, CV_8U);
   const int radius = options.overlap_px * ss;
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1});
   const cv::Rect frame(0, 0, view.labels.cols, view.labels.rows);
   const int margin = options.overlap_px + 2;
   std::vector<PartVector> reversed;
@@ -323,7 +367,7 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
     for (size_t r = 0; r < colors.clusters.size(); ++r) {
       ColorLayer layer;
       layer.color = ToRgb(colors.clusters[r].center);
-      const cv::Mat mask = r == 0 ? BottomLayerMask(shape, front_box, radius, kernel)
+      const cv::Mat mask = r == 0 ? BottomLayerMask(shape, front_box, radius)
                                   : cv::Mat(shape & (layer_of_hi >= uint8_t(r)) & (layer_of_hi != 255));
       layer.pixels = cv::countNonZero(colors.layer_of == uint8_t(r));
       const cv::Rect tight = cv::boundingRect(mask);

@@ -77,4 +77,10 @@ std::vector<int> PartOrder(const ViewRender& view);
 
 VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts, const VectorizeOptions& options);
 
+// `mask` (CV_8U, 0 / 255) dilated by the elliptical disc cv::getStructuringElement(
+// MORPH_ELLIPSE, {2 radius + 1, 2 radius + 1}), over `where` only (a where-sized CV_8U; nothing
+// outside `mask` counts): cv::dilate's bytes, from one pass per disc row over the mask rows
+// dilated horizontally instead of one pass per disc point.
+cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius);
+
 }  // namespace svg360
