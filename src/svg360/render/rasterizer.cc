@@ -155,18 +155,35 @@ void RasterizeTriangle(const TriangleSetup& t, int slot, TileBuffer& tile, const
     const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
     float* depth = tile.depth.data() + offset;
     int* faces = tile.face.data() + offset;
-    const float* limit = closer_than ? closer_than->depth.data() + offset : nullptr;
     // Depth is affine along the row: exact at its start, then one multiply-add per sample.
     const double z_row = (double(row[0]) * t.z[0] + double(row[1]) * t.z[1] + double(row[2]) * t.z[2]) * t.inv_area;
-    for (int i = begin; i < end; ++i) {
-      const float z = float(z_row + t.z_step * i);
-      if (z < depth[i] && (!limit || z < limit[i])) {
-        depth[i] = z;
-        faces[i] = slot;
+    if (closer_than) {
+      const float* limit = closer_than->depth.data() + offset;
+      for (int i = begin; i < end; ++i) {
+        const float z = float(z_row + t.z_step * i);
+        if (z < depth[i] && z < limit[i]) {
+          depth[i] = z;
+          faces[i] = slot;
+        }
+      }
+    } else {
+      for (int i = begin; i < end; ++i) {  // select, not branch: the compiler keeps it branch-free
+        const float z = float(z_row + t.z_step * i);
+        const bool closer = z < depth[i];
+        depth[i] = closer ? z : depth[i];
+        faces[i] = closer ? slot : faces[i];
       }
     }
     for (int k = 0; k < 3; ++k) row[k] += t.b[k];
   }
+}
+
+// std::llround (halves away from zero) for |x| < 2^52, inline: the libm call was 1 % of a run.
+// x - trunc(x) is exact there.
+inline int64_t RoundHalfAway(double x) {
+  const int64_t t = int64_t(x);
+  const double fraction = x - double(t);
+  return t + (fraction >= 0.5) - (fraction <= -0.5);
 }
 
 // floor(x) as an int for |x| < 2^30, without a libm call (the baseline x86-64 has no roundsd).
@@ -296,8 +313,8 @@ std::vector<ScreenVertex> ProjectVertices(const Mesh& mesh, const Camera& camera
     ScreenVertex& s = screen[i];
     s.fx = p.x() * ss;
     s.fy = p.y() * ss;
-    s.x = std::llround(s.fx * kOne);
-    s.y = std::llround(s.fy * kOne);
+    s.x = RoundHalfAway(s.fx * kOne);
+    s.y = RoundHalfAway(s.fy * kOne);
     s.z = float(p.z());
   }
   return screen;
