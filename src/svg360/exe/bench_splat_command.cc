@@ -46,9 +46,10 @@ Timing RenderAll(const Asset3D& asset, const std::vector<ViewAngle>& views, cons
   Timing t;
   t.per_view.resize(views.size());
   const auto start = Clock::now();
+  const FaceTexels texels = SolidFaceTexels(asset);  // as the pipeline: once for all views
   tbb::parallel_for(size_t(0), views.size(), [&](size_t i) {
     const auto tv = Clock::now();
-    RenderView(asset, CameraFor(asset, views[i]), options);
+    RenderView(asset, CameraFor(asset, views[i]), options, &texels);
     t.per_view[i] = Since(tv);
   });
   t.wall = Since(start);

@@ -443,6 +443,8 @@ class SurfaceReader {
   // The opacity of the face in `slot` (VisibleFaces).
   float Opacity(int slot) const { return setups_[slot].opacity; }
 
+  // The value (PackTexel) the face in `slot` shows everywhere, or 0 where it shows several.
+  uint64_t SolidTexel(int slot) const { return solid_[slot]; }
   // The one texel value (PackTexel) the face in `slot` shows over the n x n samples from
   // (sx, sy), or 0 where it shows several.
   uint64_t TexelOver(int slot, int sx, int sy, int n) const {
@@ -757,13 +759,20 @@ void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x,
         if (kept) kept[sx] = 0;
         continue;
       }
-      const cv::Vec4b* c;
+      cv::Vec4b c;
       uint16_t label;
-      reader.RawTexel(slot, sx, sy, c, label);
+      if (const uint64_t solid = reader.SolidTexel(slot)) {  // no plane to evaluate
+        c = TexelColor(solid);
+        label = TexelLabel(solid);
+      } else {
+        const cv::Vec4b* read;
+        reader.RawTexel(slot, sx, sy, read, label);
+        c = *read;
+      }
       if (kept) kept[sx] = label;
-      sum[0] += (*c)[0];
-      sum[1] += (*c)[1];
-      sum[2] += (*c)[2];
+      sum[0] += c[0];
+      sum[1] += c[1];
+      sum[2] += c[2];
       ++covered;
       min_depth = std::min(min_depth, tile.depth[at]);
       int k = 0;
