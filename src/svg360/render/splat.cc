@@ -253,9 +253,12 @@ void BlendTile(int tile, int size, const ProjectedSplats& projected, const std::
     const int tx = tile % tiles_x, ty = tile / tiles_x;
     // The tile's splats gathered in depth order, and per row of the tile the ones whose 3 sigma
     // box reaches it, so a pixel only visits what can touch its row (same order, same result).
-    std::vector<Splat> local;
-    local.reserve(tile_begin[tile + 1] - tile_begin[tile]);
-    std::vector<std::vector<uint32_t>> rows(kTile);
+    // Per thread, reused tile after tile (their allocations were a tenth of the blending).
+    thread_local std::vector<Splat> local;
+    thread_local std::vector<std::vector<uint32_t>> rows(kTile);
+    thread_local PixelBlend blend[kTile];
+    local.clear();
+    for (auto& row : rows) row.clear();
     const int y_first = ty * kTile, y_end = std::min(size, (ty + 1) * kTile);
     for (size_t k = tile_begin[tile]; k < tile_begin[tile + 1]; ++k) {
       // Depth order is memory-random over the splats (tens of MB): fetch a few entries ahead,
@@ -272,7 +275,6 @@ void BlendTile(int tile, int size, const ProjectedSplats& projected, const std::
     // the same splats in the same order as a per-pixel loop, so the same sums; but a splat
     // visits only its few pixels instead of every pixel of the tile testing it).
     const int x_first = tx * kTile, x_end = std::min(size, (tx + 1) * kTile), width = x_end - x_first;
-    PixelBlend blend[kTile];
     for (int y = y_first; y < y_end; ++y) {
       const float py = y + 0.5f;
       for (int i = 0; i < width; ++i) blend[i].Clear();
