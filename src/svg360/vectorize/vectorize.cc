@@ -115,23 +115,30 @@ std::vector<int> PartOrder(const ViewRender& view) {
   const float tolerance = 3.0f / view.rgba.cols;  // object units: a few pixels of surface slope
   std::vector<uint8_t> seen(size_t(std::numeric_limits<uint16_t>::max()) + 1, 0);
   std::map<std::pair<int, int>, std::pair<double, int>> boundary;  // (a<b) -> sum(depth_a - depth_b), count
+  std::pair<int, int> last_pair{-1, -1};
+  std::pair<double, int>* last_entry = nullptr;  // runs of boundary pixels share a pair
+  // Pixel (x, y) of part a against its neighbour (nx, ny) of part b.
+  const auto add = [&](int a, int b, int x, int y, int nx, int ny) {
+    // Views without depth (a folder of renders) order parts by paint order alone.
+    double diff = depth.empty() ? 0.0 : double(depth.at<float>(y, x)) - depth.at<float>(ny, nx);
+    if (!std::isfinite(diff)) diff = 0;
+    const std::pair<int, int> pair{std::min(a, b), std::max(a, b)};
+    if (pair != last_pair) {
+      last_pair = pair;
+      last_entry = &boundary[pair];
+    }
+    last_entry->first += a < b ? diff : -diff;
+    last_entry->second += 1;
+  };
   for (int y = 0; y < labels.rows; ++y) {
+    const uint16_t* row = labels.ptr<uint16_t>(y);
+    const uint16_t* below = y + 1 < labels.rows ? labels.ptr<uint16_t>(y + 1) : nullptr;
     for (int x = 0; x < labels.cols; ++x) {
-      const int a = labels.at<uint16_t>(y, x);
+      const int a = row[x];
       if (a == 0) continue;
       seen[size_t(a)] = 1;
-      for (const cv::Point step : {cv::Point(1, 0), cv::Point(0, 1)}) {
-        const int nx = x + step.x, ny = y + step.y;
-        if (nx >= labels.cols || ny >= labels.rows) continue;
-        const int b = labels.at<uint16_t>(ny, nx);
-        if (b == 0 || b == a) continue;
-        // Views without depth (a folder of renders) order parts by paint order alone.
-        double diff = depth.empty() ? 0.0 : double(depth.at<float>(y, x)) - depth.at<float>(ny, nx);
-        if (!std::isfinite(diff)) diff = 0;
-        auto& entry = boundary[{std::min(a, b), std::max(a, b)}];
-        entry.first += a < b ? diff : -diff;
-        entry.second += 1;
-      }
+      if (x + 1 < labels.cols && row[x + 1] != 0 && row[x + 1] != a) add(a, row[x + 1], x, y, x + 1, y);
+      if (below && below[x] != 0 && below[x] != a) add(a, below[x], x, y, x, y + 1);
     }
   }
   std::vector<int> present;  // ascending
