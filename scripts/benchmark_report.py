@@ -116,12 +116,16 @@ if os.path.exists(profile_path):
     out.append("## Profile (`scripts/profile.sh`)")
     out.append("")
     out.append("How to read it: `RasterizeTriangle` walks each face's rows (edge functions carried as quotient and "
-               "remainder) and z-tests its samples; `RenderView` is mostly the inlined resolve (`ResolveRawTile`: a "
-               "pixel inside one face over one texel value is read once, the others sample by sample); "
+               "remainder, the row carry branch-free) and z-tests its samples; `RenderView` is mostly the inlined resolve "
+               "(`ResolveRawTile`: a pixel whose faces all show one texel value, found per face once per asset by "
+               "`SolidFaceTexels` or from the face's texel plane over the pixel, is that value; `ResolveRawPixel` "
+               "resolves the others, at part and colour edges, sample by sample); "
                "`SelectVisibleFaces`, `BinFaces` and `SurfaceReader` set up every face once per view (the lift's mesh "
                "merges flat interior cells, so what is left is mostly the fine band at the outlines, ~5 px² a face); "
-               "`TraceMask` and potrace's symbols are the vectorizer; `pvm_irq_enable` is the kernel handling page "
-               "faults; `do_lookup_x` and `_dl_relocate_object` the dynamic linker at start-up.")
+               "`TraceMask`, `DilateByDisc` and potrace's symbols are the vectorizer; `pvm_irq_enable` is the kernel "
+               "handling page faults; `do_lookup_x` and `_dl_relocate_object` the dynamic linker at start-up (not in "
+               "`svg360 bench`'s figures, which time the stages in-process; about 0.11 s of a run's 0.16 s start-up "
+               "comes from loading OpenCV's imgcodecs and what Debian builds it with: GDAL, GDCM, HDF5).")
     out.append("")
     out.append("```")
     out.extend(line.rstrip("\n") for line in open(profile_path))

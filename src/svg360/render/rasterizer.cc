@@ -399,7 +399,6 @@ TileBins BinFaces(const VisibleFaces& faces, int n, int tile) {
   return bins;
 }
 
-
 // What the renderer reads of a surface: per face, everything a sample needs (barycentric set-up,
 // texture coordinates, texture, opacity) gathered once per view, so the per-sample read touches
 // one record instead of the face, three vertices, three uvs and the body.
@@ -838,13 +837,35 @@ uint64_t OneTexelOver(const PixelFaces& faces, const SurfaceReader& reader, int 
   return value;
 }
 
+// Pixel (x, y) whose covered samples all show `texel`: their mean is the value (what
+// WriteResolvedPixel's sums give), alpha their share; with keep_samples, its samples' part ids.
+void WriteOneTexelPixel(const TileBuffer& tile, int x, int y, int ss, const PixelFaces& faces, uint64_t texel,
+                        bool keep_samples, ViewRender& out) {
+  const int n = ss * ss, k = faces.covered;
+  const cv::Vec4b c = TexelColor(texel);
+  const uint16_t label = TexelLabel(texel);
+  out.rgba.at<cv::Vec4b>(y, x) = {c[0], c[1], c[2], cv::saturate_cast<uint8_t>(float(k) / float(n) * 255.f)};
+  out.depth.at<float>(y, x) = faces.min_depth;
+  out.labels.at<uint16_t>(y, x) = label;
+  if (!keep_samples) return;
+  const cv::Rect& rect = tile.rect;
+  for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
+    uint16_t* kept = out.sample_labels.ptr<uint16_t>(sy) + x * ss;
+    if (k == n) {
+      std::fill_n(kept, ss, label);
+      continue;
+    }
+    const int* slot = tile.face.data() + size_t(sy - rect.y) * rect.width + size_t(x * ss - rect.x);
+    for (int i = 0; i < ss; ++i) kept[i] = slot[i] < 0 ? 0 : label;
+  }
+}
+
 // The usual tile (our own bodies, flat shading, nothing see-through). A pixel whose faces all
 // show one texel value is that value over its covered samples (the same sums the samples would
 // give); the others are resolved sample by sample.
 void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int ss, bool keep_samples, ViewRender& out) {
   const TileBuffer& tile = layers.opaque;
   const cv::Rect& rect = tile.rect;
-  const int n = ss * ss;
   for (int y = rect.y / ss; y < (rect.y + rect.height) / ss; ++y)
     for (int x = rect.x / ss; x < (rect.x + rect.width) / ss; ++x) {
       const PixelFaces faces = FacesOver(tile, x, y, ss);
@@ -854,27 +875,8 @@ void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int s
         continue;
       }
       const uint64_t texel = OneTexelOver(faces, reader, x, y, ss);
-      if (!texel) {
-        ResolveRawPixel(tile, reader, x, y, ss, keep_samples, out);
-        continue;
-      }
-      const int k = faces.covered;
-      const cv::Vec4b c = TexelColor(texel);
-      const uint16_t label = TexelLabel(texel);
-      // The mean of k equal texel values is the value (what WriteResolvedPixel's sums give).
-      out.rgba.at<cv::Vec4b>(y, x) = {c[0], c[1], c[2], cv::saturate_cast<uint8_t>(float(k) / float(n) * 255.f)};
-      out.depth.at<float>(y, x) = faces.min_depth;
-      out.labels.at<uint16_t>(y, x) = label;
-      if (!keep_samples) continue;
-      if (k == n) {
-        for (int sy = y * ss; sy < (y + 1) * ss; ++sy) std::fill_n(out.sample_labels.ptr<uint16_t>(sy) + x * ss, ss, label);
-        continue;
-      }
-      for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
-        const int* slot = tile.face.data() + size_t(sy - rect.y) * rect.width + size_t(x * ss - rect.x);
-        uint16_t* kept = out.sample_labels.ptr<uint16_t>(sy) + x * ss;
-        for (int i = 0; i < ss; ++i) kept[i] = slot[i] < 0 ? 0 : label;
-      }
+      if (texel) WriteOneTexelPixel(tile, x, y, ss, faces, texel, keep_samples, out);
+      else ResolveRawPixel(tile, reader, x, y, ss, keep_samples, out);
     }
 }
 
