@@ -66,8 +66,8 @@ Camera CameraFor(const Asset3D& asset, const ViewAngle& view);
 // and shared by every view's resolve (a pixel whose faces all show one value needs no
 // per-sample texture reads).
 struct FaceTexels {
-  // Per face: 1 << 48 | part id << 32 | the RGBA bytes (little-endian), or 0 where the face
-  // spans several values.
+  // Per face: 1 << 48 | part id << 32 | the RGBA bytes (one uint32, memory order), or 0 where
+  // the face spans several values.
   std::vector<uint64_t> value;
 };
 FaceTexels SolidFaceTexels(const Asset3D& asset);
