@@ -18,6 +18,10 @@ option(SVG360_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 
 # -Wno-restrict: GCC 12 reports false positives in std::string concatenation (GCC bug 105329).
 add_compile_options(-Wall -Wextra -Wno-restrict)
+# No fused multiply-adds: a build for a newer CPU (-march=native, or a loop compiled for one with
+# target_clones) then rounds exactly as the x86-64 baseline does, so the outputs' bytes do not
+# depend on the instruction set.
+add_compile_options(-ffp-contract=off)
 
 if(SVG360_SANITIZE OR SVG360_FUZZ)
   # ASan + UBSan (leaks included) for everything; UBSan findings abort so tests fail on them.
@@ -36,6 +40,7 @@ pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
 pkg_check_modules(LCMS2 REQUIRED IMPORTED_TARGET lcms2)
 find_package(pugixml REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs ximgproc)
+find_package(PNG REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)

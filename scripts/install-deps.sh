@@ -8,6 +8,7 @@ PACKAGES=(
   librsvg2-dev libcairo2-dev librsvg2-bin
   libpugixml-dev
   libopencv-dev
+  libpng-dev
   libeigen3-dev
   libpotrace-dev
   liblcms2-dev

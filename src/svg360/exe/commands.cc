@@ -203,9 +203,9 @@ Action AddRunCommand(CLI::App& cmd, const GlobalOptions& global) {
     const StageTimes& s = summary.seconds;
     spdlog::info(
         "wrote {}: {} parts, {} views, {} triangles, {} paths; stages took {:.2f} s (input {:.2f}, lift {:.2f}, "
-        "views {:.2f} wall: render {:.2f} + vectorize {:.2f} CPU s)",
+        "views {:.2f} wall: render {:.2f} + vectorize {:.2f} CPU s), then {:.2f} s writing the other files",
         *output, summary.parts, summary.views, summary.triangles, summary.paths, s.total, s.input, s.lift,
-        s.views, s.render_cpu, s.vectorize_cpu);
+        s.views, s.render_cpu, s.vectorize_cpu, s.write);
     return 0;
   };
 }

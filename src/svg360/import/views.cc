@@ -137,7 +137,7 @@ void WriteViewsFolder(const std::filesystem::path& dir, const std::vector<ViewRe
           const float z = r.depth.at<float>(y, x);
           if (std::isfinite(z)) d.at<uint16_t>(y, x) = uint16_t(1 + std::lround((z * scale - near) / (far - near) * 65534));
         }
-      cv::imwrite((dir / (stem + "_depth.png")).string(), d);
+      WritePng(dir / (stem + "_depth.png"), d);
       v["depth"] = stem + "_depth.png";
     }
     views.push_back(v);

@@ -4,12 +4,12 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <tiny_gltf.h>
 
 #include "svg360/lift/gaussian_ply.h"
 #include "svg360/util/error.h"
+#include "svg360/util/image.h"
 
 namespace svg360 {
 
@@ -123,10 +123,7 @@ void ExportGlb(const Asset3D& asset, const Drawing& drawing, const std::filesyst
   std::vector<unsigned char> bin;
 
   // The atlas as an embedded PNG, sampled nearest so that texels come back exactly.
-  std::vector<unsigned char> png;
-  cv::Mat bgra;
-  cv::cvtColor(atlas, bgra, cv::COLOR_RGBA2BGRA);
-  cv::imencode(".png", bgra, png);
+  const std::vector<unsigned char> png = EncodePng(atlas);
   tinygltf::BufferView png_view;
   png_view.buffer = 0;
   png_view.byteOffset = 0;

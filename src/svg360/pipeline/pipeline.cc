@@ -3,9 +3,9 @@
 #include <spdlog/spdlog.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <chrono>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
 #include <fstream>
@@ -39,11 +39,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-void WriteJson(const fs::path& path, const nlohmann::json& j) {
-  std::ofstream out(path);
-  out << j.dump(2) << "\n";
-  if (!out) throw std::runtime_error("cannot write " + path.string());
-}
+void WriteJson(const fs::path& path, const nlohmann::json& j) { WriteFile(path, j.dump(2) + "\n"); }
 
 
 // Stages 4-5 of one view: part-wise tracing and refinement, or on the line path its line icon
@@ -458,16 +454,14 @@ std::string WriteOneView(const fs::path& out, const StageResults& r, size_t i, c
   if (options.output.keep_rasters) WritePng(out / "rasters" / (stem + ".png"), render.rgba);
   if (!debug.empty()) {
     WritePng(debug / "render" / (stem + "_parts.png"), ColorizeLabels(render.labels));
-    cv::imwrite((debug / "render" / (stem + "_part_ids.png")).string(), render.labels);  // 16-bit ids
+    WritePng(debug / "render" / (stem + "_part_ids.png"), render.labels);  // 16-bit ids
     if (!r.true_labels.empty()) {
       WritePng(debug / "render" / (stem + "_asset_parts.png"), ColorizeLabels(r.true_labels[i]));
-      cv::imwrite((debug / "render" / (stem + "_asset_part_ids.png")).string(), r.true_labels[i]);  // 16-bit ids
+      WritePng(debug / "render" / (stem + "_asset_part_ids.png"), r.true_labels[i]);  // 16-bit ids
     }
   }
   std::string svg = WriteViewSvg(r.vectors[i], r.parts, svg_size);
-  std::ofstream file(out / "views" / (stem + ".svg"));
-  file << svg;
-  if (!file) throw std::runtime_error("cannot write " + (out / "views" / (stem + ".svg")).string());
+  WriteFile(out / "views" / (stem + ".svg"), svg);
   return svg;
 }
 
@@ -609,20 +603,31 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   };
   const StageResults r = RunStages(input, options, stream);
 
-  WriteInputFiles(out.path(), r, options.debug_dir);
+  const auto write_start = Clock::now();
   WriteExports(r, options.output);
-  // The input as seen in the views' frame: what view (0, 0) reproduces.
-  WritePng(out.path() / "reference.png",
-           SvgRenderer(r.drawing.doc, ViewFrameTransform(r.drawing.canvas, r.asset)).RenderDocument());
   const ViewFiles views = ListViewFiles(r, options, std::move(svgs));
-  WriteSegmentSheet(options.debug_dir, r, views.captions);
-  WriteContactSheet(out.path(), r, views.captions);
-  const nlohmann::json manifest = FamilyManifest(input, r, options, views.manifest);
-  WriteJson(out.path() / "manifest.json", manifest);
-  WriteFamilyPages(out.path(), manifest, views.svgs);
-  nlohmann::json resolved = options.ToJson();
-  resolved["input_file"] = input.string();
-  WriteJson(out.path() / "options.json", resolved);
+  // The family's other files do not depend on one another: written side by side (the contact
+  // sheet, its 51 outline renders and its PNG, is the longest).
+  tbb::task_group writers;
+  writers.run([&] {
+    // The input as seen in the views' frame: what view (0, 0) reproduces.
+    WritePng(out.path() / "reference.png",
+             SvgRenderer(r.drawing.doc, ViewFrameTransform(r.drawing.canvas, r.asset)).RenderDocument());
+  });
+  writers.run([&] {
+    WriteSegmentSheet(options.debug_dir, r, views.captions);
+    WriteContactSheet(out.path(), r, views.captions);
+  });
+  writers.run([&] {
+    WriteInputFiles(out.path(), r, options.debug_dir);  // index.html embeds input.png
+    const nlohmann::json manifest = FamilyManifest(input, r, options, views.manifest);
+    WriteJson(out.path() / "manifest.json", manifest);
+    WriteFamilyPages(out.path(), manifest, views.svgs);
+    nlohmann::json resolved = options.ToJson();
+    resolved["input_file"] = input.string();
+    WriteJson(out.path() / "options.json", resolved);
+  });
+  writers.wait();  // rethrows the first writer's error
   ThrowIfInterrupted();  // a signal during writing: keep nothing of this run
   out.Commit();
 
@@ -632,6 +637,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   summary.triangles = static_cast<int64_t>(r.asset.mesh.faces.size());
   summary.paths = r.PathCount();
   summary.seconds = r.seconds;
+  summary.seconds.write = Since(write_start);
   return summary;
 }
 

@@ -16,6 +16,7 @@ namespace svg360 {
 struct StageTimes {
   double input = 0, lift = 0, render_cpu = 0, vectorize_cpu = 0, views = 0, total = 0;
   double segment = 0;  // wall seconds of propagation (0 with --segmentation labels)
+  double write = 0;    // wall seconds of writing the family's other files after the views (run only)
 };
 
 // Everything the stages made for one input.

@@ -87,7 +87,7 @@ std::string TurntableSvg(const std::vector<std::string>& frames, double seconds_
 void WriteFamilyPages(const std::filesystem::path& folder, const nlohmann::json& manifest,
                       const std::vector<std::string>& views) {
   const std::string png = ReadFileLimited(folder / "input.png", size_t{256} << 20);
-  std::ofstream(folder / "index.html") << ViewerHtml(manifest, views, std::vector<uint8_t>(png.begin(), png.end()));
+  WriteFile(folder / "index.html", ViewerHtml(manifest, views, std::vector<uint8_t>(png.begin(), png.end())));
   std::vector<std::string> ring;
   std::vector<std::pair<double, size_t>> order;
   for (size_t i = 0; i < views.size(); ++i) {
@@ -95,7 +95,7 @@ void WriteFamilyPages(const std::filesystem::path& folder, const nlohmann::json&
   }
   std::sort(order.begin(), order.end());
   for (const auto& [yaw, i] : order) ring.push_back(views[i]);
-  std::ofstream(folder / "turntable.svg") << TurntableSvg(ring);
+  WriteFile(folder / "turntable.svg", TurntableSvg(ring));
 }
 
 }  // namespace svg360

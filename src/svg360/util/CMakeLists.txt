@@ -1,6 +1,6 @@
 svg360_library(util
   SOURCES error.cc image.cc output_dir.cc progress.cc text.cc
-  DEPS ${OpenCV_LIBS} spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb
+  DEPS ${OpenCV_LIBS} PNG::PNG spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb
   TESTS image_test.cc output_dir_test.cc)
 target_include_directories(svg360_util PUBLIC ${OpenCV_INCLUDE_DIRS})
 

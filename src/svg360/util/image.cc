@@ -1,38 +1,80 @@
 #include "svg360/util/image.h"
 
+#include <png.h>
+
+#include <bit>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "svg360/util/error.h"
+#include "svg360/util/output_dir.h"
 
 namespace svg360 {
 
 namespace {
-cv::Mat ToBgrOrder(const cv::Mat& image) {
-  cv::Mat out;
-  if (image.channels() == 4) {
-    cv::cvtColor(image, out, cv::COLOR_RGBA2BGRA);
-  } else if (image.channels() == 3) {
-    cv::cvtColor(image, out, cv::COLOR_RGB2BGR);
-  } else {
-    out = image;
+
+// libpng's output callback: appends to the byte vector it was given.
+void AppendPngBytes(png_structp png, png_bytep data, png_size_t length) {
+  auto* bytes = static_cast<std::vector<uint8_t>*>(png_get_io_ptr(png));
+  try {
+    bytes->insert(bytes->end(), data, data + length);
+  } catch (const std::bad_alloc&) {
+    png_error(png, "out of memory");  // no C++ exception may cross libpng's C frames
   }
-  return out;
 }
-const std::vector<int> kPngParams = {cv::IMWRITE_PNG_COMPRESSION, 6};
+
+void IgnorePngWarning(png_structp, png_const_charp) {}
+
+int PngColorType(int channels) {
+  switch (channels) {
+    case 1: return PNG_COLOR_TYPE_GRAY;
+    case 3: return PNG_COLOR_TYPE_RGB;
+    default: return PNG_COLOR_TYPE_RGB_ALPHA;
+  }
+}
+
+// The header and rows; false where libpng reported an error (its longjmp lands here, in a frame
+// that holds no C++ object).
+bool WritePngRows(png_structp png, png_infop info, const cv::Mat& image) {
+  if (setjmp(png_jmpbuf(png))) return false;
+  png_set_IHDR(png, info, png_uint_32(image.cols), png_uint_32(image.rows), image.depth() == CV_16U ? 16 : 8,
+               PngColorType(image.channels()), PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+  png_set_compression_level(png, 3);
+  png_write_info(png, info);
+  if (image.depth() == CV_16U && std::endian::native == std::endian::little) png_set_swap(png);  // PNG is big-endian
+  for (int y = 0; y < image.rows; ++y) png_write_row(png, image.ptr<png_byte>(y));
+  png_write_end(png, info);
+  return true;
+}
+
 }  // namespace
 
-void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
-  if (!cv::imwrite(path.string(), ToBgrOrder(image), kPngParams)) {
-    throw std::runtime_error("cannot write PNG " + path.string());
+// Our own libpng encoder rather than cv::imencode: the "up" filter and zlib level 3 make the
+// contact sheet 3.8x faster to encode than OpenCV's adaptive filters at level 6, and 3 % smaller
+// (its flat thumbnails repeat row after row); single views grow by ~20 %. Deterministic: the
+// same pixels give the same bytes.
+std::vector<uint8_t> EncodePng(const cv::Mat& image) {
+  const int depth = image.depth(), channels = image.channels();
+  CheckInvariant((depth == CV_8U && (channels == 1 || channels == 3 || channels == 4)) || (depth == CV_16U && channels == 1),
+                 "EncodePng: an 8-bit gray, RGB or RGBA image or a 16-bit gray one");
+  std::vector<uint8_t> bytes;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, IgnorePngWarning);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  bool ok = info != nullptr;
+  if (ok) {
+    png_set_write_fn(png, &bytes, AppendPngBytes, nullptr);
+    ok = WritePngRows(png, info, image);
   }
+  png_destroy_write_struct(&png, &info);
+  if (!ok) throw std::runtime_error("PNG encoder failed (" + std::to_string(image.cols) + " x " + std::to_string(image.rows) + ")");
+  return bytes;
 }
 
-std::vector<uint8_t> EncodePng(const cv::Mat& rgba) {
-  std::vector<uint8_t> bytes;
-  cv::imencode(".png", ToBgrOrder(rgba), bytes, kPngParams);
-  return bytes;
+void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
+  const std::vector<uint8_t> bytes = EncodePng(image);
+  WriteFile(path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
 }
 
 cv::Mat ReadPngRgba(const std::filesystem::path& path) {

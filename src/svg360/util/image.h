@@ -12,14 +12,15 @@
 
 namespace svg360 {
 
-// Writes an RGBA (R first), gray or BGR image as PNG. Throws std::runtime_error naming the path.
+// Writes an image as PNG: 8-bit RGBA (R first), RGB (R first) or gray, or 16-bit gray (part
+// ids, depth). Throws std::runtime_error naming the path.
 void WritePng(const std::filesystem::path& path, const cv::Mat& image);
 
 // Reads a PNG as RGBA (R first); throws InputError naming the file when it cannot be read.
 cv::Mat ReadPngRgba(const std::filesystem::path& path);
 
-// Encodes an RGBA image as PNG bytes (deterministic: fixed compression level).
-std::vector<uint8_t> EncodePng(const cv::Mat& rgba);
+// Encodes an image WritePng takes as PNG bytes (deterministic: same pixels, same bytes).
+std::vector<uint8_t> EncodePng(const cv::Mat& image);
 
 // False-colour rendering of a label image: label 0 is white, every other label a fixed colour
 // derived from its value (stable across runs and views).

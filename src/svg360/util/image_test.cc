@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "svg360/util/testing.h"
@@ -18,6 +19,27 @@ TEST(Image, PngRoundTripKeepsStraightAlpha) {
   ASSERT_EQ(back.size(), rgba.size());
   EXPECT_EQ(cv::norm(back, rgba, cv::NORM_INF), 0.0);
   EXPECT_EQ(back.at<cv::Vec4b>(1, 2), cv::Vec4b(255, 0, 0, 255));
+}
+
+// Every kind of image WritePng takes comes back exactly from another decoder (OpenCV's, which
+// gives B,G,R order), from a sub-rectangle (row stride != width) too, and the same pixels give
+// the same bytes.
+TEST(Image, EncodePngRoundTripsEveryKindAndIsDeterministic) {
+  cv::RNG rng(7);
+  for (const int type : {CV_8UC1, CV_8UC3, CV_8UC4, CV_16UC1}) {
+    cv::Mat big(37, 53, type);
+    rng.fill(big, cv::RNG::UNIFORM, 0, type == CV_16UC1 ? 65536 : 256);
+    const cv::Mat image = big(cv::Rect(3, 2, 41, 30));  // not continuous
+    const std::vector<uint8_t> bytes = EncodePng(image);
+    EXPECT_EQ(bytes, EncodePng(image.clone()));
+    cv::Mat back = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+    ASSERT_EQ(back.type(), type);
+    if (type == CV_8UC3) cv::cvtColor(back, back, cv::COLOR_BGR2RGB);
+    if (type == CV_8UC4) cv::cvtColor(back, back, cv::COLOR_BGRA2RGBA);
+    EXPECT_EQ(cv::norm(back, image, cv::NORM_INF), 0.0) << "type " << type;
+  }
+  EXPECT_THROW(EncodePng(cv::Mat(4, 4, CV_32F, cv::Scalar(0))), std::logic_error);
+  EXPECT_THROW(WritePng("/nonexistent-dir/a.png", cv::Mat(4, 4, CV_8UC4, cv::Scalar::all(0))), std::runtime_error);
 }
 
 TEST(Image, MaskIou) {

@@ -75,6 +75,12 @@ void WriteFileAtomic(const fs::path& path, const std::string& contents) {
   }
 }
 
+void WriteFile(const fs::path& path, std::string_view contents) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(contents.data(), std::streamsize(contents.size()));
+  if (!out.flush()) throw std::runtime_error("cannot write " + path.string());
+}
+
 std::string ReadFileLimited(const fs::path& path, size_t max_bytes) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw InputError(path.string() + ": no such file");

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
+#include <string_view>
 
 namespace svg360 {
 
@@ -32,6 +34,10 @@ class AtomicOutputDir {
 
 // Replaces `path` with `contents` atomically (write to a sibling temp file, then rename).
 void WriteFileAtomic(const std::filesystem::path& path, const std::string& contents);
+
+// Writes `contents` to `path` (replacing it). Throws std::runtime_error naming the file when it
+// cannot be written completely (a full disk shows at the flush).
+void WriteFile(const std::filesystem::path& path, std::string_view contents);
 
 // Reads a whole file, refusing files larger than `max_bytes`. Throws InputError naming the file.
 std::string ReadFileLimited(const std::filesystem::path& path, size_t max_bytes);

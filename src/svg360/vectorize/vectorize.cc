@@ -279,6 +279,25 @@ cv::Mat BottomLayerMask(const cv::Mat& shape, const cv::Mat& front_box, int radi
   return mask;
 }
 
+// The dilation's two byte loops, also compiled for x86-64-v4 (AVX-512) and v3 (AVX2) and picked
+// by the CPU at load time (GCC's target_clones): byte ORs give the same bytes on every
+// instruction set, and the build's x86-64 baseline has only 16-byte vectors.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define SVG360_BYTE_LOOP __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define SVG360_BYTE_LOOP
+#endif
+
+// grown[x] |= centre[x - k] | centre[x + k] over x in [0, n).
+SVG360_BYTE_LOOP void OrShiftedPair(uint8_t* grown, const uint8_t* centre, int k, int n) {
+  for (int x = 0; x < n; ++x) grown[x] |= centre[x - k] | centre[x + k];
+}
+
+// out[x] |= in[x] over x in [0, n).
+SVG360_BYTE_LOOP void OrInto(uint8_t* out, const uint8_t* in, int n) {
+  for (int x = 0; x < n; ++x) out[x] |= in[x];
+}
+
 }  // namespace
 
 cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
@@ -311,8 +330,7 @@ cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
     const uint8_t* centre = padded.data() + radius;
     std::copy(centre, centre + width, grown.begin());
     for (int k = 0; k <= radius; ++k) {
-      if (k > 0)
-        for (int x = 0; x < width; ++x) grown[size_t(x)] |= centre[x - k] | centre[x + k];
+      if (k > 0) OrShiftedPair(grown.data(), centre, k, width);
       if (level[size_t(k)] >= 0) std::copy(grown.begin(), grown.end(), at(y, level[size_t(k)]));
     }
   };
@@ -324,8 +342,7 @@ cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
     for (int j = 0; j < rows; ++j) {
       const int from = y + j - radius;
       if (reach[size_t(j)] < 0 || from < y0 || from >= y1) continue;
-      const uint8_t* h = at(from, level[size_t(reach[size_t(j)])]);
-      for (int x = 0; x < width; ++x) o[x] |= h[x];
+      OrInto(o, at(from, level[size_t(reach[size_t(j)])]), width);
     }
   }
   return out;

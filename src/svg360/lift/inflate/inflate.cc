@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <array>
 #include <opencv2/imgproc.hpp>
+#include <tbb/parallel_for.h>
 
 #include "svg360/util/error.h"
 #include "svg360/util/progress.h"
@@ -1161,8 +1162,12 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
   CheckTriangleLimit(drawing, asset.mesh, options);
   std::vector<int> label_of_body(body_of_label.size());
   for (const auto& [label, index] : body_of_label) label_of_body[index] = label;
-  for (int label : label_of_body)
-    asset.bodies.push_back(ComposeBodyTexture(drawing, label, plan.members[label], options.back, plan.hidden_on[label]));
+  // The bodies' textures are independent of one another: composed in parallel, kept in body order.
+  asset.bodies.resize(label_of_body.size());
+  tbb::parallel_for(size_t(0), label_of_body.size(), [&](size_t b) {
+    const int label = label_of_body[b];
+    asset.bodies[b] = ComposeBodyTexture(drawing, label, plan.members.at(label), options.back, plan.hidden_on.at(label));
+  });
   for (size_t f = 0; f < asset.mesh.faces.size(); ++f) rep.parts[label_of_body[asset.mesh.face_body[f]] - 1].triangles++;
   rep.seconds_mesh += Since(tmesh);
 }
