@@ -441,7 +441,11 @@ std::vector<TracedLine> CentreLines(const cv::Mat& mask, double min_branch_px, d
   for (TracedLine& line : lines) ExtendFreeEnds(line, mask, inside, 0.25 * width_px);
   if (lines.empty()) {
     const cv::Moments m = cv::moments(mask, true);
-    if (m.m00 > 0) lines.push_back({{cv::Point2f(float(m.m10 / m.m00), float(m.m01 / m.m00))}, false});
+    if (m.m00 > 0) {
+      TracedLine dot;  // the mask's centroid: a dot drawn as a zero-length line
+      dot.points = {cv::Point2f(float(m.m10 / m.m00), float(m.m01 / m.m00))};
+      lines.push_back(std::move(dot));
+    }
   }
   return lines;
 }

@@ -88,6 +88,10 @@ cv::Mat UnpremultiplyArgb32(const unsigned char* data, int width, int height, in
         continue;
       }
       const uint32_t r = (p >> 16) & 255, g = (p >> 8) & 255, b = p & 255;
+      if (a == 255) {  // opaque: (c 255 + 127) / 255 is c, without three divisions
+        dst[x] = {static_cast<uint8_t>(r), static_cast<uint8_t>(g), static_cast<uint8_t>(b), 255};
+        continue;
+      }
       dst[x] = {static_cast<uint8_t>((r * 255 + a / 2) / a), static_cast<uint8_t>((g * 255 + a / 2) / a),
                 static_cast<uint8_t>((b * 255 + a / 2) / a), static_cast<uint8_t>(a)};
     }

@@ -1,7 +1,9 @@
 #include "svg360/lift/inflate/shape.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
+#include <vector>
 #include <opencv2/imgproc.hpp>
 
 #include "svg360/util/error.h"
@@ -46,16 +48,24 @@ nlohmann::json ShapeCues::ToJson() const {
 }
 
 double MirrorIou(const cv::Mat& mask, double axis) {
-  // Pixel x (centre x + 0.5) mirrors to 2 axis - x - 0.5 - 0.5 = 2 axis - 1 - x.
+  // Pixel x (centre x + 0.5) mirrors to 2 axis - x - 0.5 - 0.5 = 2 axis - 1 - x, rounded once
+  // per column (-1: outside), not per pixel (the lround calls were most of the shape cues' time).
+  std::vector<int> mirrored(size_t(mask.cols));
+  for (int x = 0; x < mask.cols; ++x) {
+    const long mx = std::lround(2 * axis - 1 - x);
+    mirrored[size_t(x)] = mx >= 0 && mx < mask.cols ? int(mx) : -1;
+  }
   int64_t both = 0, either = 0;
-  for (int y = 0; y < mask.rows; ++y)
+  for (int y = 0; y < mask.rows; ++y) {
+    const uint8_t* row = mask.ptr<uint8_t>(y);
     for (int x = 0; x < mask.cols; ++x) {
-      const int mx = int(std::lround(2 * axis - 1 - x));
-      const bool a = mask.at<uint8_t>(y, x) != 0;
-      const bool b = mx >= 0 && mx < mask.cols && mask.at<uint8_t>(y, mx) != 0;
+      const int mx = mirrored[size_t(x)];
+      const bool a = row[x] != 0;
+      const bool b = mx >= 0 && row[mx] != 0;
       both += a && b;
       either += a || b;
     }
+  }
   return either ? double(both) / double(either) : 0.0;
 }
 
