@@ -11,6 +11,7 @@ mkdir -p bench
 BASELINE=${BASELINE:-$([ -x build-baseline/svg360 ] && echo build-baseline/svg360 || true)}
 build/svg360 bench "$DEV" --json bench/results.json ${BASELINE:+--baseline "$BASELINE"}
 bash scripts/scaling.sh examples/dolphin.svg build/svg360 bench/scaling.json ${BASELINE:+"$BASELINE" bench/scaling-baseline.json}
+if [ -n "$BASELINE" ]; then bash scripts/run-wall.sh "$DEV" build/svg360 "$BASELINE" bench/run-wall.json >/dev/null; fi
 if command -v perf >/dev/null; then bash scripts/profile.sh examples/dolphin.svg build/svg360 >/dev/null; fi
 bash scripts/single-view-comparison.sh "$DEV" docs/single-view.md >/dev/null
 MULTIVIEW_SVGS=${MULTIVIEW_SVGS:-"$DEV/twemoji-file__dolphin.svg $DEV/fluent-emoji-flat__automobile.svg $DEV/fluent-emoji-flat__hamburger.svg $DEV/noto__teapot.svg $DEV/twemoji-file__penguin.svg $DEV/fluent-emoji-flat__butterfly.svg $DEV/noto__guitar.svg $DEV/twemoji-file__trophy.svg"}

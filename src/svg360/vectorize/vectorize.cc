@@ -1,6 +1,7 @@
 #include "svg360/vectorize/vectorize.h"
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -279,27 +280,37 @@ cv::Mat BottomLayerMask(const cv::Mat& shape, const cv::Mat& front_box, int radi
   return mask;
 }
 
-// The dilation's two byte loops, also compiled for x86-64-v4 (AVX-512) and v3 (AVX2) and picked
-// by the CPU at load time (GCC's target_clones): byte ORs give the same bytes on every
-// instruction set, and the build's x86-64 baseline has only 16-byte vectors.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
-#define SVG360_BYTE_LOOP __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define SVG360_BYTE_LOOP
-#endif
-
-// grown[x] |= centre[x - k] | centre[x + k] over x in [0, n).
-SVG360_BYTE_LOOP void OrShiftedPair(uint8_t* grown, const uint8_t* centre, int k, int n) {
-  for (int x = 0; x < n; ++x) grown[x] |= centre[x - k] | centre[x + k];
+// Eight mask bytes at once: whether all are zero, whether none is (SWAR on one word).
+inline uint64_t Word(const uint8_t* bytes) {
+  uint64_t v;
+  std::memcpy(&v, bytes, sizeof v);
+  return v;
+}
+inline bool NoneZero(uint64_t v) {
+  constexpr uint64_t kLow7 = 0x7F7F7F7F7F7F7F7FULL, kHigh = 0x8080808080808080ULL;
+  return ((((v & kLow7) + kLow7) | v) & kHigh) == kHigh;  // each byte's top bit: byte != 0
 }
 
-// out[x] |= in[x] over x in [0, n).
-SVG360_BYTE_LOOP void OrInto(uint8_t* out, const uint8_t* in, int n) {
-  for (int x = 0; x < n; ++x) out[x] |= in[x];
+// The runs of set (non-zero) pixels of a mask row over columns [lo, hi), as [begin, end)
+// relative to column `origin`: eight bytes a step through long runs of zeros or ones.
+void RowRuns(const uint8_t* row, int lo, int hi, int origin, std::vector<std::pair<int, int>>& runs) {
+  runs.clear();
+  for (int x = lo; x < hi;) {
+    while (x + 8 <= hi && Word(row + x) == 0) x += 8;
+    while (x < hi && !row[x]) ++x;
+    if (x >= hi) break;
+    const int begin = x;
+    while (x + 8 <= hi && NoneZero(Word(row + x))) x += 8;
+    while (x < hi && row[x]) ++x;
+    runs.push_back({begin - origin, x - origin});
+  }
 }
 
 }  // namespace
 
+// Run-length: a source row's run [a, b) dilated by reach L is [a - L, b + L), so an output row is
+// the union of its disc rows' widened runs, merged and filled once (cv::dilate made a pass per
+// disc point, a byte-wise version 26 passes per row at radius 6).
 cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
   CheckInvariant(mask.type() == CV_8UC1 && radius >= 0, "DilateByDisc: a CV_8U mask and a radius >= 0");
   const cv::Rect rect = where & cv::Rect(0, 0, mask.cols, mask.rows);
@@ -308,42 +319,40 @@ cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
   // The disc's rows: row j (offset j - radius) reaches reach[j] columns either side (-1: none).
   const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1});
   const int rows = 2 * radius + 1;
-  std::vector<int> reach(size_t(rows), -1), level(size_t(radius + 1), -1);
+  std::vector<int> reach(size_t(rows), -1);
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < rows; ++i)
       if (disc.at<uint8_t>(j, i)) reach[size_t(j)] = std::max(reach[size_t(j)], std::abs(i - radius));
-  int levels = 0;  // the distinct reaches, each one horizontal dilation kept per mask row
-  for (int j = 0; j < rows; ++j)
-    if (reach[size_t(j)] >= 0 && level[size_t(reach[size_t(j)])] < 0) level[size_t(reach[size_t(j)])] = levels++;
-  // Per mask row (a ring of the last `rows` rows): the row dilated horizontally by each reach,
-  // over rect's columns, built by widening one column each side at a time (byte ORs, which the
-  // compiler vectorizes; cv::dilate made one pass per disc point).
+  // Per mask row (a ring of the last `rows` rows) its runs over the columns that reach rect.
   const int width = rect.width;
-  std::vector<uint8_t> padded(static_cast<size_t>(width + 2 * radius)), grown(static_cast<size_t>(width));
-  std::vector<uint8_t> ring(size_t(rows) * size_t(levels) * size_t(width));
-  const auto at = [&](int y, int l) { return ring.data() + (size_t(y % rows) * size_t(levels) + size_t(l)) * size_t(width); };
-  const auto dilate_row = [&](int y) {
-    std::fill(padded.begin(), padded.end(), uint8_t(0));
-    const uint8_t* row = mask.ptr<uint8_t>(y);
-    for (int x = std::max(0, rect.x - radius); x < std::min(mask.cols, rect.x + width + radius); ++x)
-      padded[size_t(x - rect.x + radius)] = row[x] ? 255 : 0;
-    const uint8_t* centre = padded.data() + radius;
-    std::copy(centre, centre + width, grown.begin());
-    for (int k = 0; k <= radius; ++k) {
-      if (k > 0) OrShiftedPair(grown.data(), centre, k, width);
-      if (level[size_t(k)] >= 0) std::copy(grown.begin(), grown.end(), at(y, level[size_t(k)]));
-    }
-  };
+  const int lo = std::max(0, rect.x - radius), hi = std::min(mask.cols, rect.x + width + radius);
+  std::vector<std::vector<std::pair<int, int>>> ring(static_cast<size_t>(rows));
+  std::vector<std::pair<int, int>> spans;
   const int y0 = std::max(0, rect.y - radius), y1 = std::min(mask.rows, rect.y + rect.height + radius);
-  int next = y0;  // the first mask row not dilated yet
+  int next = y0;  // the first mask row whose runs are not in the ring yet
   for (int y = rect.y; y < rect.y + rect.height; ++y) {
-    for (; next < std::min(y1, y + radius + 1); ++next) dilate_row(next);
-    uint8_t* o = out.ptr<uint8_t>(y - where.y) + (rect.x - where.x);
+    for (; next < std::min(y1, y + radius + 1); ++next) RowRuns(mask.ptr<uint8_t>(next), lo, hi, rect.x, ring[size_t(next % rows)]);
+    spans.clear();
     for (int j = 0; j < rows; ++j) {
-      const int from = y + j - radius;
-      if (reach[size_t(j)] < 0 || from < y0 || from >= y1) continue;
-      OrInto(o, at(from, level[size_t(reach[size_t(j)])]), width);
+      const int from = y + j - radius, r = reach[size_t(j)];
+      if (r < 0 || from < y0 || from >= y1) continue;
+      for (const auto& [a, b] : ring[size_t(from % rows)]) {
+        const int begin = std::max(0, a - r), end = std::min(width, b + r);
+        if (begin < end) spans.push_back({begin, end});
+      }
     }
+    if (spans.empty()) continue;
+    std::sort(spans.begin(), spans.end());
+    uint8_t* o = out.ptr<uint8_t>(y - where.y) + (rect.x - where.x);
+    int begin = spans[0].first, end = spans[0].second;
+    for (const auto& [a, b] : spans) {
+      if (a > end) {
+        std::memset(o + begin, 255, size_t(end - begin));
+        begin = a;
+      }
+      end = std::max(end, b);
+    }
+    std::memset(o + begin, 255, size_t(end - begin));
   }
   return out;
 }

@@ -13,7 +13,7 @@ namespace {
 // leave the mask.
 TEST(Vectorize, DiscDilationIsOpenCvsDilation) {
   std::mt19937 random(7);
-  for (int trial = 0; trial < 60; ++trial) {
+  for (int trial = 0; trial < 90; ++trial) {
     const int w = 20 + int(random() % 90), h = 20 + int(random() % 90), radius = int(random() % 9);
     cv::Mat mask(h, w, CV_8U, cv::Scalar(0));
     for (int k = 0; k < 6; ++k) {  // blobs, lines and specks
@@ -21,6 +21,11 @@ TEST(Vectorize, DiscDilationIsOpenCvsDilation) {
       if (k % 3 == 0) cv::circle(mask, c, 1 + int(random() % 12), 255, -1);
       else if (k % 3 == 1) cv::line(mask, c, {int(random() % w), int(random() % h)}, 255, 1);
       else mask.at<uint8_t>(c) = 255;
+    }
+    if (trial >= 60) {  // noise: many short runs per row, and runs that end inside 8-byte words
+      cv::Mat noise(h, w, CV_8U);
+      cv::randu(noise, 0, 256);
+      mask.setTo(255, noise < (trial % 3 == 0 ? 20 : 200));
     }
     const cv::Rect where(int(random() % w) - 10, int(random() % h) - 10, 5 + int(random() % w), 5 + int(random() % h));
     cv::Mat expected;
