@@ -580,6 +580,33 @@ nlohmann::json FamilyManifest(const fs::path& input, const StageResults& r, cons
   return manifest;
 }
 
+// The family's files besides the views (which the stream wrote): input and reference images,
+// contact sheet, manifest, viewer page, options. They do not depend on one another, except the
+// viewer page on input.png: written side by side (the contact sheet, its outline renders and its
+// PNG, is the longest).
+void WriteFamilyFiles(const fs::path& out, const fs::path& input, const StageResults& r, const RunOptions& options,
+                      const ViewFiles& views) {
+  tbb::task_group writers;
+  writers.run([&] {
+    // The input as seen in the views' frame: what view (0, 0) reproduces.
+    WritePng(out / "reference.png", SvgRenderer(r.drawing.doc, ViewFrameTransform(r.drawing.canvas, r.asset)).RenderDocument());
+  });
+  writers.run([&] {
+    WriteSegmentSheet(options.debug_dir, r, views.captions);
+    WriteContactSheet(out, r, views.captions);
+  });
+  writers.run([&] {
+    WriteInputFiles(out, r, options.debug_dir);  // index.html embeds input.png
+    const nlohmann::json manifest = FamilyManifest(input, r, options, views.manifest);
+    WriteJson(out / "manifest.json", manifest);
+    WriteFamilyPages(out, manifest, views.svgs);
+    nlohmann::json resolved = options.ToJson();
+    resolved["input_file"] = input.string();
+    WriteJson(out / "options.json", resolved);
+  });
+  writers.wait();  // rethrows the first writer's error
+}
+
 }  // namespace
 
 RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunOptions& options) {
@@ -606,28 +633,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   const auto write_start = Clock::now();
   WriteExports(r, options.output);
   const ViewFiles views = ListViewFiles(r, options, std::move(svgs));
-  // The family's other files do not depend on one another: written side by side (the contact
-  // sheet, its 51 outline renders and its PNG, is the longest).
-  tbb::task_group writers;
-  writers.run([&] {
-    // The input as seen in the views' frame: what view (0, 0) reproduces.
-    WritePng(out.path() / "reference.png",
-             SvgRenderer(r.drawing.doc, ViewFrameTransform(r.drawing.canvas, r.asset)).RenderDocument());
-  });
-  writers.run([&] {
-    WriteSegmentSheet(options.debug_dir, r, views.captions);
-    WriteContactSheet(out.path(), r, views.captions);
-  });
-  writers.run([&] {
-    WriteInputFiles(out.path(), r, options.debug_dir);  // index.html embeds input.png
-    const nlohmann::json manifest = FamilyManifest(input, r, options, views.manifest);
-    WriteJson(out.path() / "manifest.json", manifest);
-    WriteFamilyPages(out.path(), manifest, views.svgs);
-    nlohmann::json resolved = options.ToJson();
-    resolved["input_file"] = input.string();
-    WriteJson(out.path() / "options.json", resolved);
-  });
-  writers.wait();  // rethrows the first writer's error
+  WriteFamilyFiles(out.path(), input, r, options, views);
   ThrowIfInterrupted();  // a signal during writing: keep nothing of this run
   out.Commit();
 
