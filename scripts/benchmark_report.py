@@ -138,10 +138,10 @@ if os.path.exists(profile_path):
                "resolves the others, at part and colour edges, sample by sample); "
                "`SelectVisibleFaces`, `BinFaces` and `SurfaceReader` set up every face once per view (the lift's mesh "
                "merges flat interior cells, so what is left is mostly the fine band at the outlines, ~5 px² a face); "
-               "`TraceMask`, `DilateByDisc` and potrace's symbols are the vectorizer; `pvm_irq_enable` is the kernel "
+               "`TraceMask`, `DilateByDisc` (run-length), `RowRuns` and potrace's symbols are the vectorizer; `pvm_irq_enable` is the kernel "
                "handling page faults; `do_lookup_x` and `_dl_relocate_object` the dynamic linker at start-up (not in "
-               "`svg360 bench`'s figures, which time the stages in-process; about 0.11 s of a run's 0.16 s start-up "
-               "comes from loading OpenCV's imgcodecs and what Debian builds it with: GDAL, GDCM, HDF5).")
+               "`svg360 bench`'s figures, which time the stages in-process): a run's 0.16 s start-up is mostly linking "
+               "the ~180 libraries that OpenCV's ximgproc and imgcodecs pull in as Debian builds them (GDAL, GDCM, HDF5).")
     out.append("")
     out.append("```")
     out.extend(line.rstrip("\n") for line in open(profile_path))
