@@ -61,13 +61,13 @@ void AtomicOutputDir::Commit() {
 
 void WriteFileAtomic(const fs::path& path, const std::string& contents) {
   const fs::path temp = path.string() + ".tmp-" + std::to_string(getpid());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + temp.string());
-    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
-    if (!out) throw std::runtime_error("cannot write " + temp.string());
-  }
   std::error_code ec;
+  try {
+    WriteFile(temp, contents);  // checked at the flush, so a full disk shows here
+  } catch (...) {
+    fs::remove(temp, ec);
+    throw;
+  }
   fs::rename(temp, path, ec);
   if (ec) {
     fs::remove(temp, ec);
