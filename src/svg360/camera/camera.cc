@@ -33,11 +33,6 @@ Camera::Camera(ViewAngle view, int size, double scale, double center_x, double c
   axes_ = rotation;
 }
 
-Eigen::Vector3d Camera::Project(const Eigen::Vector3d& p) const {
-  const Eigen::Vector3d q = axes_.transpose() * p;
-  return {center_x_ + scale_ * q.x(), center_y_ - scale_ * q.y(), -q.z()};
-}
-
 Eigen::Vector3d Camera::Unproject(double x, double y, double depth) const {
   const Eigen::Vector3d q((x - center_x_) / scale_, (center_y_ - y) / scale_, -depth);
   return axes_ * q;

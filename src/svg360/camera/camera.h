@@ -40,7 +40,11 @@ class Camera {
 
   // Image position (x, y in continuous pixel coordinates) and depth (object units, smaller =
   // closer to the camera) of an object-space point.
-  Eigen::Vector3d Project(const Eigen::Vector3d& p) const;
+  // Inline: it runs once per Gaussian per view when splatting.
+  Eigen::Vector3d Project(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d q = axes_.transpose() * p;
+    return {center_x_ + scale_ * q.x(), center_y_ - scale_ * q.y(), -q.z()};
+  }
   // The inverse of Project: the object-space point at image position (x, y) and `depth`.
   Eigen::Vector3d Unproject(double x, double y, double depth) const;
   double center_x() const { return center_x_; }

@@ -26,11 +26,6 @@ struct Splat {
   uint16_t label;
 };
 
-struct TileEntry {
-  uint64_t key;  // tile index << 32 | depth as an order-preserving uint32
-  uint32_t gaussian;
-};
-
 // Order-preserving map of a float to uint32 (negative depths included).
 uint32_t SortableDepth(float depth) {
   const uint32_t bits = std::bit_cast<uint32_t>(depth);
@@ -147,16 +142,18 @@ ProjectedSplats ProjectSplats(const GaussianCloud& g, const Camera& camera, cons
     for (size_t i = range.begin(); i < range.end(); ++i) {
       if (g.opacities[i] < kMinAlpha) continue;
       const Eigen::Vector3d p = camera.Project(g.positions[i].cast<double>());
-      const Eigen::Matrix3f rotation = g.rotations[i].toRotationMatrix();
-      const Eigen::Matrix3f m = rotation * g.scales[i].asDiagonal();
-      const Eigen::Matrix2f cov = jacobian * (m * m.transpose()) * jacobian.transpose() + kLowPass * Eigen::Matrix2f::Identity();
+      // J Sigma J^T with Sigma = R S^2 R^T, computed as (J R S)(J R S)^T: the Gaussian's axes
+      // scaled by its standard deviations, in pixels (a third of the multiplications).
+      const Eigen::Matrix<float, 2, 3> footprint_axes =
+          (jacobian * g.rotations[i].toRotationMatrix()) * g.scales[i].asDiagonal();
+      const Eigen::Matrix2f raw = footprint_axes * footprint_axes.transpose();
+      const Eigen::Matrix2f cov = raw + kLowPass * Eigen::Matrix2f::Identity();
       const float det = cov.determinant();
       if (!(det > 0)) continue;
       // Mip-Splatting's 2D filter: the low-pass spreads a tiny Gaussian's mass, so its opacity
       // shrinks by sqrt(det before / det after) and its coverage stays what it was.
       float opacity = g.opacities[i];
       if (options.splat_filter == SplatFilter::kAntialiased) {
-        const Eigen::Matrix2f raw = cov - kLowPass * Eigen::Matrix2f::Identity();
         opacity *= std::sqrt(std::max(0.f, raw.determinant()) / det);
         if (opacity < kMinAlpha) continue;
       }
@@ -165,7 +162,8 @@ ProjectedSplats ProjectSplats(const GaussianCloud& g, const Camera& camera, cons
       // reference bins a 3 sigma square of the larger eigenvalue into tiles and so keeps or
       // drops the tail beyond 3 sigma depending on the tile; this keeps exactly the pixels the
       // 1/255 cut-off keeps, and is far tighter for Gaussians seen edge-on.
-      const float reach = std::sqrt(2.f * std::log(opacity / kMinAlpha));
+      const float log_reach = std::log(opacity / kMinAlpha);  // >= 0
+      const float reach = std::sqrt(2.f * log_reach);
       const float rx = reach * std::sqrt(cov(0, 0)), ry = reach * std::sqrt(cov(1, 1));
       const float x = float(p.x()), y = float(p.y());
       const int x0 = std::clamp(int(std::floor((x - rx) / kTile)), 0, tiles_x);
@@ -178,7 +176,7 @@ ProjectedSplats ProjectSplats(const GaussianCloud& g, const Camera& camera, cons
       s.extent_x = rx, s.extent_y = ry;
       s.conic_a = cov(1, 1) / det, s.conic_b = -cov(0, 1) / det, s.conic_c = cov(0, 0) / det;
       s.opacity = opacity;
-      s.min_power = std::log(kMinAlpha / s.opacity);
+      s.min_power = -log_reach;
       const Eigen::Vector3f c = GaussianColor(g, i, view_dir);
       s.color = {std::min(c.x(), 1.f), std::min(c.y(), 1.f), std::min(c.z(), 1.f)};
       s.label = g.labels.empty() ? unlabelled_label : g.labels[i];
@@ -212,8 +210,9 @@ void RadixSortByKey(std::vector<uint32_t>& keys, std::vector<uint32_t>& order) {
 // The per-tile front-to-back lists: every drawn Gaussian once in (depth, index) order (a radix
 // sort of their depths), dealt into the tiles its footprint touches, so each tile's range comes
 // out in the order of one global sort of (tile, depth, index) keys without sorting any tile.
-// `tile_begin[t]` .. `tile_begin[t + 1]` is tile t's range.
-std::vector<TileEntry> SortIntoTiles(const ProjectedSplats& projected, int tiles, std::vector<size_t>& tile_begin) {
+// `tile_begin[t]` .. `tile_begin[t + 1]` is tile t's range of Gaussian indices (no keys: the
+// order is the key, and 4 bytes an entry instead of 16 halve the dealing's memory traffic).
+std::vector<uint32_t> SortIntoTiles(const ProjectedSplats& projected, int tiles, std::vector<size_t>& tile_begin) {
   const size_t n = projected.splats.size();
   const int tiles_x = projected.tiles_x;
   const std::vector<int>& tile_rect = projected.tile_rect;
@@ -232,72 +231,105 @@ std::vector<TileEntry> SortIntoTiles(const ProjectedSplats& projected, int tiles
   }
   RadixSortByKey(depth_keys, order);
   for (int t = 0; t < tiles; ++t) tile_begin[t + 1] += tile_begin[t];
-  std::vector<TileEntry> entries(tile_begin[tiles]);
+  std::vector<uint32_t> entries(tile_begin[tiles]);
   std::vector<size_t> next(tile_begin.begin(), tile_begin.end() - 1);
   for (size_t k = 0; k < order.size(); ++k) {
+    // Depth order is random over the rectangles (8 MB for 500 k Gaussians): fetch ahead, or
+    // the loop waits on a cache miss per Gaussian (it was 30 % of the sort).
+    if (k + 16 < order.size()) __builtin_prefetch(&tile_rect[size_t(order[k + 16]) * 4]);
     const int* r = &tile_rect[size_t(order[k]) * 4];
     for (int ty = r[1]; ty < r[3]; ++ty)
       for (int tx = r[0]; tx < r[2]; ++tx) {
-        const int t = ty * tiles_x + tx;
-        entries[next[t]++] = {(uint64_t(t) << 32) | depth_keys[k], order[k]};
+        entries[next[ty * tiles_x + tx]++] = order[k];
       }
   }
   return entries;
 }
 
+// Blends the splats `row` lists (indices into `local`, depth order) into one row of a tile's
+// pixels, `pixels[i]` being pixel x_first + i. Bit i of `open` is set while pixel i is not yet
+// opaque: a splat visits only the open pixels of its box (most of a box's pixels are opaque
+// already on a closed surface: they were 54 % of the visits of a per-pixel test).
+void BlendRow(const std::vector<Splat>& local, const std::vector<uint32_t>& row, int x_first, int width, float py,
+              PixelBlend* pixels, uint32_t& open) {
+  for (const uint32_t k : row) {
+    const Splat& s = local[k];
+    const int i0 = std::max(0, int(std::ceil(s.x - s.extent_x - 0.5f)) - x_first - 1);
+    const int i1 = std::min(width - 1, int(std::floor(s.x + s.extent_x - 0.5f)) - x_first + 1);
+    if (i0 > i1) continue;
+    uint32_t visit = open & (((2u << i1) - 1) & ~((1u << i0) - 1));
+    const float dy = s.y - py;
+    while (visit) {
+      const int i = std::countr_zero(visit);
+      visit &= visit - 1;
+      const float dx = s.x - (x_first + i + 0.5f);
+      if (std::abs(dx) > s.extent_x) continue;
+      const float power = -0.5f * (s.conic_a * dx * dx + s.conic_c * dy * dy) - s.conic_b * dx * dy;
+      if (power > 0 || power < s.min_power) continue;
+      const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
+      if (alpha < kMinAlpha) continue;
+      if (pixels[i].Add(s, alpha)) {
+        open &= ~(1u << i);
+        if (open == 0) return;
+      }
+    }
+  }
+}
+
+// How many of a tile's entries are gathered at a time: the tile stops gathering once every
+// pixel is opaque, so the Gaussians behind a closed surface (about half) are never copied.
+constexpr size_t kGatherChunk = 64;
+
 // Blends tile `tile` of the view front to back into `out` (the reference's per-pixel loop).
-void BlendTile(int tile, int size, const ProjectedSplats& projected, const std::vector<TileEntry>& entries,
+// The tile's Gaussians are taken in depth order, a chunk at a time: each chunk gathered
+// (copied, so the blending reads them in order) and dealt to the rows its 3 sigma box
+// reaches, then each row not yet opaque blends the chunk splat by splat over the pixels its
+// box covers. Every pixel blends the same splats in the same order as a per-pixel loop, so
+// the same sums; but a splat visits only its few pixels instead of every pixel of the tile
+// testing it, and nothing is read once the tile is opaque.
+void BlendTile(int tile, int size, const ProjectedSplats& projected, const std::vector<uint32_t>& entries,
                const std::vector<size_t>& tile_begin, ViewRender& out) {
   const int tiles_x = projected.tiles_x;
   const std::vector<Splat>& splats = projected.splats;
-    const int tx = tile % tiles_x, ty = tile / tiles_x;
-    // The tile's splats gathered in depth order, and per row of the tile the ones whose 3 sigma
-    // box reaches it, so a pixel only visits what can touch its row (same order, same result).
-    // Per thread, reused tile after tile (their allocations were a tenth of the blending).
-    thread_local std::vector<Splat> local;
-    thread_local std::vector<std::vector<uint32_t>> rows(kTile);
-    thread_local PixelBlend blend[kTile];
+  const int tx = tile % tiles_x, ty = tile / tiles_x;
+  const int y_first = ty * kTile, y_end = std::min(size, (ty + 1) * kTile), height = y_end - y_first;
+  const int x_first = tx * kTile, x_end = std::min(size, (tx + 1) * kTile), width = x_end - x_first;
+  // Per thread, reused tile after tile (their allocations were a tenth of the blending).
+  thread_local std::vector<Splat> local;
+  thread_local std::vector<std::vector<uint32_t>> rows(kTile);
+  thread_local PixelBlend blend[kTile][kTile];
+  static_assert(kTile <= 31, "a row's open pixels are the bits of a uint32_t");
+  uint32_t open[kTile];  // per row, bit i set while pixel i is not yet opaque
+  for (int r = 0; r < height; ++r) {
+    open[r] = (1u << width) - 1;
+    for (int i = 0; i < width; ++i) blend[r][i].Clear();
+  }
+  int open_rows = height;
+  const size_t begin = tile_begin[tile], end = tile_begin[tile + 1];
+  for (size_t chunk = begin; chunk < end && open_rows > 0; chunk += kGatherChunk) {
+    const size_t chunk_end = std::min(end, chunk + kGatherChunk);
     local.clear();
     for (auto& row : rows) row.clear();
-    const int y_first = ty * kTile, y_end = std::min(size, (ty + 1) * kTile);
-    for (size_t k = tile_begin[tile]; k < tile_begin[tile + 1]; ++k) {
+    for (size_t k = chunk; k < chunk_end; ++k) {
       // Depth order is memory-random over the splats (tens of MB): fetch a few entries ahead,
       // or every gather waits on a cache miss (it was most of the blending time).
-      if (k + 16 < tile_begin[tile + 1]) __builtin_prefetch(&splats[entries[k + 16].gaussian]);
-      const Splat& s = splats[entries[k].gaussian];
+      if (k + 16 < end) __builtin_prefetch(&splats[entries[k + 16]]);
+      const Splat& s = splats[entries[k]];
       const int r0 = std::max(y_first, int(std::ceil(s.y - s.extent_y - 0.5f)));
       const int r1 = std::min(y_end - 1, int(std::floor(s.y + s.extent_y - 0.5f)));
-      if (r0 > r1) continue;
-      for (int r = r0; r <= r1; ++r) rows[r - y_first].push_back(uint32_t(local.size()));
-      local.push_back(s);
+      bool kept = false;
+      for (int r = r0; r <= r1; ++r)
+        if (open[r - y_first] > 0) rows[r - y_first].push_back(uint32_t(local.size())), kept = true;
+      if (kept) local.push_back(s);
     }
-    // Per row, splat by splat in depth order over the pixels its box covers (each pixel blends
-    // the same splats in the same order as a per-pixel loop, so the same sums; but a splat
-    // visits only its few pixels instead of every pixel of the tile testing it).
-    const int x_first = tx * kTile, x_end = std::min(size, (tx + 1) * kTile), width = x_end - x_first;
-    for (int y = y_first; y < y_end; ++y) {
-      const float py = y + 0.5f;
-      for (int i = 0; i < width; ++i) blend[i].Clear();
-      int open = width;  // pixels not yet opaque
-      for (const uint32_t k : rows[y - y_first]) {
-        const Splat& s = local[k];
-        const int i0 = std::max(0, int(std::ceil(s.x - s.extent_x - 0.5f)) - x_first - 1);
-        const int i1 = std::min(width - 1, int(std::floor(s.x + s.extent_x - 0.5f)) - x_first + 1);
-        for (int i = i0; i <= i1; ++i) {
-          PixelBlend& p = blend[i];
-          if (p.done) continue;
-          const float dx = s.x - (x_first + i + 0.5f), dy = s.y - py;
-          if (std::abs(dx) > s.extent_x) continue;
-          const float power = -0.5f * (s.conic_a * dx * dx + s.conic_c * dy * dy) - s.conic_b * dx * dy;
-          if (power > 0 || power < s.min_power) continue;
-          const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
-          if (alpha < kMinAlpha) continue;
-          if (p.Add(s, alpha)) --open;
-        }
-        if (open == 0) break;
-      }
-      for (int i = 0; i < width; ++i) blend[i].Write(x_first + i, y, out);
+    for (int r = 0; r < height; ++r) {
+      if (open[r] == 0 || rows[r].empty()) continue;
+      BlendRow(local, rows[r], x_first, width, y_first + r + 0.5f, blend[r], open[r]);
+      if (open[r] == 0) --open_rows;
     }
+  }
+  for (int r = 0; r < height; ++r)
+    for (int i = 0; i < width; ++i) blend[r][i].Write(x_first + i, y_first + r, out);
 }
 
 }  // namespace
@@ -310,7 +342,7 @@ ViewRender SplatView(const GaussianCloud& g, const Camera& camera, const RenderO
   const int tiles_x = (size + kTile - 1) / kTile, tiles = tiles_x * tiles_x;
   const ProjectedSplats projected = ProjectSplats(g, camera, options, unlabelled_label);
   std::vector<size_t> tile_begin;
-  const std::vector<TileEntry> entries = SortIntoTiles(projected, tiles, tile_begin);
+  const std::vector<uint32_t> entries = SortIntoTiles(projected, tiles, tile_begin);
   ViewRender out;
   out.view = camera.view();
   out.rgba = cv::Mat(size, size, CV_8UC4, cv::Scalar::all(0));
