@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 
+#include "svg360/render/fast_math.h"
 #include "svg360/render/splat.h"
 #include "svg360/util/error.h"
 #include "svg360/util/progress.h"
@@ -176,20 +177,6 @@ void RasterizeTriangle(const TriangleSetup& t, int slot, TileBuffer& tile, const
     }
     for (int k = 0; k < 3; ++k) row[k] += t.b[k];
   }
-}
-
-// std::llround (halves away from zero) for |x| < 2^52, inline: the libm call was 1 % of a run.
-// x - trunc(x) is exact there.
-inline int64_t RoundHalfAway(double x) {
-  const int64_t t = int64_t(x);
-  const double fraction = x - double(t);
-  return t + (fraction >= 0.5) - (fraction <= -0.5);
-}
-
-// floor(x) as an int for |x| < 2^30, without a libm call (the baseline x86-64 has no roundsd).
-inline int FloorIndex(double x) {
-  const int i = int(x);  // truncates toward zero
-  return i - (x < i);
 }
 
 // A texel value, colour and part id, as one comparable word (never 0): FaceTexels::value.

@@ -1,5 +1,7 @@
 #include "svg360/render/splat.h"
 
+#include "svg360/render/fast_math.h"
+
 #include <tbb/parallel_for.h>
 
 #include <bit>
@@ -166,10 +168,10 @@ ProjectedSplats ProjectSplats(const GaussianCloud& g, const Camera& camera, cons
       const float reach = std::sqrt(2.f * log_reach);
       const float rx = reach * std::sqrt(cov(0, 0)), ry = reach * std::sqrt(cov(1, 1));
       const float x = float(p.x()), y = float(p.y());
-      const int x0 = std::clamp(int(std::floor((x - rx) / kTile)), 0, tiles_x);
-      const int x1 = std::clamp(int(std::floor((x + rx) / kTile)) + 1, 0, tiles_x);
-      const int y0 = std::clamp(int(std::floor((y - ry) / kTile)), 0, tiles_x);
-      const int y1 = std::clamp(int(std::floor((y + ry) / kTile)) + 1, 0, tiles_x);
+      const int x0 = std::clamp(FloorIndex((x - rx) / kTile), 0, tiles_x);
+      const int x1 = std::clamp(FloorIndex((x + rx) / kTile) + 1, 0, tiles_x);
+      const int y0 = std::clamp(FloorIndex((y - ry) / kTile), 0, tiles_x);
+      const int y1 = std::clamp(FloorIndex((y + ry) / kTile) + 1, 0, tiles_x);
       if (x0 >= x1 || y0 >= y1) continue;
       Splat& s = splats[i];
       s.x = x, s.y = y, s.depth = float(p.z());
@@ -254,8 +256,8 @@ void BlendRow(const std::vector<Splat>& local, const std::vector<uint32_t>& row,
               PixelBlend* pixels, uint32_t& open) {
   for (const uint32_t k : row) {
     const Splat& s = local[k];
-    const int i0 = std::max(0, int(std::ceil(s.x - s.extent_x - 0.5f)) - x_first - 1);
-    const int i1 = std::min(width - 1, int(std::floor(s.x + s.extent_x - 0.5f)) - x_first + 1);
+    const int i0 = std::max(0, CeilIndex(s.x - s.extent_x - 0.5f) - x_first - 1);
+    const int i1 = std::min(width - 1, FloorIndex(s.x + s.extent_x - 0.5f) - x_first + 1);
     if (i0 > i1) continue;
     uint32_t visit = open & (((2u << i1) - 1) & ~((1u << i0) - 1));
     const float dy = s.y - py;
@@ -315,8 +317,8 @@ void BlendTile(int tile, int size, const ProjectedSplats& projected, const std::
       // or every gather waits on a cache miss (it was most of the blending time).
       if (k + 16 < end) __builtin_prefetch(&splats[entries[k + 16]]);
       const Splat& s = splats[entries[k]];
-      const int r0 = std::max(y_first, int(std::ceil(s.y - s.extent_y - 0.5f)));
-      const int r1 = std::min(y_end - 1, int(std::floor(s.y + s.extent_y - 0.5f)));
+      const int r0 = std::max(y_first, CeilIndex(s.y - s.extent_y - 0.5f));
+      const int r1 = std::min(y_end - 1, FloorIndex(s.y + s.extent_y - 0.5f));
       bool kept = false;
       for (int r = r0; r <= r1; ++r)
         if (open[r - y_first] > 0) rows[r - y_first].push_back(uint32_t(local.size())), kept = true;
