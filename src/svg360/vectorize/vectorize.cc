@@ -269,17 +269,6 @@ PartColors ClusterPartColors(const ViewRender& view, const Part& part, bool grad
   return out;
 }
 
-// The bottom layer: the whole part, extended under the parts in front of it (paper §3.4's
-// overlap, so no background shows through seams), dilated only over the front parts' box: the
-// dilation is the costliest step of a part.
-cv::Mat BottomLayerMask(const cv::Mat& shape, const cv::Mat& front_box, int radius) {
-  cv::Mat mask = shape.clone();
-  const cv::Rect front = cv::boundingRect(front_box);
-  if (front.area() == 0) return mask;
-  mask(front) |= DilateByDisc(shape, front, radius) & front_box(front);
-  return mask;
-}
-
 // Eight mask bytes at once: whether all are zero, whether none is (SWAR on one word).
 inline uint64_t Word(const uint8_t* bytes) {
   uint64_t v;
@@ -304,6 +293,78 @@ void RowRuns(const uint8_t* row, int lo, int hi, int origin, std::vector<std::pa
     while (x < hi && row[x]) ++x;
     runs.push_back({begin - origin, x - origin});
   }
+}
+
+// The bounding box of a mask's set bytes, gathered row by row (each row's first and last set
+// byte, eight bytes a step over zeros) while the rows are still in cache: cv::boundingRect
+// made another pass over every mask.
+struct MaskBox {
+  int x0 = std::numeric_limits<int>::max(), y0 = std::numeric_limits<int>::max(), x1 = -1, y1 = -1;
+  // Adds the set bytes of row[lo, hi), which is row y of the mask.
+  void AddRow(const uint8_t* row, int lo, int hi, int y) {
+    int first = lo;
+    while (first + 8 <= hi && Word(row + first) == 0) first += 8;
+    while (first < hi && !row[first]) ++first;
+    if (first >= hi) return;
+    int end = hi;
+    while (end - 8 >= first && Word(row + end - 8) == 0) end -= 8;
+    while (!row[end - 1]) --end;
+    x0 = std::min(x0, first);
+    x1 = std::max(x1, end - 1);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  }
+  void Add(const cv::Rect& r) {
+    if (r.empty()) return;
+    x0 = std::min(x0, r.x), y0 = std::min(y0, r.y);
+    x1 = std::max(x1, r.x + r.width - 1), y1 = std::max(y1, r.y + r.height - 1);
+  }
+  cv::Rect Rect() const { return x1 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1); }
+};
+
+// Row kernels, vectorized by the compiler: separate functions with __restrict rows and a
+// plain count (inline, the loops stayed scalar: a uint8_t store may alias the bounds).
+void EqualsRow(const uint16_t* __restrict in, uint8_t* __restrict out, int n, uint16_t value) {
+  for (int x = 0; x < n; ++x) out[x] = in[x] == value ? 255 : 0;
+}
+void OrAndRow(uint8_t* __restrict to, const uint8_t* __restrict a, const uint8_t* __restrict b, int n) {
+  for (int x = 0; x < n; ++x) to[x] |= a[x] & b[x];
+}
+
+// A part's shape at tracing resolution: 255 where `labels` (CV_16U) is `label`, with its
+// bounding box (one pass instead of cv::compare and a cv::boundingRect).
+cv::Mat PartShape(const cv::Mat& labels, uint16_t label, cv::Rect& box) {
+  cv::Mat shape(labels.size(), CV_8U);
+  MaskBox extent;
+  for (int y = 0; y < labels.rows; ++y) {
+    uint8_t* out = shape.ptr<uint8_t>(y);
+    EqualsRow(labels.ptr<uint16_t>(y), out, labels.cols, label);
+    extent.AddRow(out, 0, labels.cols, y);
+  }
+  box = extent.Rect();
+  return shape;
+}
+
+// The bottom layer: the whole part, extended under the parts in front of it (paper §3.4's
+// overlap, so no background shows through seams), dilated only over `front`, a rectangle that
+// holds every set byte of `front_mask` (the dilation is the costliest step of a part; outside
+// the front parts the AND leaves the shape as it is, so any such rectangle gives the same
+// mask). `tight` receives the mask's bounding box.
+cv::Mat BottomLayerMask(const cv::Mat& shape, const cv::Rect& shape_box, const cv::Mat& front_mask,
+                        const cv::Rect& front, int radius, cv::Rect& tight) {
+  cv::Mat mask = shape.clone();
+  MaskBox extent;
+  extent.Add(shape_box);
+  if (front.area() > 0) {
+    const cv::Mat grown = DilateByDisc(shape, front, radius);
+    for (int y = 0; y < front.height; ++y) {
+      OrAndRow(mask.ptr<uint8_t>(front.y + y) + front.x, grown.ptr<uint8_t>(y),
+               front_mask.ptr<uint8_t>(front.y + y) + front.x, front.width);
+      extent.AddRow(mask.ptr<uint8_t>(front.y + y), front.x, front.x + front.width, front.y + y);
+    }
+  }
+  tight = extent.Rect();
+  return mask;
 }
 
 }  // namespace
@@ -376,6 +437,7 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
   const std::vector<PartExtent> extents = VisibleExtents(view.labels, solid, parts.size());
   // Union of the parts in front of the current one (at tracing resolution), built from the front.
   cv::Mat in_front = cv::Mat::zeros(view.labels.size() * ss, CV_8U);
+  cv::Rect in_front_area;  // holds every set byte of in_front: the union of their shapes' boxes
   const int radius = options.overlap_px * ss;
   const cv::Rect frame(0, 0, view.labels.cols, view.labels.rows);
   const int margin = options.overlap_px + 2;
@@ -391,26 +453,33 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
     const cv::Rect box = (extents[label].Box() - cv::Point(margin, margin) + cv::Size(2 * margin, 2 * margin)) & frame;
     const cv::Rect box_hi(box.x * ss, box.y * ss, box.width * ss, box.height * ss);
     const cv::Mat visible = (view.labels(box) == label) & solid(box);
-    const cv::Mat shape = hires ? cv::Mat(view.sample_labels(box_hi) == label) : visible;
+    cv::Rect shape_box;  // in box_hi
+    const cv::Mat shape = hires ? PartShape(view.sample_labels(box_hi), uint16_t(label), shape_box) : visible;
+    if (!hires) shape_box = cv::boundingRect(visible);
     const PartColors colors =
         ClusterPartColors(view, parts[label - 1], part.gradient, visible, box, part.visible_pixels, options);
     cv::Mat layer_of_hi = colors.layer_of;  // only the upper layers read it, at tracing resolution
     if (hires && colors.clusters.size() > 1) cv::resize(colors.layer_of, layer_of_hi, box_hi.size(), 0, 0, cv::INTER_NEAREST);
     cv::Mat front_box = in_front(box_hi);
+    const cv::Rect front = (in_front_area & box_hi) - box_hi.tl();
     for (size_t r = 0; r < colors.clusters.size(); ++r) {
       ColorLayer layer;
       layer.color = ToRgb(colors.clusters[r].center);
-      const cv::Mat mask = r == 0 ? BottomLayerMask(shape, front_box, radius)
+      cv::Rect tight;
+      const cv::Mat mask = r == 0 ? BottomLayerMask(shape, shape_box, front_box, front, radius, tight)
                                   : cv::Mat(shape & (layer_of_hi >= uint8_t(r)) & (layer_of_hi != 255));
+      if (r > 0) tight = cv::boundingRect(mask);
       layer.pixels = cv::countNonZero(colors.layer_of == uint8_t(r));
-      const cv::Rect tight = cv::boundingRect(mask);
       if (tight.area() > 0) {
         const cv::Rect padded = (tight - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
         layer.subpaths = TraceMask(mask(padded), cv::Point2d(box_hi.x + padded.x, box_hi.y + padded.y), options.trace, ss, options.frame);
       }
       if (!layer.subpaths.empty()) part.layers.push_back(std::move(layer));
     }
-    front_box |= shape;
+    if (!shape_box.empty()) {
+      front_box(shape_box) |= shape(shape_box);
+      in_front_area |= shape_box + box_hi.tl();
+    }
     if (!part.layers.empty()) reversed.push_back(std::move(part));
   }
   out.parts.assign(reversed.rbegin(), reversed.rend());
