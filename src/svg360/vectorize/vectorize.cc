@@ -346,17 +346,17 @@ cv::Mat PartShape(const cv::Mat& labels, uint16_t label, cv::Rect& box) {
 }
 
 // The bottom layer: the whole part, extended under the parts in front of it (paper §3.4's
-// overlap, so no background shows through seams), dilated only over `front`, a rectangle that
-// holds every set byte of `front_mask` (the dilation is the costliest step of a part; outside
-// the front parts the AND leaves the shape as it is, so any such rectangle gives the same
-// mask). `tight` receives the mask's bounding box.
-cv::Mat BottomLayerMask(const cv::Mat& shape, const cv::Rect& shape_box, const cv::Mat& front_mask,
-                        const cv::Rect& front, int radius, cv::Rect& tight) {
-  cv::Mat mask = shape.clone();
+// overlap, so no background shows through seams), in place on `mask` (the part's shape, whose
+// set bytes lie in `shape_box`): the shape dilated by `radius`, ANDed with `front_mask`, added.
+// Dilated only over `front`, a rectangle holding every set byte of `front_mask` (the dilation is
+// the costliest step of a part; outside the front parts the AND adds nothing, so any such
+// rectangle gives the same mask). `tight` receives the mask's bounding box.
+void ExtendUnderFront(cv::Mat& mask, const cv::Rect& shape_box, const cv::Mat& front_mask, const cv::Rect& front,
+                      int radius, cv::Rect& tight) {
   MaskBox extent;
   extent.Add(shape_box);
   if (front.area() > 0) {
-    const cv::Mat grown = DilateByDisc(shape, front, radius);
+    const cv::Mat grown = DilateByDisc(mask, front, radius);  // read before any row changes
     for (int y = 0; y < front.height; ++y) {
       OrAndRow(mask.ptr<uint8_t>(front.y + y) + front.x, grown.ptr<uint8_t>(y),
                front_mask.ptr<uint8_t>(front.y + y) + front.x, front.width);
@@ -364,7 +364,6 @@ cv::Mat BottomLayerMask(const cv::Mat& shape, const cv::Rect& shape_box, const c
     }
   }
   tight = extent.Rect();
-  return mask;
 }
 
 }  // namespace
@@ -418,6 +417,78 @@ cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
   return out;
 }
 
+namespace {
+
+// What every part of one view is traced against: the view, its solid pixels, the tracing
+// resolution, and the union of the parts in front of the current one (at tracing resolution,
+// built from the front), with a rectangle holding all of its set bytes.
+struct ViewTracing {
+  explicit ViewTracing(const ViewRender& v) : view(v) {}
+  const ViewRender& view;
+  cv::Mat solid;       // CV_8U, coverage >= 0.5
+  bool hires = false;  // tracing the renderer's per-sample part ids
+  int ss = 1;          // samples per pixel side of the tracing resolution
+  cv::Mat in_front;
+  cv::Rect in_front_area;  // the union of the traced shapes' boxes
+};
+
+// The mask of colour layer r > 0 of a part: its shape where the pixel's cluster is r or above.
+cv::Mat UpperLayerMask(const cv::Mat& shape, const cv::Mat& layer_of_hi, size_t r) {
+  return shape & (layer_of_hi >= uint8_t(r)) & (layer_of_hi != 255);
+}
+
+// One visible part (paper §3.4): its colour layers, the bottom one whole and extended under the
+// parts in front, each traced to paths; then the part joins the ones in front.
+PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const PartExtent& extent,
+                         const VectorizeOptions& options) {
+  const ViewRender& view = t.view;
+  const int ss = t.ss, margin = options.overlap_px + 2;
+  PartVector part;
+  part.label = label;
+  part.opacity = info.opacity;
+  part.visible_pixels = extent.count;
+  part.gradient = info.fill.kind == Paint::Kind::kGradient;
+  const cv::Rect frame(0, 0, view.labels.cols, view.labels.rows);
+  const cv::Rect box = (extent.Box() - cv::Point(margin, margin) + cv::Size(2 * margin, 2 * margin)) & frame;
+  const cv::Rect box_hi(box.x * ss, box.y * ss, box.width * ss, box.height * ss);
+  const cv::Mat visible = (view.labels(box) == label) & t.solid(box);
+  cv::Rect shape_box;  // in box_hi
+  cv::Mat shape = t.hires ? PartShape(view.sample_labels(box_hi), uint16_t(label), shape_box) : visible;
+  if (!t.hires) shape_box = cv::boundingRect(visible);
+  const PartColors colors = ClusterPartColors(view, info, part.gradient, visible, box, part.visible_pixels, options);
+  cv::Mat layer_of_hi = colors.layer_of;  // only the upper layers read it, at tracing resolution
+  if (t.hires && colors.clusters.size() > 1) cv::resize(colors.layer_of, layer_of_hi, box_hi.size(), 0, 0, cv::INTER_NEAREST);
+  cv::Mat front_box = t.in_front(box_hi);
+  const cv::Rect front = (t.in_front_area & box_hi) - box_hi.tl();
+  // The upper layers read the shape itself: with none, the bottom layer is built in place.
+  std::vector<cv::Mat> masks(std::max<size_t>(1, colors.clusters.size()));
+  for (size_t r = 1; r < masks.size(); ++r) masks[r] = UpperLayerMask(shape, layer_of_hi, r);
+  masks[0] = masks.size() > 1 ? shape.clone() : shape;
+  cv::Rect bottom_box;
+  ExtendUnderFront(masks[0], shape_box, front_box, front, options.overlap_px * ss, bottom_box);
+  for (size_t r = 0; r < colors.clusters.size(); ++r) {
+    ColorLayer layer;
+    layer.color = ToRgb(colors.clusters[r].center);
+    layer.pixels = cv::countNonZero(colors.layer_of == uint8_t(r));
+    const cv::Rect tight = r == 0 ? bottom_box : cv::boundingRect(masks[r]);
+    if (tight.area() > 0) {
+      const cv::Rect padded = (tight - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, masks[r].cols, masks[r].rows);
+      layer.subpaths = TraceMask(masks[r](padded), cv::Point2d(box_hi.x + padded.x, box_hi.y + padded.y), options.trace, ss,
+                                 options.frame);
+    }
+    if (!layer.subpaths.empty()) part.layers.push_back(std::move(layer));
+  }
+  // The bottom mask adds to the shape only where front_box is set already: either gives the
+  // same union.
+  if (!shape_box.empty()) {
+    front_box(shape_box) |= masks[0](shape_box);
+    t.in_front_area |= shape_box + box_hi.tl();
+  }
+  return part;
+}
+
+}  // namespace
+
 // Paper §3.4: each visible part of a view, back to front, becomes colour layers traced to
 // paths; the bottom layer runs under the parts in front.
 VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts, const VectorizeOptions& options) {
@@ -426,60 +497,20 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
   out.size = view.rgba.cols;
   out.frame = options.frame;
   const std::vector<int> order = PartOrder(view);
+  ViewTracing tracing(view);
   // Sub-pixel boundaries: trace the renderer's per-sample part ids when it kept them.
-  const bool hires = !view.sample_labels.empty() && view.supersample > 1;
-  const int ss = hires ? view.supersample : 1;
-  const cv::Mat solid = [&] {
-    cv::Mat a;
-    cv::extractChannel(view.rgba, a, 3);
-    return a >= 128;  // antialiased silhouette pixels belong to the shape at coverage >= 0.5
-  }();
-  const std::vector<PartExtent> extents = VisibleExtents(view.labels, solid, parts.size());
-  // Union of the parts in front of the current one (at tracing resolution), built from the front.
-  cv::Mat in_front = cv::Mat::zeros(view.labels.size() * ss, CV_8U);
-  cv::Rect in_front_area;  // holds every set byte of in_front: the union of their shapes' boxes
-  const int radius = options.overlap_px * ss;
-  const cv::Rect frame(0, 0, view.labels.cols, view.labels.rows);
-  const int margin = options.overlap_px + 2;
+  tracing.hires = !view.sample_labels.empty() && view.supersample > 1;
+  tracing.ss = tracing.hires ? view.supersample : 1;
+  cv::Mat alpha;
+  cv::extractChannel(view.rgba, alpha, 3);
+  tracing.solid = alpha >= 128;  // antialiased silhouette pixels belong to the shape at coverage >= 0.5
+  tracing.in_front = cv::Mat::zeros(view.labels.size() * tracing.ss, CV_8U);
+  const std::vector<PartExtent> extents = VisibleExtents(view.labels, tracing.solid, parts.size());
   std::vector<PartVector> reversed;
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     const int label = *it;
     if (label < 1 || label > static_cast<int>(parts.size()) || extents[label].count == 0) continue;
-    PartVector part;
-    part.label = label;
-    part.opacity = parts[label - 1].opacity;
-    part.visible_pixels = extents[label].count;
-    part.gradient = parts[label - 1].fill.kind == Paint::Kind::kGradient;
-    const cv::Rect box = (extents[label].Box() - cv::Point(margin, margin) + cv::Size(2 * margin, 2 * margin)) & frame;
-    const cv::Rect box_hi(box.x * ss, box.y * ss, box.width * ss, box.height * ss);
-    const cv::Mat visible = (view.labels(box) == label) & solid(box);
-    cv::Rect shape_box;  // in box_hi
-    const cv::Mat shape = hires ? PartShape(view.sample_labels(box_hi), uint16_t(label), shape_box) : visible;
-    if (!hires) shape_box = cv::boundingRect(visible);
-    const PartColors colors =
-        ClusterPartColors(view, parts[label - 1], part.gradient, visible, box, part.visible_pixels, options);
-    cv::Mat layer_of_hi = colors.layer_of;  // only the upper layers read it, at tracing resolution
-    if (hires && colors.clusters.size() > 1) cv::resize(colors.layer_of, layer_of_hi, box_hi.size(), 0, 0, cv::INTER_NEAREST);
-    cv::Mat front_box = in_front(box_hi);
-    const cv::Rect front = (in_front_area & box_hi) - box_hi.tl();
-    for (size_t r = 0; r < colors.clusters.size(); ++r) {
-      ColorLayer layer;
-      layer.color = ToRgb(colors.clusters[r].center);
-      cv::Rect tight;
-      const cv::Mat mask = r == 0 ? BottomLayerMask(shape, shape_box, front_box, front, radius, tight)
-                                  : cv::Mat(shape & (layer_of_hi >= uint8_t(r)) & (layer_of_hi != 255));
-      if (r > 0) tight = cv::boundingRect(mask);
-      layer.pixels = cv::countNonZero(colors.layer_of == uint8_t(r));
-      if (tight.area() > 0) {
-        const cv::Rect padded = (tight - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
-        layer.subpaths = TraceMask(mask(padded), cv::Point2d(box_hi.x + padded.x, box_hi.y + padded.y), options.trace, ss, options.frame);
-      }
-      if (!layer.subpaths.empty()) part.layers.push_back(std::move(layer));
-    }
-    if (!shape_box.empty()) {
-      front_box(shape_box) |= shape(shape_box);
-      in_front_area |= shape_box + box_hi.tl();
-    }
+    PartVector part = VectorizePart(tracing, parts[label - 1], label, extents[label], options);
     if (!part.layers.empty()) reversed.push_back(std::move(part));
   }
   out.parts.assign(reversed.rbegin(), reversed.rend());
