@@ -24,7 +24,12 @@ inline int FloorIndex(double x) {
 
 // int(std::floor(x)) and int(std::ceil(x)) for |x| < 2^30; values beyond (a Gaussian of
 // unbounded extent, NaN) saturate at +-2^30 instead of being undefined.
-inline float SaturateIndexRange(float x) { return std::fmin(std::fmax(x, -1073741824.f), 1073741824.f); }
+// (Comparisons, not std::fmin/fmax: those are libm calls at the baseline x86-64. NaN -> -2^30.)
+inline float SaturateIndexRange(float x) {
+  constexpr float kLimit = 1073741824.f;
+  x = x > -kLimit ? x : -kLimit;
+  return x < kLimit ? x : kLimit;
+}
 inline int FloorIndex(float x) {
   x = SaturateIndexRange(x);
   const int i = int(x);

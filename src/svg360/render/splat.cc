@@ -7,6 +7,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 namespace svg360 {
 
@@ -24,9 +25,9 @@ struct Splat {
   float conic_a, conic_b, conic_c;  // inverse 2D covariance (symmetric: a b; b c)
   float opacity;
   float min_power;  // below this exponent, opacity * exp(power) < 1/255: skipped without exp
-  cv::Vec3f color;  // 0..1
+  float color[3];  // 0..1
   uint16_t label;
-};
+};  // trivial: ProjectSplats leaves the records of Gaussians it does not draw unwritten
 
 // Order-preserving map of a float to uint32 (negative depths included).
 uint32_t SortableDepth(float depth) {
@@ -55,7 +56,7 @@ struct PixelBlend {
     const float next = transmittance * (1 - alpha);
     if (next < kMinTransmittance) return done = true;
     const float weight = alpha * transmittance;
-    color += s.color * weight;
+    for (int c = 0; c < 3; ++c) color[c] += s.color[c] * weight;
     bool found = false;
     for (auto& v : votes)
       if (v.first == s.label) v.second += weight, found = true;
@@ -113,10 +114,14 @@ namespace {
 
 // Every Gaussian projected for the camera (SVG360 §3.1, the 3DGS reference's EWA splatting):
 // its 2D ellipse, colour for the view direction and the tiles its footprint touches.
+// Per Gaussian, its splat and tile rectangle are written (and read) only where it is drawn: the
+// arrays are left uninitialised, where zeroing them (40 MB a view for 530 k Gaussians) cost as
+// much as writing them.
 struct ProjectedSplats {
   int tiles_x = 0;
-  std::vector<Splat> splats;
-  std::vector<int> tile_rect;     // x0 y0 x1 y1 (exclusive) per Gaussian, empty when x0 >= x1
+  size_t count = 0;               // Gaussians
+  std::unique_ptr<Splat[]> splats;
+  std::unique_ptr<int[]> tile_rect;  // x0 y0 x1 y1 (exclusive) per Gaussian
   std::vector<uint32_t> touched;  // tiles per Gaussian, 0 = not drawn
 };
 
@@ -134,11 +139,12 @@ ProjectedSplats ProjectSplats(const GaussianCloud& g, const Camera& camera, cons
   jacobian.row(1) = -scale * up.transpose();
   ProjectedSplats out;
   out.tiles_x = tiles_x;
-  out.splats.resize(n);
-  out.tile_rect.assign(n * 4, 0);
+  out.count = n;
+  out.splats.reset(new Splat[n]);  // default-initialised: not zeroed
+  out.tile_rect.reset(new int[n * 4]);
   out.touched.assign(n, 0);
-  std::vector<Splat>& splats = out.splats;
-  std::vector<int>& tile_rect = out.tile_rect;
+  Splat* splats = out.splats.get();
+  int* tile_rect = out.tile_rect.get();
   std::vector<uint32_t>& touched = out.touched;
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& range) {
     for (size_t i = range.begin(); i < range.end(); ++i) {
@@ -180,7 +186,7 @@ ProjectedSplats ProjectSplats(const GaussianCloud& g, const Camera& camera, cons
       s.opacity = opacity;
       s.min_power = -log_reach;
       const Eigen::Vector3f c = GaussianColor(g, i, view_dir);
-      s.color = {std::min(c.x(), 1.f), std::min(c.y(), 1.f), std::min(c.z(), 1.f)};
+      s.color[0] = std::min(c.x(), 1.f), s.color[1] = std::min(c.y(), 1.f), s.color[2] = std::min(c.z(), 1.f);
       s.label = g.labels.empty() ? unlabelled_label : g.labels[i];
       int* r = &tile_rect[i * 4];
       r[0] = x0, r[1] = y0, r[2] = x1, r[3] = y1;
@@ -215,9 +221,9 @@ void RadixSortByKey(std::vector<uint32_t>& keys, std::vector<uint32_t>& order) {
 // `tile_begin[t]` .. `tile_begin[t + 1]` is tile t's range of Gaussian indices (no keys: the
 // order is the key, and 4 bytes an entry instead of 16 halve the dealing's memory traffic).
 std::vector<uint32_t> SortIntoTiles(const ProjectedSplats& projected, int tiles, std::vector<size_t>& tile_begin) {
-  const size_t n = projected.splats.size();
+  const size_t n = projected.count;
   const int tiles_x = projected.tiles_x;
-  const std::vector<int>& tile_rect = projected.tile_rect;
+  const int* tile_rect = projected.tile_rect.get();
   const std::vector<uint32_t>& touched = projected.touched;
   std::vector<uint32_t> order, depth_keys;
   order.reserve(n);
@@ -248,24 +254,34 @@ std::vector<uint32_t> SortIntoTiles(const ProjectedSplats& projected, int tiles,
   return entries;
 }
 
-// Blends the splats `row` lists (indices into `local`, depth order) into one row of a tile's
-// pixels, `pixels[i]` being pixel x_first + i. Bit i of `open` is set while pixel i is not yet
-// opaque: a splat visits only the open pixels of its box (most of a box's pixels are opaque
-// already on a closed surface: they were 54 % of the visits of a per-pixel test).
-void BlendRow(const std::vector<Splat>& local, const std::vector<uint32_t>& row, int x_first, int width, float py,
-              PixelBlend* pixels, uint32_t& open) {
+// The columns of a tile (bit i: pixel x_first + i) whose pixel centres lie within the splat's
+// x extent: the per-pixel test |dx| <= extent_x, made once per splat and tile instead of on
+// every row it reaches. The candidates are the extent's rounded bounds widened by one, which
+// the test then settles exactly.
+uint32_t ColumnsWithin(const Splat& s, int x_first, int width) {
+  const int i0 = std::max(0, CeilIndex(s.x - s.extent_x - 0.5f) - x_first - 1);
+  const int i1 = std::min(width - 1, FloorIndex(s.x + s.extent_x - 0.5f) - x_first + 1);
+  uint32_t bits = 0;
+  for (int i = i0; i <= i1; ++i)
+    if (!(std::abs(s.x - (x_first + i + 0.5f)) > s.extent_x)) bits |= 1u << i;
+  return bits;
+}
+
+// Blends the splats `row` lists (indices into `local` and `columns`, depth order) into one row
+// of a tile's pixels, `pixels[i]` being pixel x_first + i. Bit i of `open` is set while pixel i
+// is not yet opaque: a splat visits only the open pixels among its columns (most of a box's
+// pixels are opaque already on a closed surface: they were 54 % of the visits of a per-pixel
+// test).
+void BlendRow(const std::vector<Splat>& local, const std::vector<uint32_t>& columns, const std::vector<uint32_t>& row,
+              int x_first, float py, PixelBlend* pixels, uint32_t& open) {
   for (const uint32_t k : row) {
     const Splat& s = local[k];
-    const int i0 = std::max(0, CeilIndex(s.x - s.extent_x - 0.5f) - x_first - 1);
-    const int i1 = std::min(width - 1, FloorIndex(s.x + s.extent_x - 0.5f) - x_first + 1);
-    if (i0 > i1) continue;
-    uint32_t visit = open & (((2u << i1) - 1) & ~((1u << i0) - 1));
+    uint32_t visit = open & columns[k];
     const float dy = s.y - py;
     while (visit) {
       const int i = std::countr_zero(visit);
       visit &= visit - 1;
       const float dx = s.x - (x_first + i + 0.5f);
-      if (std::abs(dx) > s.extent_x) continue;
       const float power = -0.5f * (s.conic_a * dx * dx + s.conic_c * dy * dy) - s.conic_b * dx * dy;
       if (power > 0 || power < s.min_power) continue;
       const float alpha = std::min(kMaxAlpha, s.opacity * std::exp(power));
@@ -292,12 +308,13 @@ constexpr size_t kGatherChunk = 64;
 void BlendTile(int tile, int size, const ProjectedSplats& projected, const std::vector<uint32_t>& entries,
                const std::vector<size_t>& tile_begin, ViewRender& out) {
   const int tiles_x = projected.tiles_x;
-  const std::vector<Splat>& splats = projected.splats;
+  const Splat* splats = projected.splats.get();
   const int tx = tile % tiles_x, ty = tile / tiles_x;
   const int y_first = ty * kTile, y_end = std::min(size, (ty + 1) * kTile), height = y_end - y_first;
   const int x_first = tx * kTile, x_end = std::min(size, (tx + 1) * kTile), width = x_end - x_first;
   // Per thread, reused tile after tile (their allocations were a tenth of the blending).
   thread_local std::vector<Splat> local;
+  thread_local std::vector<uint32_t> columns;  // per local splat, ColumnsWithin
   thread_local std::vector<std::vector<uint32_t>> rows(kTile);
   thread_local PixelBlend blend[kTile][kTile];
   static_assert(kTile <= 31, "a row's open pixels are the bits of a uint32_t");
@@ -311,22 +328,25 @@ void BlendTile(int tile, int size, const ProjectedSplats& projected, const std::
   for (size_t chunk = begin; chunk < end && open_rows > 0; chunk += kGatherChunk) {
     const size_t chunk_end = std::min(end, chunk + kGatherChunk);
     local.clear();
+    columns.clear();
     for (auto& row : rows) row.clear();
     for (size_t k = chunk; k < chunk_end; ++k) {
       // Depth order is memory-random over the splats (tens of MB): fetch a few entries ahead,
       // or every gather waits on a cache miss (it was most of the blending time).
       if (k + 16 < end) __builtin_prefetch(&splats[entries[k + 16]]);
       const Splat& s = splats[entries[k]];
+      const uint32_t within = ColumnsWithin(s, x_first, width);
+      if (!within) continue;  // no pixel centre of the tile within its x extent
       const int r0 = std::max(y_first, CeilIndex(s.y - s.extent_y - 0.5f));
       const int r1 = std::min(y_end - 1, FloorIndex(s.y + s.extent_y - 0.5f));
       bool kept = false;
       for (int r = r0; r <= r1; ++r)
         if (open[r - y_first] > 0) rows[r - y_first].push_back(uint32_t(local.size())), kept = true;
-      if (kept) local.push_back(s);
+      if (kept) local.push_back(s), columns.push_back(within);
     }
     for (int r = 0; r < height; ++r) {
       if (open[r] == 0 || rows[r].empty()) continue;
-      BlendRow(local, rows[r], x_first, width, y_first + r + 0.5f, blend[r], open[r]);
+      BlendRow(local, columns, rows[r], x_first, y_first + r + 0.5f, blend[r], open[r]);
       if (open[r] == 0) --open_rows;
     }
   }
