@@ -138,7 +138,11 @@ if os.path.exists(profile_path):
                "resolves the others, at part and colour edges, sample by sample); "
                "`SelectVisibleFaces`, `BinFaces` and `SurfaceReader` set up every face once per view (the lift's mesh "
                "merges flat interior cells, so what is left is mostly the fine band at the outlines, ~5 px² a face); "
-               "`TraceMask`, `DilateByDisc` (run-length), `RowRuns` and potrace's symbols are the vectorizer; `pvm_irq_enable` is the kernel "
+               "the render's cost follows the faces' rows more than the samples (`svg360 run --supersample 2` has 2.25x "
+               "fewer samples and renders only ~25 % faster); "
+               "`VectorizeView` (with its inlined part shape, bottom layer and bounding boxes, one pass each), `TraceMask`, "
+               "`DilateByDisc` (run-length), `RowRuns` and potrace's symbols (unnamed: the hottest is its "
+               "`calc_lon`, whose cost grows with the path length at 3x resolution) are the vectorizer; `pvm_irq_enable` is the kernel "
                "handling page faults; `do_lookup_x` and `_dl_relocate_object` the dynamic linker at start-up (not in "
                "`svg360 bench`'s figures, which time the stages in-process): a run's 0.16 s start-up is mostly linking "
                "the ~180 libraries that OpenCV's ximgproc and imgcodecs pull in as Debian builds them (GDAL, GDCM, HDF5).")
