@@ -295,14 +295,16 @@ void BlendRow(const std::vector<Splat>& local, const std::vector<uint32_t>& colu
 }
 
 // How many of a tile's entries are gathered at a time: the tile stops gathering once every
-// pixel is opaque, so the Gaussians behind a closed surface (about half) are never copied.
+// pixel is opaque, so what lies behind a tile that turned opaque is never copied (30 % of the
+// entries of bench-splat's views; most pixels of a surface of discs never reach the reference's
+// 1e-4 transmittance, so the rest is blended in full).
 constexpr size_t kGatherChunk = 64;
 
 // Blends tile `tile` of the view front to back into `out` (the reference's per-pixel loop).
 // The tile's Gaussians are taken in depth order, a chunk at a time: each chunk gathered
-// (copied, so the blending reads them in order) and dealt to the rows its 3 sigma box
-// reaches, then each row not yet opaque blends the chunk splat by splat over the pixels its
-// box covers. Every pixel blends the same splats in the same order as a per-pixel loop, so
+// (copied, so the blending reads them in order) and dealt to the rows its footprint box
+// reaches, then each row not yet opaque blends the chunk splat by splat over the open pixels
+// its box covers. Every pixel blends the same splats in the same order as a per-pixel loop, so
 // the same sums; but a splat visits only its few pixels instead of every pixel of the tile
 // testing it, and nothing is read once the tile is opaque.
 void BlendTile(int tile, int size, const ProjectedSplats& projected, const std::vector<uint32_t>& entries,
