@@ -3,7 +3,9 @@
 //   - 3D covariance Sigma = R S^2 R^T, projected with the camera's Jacobian (our cameras are
 //     orthographic, so J is the constant 2x3 image-plane projection times the scale) plus a
 //     low-pass of 0.3 px^2 on the 2D covariance (EWA's screen-space filter);
-//   - footprints of 3 sigma of the larger eigenvalue, binned into 16x16 pixel tiles;
+//   - footprints binned into 16x16 pixel tiles (the reference: a 3 sigma square of the larger
+//     eigenvalue; here the ellipse's box where alpha can still reach 1/255, which keeps the
+//     same pixels and is far tighter for Gaussians seen edge-on);
 //   - per tile, Gaussians sorted front to back (ties by index, so the order is total), blended
 //     with alpha = min(0.99, opacity * G), skipped when alpha < 1/255, stopped when the
 //     transmittance would fall below 1e-4;
