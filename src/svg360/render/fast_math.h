@@ -1,7 +1,7 @@
 // Rounding to integers without libm calls: the baseline x86-64 has no roundss/roundsd (SSE4.1),
 // so std::floor / std::ceil / std::llround compile to calls or to long bit-twiddling sequences
-// (floorf was a quarter of splatting's projection). Each gives exactly the standard function's
-// result over its stated range.
+// (llround was 1 % of a run). Each gives exactly the standard function's result over its stated
+// range.
 #pragma once
 
 #include <cmath>

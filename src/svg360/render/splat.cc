@@ -42,19 +42,17 @@ struct PixelBlend {
   float transmittance = 1.f, median_depth = std::numeric_limits<float>::infinity();
   cv::Vec3f color{0, 0, 0};
   std::vector<std::pair<uint16_t, float>> votes;
-  bool done = false;
   void Clear() {
     transmittance = 1.f;
     median_depth = std::numeric_limits<float>::infinity();
     color = {0, 0, 0};
     votes.clear();
-    done = false;
   }
   // Blends splat `s` at `alpha` behind what is there; returns true when the pixel just became
   // opaque (and takes nothing more).
   bool Add(const Splat& s, float alpha) {
     const float next = transmittance * (1 - alpha);
-    if (next < kMinTransmittance) return done = true;
+    if (next < kMinTransmittance) return true;  // BlendRow clears the pixel's open bit
     const float weight = alpha * transmittance;
     for (int c = 0; c < 3; ++c) color[c] += s.color[c] * weight;
     bool found = false;
