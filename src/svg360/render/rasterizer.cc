@@ -4,9 +4,15 @@
 
 #include <Eigen/Geometry>
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#define SVG360_AVX2_KERNEL 1
+#include <immintrin.h>
+#endif
 
 #include "svg360/render/fast_math.h"
 #include "svg360/render/splat.h"
@@ -28,14 +34,17 @@ struct ScreenVertex {
 
 // The samples of one tile of a view: depth and the index of the visible face seen there
 // (-1 = none). Tiles are cache-sized, so a view never holds a full-resolution sample buffer.
+// Samples past the end of a tile's buffers that the AVX2 span may read and write back.
+constexpr size_t kSpanPad = 8;
+
 struct TileBuffer {
   cv::Rect rect;  // in samples
   std::vector<float> depth;
   std::vector<int> face;
   void Reset(const cv::Rect& r) {
     rect = r;
-    depth.assign(size_t(r.area()), std::numeric_limits<float>::infinity());
-    face.assign(size_t(r.area()), -1);
+    depth.assign(size_t(r.area()) + kSpanPad, std::numeric_limits<float>::infinity());
+    face.assign(size_t(r.area()) + kSpanPad, -1);
   }
 };
 
@@ -132,10 +141,13 @@ struct EdgeWalk {
   }
 };
 
-// Rasterizes one set-up triangle into the samples of `tile` it covers. Where it is the closest
-// so far (and, with `closer_than`, closer than that tile's depth: the see-through pass), writes
-// its depth and `slot`.
-void RasterizeTriangle(const TriangleSetup& t, int slot, TileBuffer& tile, const TileBuffer* closer_than) {
+// The rows of a set-up triangle inside `tile`: calls span(offset, begin, end, z_row) for every
+// row with samples inside, where samples begin..end - 1 from `offset` (in the tile's buffers)
+// are the row's inside samples and z_row the depth at sample 0 of the span's frame (depth is
+// affine along the row: z_row + z_step i, exact at the row's start). Always inlined, so the
+// AVX2 kernel's span (a target("avx2") function) inlines into it.
+template <class Span>
+__attribute__((always_inline)) inline void ForEachRowSpan(const TriangleSetup& t, const TileBuffer& tile, Span&& span) {
   const cv::Rect r = t.box & tile.rect;
   if (r.empty()) return;
   const cv::Rect& rect = tile.rect;
@@ -149,15 +161,21 @@ void RasterizeTriangle(const TriangleSetup& t, int slot, TileBuffer& tile, const
       e.Clip(begin, end);
       e.NextRow();
     }
-    if (begin >= end) {
-      for (int k = 0; k < 3; ++k) row[k] += t.b[k];
-      continue;
+    if (begin < end) {
+      const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
+      span(offset, begin, end, (double(row[0]) * t.z[0] + double(row[1]) * t.z[1] + double(row[2]) * t.z[2]) * t.inv_area);
     }
-    const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
+    for (int k = 0; k < 3; ++k) row[k] += t.b[k];
+  }
+}
+
+// Rasterizes one set-up triangle into the samples of `tile` it covers. Where it is the closest
+// so far (and, with `closer_than`, closer than that tile's depth: the see-through pass), writes
+// its depth and `slot`.
+void RasterizeTriangle(const TriangleSetup& t, int slot, TileBuffer& tile, const TileBuffer* closer_than) {
+  ForEachRowSpan(t, tile, [&](size_t offset, int begin, int end, double z_row) {
     float* depth = tile.depth.data() + offset;
     int* faces = tile.face.data() + offset;
-    // Depth is affine along the row: exact at its start, then one multiply-add per sample.
-    const double z_row = (double(row[0]) * t.z[0] + double(row[1]) * t.z[1] + double(row[2]) * t.z[2]) * t.inv_area;
     if (closer_than) {
       const float* limit = closer_than->depth.data() + offset;
       for (int i = begin; i < end; ++i) {
@@ -167,16 +185,64 @@ void RasterizeTriangle(const TriangleSetup& t, int slot, TileBuffer& tile, const
           faces[i] = slot;
         }
       }
-    } else {
-      for (int i = begin; i < end; ++i) {  // select, not branch: the compiler keeps it branch-free
-        const float z = float(z_row + t.z_step * i);
-        const bool closer = z < depth[i];
-        depth[i] = closer ? z : depth[i];
-        faces[i] = closer ? slot : faces[i];
-      }
+      return;
     }
-    for (int k = 0; k < 3; ++k) row[k] += t.b[k];
+    for (int i = begin; i < end; ++i) {  // select, not branch: the compiler keeps it branch-free
+      const float z = float(z_row + t.z_step * i);
+      const bool closer = z < depth[i];
+      depth[i] = closer ? z : depth[i];
+      faces[i] = closer ? slot : faces[i];
+    }
+  });
+}
+
+#if SVG360_AVX2_KERNEL
+// The opaque pass's row span eight samples at a time (AVX2). Spans are ~4.5 samples long, so
+// the portable loop's exit was mispredicted on most rows; here a row is one or two iterations
+// whatever its length. The same bytes: the depth is the same double multiply-add rounded to
+// float (no FMA), the test the same ordered less-than. It reads and writes up to 7 samples past
+// the span (their own values written back; TileBuffer keeps kSpanPad samples past its end).
+struct Avx2OpaqueSpan {
+  const TriangleSetup& t;
+  int slot;
+  TileBuffer& tile;
+  __attribute__((target("avx2"))) void operator()(size_t offset, int begin, int end, double z_row) const {
+    float* depth = tile.depth.data() + offset;
+    int* faces = tile.face.data() + offset;
+    const __m256d step = _mm256_set1_pd(t.z_step), base = _mm256_set1_pd(z_row);
+    const __m256d lanes_low = _mm256_setr_pd(0, 1, 2, 3), lanes_high = _mm256_setr_pd(4, 5, 6, 7);
+    const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), ends = _mm256_set1_epi32(end);
+    const __m256 slots = _mm256_castsi256_ps(_mm256_set1_epi32(slot));
+    for (int i = begin; i < end; i += 8) {
+      const __m256d at = _mm256_set1_pd(double(i));
+      const __m128 z_low = _mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step, _mm256_add_pd(at, lanes_low))));
+      const __m128 z_high = _mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step, _mm256_add_pd(at, lanes_high))));
+      const __m256 z = _mm256_set_m128(z_high, z_low);
+      const __m256 old_depth = _mm256_loadu_ps(depth + i);
+      const __m256 old_faces = _mm256_loadu_ps(reinterpret_cast<const float*>(faces + i));
+      const __m256i inside = _mm256_cmpgt_epi32(ends, _mm256_add_epi32(lanes, _mm256_set1_epi32(i)));
+      const __m256 closer = _mm256_and_ps(_mm256_cmp_ps(z, old_depth, _CMP_LT_OQ), _mm256_castsi256_ps(inside));
+      _mm256_storeu_ps(depth + i, _mm256_blendv_ps(old_depth, z, closer));
+      _mm256_storeu_ps(reinterpret_cast<float*>(faces + i), _mm256_blendv_ps(old_faces, slots, closer));
+    }
   }
+};
+
+__attribute__((target("avx2"))) void RasterizeOpaqueTriangleAvx2(const TriangleSetup& t, int slot, TileBuffer& tile) {
+  ForEachRowSpan(t, tile, Avx2OpaqueSpan{t, slot, tile});
+}
+#endif
+
+// RasterKernel::kAuto: AVX2 where the CPU has it (asked once).
+std::atomic<RasterKernel> g_raster_kernel{RasterKernel::kAuto};
+
+bool UseAvx2Kernel() {
+#if SVG360_AVX2_KERNEL
+  static const bool has_avx2 = __builtin_cpu_supports("avx2");
+  return has_avx2 && g_raster_kernel.load(std::memory_order_relaxed) == RasterKernel::kAuto;
+#else
+  return false;
+#endif
 }
 
 // A texel value, colour and part id, as one comparable word (never 0): FaceTexels::value.
@@ -614,9 +680,13 @@ void RasterizeTile(const TileBins& bins, int t, int n, const VisibleFaces& visib
   const auto triangle = [&](int slot, TileBuffer& into, const TileBuffer* closer_than) {
     RasterizeTriangle(visible.triangle[slot], slot, into, closer_than);
   };
+  [[maybe_unused]] const bool avx2 = UseAvx2Kernel();
   for (int i = bins.start[t]; i < bins.start[t + 1]; ++i) {
     const int slot = bins.slots[i];
     if (visible.clear[slot]) layers.any_clear = true;
+#if SVG360_AVX2_KERNEL
+    else if (avx2) RasterizeOpaqueTriangleAvx2(visible.triangle[slot], slot, layers.opaque);
+#endif
     else triangle(slot, layers.opaque, nullptr);
   }
   if (!layers.any_clear) return;
@@ -867,9 +937,12 @@ void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int s
     }
 }
 
-// Tiles of 32 x 32 pixels: at 3 x 3 samples their two sample layers (72 KiB each) stay in cache,
-// where a whole view's (32 MiB at 670 px) was written and page-faulted for every view.
-constexpr int kTilePixels = 32;
+// Tiles of 64 x 64 pixels: at 3 x 3 samples a tile's depth and face buffers (288 KiB) stay in
+// the 1 MiB L2, where a whole view's (32 MiB at 670 px) was written and page-faulted for every
+// view. 32 px tiles split 40 % more faces across tiles (the penguin: 46 k face-tile pairs per
+// view for 33 k faces); 64 px rendered 2.5 % faster (cake and penguin, alternating, same
+// bytes), 128 px no faster.
+constexpr int kTilePixels = 64;
 
 ViewRender BlankView(const Camera& camera, int ss, bool keep_samples) {
   const int size = camera.size();
@@ -886,6 +959,8 @@ ViewRender BlankView(const Camera& camera, int ss, bool keep_samples) {
 }
 
 }  // namespace
+
+void SetRasterKernel(RasterKernel kernel) { g_raster_kernel.store(kernel, std::memory_order_relaxed); }
 
 // The z-buffer renderer, per view: project, keep the faces the view sees, bin them into tiles,
 // then per tile rasterize (opaque, then see-through) and resolve its pixels.

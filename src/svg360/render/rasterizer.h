@@ -72,6 +72,12 @@ struct FaceTexels {
 };
 FaceTexels SolidFaceTexels(const Asset3D& asset);
 
+// The rasterizer's inner loop: AVX2 where the CPU has it (kAuto, the default), or the portable
+// loop everywhere. Both give the same bytes (Render.Avx2KernelGivesThePortableBytes); the choice
+// exists for that test and for timing one against the other.
+enum class RasterKernel { kAuto, kPortable };
+void SetRasterKernel(RasterKernel kernel);
+
 // `texels`: SolidFaceTexels(asset) when the caller renders many views (else found here).
 ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOptions& options,
                       const FaceTexels* texels = nullptr);

@@ -239,6 +239,23 @@ TEST(Render, ShortcutsGiveTheSampleBySampleResult) {
   }
 }
 
+// The AVX2 span (where the CPU has it) and the portable loop fill the same samples with the same
+// depths: every view of the grid, the horse's slivers and part boundaries included.
+TEST(Render, Avx2KernelGivesThePortableBytes) {
+  const Lifted l = Lift(testing::SharedDataDir() / "dev" / "noto__horse.svg", 160);
+  const std::vector<ViewAngle> views = DefaultGrid();
+  SetRasterKernel(RasterKernel::kPortable);
+  const std::vector<ViewRender> portable = RenderViews(l.asset, views, RenderOptions{});
+  SetRasterKernel(RasterKernel::kAuto);
+  const std::vector<ViewRender> fast = RenderViews(l.asset, views, RenderOptions{});
+  for (size_t i = 0; i < views.size(); ++i) {
+    SCOPED_TRACE(::testing::Message() << "yaw " << views[i].yaw << " pitch " << views[i].pitch);
+    EXPECT_EQ(cv::norm(portable[i].rgba, fast[i].rgba, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(portable[i].sample_labels, fast[i].sample_labels, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::countNonZero(portable[i].depth != fast[i].depth), 0);
+  }
+}
+
 TEST(Render, SameBytesWhateverTheThreadCount) {
   const Lifted l = Lift(testing::SharedDataDir() / "dev" / "twemoji-file__dolphin.svg", 128);
   const std::vector<ViewAngle> views = DefaultGrid();
