@@ -57,7 +57,9 @@ void VectorizeAndRefine(StageResults& r, size_t i, const RunOptions& options, co
 // A view is done: its thumbnail, the stream's turn, then (unless kept) its images go.
 void FinishView(StageResults& r, size_t i, const ViewStream& stream) {
   const int thumb = ContactThumbPx(r.views.size());
-  cv::resize(r.renders[i].rgba, r.thumbnails[i], cv::Size(thumb, thumb), 0, 0, cv::INTER_AREA);
+  const cv::Mat& rgba = r.renders[i].rgba;
+  if (rgba.cols >= thumb && rgba.rows >= thumb) r.thumbnails[i] = ShrinkByArea(rgba, cv::Size(thumb, thumb));
+  else cv::resize(rgba, r.thumbnails[i], cv::Size(thumb, thumb), 0, 0, cv::INTER_AREA);  // views under 160 px
   if (stream.on_view) stream.on_view(i, r);
   if (stream.keep_renders) return;
   ViewRender& v = r.renders[i];

@@ -158,6 +158,89 @@ double MaskAgreementWithin(const cv::Mat& a, const cv::Mat& b, int r) {
   return total > 0 ? (cv::countNonZero(ia & grown_b) + cv::countNonZero(ib & grown_a)) / total : 1.0;
 }
 
+namespace {
+
+// One axis of an area shrink: per output index, the source indices it overlaps (from
+// first[o], count[o] of them) and their weights in fixed point, which sum to exactly
+// 1 << kAreaBits per output (each weight is the difference of the rounded running sums).
+constexpr int kAreaBits = 12;
+struct AreaTaps {
+  std::vector<int> first, count;
+  std::vector<uint32_t> weight;  // per output, count[o] weights, concatenated
+};
+
+AreaTaps AreaAxis(int from, int to) {
+  AreaTaps taps;
+  const double scale = double(from) / double(to), one = double(1 << kAreaBits);
+  for (int o = 0; o < to; ++o) {
+    const double a = o * scale, b = std::min(double(from), (o + 1) * scale);
+    const int first = int(a);
+    taps.first.push_back(first);
+    double covered = 0;
+    int64_t given = 0;
+    int i = first;
+    for (; i < from && i < b; ++i) {
+      covered += std::min(b, i + 1.0) - std::max(a, double(i));
+      const int64_t running = std::llround(covered / (b - a) * one);
+      taps.weight.push_back(uint32_t(running - given));
+      given = running;
+    }
+    taps.count.push_back(i - first);
+  }
+  return taps;
+}
+
+// sums[x] += in[x] x weight: the shrink's larger pass. AVX2 where the CPU has it (SSE2 has no
+// 32-bit multiply); integers, so the same sums either way.
+__attribute__((target_clones("avx2", "default"))) void AddWeightedRow(const uint8_t* __restrict in, uint32_t weight,
+                                                                      uint32_t* __restrict sums, int n) {
+  for (int x = 0; x < n; ++x) sums[x] += uint32_t(in[x]) * weight;
+}
+
+// Output row by output row, averaged down (a weighted sum of whole source rows, which the
+// compiler vectorizes: the larger pass), then across (a few taps per output pixel) for a fixed
+// channel count. 32 bits hold every sum: at most 255 x 2^24 plus the rounding half 2^23.
+template <int kChannels>
+cv::Mat ShrinkWith(const cv::Mat& image, const AreaTaps& down, const AreaTaps& across) {
+  static_assert(kAreaBits == 12, "the 32-bit sums need 2 x kAreaBits <= 24");
+  const int rows = int(down.first.size()), columns = int(across.first.size());
+  const int source_width = image.cols * kChannels;
+  cv::Mat out(rows, columns, CV_8UC(kChannels));
+  std::vector<uint32_t> column_sums(static_cast<size_t>(source_width));
+  const uint32_t* w_down = down.weight.data();
+  for (int o = 0; o < rows; ++o) {
+    uint32_t* sums = column_sums.data();
+    std::fill_n(sums, source_width, 0u);
+    for (int k = 0; k < down.count[size_t(o)]; ++k, ++w_down)
+      AddWeightedRow(image.ptr<uint8_t>(down.first[size_t(o)] + k), *w_down, sums, source_width);
+    uint8_t* to = out.ptr<uint8_t>(o);
+    const uint32_t* w = across.weight.data();
+    for (int x = 0; x < columns; ++x) {
+      uint32_t sum[kChannels] = {};
+      const uint32_t* px = sums + size_t(across.first[size_t(x)]) * kChannels;
+      for (int k = across.count[size_t(x)]; k > 0; --k, ++w, px += kChannels)
+        for (int c = 0; c < kChannels; ++c) sum[c] += px[c] * *w;
+      for (int c = 0; c < kChannels; ++c) to[x * kChannels + c] = uint8_t((sum[c] + (1u << (2 * kAreaBits - 1))) >> (2 * kAreaBits));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+cv::Mat ShrinkByArea(const cv::Mat& image, cv::Size size) {
+  CheckInvariant(image.depth() == CV_8U && image.channels() <= 4 && size.width > 0 && size.height > 0 &&
+                     size.width <= image.cols && size.height <= image.rows,
+                 "ShrinkByArea: an 8-bit image of up to four channels, no smaller than the output");
+  const AreaTaps down = AreaAxis(image.rows, size.height), across = AreaAxis(image.cols, size.width);
+  switch (image.channels()) {
+    case 1: return ShrinkWith<1>(image, down, across);
+    case 2: return ShrinkWith<2>(image, down, across);
+    case 3: return ShrinkWith<3>(image, down, across);
+    default: return ShrinkWith<4>(image, down, across);
+  }
+}
+
 cv::Mat AlphaMask(const cv::Mat& rgba, int threshold) {
   CheckInvariant(rgba.type() == CV_8UC4, "AlphaMask expects CV_8UC4");
   cv::Mat alpha;

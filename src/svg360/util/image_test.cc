@@ -42,6 +42,28 @@ TEST(Image, EncodePngRoundTripsEveryKindAndIsDeterministic) {
   EXPECT_THROW(WritePng("/nonexistent-dir/a.png", cv::Mat(4, 4, CV_8UC4, cv::Scalar::all(0))), std::runtime_error);
 }
 
+// ShrinkByArea is an area average: within one level of cv::resize's INTER_AREA at a ratio that
+// splits pixels (590 -> 160), exact at whole ratios, flat images stay flat.
+TEST(Image, ShrinkByAreaAveragesTheAreaEachPixelCovers) {
+  cv::Mat noise(590, 590, CV_8UC4);
+  cv::RNG rng(7);
+  rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat reference;
+  cv::resize(noise, reference, {160, 160}, 0, 0, cv::INTER_AREA);
+  const cv::Mat shrunk = ShrinkByArea(noise, {160, 160});
+  ASSERT_EQ(shrunk.type(), CV_8UC4);
+  EXPECT_LE(cv::norm(shrunk, reference, cv::NORM_INF), 1);
+  cv::Mat steps(8, 8, CV_8UC1);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x) steps.at<uint8_t>(y, x) = uint8_t(x < 4 ? 10 * y : 200);
+  const cv::Mat half = ShrinkByArea(steps, {4, 4});
+  EXPECT_EQ(half.at<uint8_t>(0, 0), 5);    // (0 + 0 + 10 + 10) / 4, rounded half up
+  EXPECT_EQ(half.at<uint8_t>(3, 1), 65);   // rows 6 and 7: 60 and 70
+  EXPECT_EQ(half.at<uint8_t>(2, 3), 200);  // a flat area stays flat
+  const cv::Mat flat(333, 517, CV_8UC3, cv::Scalar(17, 128, 255));
+  EXPECT_EQ(cv::norm(ShrinkByArea(flat, {97, 64}), cv::Mat(64, 97, CV_8UC3, cv::Scalar(17, 128, 255)), cv::NORM_INF), 0);
+}
+
 TEST(Image, MaskIou) {
   cv::Mat a = cv::Mat::zeros(10, 10, CV_8U), b = cv::Mat::zeros(10, 10, CV_8U);
   a(cv::Rect(0, 0, 4, 10)).setTo(255);  // 40 px
