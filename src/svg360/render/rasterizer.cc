@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -349,6 +350,14 @@ FaceTexels SolidFaceTexels(const Asset3D& asset) {
     }
     if (solid) out.value[f] = PackTexel(value, label);
   }
+  out.distinct = out.value;
+  std::sort(out.distinct.begin(), out.distinct.end());
+  out.distinct.erase(std::unique(out.distinct.begin(), out.distinct.end()), out.distinct.end());
+  if (!out.distinct.empty() && out.distinct.front() == 0) out.distinct.erase(out.distinct.begin());
+  out.index.assign(mesh.faces.size(), 0);
+  for (size_t f = 0; f < mesh.faces.size(); ++f)
+    if (out.value[f])
+      out.index[f] = uint32_t(std::lower_bound(out.distinct.begin(), out.distinct.end(), out.value[f]) - out.distinct.begin());
   return out;
 }
 
@@ -463,6 +472,10 @@ class SurfaceReader {
         to_camera_(camera.ToCamera()) {
     setups_.resize(visible.face.size());
     solid_.assign(visible.face.size(), 0);
+    words_.resize(visible.face.size());
+    distinct_ = &texels.distinct;
+    CheckInvariant(visible.face.size() < size_t(kSolidWord) && texels.distinct.size() < size_t(kSolidWord),
+                   "SurfaceReader: too many faces for the sample words");
     for (size_t slot = 0; slot < visible.face.size(); ++slot) {
       const int f = visible.face[slot];
       const Eigen::Vector3i& face = mesh_.faces[f];
@@ -489,6 +502,7 @@ class SurfaceReader {
         if (std::abs(t.ux) + std::abs(t.uy) < 64 && std::abs(t.vx) + std::abs(t.vy) < 64)
           solid_[slot] = texels.value[size_t(f)];
       }
+      words_[slot] = solid_[slot] ? kSolidWord | int(texels.index[size_t(f)]) : int(slot);
     }
   }
 
@@ -505,6 +519,19 @@ class SurfaceReader {
     uint16_t label;
     return setups_[slot].texture.UniformOver(sx, sy, n, rgba, label) ? PackTexel(*rgba, label) : 0;
   }
+  // What the opaque pass writes per sample on the raw path (RenderView): the face's slot, or,
+  // for a face that shows one texel value everywhere, kSolidWord | that value's index in
+  // FaceTexels::distinct. Faces showing the same value write the same word, so a pixel whose
+  // covered samples all carry one solid word is that value: no distinct-face search and no
+  // per-face lookup (most pixels straddle mesh edges inside a flat part).
+  static constexpr int kSolidWord = 1 << 30;
+  const std::vector<int>& Words() const { return words_; }
+  uint64_t SolidValue(int word) const { return (*distinct_)[size_t(word - kSolidWord)]; }
+  // TexelOver for a sample word (a slot or a solid word).
+  uint64_t TexelOverWord(int word, int sx, int sy, int n) const {
+    return word >= kSolidWord ? SolidValue(word) : TexelOver(word, sx, sy, n);
+  }
+
   // Whether RawTexel is the whole read: our own bodies, flat shading.
   bool ReadsRawTexels() const { return !imported_ && options_.shading == Shading::kFlat; }
   // The texel of the face in `slot` at sample (sx, sy) (our bodies): its RGBA and part id.
@@ -664,6 +691,8 @@ class SurfaceReader {
   // Per slot, the value (PackTexel) the face shows everywhere (FaceTexels), else 0: apart from
   // the 176-byte setups, which the resolve's per-pixel lookups missed in cache.
   std::vector<uint64_t> solid_;
+  std::vector<int> words_;                         // per slot: see Words()
+  const std::vector<uint64_t>* distinct_ = nullptr;  // FaceTexels::distinct
 };
 
 // The two surfaces a sample can show, for one tile: the nearest opaque face, and the nearest
@@ -673,7 +702,10 @@ struct TileLayers {
   bool any_clear = false;
 };
 
-void RasterizeTile(const TileBins& bins, int t, int n, const VisibleFaces& visible, TileLayers& layers) {
+// With `words` (SurfaceReader::Words, views with nothing see-through), the opaque layer holds
+// each face's word instead of its slot.
+void RasterizeTile(const TileBins& bins, int t, int n, const VisibleFaces& visible, const int* words,
+                   TileLayers& layers) {
   const cv::Rect rect = bins.Rect(t, n);
   layers.opaque.Reset(rect);
   layers.any_clear = false;
@@ -683,11 +715,12 @@ void RasterizeTile(const TileBins& bins, int t, int n, const VisibleFaces& visib
   [[maybe_unused]] const bool avx2 = UseAvx2Kernel();
   for (int i = bins.start[t]; i < bins.start[t + 1]; ++i) {
     const int slot = bins.slots[i];
+    const int written = words ? words[slot] : slot;
     if (visible.clear[slot]) layers.any_clear = true;
 #if SVG360_AVX2_KERNEL
-    else if (avx2) RasterizeOpaqueTriangleAvx2(visible.triangle[slot], slot, layers.opaque);
+    else if (avx2) RasterizeOpaqueTriangleAvx2(visible.triangle[slot], written, layers.opaque);
 #endif
-    else triangle(slot, layers.opaque, nullptr);
+    else RasterizeTriangle(visible.triangle[slot], written, layers.opaque, nullptr);
   }
   if (!layers.any_clear) return;
   layers.clear.Reset(rect);
@@ -798,7 +831,7 @@ void WriteResolvedPixel(int x, int y, const int sum[3], int covered, int samples
 
 // One pixel of a raw tile, sample by sample: each covered sample's texel summed straight from
 // the textures (colours are whole texel values, exact in integers; votes in scan order, as
-// ResolvePixel's).
+// ResolvePixel's). The tile holds slots or sample words (SurfaceReader::Words).
 void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x, int y, int ss, bool keep_samples,
                      ViewRender& out) {
   const cv::Rect& rect = tile.rect;
@@ -817,7 +850,7 @@ void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x,
       }
       cv::Vec4b c;
       uint16_t label;
-      if (const uint64_t solid = reader.SolidTexel(slot)) {  // no plane to evaluate
+      if (const uint64_t solid = slot >= SurfaceReader::kSolidWord ? reader.SolidValue(slot) : reader.SolidTexel(slot)) {
         c = TexelColor(solid);
         label = TexelLabel(solid);
       } else {
@@ -888,21 +921,21 @@ PixelFaces FacesOver(const TileBuffer& tile, int x, int y, int ss) {
 // reads.
 uint64_t OneTexelOver(const PixelFaces& faces, const SurfaceReader& reader, int x, int y, int ss) {
   if (faces.many || faces.count == 0) return 0;
-  const uint64_t value = reader.TexelOver(faces.slot[0], x * ss, y * ss, ss);
+  const uint64_t value = reader.TexelOverWord(faces.slot[0], x * ss, y * ss, ss);
   for (int k = 1; k < faces.count && value; ++k)
-    if (reader.TexelOver(faces.slot[k], x * ss, y * ss, ss) != value) return 0;
+    if (reader.TexelOverWord(faces.slot[k], x * ss, y * ss, ss) != value) return 0;
   return value;
 }
 
 // Pixel (x, y) whose covered samples all show `texel`: their mean is the value (what
 // WriteResolvedPixel's sums give), alpha their share; with keep_samples, its samples' part ids.
-void WriteOneTexelPixel(const TileBuffer& tile, int x, int y, int ss, const PixelFaces& faces, uint64_t texel,
+void WriteOneTexelPixel(const TileBuffer& tile, int x, int y, int ss, int covered, float min_depth, uint64_t texel,
                         bool keep_samples, ViewRender& out) {
-  const int n = ss * ss, k = faces.covered;
+  const int n = ss * ss, k = covered;
   const cv::Vec4b c = TexelColor(texel);
   const uint16_t label = TexelLabel(texel);
   out.rgba.at<cv::Vec4b>(y, x) = {c[0], c[1], c[2], cv::saturate_cast<uint8_t>(float(k) / float(n) * 255.f)};
-  out.depth.at<float>(y, x) = faces.min_depth;
+  out.depth.at<float>(y, x) = min_depth;
   out.labels.at<uint16_t>(y, x) = label;
   if (!keep_samples) return;
   const cv::Rect& rect = tile.rect;
@@ -917,24 +950,76 @@ void WriteOneTexelPixel(const TileBuffer& tile, int x, int y, int ss, const Pixe
   }
 }
 
+// A pixel's samples at a glance, without branches: how many are covered, their nearest depth
+// (uncovered samples hold +inf) and, where every covered sample carries the same solid word
+// (SurfaceReader::Words), that word (else -1). As unsigned numbers the uncovered -1 is the
+// largest word, so the covered samples carry one word exactly when their unsigned minimum is
+// their signed maximum. kSs: samples per pixel side (0: `ss`, at run time).
+struct PixelGlance {
+  int covered = 0;
+  float min_depth = 0;
+  int solid_word = -1;
+};
+
+template <int kSs>
+PixelGlance GlanceAt(const TileBuffer& tile, int x, int y, int run_time_ss) {
+  const int ss = kSs ? kSs : run_time_ss;
+  const cv::Rect& rect = tile.rect;
+  const size_t first = size_t(y * ss - rect.y) * rect.width + size_t(x * ss - rect.x);
+  uint32_t low = std::numeric_limits<uint32_t>::max();
+  int high = -1, covered = 0;
+  float min_depth = std::numeric_limits<float>::infinity();
+  for (int j = 0; j < ss; ++j)
+    for (int i = 0; i < ss; ++i) {
+      const size_t at = first + size_t(j) * rect.width + size_t(i);
+      const int word = tile.face[at];
+      low = std::min(low, uint32_t(word));
+      high = std::max(high, word);
+      covered += word >= 0;
+      min_depth = std::min(min_depth, tile.depth[at]);
+    }
+  PixelGlance glance;
+  glance.covered = covered;
+  glance.min_depth = min_depth;
+  glance.solid_word = high >= SurfaceReader::kSolidWord && low == uint32_t(high) ? high : -1;
+  return glance;
+}
+
 // The usual tile (our own bodies, flat shading, nothing see-through). A pixel whose faces all
 // show one texel value is that value over its covered samples (the same sums the samples would
-// give); the others are resolved sample by sample.
-void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int ss, bool keep_samples, ViewRender& out) {
+// give): first at a glance (one solid word), else face by face (FacesOver); the others are
+// resolved sample by sample. Counted on the penguin: 30 % of covered pixels lie in one face,
+// 47 % in two, 13 % in three; the glance takes 79 % of them (teapot 77 %, cake 79 %), without
+// the distinct-face search and its mispredicted branches.
+template <int kSs>
+void ResolveRawTileWith(const TileLayers& layers, const SurfaceReader& reader, int run_time_ss, bool keep_samples,
+                        ViewRender& out) {
+  const int ss = kSs ? kSs : run_time_ss;
   const TileBuffer& tile = layers.opaque;
   const cv::Rect& rect = tile.rect;
   for (int y = rect.y / ss; y < (rect.y + rect.height) / ss; ++y)
     for (int x = rect.x / ss; x < (rect.x + rect.width) / ss; ++x) {
-      const PixelFaces faces = FacesOver(tile, x, y, ss);
-      if (faces.covered == 0) {  // background
+      const PixelGlance glance = GlanceAt<kSs>(tile, x, y, ss);
+      if (glance.covered == 0) {  // background
         if (keep_samples)
           for (int sy = y * ss; sy < (y + 1) * ss; ++sy) std::fill_n(out.sample_labels.ptr<uint16_t>(sy) + x * ss, ss, 0);
         continue;
       }
+      if (glance.solid_word >= 0) {
+        WriteOneTexelPixel(tile, x, y, ss, glance.covered, glance.min_depth, reader.SolidValue(glance.solid_word),
+                           keep_samples, out);
+        continue;
+      }
+      const PixelFaces faces = FacesOver(tile, x, y, ss);
       const uint64_t texel = OneTexelOver(faces, reader, x, y, ss);
-      if (texel) WriteOneTexelPixel(tile, x, y, ss, faces, texel, keep_samples, out);
+      if (texel) WriteOneTexelPixel(tile, x, y, ss, faces.covered, faces.min_depth, texel, keep_samples, out);
       else ResolveRawPixel(tile, reader, x, y, ss, keep_samples, out);
     }
+}
+
+void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int ss, bool keep_samples, ViewRender& out) {
+  if (ss == 3) ResolveRawTileWith<3>(layers, reader, ss, keep_samples, out);  // the default: unrolled
+  else ResolveRawTileWith<0>(layers, reader, ss, keep_samples, out);
 }
 
 // Tiles of 64 x 64 pixels: at 3 x 3 samples a tile's depth and face buffers (288 KiB) stay in
@@ -976,6 +1061,10 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
   const TileBins bins = BinFaces(visible, n, kTilePixels * ss);
 
   ViewRender out = BlankView(camera, ss, options.keep_samples);
+  // Sample words where every tile takes the raw resolve; slots where some see-through face
+  // sends a tile through the general one (ResolvePixel reads slots).
+  const bool any_clear = std::find(visible.clear.begin(), visible.clear.end(), 1) != visible.clear.end();
+  const int* words = reader.ReadsRawTexels() && !any_clear ? reader.Words().data() : nullptr;
   TileLayers layers;
   PixelSum sum;
   for (int t = 0; t < bins.columns * bins.rows; ++t) {
@@ -983,7 +1072,7 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
       if (options.keep_samples) out.sample_labels(bins.Rect(t, n)).setTo(0);
       continue;
     }
-    RasterizeTile(bins, t, n, visible, layers);
+    RasterizeTile(bins, t, n, visible, words, layers);
     if (!layers.any_clear && reader.ReadsRawTexels()) {
       ResolveRawTile(layers, reader, ss, options.keep_samples, out);
       continue;

@@ -69,6 +69,11 @@ struct FaceTexels {
   // Per face: 1 << 48 | part id << 32 | the RGBA bytes (one uint32, memory order), or 0 where
   // the face spans several values.
   std::vector<uint64_t> value;
+  // The distinct non-zero values, ascending, and per face the index of its value there (0
+  // where value is 0): faces that show the same value share an index, which the rasterizer
+  // writes per sample so that a pixel covered by several such faces needs no lookup.
+  std::vector<uint64_t> distinct;
+  std::vector<uint32_t> index;
 };
 FaceTexels SolidFaceTexels(const Asset3D& asset);
 
