@@ -387,7 +387,10 @@ cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
   const int width = rect.width;
   const int lo = std::max(0, rect.x - radius), hi = std::min(mask.cols, rect.x + width + radius);
   std::vector<std::vector<std::pair<int, int>>> ring(static_cast<size_t>(rows));
-  std::vector<std::pair<int, int>> spans;
+  // Widened runs as begin << 32 | end (begin >= 0), sorted as plain integers in the order
+  // std::pair's would give: its three-way comparison was a third of the dilation's own samples
+  // (the penguin, one thread: dilation and its sort 2.5 -> 2.1 % of the run).
+  std::vector<uint64_t> spans;
   const int y0 = std::max(0, rect.y - radius), y1 = std::min(mask.rows, rect.y + rect.height + radius);
   int next = y0;  // the first mask row whose runs are not in the ring yet
   for (int y = rect.y; y < rect.y + rect.height; ++y) {
@@ -398,14 +401,17 @@ cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
       if (r < 0 || from < y0 || from >= y1) continue;
       for (const auto& [a, b] : ring[size_t(from % rows)]) {
         const int begin = std::max(0, a - r), end = std::min(width, b + r);
-        if (begin < end) spans.push_back({begin, end});
+        if (begin < end) spans.push_back(uint64_t(begin) << 32 | uint64_t(end));
       }
     }
     if (spans.empty()) continue;
     std::sort(spans.begin(), spans.end());
     uint8_t* o = out.ptr<uint8_t>(y - where.y) + (rect.x - where.x);
-    int begin = spans[0].first, end = spans[0].second;
-    for (const auto& [a, b] : spans) {
+    const auto first_of = [](uint64_t span) { return int(span >> 32); };
+    const auto second_of = [](uint64_t span) { return int(span & 0xffffffffu); };
+    int begin = first_of(spans[0]), end = second_of(spans[0]);
+    for (const uint64_t span : spans) {
+      const int a = first_of(span), b = second_of(span);
       if (a > end) {
         std::memset(o + begin, 255, size_t(end - begin));
         begin = a;
