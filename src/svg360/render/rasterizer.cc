@@ -471,6 +471,8 @@ class SurfaceReader {
       : asset_(asset), mesh_(asset.mesh), options_(options), imported_(asset.bodies.empty()),
         to_camera_(camera.ToCamera()) {
     setups_.resize(visible.face.size());
+    if (imported_) triangles_.resize(visible.face.size());
+    regions_ = TextureRegions(asset);
     solid_.assign(visible.face.size(), 0);
     words_.resize(visible.face.size());
     distinct_ = &texels.distinct;
@@ -482,19 +484,19 @@ class SurfaceReader {
       const ScreenVertex &a = screen[face[0]], &b = screen[face[1]], &c = screen[face[2]];
       FaceSetup& s = setups_[slot];
       s.face = f;
-      s.ax = a.fx;
-      s.ay = a.fy;
-      s.bax = b.fx - a.fx;
-      s.bay = b.fy - a.fy;
-      s.cax = c.fx - a.fx;
-      s.cay = c.fy - a.fy;
-      s.area = s.bax * s.cay - s.bay * s.cax;
       s.opacity = FaceOpacity(asset, f);
+      ScreenTriangle triangle;
+      triangle.ax = a.fx;
+      triangle.ay = a.fy;
+      triangle.bax = b.fx - a.fx;
+      triangle.bay = b.fy - a.fy;
+      triangle.cax = c.fx - a.fx;
+      triangle.cay = c.fy - a.fy;
+      triangle.area = triangle.bax * triangle.cay - triangle.bay * triangle.cax;
+      if (imported_) triangles_[slot] = triangle;
       if (!imported_) {
-        const BodyTexture& tex = asset.bodies[mesh_.face_body[f]];
-        const bool back = mesh_.face_back[f];
-        s.texture = PlaneOf(s, mesh_.uvs[face[0]], mesh_.uvs[face[1]], mesh_.uvs[face[2]], tex.roi,
-                            back ? tex.back_rgba : tex.front_rgba, back ? tex.back_labels : tex.front_labels);
+        const TextureRegion& region = regions_[size_t(mesh_.face_body[f]) * 2 + (mesh_.face_back[f] ? 1 : 0)];
+        s.texture = PlaneOf(triangle, mesh_.uvs[face[0]], mesh_.uvs[face[1]], mesh_.uvs[face[2]], region);
         // SolidFaceTexels allows half a texel past the face's texture triangle; a sample the
         // fixed-point edges count inside lies within 1/256 sample of the face, which moves its
         // texel by at most that much unless the face is a sliver seen edge-on.
@@ -543,7 +545,7 @@ class SurfaceReader {
   TexelRead Read(int slot, int sx, int sy) const {
     const FaceSetup& s = setups_[slot];
     const double px = sx + 0.5, py = sy + 0.5;
-    if (imported_) return ReadImported(s, px, py);
+    if (imported_) return ReadImported(s.face, triangles_[size_t(slot)], px, py);
     const cv::Vec4b* t;
     uint16_t label;
     RawTexel(slot, sx, sy, t, label);
@@ -555,14 +557,40 @@ class SurfaceReader {
   // flat triangle under an orthographic camera, so a sample's texel is two multiply-adds per
   // axis from its index (the barycentric blend with two divisions per sample was the single
   // largest cost of a render).
-  struct TexturePlane {
-    double u0 = 0, ux = 0, uy = 0, v0 = 0, vx = 0, vy = 0;  // texel coordinates at sample (0, 0), per sample step
-    int x0 = 0, y0 = 0, width = 1, height = 1;           // the texture's region (texel coordinates)
+  // One body sheet's texture: its region (texel coordinates) and images, shared by its faces.
+  struct TextureRegion {
+    int x0 = 0, y0 = 0, width = 1, height = 1;
     const cv::Vec4b* rgba = nullptr;
     const uint16_t* labels = nullptr;
     size_t rgba_stride = 0, label_stride = 0;  // elements per row
+  };
+  // Per body, its front (2 b) and back (2 b + 1) sheet's region.
+  static std::vector<TextureRegion> TextureRegions(const Asset3D& asset) {
+    std::vector<TextureRegion> regions;
+    for (const BodyTexture& body : asset.bodies)
+      for (const bool back : {false, true}) {
+        const cv::Mat &rgba = back ? body.back_rgba : body.front_rgba, &labels = back ? body.back_labels : body.front_labels;
+        TextureRegion r;
+        r.x0 = body.roi.x;
+        r.y0 = body.roi.y;
+        r.width = body.roi.width;
+        r.height = body.roi.height;
+        r.rgba = rgba.ptr<cv::Vec4b>();
+        r.labels = labels.ptr<uint16_t>();
+        r.rgba_stride = rgba.step / sizeof(cv::Vec4b);
+        r.label_stride = labels.step / sizeof(uint16_t);
+        regions.push_back(r);
+      }
+    return regions;
+  }
+  // A face's plane, 56 bytes with the region shared: with the face and opacity one cache line
+  // per face (the full region per face made the setups 176 bytes, three lines, and 6 MB a view).
+  struct TexturePlane {
+    double u0 = 0, ux = 0, uy = 0, v0 = 0, vx = 0, vy = 0;  // texel coordinates at sample (0, 0), per sample step
+    const TextureRegion* region = nullptr;
     // The texel sample (sx, sy) shows (clamped into the region): its colour and part id.
     void Read(int sx, int sy, const cv::Vec4b*& color, uint16_t& label) const {
+      const auto& [x0, y0, width, height, rgba, labels, rgba_stride, label_stride] = *region;
       const int tx = std::clamp(FloorIndex(u0 + ux * sx + uy * sy) - x0, 0, width - 1);
       const int ty = std::clamp(FloorIndex(v0 + vx * sx + vy * sy) - y0, 0, height - 1);
       color = rgba + size_t(ty) * rgba_stride + size_t(tx);
@@ -574,6 +602,7 @@ class SurfaceReader {
     // that span is at most 2 x 2 texels of one value, every sample reads that value. Flat
     // icons are mostly such areas: four reads instead of n^2 (the resolve's largest cost).
     bool UniformOver(int sx, int sy, int n, const cv::Vec4b*& color, uint16_t& label) const {
+      const auto& [x0, y0, width, height, rgba, labels, rgba_stride, label_stride] = *region;
       int tx0 = std::numeric_limits<int>::max(), tx1 = -1, ty0 = tx0, ty1 = -1;
       for (int corner = 0; corner < 4; ++corner) {
         const int x = sx + (corner & 1) * (n - 1), y = sy + (corner >> 1) * (n - 1);
@@ -595,16 +624,20 @@ class SurfaceReader {
     }
   };
   struct FaceSetup {
-    double ax, ay, bax, bay, cax, cay, area;  // vertex a and the edges a->b, a->c in sample space
+    TexturePlane texture;  // our bodies
     int face;
     float opacity;
-    TexturePlane texture;  // our bodies
+  };
+  static_assert(sizeof(FaceSetup) <= 64, "a face's setup fits one cache line");
+  // A face on screen: vertex a and the edges a->b, a->c in sample space.
+  struct ScreenTriangle {
+    double ax = 0, ay = 0, bax = 0, bay = 0, cax = 0, cay = 0, area = 0;
   };
 
   // The plane through the three vertices' texture coordinates, in sample indices (sample
   // (sx, sy) is at sx + 0.5, sy + 0.5).
-  static TexturePlane PlaneOf(const FaceSetup& s, const Eigen::Vector2f& t0, const Eigen::Vector2f& t1,
-                              const Eigen::Vector2f& t2, const cv::Rect& roi, const cv::Mat& rgba, const cv::Mat& labels) {
+  static TexturePlane PlaneOf(const ScreenTriangle& s, const Eigen::Vector2f& t0, const Eigen::Vector2f& t1,
+                              const Eigen::Vector2f& t2, const TextureRegion& region) {
     TexturePlane p;
     if (std::abs(s.area) > 1e-12) {
       const double du1 = double(t1.x()) - t0.x(), du2 = double(t2.x()) - t0.x();
@@ -617,19 +650,12 @@ class SurfaceReader {
     }
     p.u0 = t0.x() + p.ux * (0.5 - s.ax) + p.uy * (0.5 - s.ay);
     p.v0 = t0.y() + p.vx * (0.5 - s.ax) + p.vy * (0.5 - s.ay);
-    p.x0 = roi.x;
-    p.y0 = roi.y;
-    p.width = roi.width;
-    p.height = roi.height;
-    p.rgba = rgba.ptr<cv::Vec4b>();
-    p.labels = labels.ptr<uint16_t>();
-    p.rgba_stride = rgba.step / sizeof(cv::Vec4b);
-    p.label_stride = labels.step / sizeof(uint16_t);
+    p.region = &region;
     return p;
   }
 
   // Barycentric weights of sample centre (px, py), clamped into the face.
-  static void Barycentrics(const FaceSetup& s, double px, double py, double& w0, double& w1, double& w2) {
+  static void Barycentrics(const ScreenTriangle& s, double px, double py, double& w0, double& w1, double& w2) {
     w1 = w2 = 0;
     if (std::abs(s.area) > 1e-12) {
       w1 = ((px - s.ax) * s.cay - (py - s.ay) * s.cax) / s.area;
@@ -653,8 +679,7 @@ class SurfaceReader {
   }
 
   // An imported mesh: material colour x vertex colour x texture (glTF's model).
-  TexelRead ReadImported(const FaceSetup& s, double px, double py) const {
-    const int f = s.face;
+  TexelRead ReadImported(int f, const ScreenTriangle& s, double px, double py) const {
     double w0, w1, w2;
     Barycentrics(s, px, py, w0, w1, w2);
     const Eigen::Vector3i& face = mesh_.faces[f];
@@ -688,8 +713,11 @@ class SurfaceReader {
   bool imported_;
   Eigen::Vector3d to_camera_;
   std::vector<FaceSetup> setups_;
+  std::vector<ScreenTriangle> triangles_;  // per slot, imported meshes only (barycentrics)
+  std::vector<TextureRegion> regions_;     // TextureRegions(asset): the planes point into it
   // Per slot, the value (PackTexel) the face shows everywhere (FaceTexels), else 0: apart from
-  // the 176-byte setups, which the resolve's per-pixel lookups missed in cache.
+  // the 64-byte setups (176 before their regions were shared), which the resolve's per-pixel
+  // lookups missed in cache.
   std::vector<uint64_t> solid_;
   std::vector<int> words_;                         // per slot: see Words()
   const std::vector<uint64_t>* distinct_ = nullptr;  // FaceTexels::distinct
