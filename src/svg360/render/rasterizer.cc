@@ -1013,6 +1013,60 @@ PixelGlance GlanceAt(const TileBuffer& tile, int x, int y, int run_time_ss) {
   return glance;
 }
 
+#if SVG360_AVX2_KERNEL
+// Pixels x .. x + 7 of row y at 3 x 3 samples, when every one of their 72 samples carries the
+// same solid word: that value at full coverage, with each pixel's nearest depth taken in the
+// scalar scan order (a sample column deinterleaved per lane, then std::min's rule: a later
+// sample wins only when strictly nearer), so the same bytes as GlanceAt and
+// WriteOneTexelPixel. Returns false, writing nothing, otherwise. Part interiors are long runs
+// of such blocks.
+__attribute__((target("avx2"))) bool ResolveSolidBlockAvx2(const TileBuffer& tile, const SurfaceReader& reader, int x,
+                                                          int y, bool keep_samples, ViewRender& out) {
+  constexpr int ss = 3;
+  const cv::Rect& rect = tile.rect;
+  const size_t first = size_t(y * ss - rect.y) * rect.width + size_t(x * ss - rect.x);
+  const int word = tile.face[first];
+  if (word < SurfaceReader::kSolidWord) return false;
+  const __m256i expected = _mm256_set1_epi32(word);
+  __m256i same = _mm256_set1_epi32(-1);
+  for (int j = 0; j < ss; ++j) {
+    const int* row = tile.face.data() + first + size_t(j) * rect.width;
+    for (int k = 0; k < 3; ++k)
+      same = _mm256_and_si256(same, _mm256_cmpeq_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 8 * k)), expected));
+  }
+  if (_mm256_movemask_epi8(same) != -1) return false;
+  // Nearest depth per pixel: samples (row j, column i) in scan order.
+  __m256 nearest = _mm256_setzero_ps();
+  for (int j = 0; j < ss; ++j) {
+    const float* row = tile.depth.data() + first + size_t(j) * rect.width;
+    const __m256 a = _mm256_loadu_ps(row), b = _mm256_loadu_ps(row + 8), c = _mm256_loadu_ps(row + 16);
+    // Column i of the eight pixels: samples 3 p + i, gathered by two blends and a permute.
+    const __m256 column[3] = {
+        _mm256_permutevar8x32_ps(_mm256_blend_ps(_mm256_blend_ps(a, b, 0b10010010), c, 0b00100100),
+                                 _mm256_setr_epi32(0, 3, 6, 1, 4, 7, 2, 5)),
+        _mm256_permutevar8x32_ps(_mm256_blend_ps(_mm256_blend_ps(a, b, 0b00100100), c, 0b01001001),
+                                 _mm256_setr_epi32(1, 4, 7, 2, 5, 0, 3, 6)),
+        _mm256_permutevar8x32_ps(_mm256_blend_ps(_mm256_blend_ps(a, b, 0b01001001), c, 0b10010010),
+                                 _mm256_setr_epi32(2, 5, 0, 3, 6, 1, 4, 7))};
+    for (int i = 0; i < 3; ++i)  // min_ps(s, m) is s < m ? s : m, as std::min(m, s)
+      nearest = j == 0 && i == 0 ? column[0] : _mm256_min_ps(column[i], nearest);
+  }
+  const uint64_t texel = reader.SolidValue(word);
+  const uint16_t label = TexelLabel(texel);
+  const uint32_t color = (uint32_t(texel) & 0x00ffffffu) | 0xff000000u;  // RGB, alpha 255 (memory order)
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(out.rgba.ptr<cv::Vec4b>(y) + x), _mm256_set1_epi32(int(color)));
+  _mm256_storeu_ps(out.depth.ptr<float>(y) + x, nearest);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(out.labels.ptr<uint16_t>(y) + x), _mm_set1_epi16(short(label)));
+  if (keep_samples)
+    for (int j = 0; j < ss; ++j) {
+      uint16_t* kept = out.sample_labels.ptr<uint16_t>(y * ss + j) + x * ss;
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept), _mm256_set1_epi16(short(label)));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(kept + 16), _mm_set1_epi16(short(label)));
+    }
+  return true;
+}
+#endif
+
 // The usual tile (our own bodies, flat shading, nothing see-through). A pixel whose faces all
 // show one texel value is that value over its covered samples (the same sums the samples would
 // give): first at a glance (one solid word), else face by face (FacesOver); the others are
@@ -1025,8 +1079,21 @@ void ResolveRawTileWith(const TileLayers& layers, const SurfaceReader& reader, i
   const int ss = kSs ? kSs : run_time_ss;
   const TileBuffer& tile = layers.opaque;
   const cv::Rect& rect = tile.rect;
+  [[maybe_unused]] const bool blocks = kSs == 3 && UseAvx2Kernel();
+  const int x_end = (rect.x + rect.width) / ss;
   for (int y = rect.y / ss; y < (rect.y + rect.height) / ss; ++y)
-    for (int x = rect.x / ss; x < (rect.x + rect.width) / ss; ++x) {
+    for (int x = rect.x / ss, block_end = x; x < x_end; ++x) {
+#if SVG360_AVX2_KERNEL
+      // Eight pixels at once where one solid word covers all their samples; else eight one by
+      // one (block_end), so each block is tried once.
+      if (blocks && x >= block_end && x + 8 <= x_end) {
+        if (ResolveSolidBlockAvx2(tile, reader, x, y, keep_samples, out)) {
+          x += 7;
+          continue;
+        }
+        block_end = x + 8;
+      }
+#endif
       const PixelGlance glance = GlanceAt<kSs>(tile, x, y, ss);
       if (glance.covered == 0) {  // background
         if (keep_samples)

@@ -239,8 +239,9 @@ TEST(Render, ShortcutsGiveTheSampleBySampleResult) {
   }
 }
 
-// The AVX2 span (where the CPU has it) and the portable loop fill the same samples with the same
-// depths: every view of the grid, the horse's slivers and part boundaries included.
+// The AVX2 kernels (where the CPU has it: the opaque span, the eight-pixel solid blocks of the
+// resolve) and the portable loops give the same views: every view of the grid, the horse's
+// slivers and part boundaries included.
 TEST(Render, Avx2KernelGivesThePortableBytes) {
   const Lifted l = Lift(testing::SharedDataDir() / "dev" / "noto__horse.svg", 160);
   const std::vector<ViewAngle> views = DefaultGrid();
@@ -251,6 +252,7 @@ TEST(Render, Avx2KernelGivesThePortableBytes) {
   for (size_t i = 0; i < views.size(); ++i) {
     SCOPED_TRACE(::testing::Message() << "yaw " << views[i].yaw << " pitch " << views[i].pitch);
     EXPECT_EQ(cv::norm(portable[i].rgba, fast[i].rgba, cv::NORM_INF), 0);
+    EXPECT_EQ(cv::norm(portable[i].labels, fast[i].labels, cv::NORM_INF), 0);
     EXPECT_EQ(cv::norm(portable[i].sample_labels, fast[i].sample_labels, cv::NORM_INF), 0);
     EXPECT_EQ(cv::countNonZero(portable[i].depth != fast[i].depth), 0);
   }
