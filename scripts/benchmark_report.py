@@ -131,19 +131,24 @@ if os.path.exists(profile_path):
     out.append("")
     out.append("## Profile (`scripts/profile.sh`)")
     out.append("")
-    out.append("How to read it: `RasterizeTriangle` walks each face's rows (edge functions carried as quotient and "
-               "remainder, the row carry branch-free) and z-tests its samples; `RenderView` is mostly the inlined resolve "
-               "(`ResolveRawTile`: a pixel whose faces all show one texel value, found per face once per asset by "
-               "`SolidFaceTexels` or from the face's texel plane over the pixel, is that value; `ResolveRawPixel` "
-               "resolves the others, at part and colour edges, sample by sample); "
+    out.append("How to read it: `RasterizeOpaqueTriangleAvx2` (`RasterizeTriangle` on CPUs without AVX2: the same "
+               "bytes) walks each face's rows (edge functions carried as quotient and remainder, the row carry "
+               "branch-free) and z-tests a row's span eight samples at a time; the opaque pass writes per sample a "
+               "face's slot or, for a face that shows one texel value everywhere (`SolidFaceTexels`, once per asset), "
+               "that value's shared word. `ResolveRawTileWith<3>` is the resolve: eight pixels at once where one solid "
+               "word covers all their samples (`ResolveSolidBlockAvx2`, part interiors), else a branch-free glance per "
+               "pixel (one solid word: that value), else its distinct faces, each checked by its texel plane over the "
+               "pixel (`WriteOneTexelPixel` writes such pixels); `ResolveRawPixel` resolves the rest, at part and colour "
+               "edges, sample by sample. "
                "`SelectVisibleFaces`, `BinFaces` and `SurfaceReader` set up every face once per view (the lift's mesh "
                "merges flat interior cells, so what is left is mostly the fine band at the outlines, ~5 px² a face); "
                "the render's cost follows the faces' rows more than the samples (`svg360 run --supersample 2` has 2.25x "
-               "fewer samples and renders only ~25 % faster); "
+               "fewer samples and rendered only ~25 % faster); "
                "`VectorizeView` (with its inlined part shape, bottom layer and bounding boxes, one pass each), `TraceMask`, "
                "`DilateByDisc` (run-length), `RowRuns` and potrace's symbols (unnamed: the hottest is its "
-               "`calc_lon`, whose cost grows with the path length at 3x resolution) are the vectorizer; `pvm_irq_enable` is the kernel "
-               "handling page faults; `do_lookup_x` and `_dl_relocate_object` the dynamic linker at start-up (not in "
+               "`calc_lon`, whose cost grows with the path length at 3x resolution) are the vectorizer; `pvm_irq_enable` is "
+               "kernel time in the VM's paravirtual interrupt handling (a run takes only ~13 k page faults); "
+               "`do_lookup_x` and `_dl_relocate_object` the dynamic linker at start-up (not in "
                "`svg360 bench`'s figures, which time the stages in-process): a run's 0.16 s start-up is mostly linking "
                "the ~180 libraries that OpenCV's ximgproc and imgcodecs pull in as Debian builds them (GDAL, GDCM, HDF5).")
     out.append("")

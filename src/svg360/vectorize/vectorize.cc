@@ -188,17 +188,27 @@ struct PartExtent {
   cv::Rect Box() const { return count ? cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) : cv::Rect(); }
 };
 
+// Per part, its solid pixels' count and bounding box. A row is walked run by run (a run: equal
+// labels over solid pixels), each run counted and boxed once: per pixel, only the comparisons
+// that end runs (the per-pixel updates were 3 % of a run).
 std::vector<PartExtent> VisibleExtents(const cv::Mat& labels, const cv::Mat& solid, size_t parts) {
   std::vector<PartExtent> extents(parts + 1);
   for (int y = 0; y < labels.rows; ++y) {
     const uint16_t* label = labels.ptr<uint16_t>(y);
     const uint8_t* in = solid.ptr<uint8_t>(y);
-    for (int x = 0; x < labels.cols; ++x) {
-      if (!in[x] || label[x] == 0 || label[x] > parts) continue;
-      PartExtent& e = extents[label[x]];
-      ++e.count;
-      e.x0 = std::min(e.x0, x);
-      e.x1 = std::max(e.x1, x);
+    for (int x = 0; x < labels.cols;) {
+      if (!in[x]) {
+        ++x;
+        continue;
+      }
+      const uint16_t l = label[x];
+      const int begin = x;
+      while (x < labels.cols && in[x] && label[x] == l) ++x;
+      if (l == 0 || l > parts) continue;
+      PartExtent& e = extents[l];
+      e.count += x - begin;
+      e.x0 = std::min(e.x0, begin);
+      e.x1 = std::max(e.x1, x - 1);
       e.y0 = std::min(e.y0, y);
       e.y1 = std::max(e.y1, y);
     }
