@@ -1128,9 +1128,14 @@ ViewRender BlankView(const Camera& camera, int ss, bool keep_samples) {
   const int size = camera.size();
   ViewRender out;
   out.view = camera.view();
-  out.rgba = cv::Mat(size, size, CV_8UC4, cv::Scalar::all(0));
-  out.labels = cv::Mat(size, size, CV_16U, cv::Scalar(0));
-  out.depth = cv::Mat(size, size, CV_32F, cv::Scalar(std::numeric_limits<float>::infinity()));
+  // Filled by memset and fill_n: cv::Mat::setTo copies a Scalar's pattern piece by piece (with
+  // the background tiles' clearing, 1.4 % of a run).
+  out.rgba.create(size, size, CV_8UC4);
+  out.labels.create(size, size, CV_16U);
+  out.depth.create(size, size, CV_32F);
+  std::memset(out.rgba.data, 0, out.rgba.total() * out.rgba.elemSize());
+  std::memset(out.labels.data, 0, out.labels.total() * out.labels.elemSize());
+  std::fill_n(out.depth.ptr<float>(), out.depth.total(), std::numeric_limits<float>::infinity());
   out.supersample = ss;
   // Not cleared here: ResolvePixel writes every sample of a tile with faces, RenderView clears
   // the others (the buffer is 9 x a view's pixels; writing it twice was 7 % of a run).
@@ -1164,7 +1169,10 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
   PixelSum sum;
   for (int t = 0; t < bins.columns * bins.rows; ++t) {
     if (bins.start[t] == bins.start[t + 1]) {  // nothing there: background
-      if (options.keep_samples) out.sample_labels(bins.Rect(t, n)).setTo(0);
+      if (options.keep_samples) {
+        const cv::Rect r = bins.Rect(t, n);
+        for (int y = r.y; y < r.y + r.height; ++y) std::memset(out.sample_labels.ptr<uint16_t>(y) + r.x, 0, size_t(r.width) * 2);
+      }
       continue;
     }
     RasterizeTile(bins, t, n, visible, words, layers);
