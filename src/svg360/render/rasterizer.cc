@@ -1015,7 +1015,8 @@ PixelGlance GlanceAt(const TileBuffer& tile, int x, int y, int run_time_ss) {
 
 #if SVG360_AVX2_KERNEL
 // Pixels x .. x + 7 of row y at 3 x 3 samples, when every one of their 72 samples carries the
-// same solid word: that value at full coverage, with each pixel's nearest depth taken in the
+// same solid word or none (background: 28 % of the pixels of the tiles the penguin's faces
+// touch): that value at full coverage, with each pixel's nearest depth taken in the
 // scalar scan order (a sample column deinterleaved per lane, then std::min's rule: a later
 // sample wins only when strictly nearer), so the same bytes as GlanceAt and
 // WriteOneTexelPixel. Returns false, writing nothing, otherwise. Part interiors are long runs
@@ -1026,7 +1027,7 @@ __attribute__((target("avx2"))) bool ResolveSolidBlockAvx2(const TileBuffer& til
   const cv::Rect& rect = tile.rect;
   const size_t first = size_t(y * ss - rect.y) * rect.width + size_t(x * ss - rect.x);
   const int word = tile.face[first];
-  if (word < SurfaceReader::kSolidWord) return false;
+  if (word >= 0 && word < SurfaceReader::kSolidWord) return false;
   const __m256i expected = _mm256_set1_epi32(word);
   __m256i same = _mm256_set1_epi32(-1);
   for (int j = 0; j < ss; ++j) {
@@ -1035,6 +1036,15 @@ __attribute__((target("avx2"))) bool ResolveSolidBlockAvx2(const TileBuffer& til
       same = _mm256_and_si256(same, _mm256_cmpeq_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(row + 8 * k)), expected));
   }
   if (_mm256_movemask_epi8(same) != -1) return false;
+  if (word < 0) {  // background (the view's images start blank): only the samples' part ids
+    if (keep_samples)
+      for (int j = 0; j < ss; ++j) {
+        uint16_t* kept = out.sample_labels.ptr<uint16_t>(y * ss + j) + x * ss;
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept), _mm256_setzero_si256());
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(kept + 16), _mm_setzero_si128());
+      }
+    return true;
+  }
   // Nearest depth per pixel: samples (row j, column i) in scan order.
   __m256 nearest = _mm256_setzero_ps();
   for (int j = 0; j < ss; ++j) {
@@ -1084,8 +1094,8 @@ void ResolveRawTileWith(const TileLayers& layers, const SurfaceReader& reader, i
   for (int y = rect.y / ss; y < (rect.y + rect.height) / ss; ++y)
     for (int x = rect.x / ss, block_end = x; x < x_end; ++x) {
 #if SVG360_AVX2_KERNEL
-      // Eight pixels at once where one solid word covers all their samples; else eight one by
-      // one (block_end), so each block is tried once.
+      // Eight pixels at once where one solid word (or none) covers all their samples; else eight
+      // one by one (block_end), so each block is tried once.
       if (blocks && x >= block_end && x + 8 <= x_end) {
         if (ResolveSolidBlockAvx2(tile, reader, x, y, keep_samples, out)) {
           x += 7;
