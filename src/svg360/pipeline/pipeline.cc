@@ -59,7 +59,7 @@ void FinishView(StageResults& r, size_t i, const ViewStream& stream) {
   const int thumb = ContactThumbPx(r.views.size());
   const cv::Mat& rgba = r.renders[i].rgba;
   if (rgba.cols >= thumb && rgba.rows >= thumb) r.thumbnails[i] = ShrinkByArea(rgba, cv::Size(thumb, thumb));
-  else cv::resize(rgba, r.thumbnails[i], cv::Size(thumb, thumb), 0, 0, cv::INTER_AREA);  // views under 160 px
+  else cv::resize(rgba, r.thumbnails[i], cv::Size(thumb, thumb), 0, 0, cv::INTER_AREA);  // views smaller than it
   if (stream.on_view) stream.on_view(i, r);
   if (stream.keep_renders) return;
   ViewRender& v = r.renders[i];

@@ -33,11 +33,12 @@ struct ScreenVertex {
   float z;
 };
 
-// The samples of one tile of a view: depth and the index of the visible face seen there
-// (-1 = none). Tiles are cache-sized, so a view never holds a full-resolution sample buffer.
 // Samples past the end of a tile's buffers that the AVX2 span may read and write back.
 constexpr size_t kSpanPad = 8;
 
+// The samples of one tile of a view: depth and the index of the visible face seen there
+// (-1 = none), or its sample word (SurfaceReader::Words). Tiles are cache-sized, so a view
+// never holds a full-resolution sample buffer.
 struct TileBuffer {
   cv::Rect rect;  // in samples
   std::vector<float> depth;
@@ -493,8 +494,9 @@ class SurfaceReader {
       triangle.cax = c.fx - a.fx;
       triangle.cay = c.fy - a.fy;
       triangle.area = triangle.bax * triangle.cay - triangle.bay * triangle.cax;
-      if (imported_) triangles_[slot] = triangle;
-      if (!imported_) {
+      if (imported_) {
+        triangles_[slot] = triangle;
+      } else {
         const TextureRegion& region = regions_[size_t(mesh_.face_body[f]) * 2 + (mesh_.face_back[f] ? 1 : 0)];
         s.texture = PlaneOf(triangle, mesh_.uvs[face[0]], mesh_.uvs[face[1]], mesh_.uvs[face[2]], region);
         // SolidFaceTexels allows half a texel past the face's texture triangle; a sample the
@@ -1079,8 +1081,9 @@ __attribute__((target("avx2"))) bool ResolveSolidBlockAvx2(const TileBuffer& til
 
 // The usual tile (our own bodies, flat shading, nothing see-through). A pixel whose faces all
 // show one texel value is that value over its covered samples (the same sums the samples would
-// give): first at a glance (one solid word), else face by face (FacesOver); the others are
-// resolved sample by sample. Counted on the penguin: 30 % of covered pixels lie in one face,
+// give): eight at once where one solid word or none covers them (ResolveSolidBlockAvx2), else
+// at a glance (one solid word), else face by face (FacesOver); the others are resolved sample
+// by sample. Counted on the penguin: 30 % of covered pixels lie in one face,
 // 47 % in two, 13 % in three; the glance takes 79 % of them (teapot 77 %, cake 79 %), without
 // the distinct-face search and its mispredicted branches.
 template <int kSs>

@@ -197,8 +197,8 @@ __attribute__((target_clones("avx2", "default"))) void AddWeightedRow(const uint
   for (int x = 0; x < n; ++x) sums[x] += uint32_t(in[x]) * weight;
 }
 
-// Output row by output row, averaged down (a weighted sum of whole source rows, which the
-// compiler vectorizes: the larger pass), then across (a few taps per output pixel) for a fixed
+// Output row by output row, averaged down (a weighted sum of whole source rows,
+// AddWeightedRow: the larger pass), then across (a few taps per output pixel) for a fixed
 // channel count. 32 bits hold every sum: at most 255 x 2^24 plus the rounding half 2^23.
 template <int kChannels>
 cv::Mat ShrinkWith(const cv::Mat& image, const AreaTaps& down, const AreaTaps& across) {
