@@ -516,13 +516,12 @@ void WriteContactSheet(const fs::path& out, const StageResults& r, const std::ve
   std::vector<cv::Mat> views(r.vectors.size()), outlines(r.vectors.size());
   tbb::parallel_for(size_t(0), r.vectors.size(), [&](size_t i) {
     InputOptions load;
-    load.size = 320;
-    // Each drawing shrunk to its thumbnail at once, so the sheet never holds 320 px images.
+    // Drawn at the thumbnail's size: cairo's coverage antialiasing is what a 2x render shrunk by
+    // area gave, at a quarter of the pixels (the 320 px renders were 0.15 s of a 51-view run's
+    // 0.23 s of writing).
+    load.size = thumb;
     const auto render_thumb = [&](const std::string& svg) {
-      cv::Mat small;
-      cv::resize(SvgRenderer(ParseSvg(svg, "view.svg", load.load), load.size).RenderDocument(), small,
-                 cv::Size(thumb, thumb), 0, 0, cv::INTER_AREA);
-      return small;
+      return SvgRenderer(ParseSvg(svg, "view.svg", load.load), load.size).RenderDocument();
     };
     outlines[i] = render_thumb(WriteViewSvg(r.vectors[i], r.parts, {}, /*outline=*/true));
     views[i] = r.lines.active ? render_thumb(WriteViewSvg(r.vectors[i], r.parts)) : r.thumbnails[i];

@@ -4,6 +4,7 @@
 #include <pugixml.hpp>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "svg360/util/error.h"
 #include "svg360/util/output_dir.h"
@@ -32,14 +33,26 @@ std::string ViewerHtml(const nlohmann::json& manifest, const std::vector<std::st
                        const std::vector<uint8_t>& input_png) {
   nlohmann::json data = {{"manifest", manifest}, {"views", views},
                          {"input_png", "data:image/png;base64," + Base64(input_png)}};
-  std::string json = data.dump();
-  // Inside <script>, "</" would end the element early; "<\/" is the same JSON string.
-  for (size_t pos = 0; (pos = json.find("</", pos)) != std::string::npos; pos += 3) json.replace(pos, 2, "<\\/");
-  std::string html = kViewerTemplate;
-  const std::string marker = "/*SVG360_DATA*/";
-  const size_t at = html.find(marker);
-  CheckInvariant(at != std::string::npos, "viewer template has no data marker");
-  html.replace(at, marker.size(), json);
+  const std::string json = data.dump();
+  const std::string_view page = kViewerTemplate, marker = "/*SVG360_DATA*/";
+  const size_t at = page.find(marker);
+  CheckInvariant(at != std::string_view::npos, "viewer template has no data marker");
+  // Built in one pass: replacing each "</" in place moved the rest of a 4 MB string every time
+  // (about a thousand times for 51 views).
+  std::string html;
+  html.reserve(page.size() + json.size() + json.size() / 32);
+  html.append(page.substr(0, at));
+  for (size_t from = 0;;) {
+    // Inside <script>, "</" would end the element early; "<\/" is the same JSON string.
+    const size_t pos = json.find("</", from);
+    if (pos == std::string::npos) {
+      html.append(json, from);
+      break;
+    }
+    html.append(json, from, pos - from).append("<\\/");
+    from = pos + 2;
+  }
+  html.append(page.substr(at + marker.size()));
   return html;
 }
 
