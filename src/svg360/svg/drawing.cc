@@ -1,11 +1,16 @@
 #include "svg360/svg/drawing.h"
 
 #include <spdlog/spdlog.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <opencv2/imgproc.hpp>
+#include <thread>
 
 #include "svg360/util/error.h"
 #include "svg360/util/image.h"
@@ -15,13 +20,33 @@ namespace svg360 {
 
 namespace {
 
-Layer CropLayer(const cv::Mat& full) {
-  cv::Mat alpha;
-  cv::extractChannel(full, alpha, 3);
-  Layer layer;
-  layer.roi = cv::boundingRect(alpha);
-  layer.rgba = layer.roi.area() > 0 ? full(layer.roi).clone() : cv::Mat(0, 0, CV_8UC4);
-  return layer;
+// Every drawable element rendered alone and cropped (the per-part layers), in parallel: a
+// librsvg handle is used by one thread at a time, so each other thread loads the document once.
+// Refused, as one at a time would have been, when the layers hold more than `max_bytes`.
+std::vector<Layer> RenderLayers(const Document& doc, const SvgRenderer& renderer,
+                                const std::vector<DrawableElement>& drawables, size_t max_bytes) {
+  std::vector<Layer> layers(drawables.size());
+  Progress progress("input: element layers", static_cast<int>(drawables.size()));
+  const std::thread::id caller = std::this_thread::get_id();
+  tbb::enumerable_thread_specific<std::unique_ptr<SvgRenderer>> others;
+  std::atomic<size_t> bytes{0};
+  std::atomic<bool> too_many{false};
+  tbb::parallel_for(size_t(0), drawables.size(), [&](size_t i) {
+    if (too_many.load(std::memory_order_relaxed)) return;
+    std::unique_ptr<SvgRenderer>& own = others.local();
+    if (std::this_thread::get_id() != caller && !own) own = std::make_unique<SvgRenderer>(doc, renderer.transform().size);
+    const SvgRenderer& here = std::this_thread::get_id() == caller ? renderer : *own;
+    Layer& layer = layers[i];
+    layer.rgba = here.RenderElement(drawables[i].id, layer.roi);
+    // Past the limit for the layers rendered so far, the sum over all of them is past it too.
+    if (bytes += layer.rgba.total() * layer.rgba.elemSize(); bytes > max_bytes) too_many = true;
+    progress.Tick();
+  });
+  if (too_many) {
+    throw InputError(doc.source + ": its element layers need more than " + std::to_string(max_bytes >> 20) +
+                     " MiB (limit --max-memory)");
+  }
+  return layers;
 }
 
 // Alpha-weighted mean colour of a layer (what a gradient looks like on average).
@@ -122,16 +147,10 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
   drawing.canvas = renderer.transform();
   drawing.raster = renderer.RenderDocument();
 
-  Progress progress("input: element layers", static_cast<int>(drawables.size()));
-  size_t layer_bytes = 0;
-  for (const DrawableElement& element : drawables) {
-    Layer layer = CropLayer(renderer.RenderElement(element.id));
-    progress.Tick();
-    layer_bytes += layer.rgba.total() * layer.rgba.elemSize();
-    if (layer_bytes > options.max_layer_bytes) {
-      throw InputError(doc.source + ": its element layers need more than " +
-                       std::to_string(options.max_layer_bytes >> 20) + " MiB (limit --max-memory)");
-    }
+  std::vector<Layer> layers = RenderLayers(doc, renderer, drawables, options.max_layer_bytes);
+  for (size_t i = 0; i < drawables.size(); ++i) {
+    const DrawableElement& element = drawables[i];
+    Layer& layer = layers[i];
     if (layer.roi.area() == 0) continue;  // paints nothing anywhere (empty, clipped away, ...)
     Part part;
     part.id = element.id;

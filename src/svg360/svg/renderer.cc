@@ -3,6 +3,7 @@
 #include <cairo.h>
 #include <librsvg/rsvg.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "svg360/util/error.h"
@@ -47,12 +48,35 @@ SvgRenderer::~SvgRenderer() {
 
 cv::Mat SvgRenderer::RenderDocument() const { return Render(nullptr); }
 
-cv::Mat SvgRenderer::RenderElement(const std::string& id) const {
+cv::Mat SvgRenderer::RenderElement(const std::string& id, cv::Rect& roi) const {
   const std::string ref = "#" + id;
-  return Render(ref.c_str());
+  return Render(ref.c_str(), &roi);
 }
 
-cv::Mat SvgRenderer::Render(const char* id) const {
+namespace {
+
+// Where a premultiplied ARGB32 buffer has non-zero alpha: what cv::boundingRect of its alpha
+// channel gives, read before any pixel is converted.
+cv::Rect AlphaBox(const unsigned char* data, int width, int height, int stride) {
+  int x0 = width, x1 = -1, y0 = height, y1 = -1;
+  for (int y = 0; y < height; ++y) {
+    const uint32_t* row = reinterpret_cast<const uint32_t*>(data + static_cast<size_t>(y) * stride);
+    int first = 0;
+    while (first < width && (row[first] >> 24) == 0) ++first;
+    if (first == width) continue;
+    int last = width - 1;
+    while ((row[last] >> 24) == 0) --last;
+    x0 = std::min(x0, first);
+    x1 = std::max(x1, last);
+    y0 = std::min(y0, y);
+    y1 = y;
+  }
+  return x1 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+}
+
+}  // namespace
+
+cv::Mat SvgRenderer::Render(const char* id, cv::Rect* crop) const {
   const int size = transform_.size;
   cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, size, size);
   cairo_t* cr = cairo_create(surface);
@@ -64,14 +88,22 @@ cv::Mat SvgRenderer::Render(const char* id) const {
   if (error) g_error_free(error);
   cairo_surface_flush(surface);
   cv::Mat out;
-  if (ok || id) {
-    out = UnpremultiplyArgb32(cairo_image_surface_get_data(surface), size, size,
-                              cairo_image_surface_get_stride(surface));
+  const unsigned char* data = cairo_image_surface_get_data(surface);
+  const int stride = cairo_image_surface_get_stride(surface);
+  if (crop) {
+    // Only the element's box is converted: a layer covers a small part of the canvas, and
+    // converting the whole canvas per element was most of the input stage's own work.
+    *crop = ok ? AlphaBox(data, size, size, stride) : cv::Rect();
+    out = crop->empty() ? cv::Mat(0, 0, CV_8UC4)
+                        : UnpremultiplyArgb32(data + static_cast<size_t>(crop->y) * stride + size_t(crop->x) * 4,
+                                              crop->width, crop->height, stride);
+  } else if (ok || id) {
+    out = UnpremultiplyArgb32(data, size, size, stride);
+    if (!ok) out.setTo(cv::Scalar::all(0));
   }
   cairo_destroy(cr);
   cairo_surface_destroy(surface);
   if (!ok && !id) throw InputError(source_ + ": librsvg failed to render the document");
-  if (!ok) out.setTo(cv::Scalar::all(0));
   return out;
 }
 

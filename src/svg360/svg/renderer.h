@@ -36,11 +36,13 @@ class SvgRenderer {
   // The whole document.
   cv::Mat RenderDocument() const;
   // One element alone (and its subtree), in its document position: its full coverage, also
-  // where later elements would hide it. Empty (all transparent) when librsvg cannot find it.
-  cv::Mat RenderElement(const std::string& id) const;
+  // where later elements would hide it, cropped to where its alpha is non-zero (`roi` receives
+  // the crop). Empty, with an empty roi, when it paints nothing or librsvg cannot find it.
+  cv::Mat RenderElement(const std::string& id, cv::Rect& roi) const;
 
  private:
-  cv::Mat Render(const char* id) const;
+  // The document (id null) or one element; cropped to its alpha's box when `crop` is given.
+  cv::Mat Render(const char* id, cv::Rect* crop = nullptr) const;
   std::string source_;
   void* handle_ = nullptr;  // RsvgHandle*
   CanvasTransform transform_;

@@ -131,10 +131,23 @@ std::vector<int> PartOrder(const ViewRender& view) {
     last_entry->first += a < b ? diff : -diff;
     last_entry->second += 1;
   };
+  const auto four = [](const uint16_t* p) {
+    uint64_t v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  };
   for (int y = 0; y < labels.rows; ++y) {
     const uint16_t* row = labels.ptr<uint16_t>(y);
     const uint16_t* below = y + 1 < labels.rows ? labels.ptr<uint16_t>(y + 1) : nullptr;
     for (int x = 0; x < labels.cols; ++x) {
+      // Four pixels at once inside a part or the background: when they, their right neighbours
+      // and the pixels below all hold one label, none of them is on a boundary (most pixels;
+      // the per-pixel tests were 1.4 % of a run).
+      if (below && x + 4 < labels.cols && four(row + x) == four(row + x + 1) && four(row + x) == four(below + x)) {
+        seen[row[x]] = 1;  // seen[0] is never read
+        x += 3;
+        continue;
+      }
       const int a = row[x];
       if (a == 0) continue;
       seen[size_t(a)] = 1;
