@@ -70,6 +70,7 @@ function(svg360_library name)
     gtest_discover_tests(svg360_${name}_test
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
       PROPERTIES ENVIRONMENT "SVG360_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+                 ENVIRONMENT_MODIFICATION "SVG360_MODULE_DIR=set:${PROJECT_BINARY_DIR}/modules"
       DISCOVERY_TIMEOUT 60)
   endif()
 endfunction()

@@ -107,7 +107,7 @@ fuzz: deps
 	@for t in $(FUZZ_TARGETS); do \
 	  mkdir -p build-fuzz/corpus/$$t build-fuzz/crashes/$$t; \
 	  echo "fuzz: $$t for $(SECONDS) s"; \
-	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp ./build-fuzz/tests/fuzz/svg360_fuzz_$$t \
+	  SVG360_MODULE_DIR=$(CURDIR)/build-fuzz/modules LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp ./build-fuzz/tests/fuzz/svg360_fuzz_$$t \
 	    -max_total_time=$(SECONDS) -timeout=10 -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 \
 	    -artifact_prefix=build-fuzz/crashes/$$t/ build-fuzz/corpus/$$t tests/fuzz/corpus/$$t \
 	    2>build-fuzz/$$t.log || { tail -40 build-fuzz/$$t.log; exit 1; }; \

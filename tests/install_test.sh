@@ -15,10 +15,17 @@ P=$T/prefix
 check "cmake --install" cmake --install "$BUILD" --prefix "$P"
 for f in bin/svg360 lib/libsvg360.so include/svg360/svg360.h lib/cmake/svg360/svg360Config.cmake \
          lib/cmake/svg360/svg360ConfigVersion.cmake lib/cmake/svg360/svg360Targets.cmake lib/pkgconfig/svg360.pc \
-         share/svg360/inkscape/svg360_turntable.inx; do
+         share/svg360/inkscape/svg360_turntable.inx lib/svg360/libsvg360_opencv_extra.so; do
   check "installed $f" [ -e "$P/$f" ]
 done
 check "the installed program runs" "$P/bin/svg360" run "$ROOT/examples/dolphin.svg" -o "$T/cli" --size 128 --grid "yaw=0:359:90,pitch=0:0:1"
+# imgcodecs and ximgproc (~110 libraries) are not loaded at start, only through the module.
+check "the program does not link imgcodecs or ximgproc" bash -c '! readelf -d "$1" | grep -qE "opencv_(imgcodecs|ximgproc)"' _ "$P/bin/svg360"
+check "the installed program finds its module (a line icon is thinned through it)" env -u SVG360_MODULE_DIR \
+  "$P/bin/svg360" run "$ROOT/../shared/data/lines/tabler__automatic-gearbox.svg" -o "$T/lines" --size 128 --grid "yaw=0:359:90,pitch=0:0:1"
+check "and says where it is not" bash -c 'd="$1/moved"; mkdir -p "$d/bin" && cp "$2" "$d/bin/"; \
+  ! env -u SVG360_MODULE_DIR "$d/bin/svg360" run "$3" -o "$1/lines2" --size 128 2>"$1/err" && grep -q "SVG360_MODULE_DIR" "$1/err" && [ ! -e "$1/lines2" ]' \
+  _ "$T" "$P/bin/svg360" "$ROOT/../shared/data/lines/tabler__automatic-gearbox.svg"
 
 # find_package(svg360) -> svg360::svg360
 check "consumer configures with find_package(svg360)" cmake -S "$ROOT/examples/consumer" -B "$T/consumer" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_BUILD_TYPE=Release
@@ -44,7 +51,8 @@ check "and nothing of the stages or OpenCV" bash -c '! nm -DC --defined-only "$1
 check "cpack builds a .deb" bash -c 'cd "$1" && cpack -G DEB -B "$2/deb"' _ "$BUILD" "$T"
 deb=$(ls "$T"/deb/svg360_*.deb 2>/dev/null | head -1)
 check "the .deb holds the program, library, header, CMake package and .pc" bash -c \
-  'c=$(dpkg-deb -c "$1"); for f in ./usr/bin/svg360 ./usr/lib/libsvg360.so ./usr/include/svg360/svg360.h ./usr/lib/cmake/svg360/svg360Config.cmake ./usr/lib/pkgconfig/svg360.pc; do echo "$c" | grep -q " $f" || { echo "missing $f"; exit 1; }; done' _ "$deb"
+  'c=$(dpkg-deb -c "$1"); for f in ./usr/bin/svg360 ./usr/lib/libsvg360.so ./usr/lib/svg360/libsvg360_opencv_extra.so ./usr/include/svg360/svg360.h ./usr/lib/cmake/svg360/svg360Config.cmake ./usr/lib/pkgconfig/svg360.pc; do echo "$c" | grep -q " $f" || { echo "missing $f"; exit 1; }; done' _ "$deb"
 check "the .deb depends on the shared libraries it links (dpkg-shlibdeps)" bash -c 'dpkg-deb -f "$1" Depends | grep -q "libopencv"' _ "$deb"
+check "and on those its module links (ximgproc)" bash -c 'dpkg-deb -f "$1" Depends | grep -q "libopencv-contrib"' _ "$deb"
 
 check_summary install

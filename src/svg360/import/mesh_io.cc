@@ -7,11 +7,11 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "svg360/import/import.h"
 #include "svg360/util/error.h"
+#include "svg360/util/opencv_extra.h"
 
 namespace svg360 {
 
@@ -73,7 +73,7 @@ MeshMaterial ObjMaterial(const tinyobj::material_t& m, const std::filesystem::pa
     const std::filesystem::path texture = path.parent_path() / m.diffuse_texname;
     std::string why;
     if (!IsReadableReferencedFile(texture.string(), &why)) throw InputError(path.string() + ": material '" + m.name + "': texture " + why);
-    const cv::Mat image = cv::imread(texture.string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat image = ReadImageFile(texture.string(), cv::IMREAD_UNCHANGED);
     if (image.empty()) throw InputError(path.string() + ": material '" + m.name + "': cannot read texture " + texture.string());
     material.texture = ToRgba(image);
   }

@@ -1,11 +1,11 @@
 // `--lifter views:DIR`: a folder of rendered views with their cameras, and its writer.
 #include <fstream>
 #include <limits>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "svg360/import/import.h"
 #include "svg360/util/error.h"
+#include "svg360/util/opencv_extra.h"
 #include "svg360/util/image.h"
 
 namespace svg360 {
@@ -58,7 +58,7 @@ ImportedViews ReadViewsFolder(const std::filesystem::path& dir) {
     if (angle.pitch < -90 || angle.pitch > 90) throw InputError(at + ": pitch must be in [-90, 90]");
     const std::filesystem::path file = dir / v["file"].get<std::string>();
     if (std::error_code ec; std::filesystem::exists(file, ec) && !IsReadableReferencedFile(file, &why)) throw InputError(at + ": " + why);
-    const cv::Mat image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+    const cv::Mat image = ReadImageFile(file.string(), cv::IMREAD_UNCHANGED);
     if (image.empty()) throw InputError(file.string() + ": cannot read the view PNG");
     if (image.rows != image.cols) throw InputError(file.string() + ": views must be square, got " + std::to_string(image.cols) + "x" + std::to_string(image.rows));
     if (image.channels() != 4) throw InputError(file.string() + ": views need an alpha channel (RGBA with a transparent background)");
@@ -79,7 +79,7 @@ ImportedViews ReadViewsFolder(const std::filesystem::path& dir) {
       if (!v["depth"].is_string()) throw InputError(at + ": 'depth' must be a file name");
       const std::filesystem::path depth_file = dir / v["depth"].get<std::string>();
       if (std::error_code ec; std::filesystem::exists(depth_file, ec) && !IsReadableReferencedFile(depth_file, &why)) throw InputError(at + ": " + why);
-      const cv::Mat d = cv::imread(depth_file.string(), cv::IMREAD_ANYDEPTH);
+      const cv::Mat d = ReadImageFile(depth_file.string(), cv::IMREAD_ANYDEPTH);
       if (d.empty() || d.type() != CV_16U) throw InputError(depth_file.string() + ": depth must be a 16-bit grey PNG");
       if (d.size() != r.rgba.size()) throw InputError(depth_file.string() + ": depth size differs from its view");
       for (int y = 0; y < d.rows; ++y)

@@ -3,11 +3,11 @@
 #include <cmath>
 #include <map>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/ximgproc.hpp>
 #include <set>
 
 #include "svg360/lines/lines.h"
 #include "svg360/segment/segment.h"
+#include "svg360/util/opencv_extra.h"
 
 namespace svg360 {
 
@@ -427,8 +427,7 @@ void ExtendFreeEnds(TracedLine& line, const cv::Mat& mask, const cv::Mat& inside
 // Centre lines of `mask` (see StrokeCentreLines). A mask whose skeleton is all spur is one point
 // at its centroid.
 std::vector<TracedLine> CentreLines(const cv::Mat& mask, double min_branch_px, double width_px) {
-  cv::Mat skeleton;
-  cv::ximgproc::thinning(mask, skeleton, cv::ximgproc::THINNING_ZHANGSUEN);
+  const cv::Mat skeleton = ThinZhangSuen(mask);
   NodeIndex node_index;
   int node_count = 0;
   std::vector<Branch> branches = SkeletonBranches(skeleton, node_index, node_count);

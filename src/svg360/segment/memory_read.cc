@@ -10,10 +10,10 @@
 #include <numeric>
 #include <optional>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/ximgproc/slic.hpp>
 
 #include "svg360/segment/segment.h"
 #include "svg360/util/error.h"
+#include "svg360/util/opencv_extra.h"
 
 namespace svg360 {
 
@@ -285,13 +285,11 @@ SuperpixelKeys ComputeSuperpixelKeys(const cv::Mat& rgba, const SegmentOptions& 
   // CIELAB over white (antialiased edges keep their visible colour).
   const cv::Mat lab = LabOverWhite(rgba);
   const int side = std::max(4, int(std::lround(options.superpixel_px * rgba.cols / 512.0)));
-  auto slic = cv::ximgproc::createSuperpixelSLIC(lab, cv::ximgproc::SLICO, side);
-  slic->iterate(5);  // SLIC converges in a few iterations; 10 costs twice as much for the same keys
-  slic->enforceLabelConnectivity(25);
-  cv::Mat raw;
-  slic->getLabels(raw);
+  // SLIC converges in a few iterations; 10 costs twice as much for the same keys.
+  int superpixels = 0;
+  const cv::Mat raw = SlicoSuperpixels(lab, side, 5, 25, superpixels);
   const cv::Rect box = cv::boundingRect(foreground);
-  std::vector<int> index(slic->getNumberOfSuperpixels() + 1, -1);
+  std::vector<int> index(superpixels + 1, -1);
   std::vector<std::array<double, 5>> sums;
   for (int y = 0; y < rgba.rows; ++y)
     for (int x = 0; x < rgba.cols; ++x) {

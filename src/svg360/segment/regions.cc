@@ -6,11 +6,11 @@
 #include <map>
 #include <numeric>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/ximgproc/segmentation.hpp>
 
 #include "svg360/segment/segment.h"
 #include "svg360/segment/segment_internal.h"
 #include "svg360/util/error.h"
+#include "svg360/util/opencv_extra.h"
 
 namespace svg360 {
 
@@ -256,9 +256,7 @@ cv::Mat AutoSegment(const cv::Mat& rgba, const SegmentOptions& options) {
       const int a = p[3];
       for (int c = 0; c < 3; ++c) rgb.at<cv::Vec3b>(y, x)[c] = uint8_t((p[c] * a + 255 * (255 - a) + 127) / 255);
     }
-  auto segmenter = cv::ximgproc::segmentation::createGraphSegmentation(0.5, float(options.felzenszwalb_k), 20);
-  cv::Mat regions;
-  segmenter->processImage(rgb, regions);
+  const cv::Mat regions = GraphSegmentation(rgb, 0.5, float(options.felzenszwalb_k), 20);
   // Connected foreground pieces of each region become the initial labels.
   int next = 0;
   {

@@ -3,11 +3,11 @@
 #include <png.h>
 
 #include <bit>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "svg360/util/error.h"
+#include "svg360/util/opencv_extra.h"
 #include "svg360/util/output_dir.h"
 
 namespace svg360 {
@@ -78,7 +78,7 @@ void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
 }
 
 cv::Mat ReadPngRgba(const std::filesystem::path& path) {
-  cv::Mat image = cv::imread(path.string(), cv::IMREAD_UNCHANGED);
+  cv::Mat image = ReadImageFile(path.string(), cv::IMREAD_UNCHANGED);
   if (image.empty()) throw InputError(path.string() + ": cannot read image");
   if (image.depth() != CV_8U) {
     image.convertTo(image, CV_8U, 1.0 / 257.0);
