@@ -145,6 +145,98 @@ double QuarterTurnIou(const cv::Mat& cropped) {
 }
 }  // namespace
 
+namespace {
+
+// Each row's leftmost and rightmost set column of `mask` within `box` (-1 where a row has none).
+void RowExtents(const cv::Mat& mask, const cv::Rect& box, std::vector<int>& left, std::vector<int>& right) {
+  left.assign(size_t(mask.rows), -1);
+  right.assign(size_t(mask.rows), -1);
+  for (int y = box.y; y < box.y + box.height; ++y) {
+    const uint8_t* row = mask.ptr<uint8_t>(y);
+    int x0 = box.x, x1 = box.x + box.width - 1;
+    while (x0 <= x1 && !row[x0]) ++x0;
+    if (x0 > x1) continue;
+    while (!row[x1]) --x1;
+    left[size_t(y)] = x0;
+    right[size_t(y)] = x1;
+  }
+}
+
+// Of the bodies' area, the share in parts mirror symmetric about `axis` (IoU >= 0.8), each
+// weighted by how much of the silhouette's width its rows span (a band across the body). Every
+// part is measured in its layer's box: its mask is empty outside it.
+double SymmetricBands(const Drawing& drawing, const std::vector<int>& decal_root, const cv::Mat& silhouette,
+                      const cv::Rect& box, double axis) {
+  std::vector<int> row_left, row_right, left, right;
+  RowExtents(silhouette, box, row_left, row_right);
+  double weight = 0, symmetric = 0;
+  for (size_t i = 0; i < drawing.parts.size(); ++i) {
+    if (i < decal_root.size() && decal_root[i] != 0) continue;
+    const cv::Rect roi = drawing.layers[i].roi & cv::Rect(0, 0, silhouette.cols, silhouette.rows);
+    if (roi.empty()) continue;
+    const cv::Mat mask = LayerMaskOnRaster(drawing.layers[i], silhouette.size());
+    const double area = cv::countNonZero(mask(roi));
+    if (area == 0) continue;
+    weight += area;
+    // The roi's rows at full width: the rows outside add nothing to either count.
+    if (MirrorIou(mask.rowRange(roi.y, roi.y + roi.height), axis) < 0.8) continue;
+    // A band spans its rows of the silhouette: mean of (its row extent / the silhouette's).
+    RowExtents(mask, roi, left, right);
+    double spans = 0;
+    int rows = 0;
+    for (int y = roi.y; y < roi.y + roi.height; ++y) {
+      if (left[size_t(y)] < 0 || row_left[size_t(y)] < 0) continue;
+      spans += double(right[size_t(y)] - left[size_t(y)] + 1) / double(row_right[size_t(y)] - row_left[size_t(y)] + 1);
+      ++rows;
+    }
+    symmetric += area * (rows ? spans / rows : 0);
+  }
+  return weight > 0 ? symmetric / weight : 0;
+}
+
+// The silhouette's area over its convex hulls' (convexity) and over its box's (box fill).
+void ConvexityAndBoxFill(const cv::Mat& silhouette, const cv::Rect& box, ShapeCues& cues) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(silhouette.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  double hull_area = 0;
+  for (const auto& contour : contours) {
+    std::vector<cv::Point> hull;
+    cv::convexHull(contour, hull);
+    hull_area += cv::contourArea(hull);
+  }
+  const double area = cv::countNonZero(silhouette);
+  cues.convexity = hull_area > 0 ? std::min(1.0, area / hull_area) : 0;
+  cues.box_fill = area / box.area();
+}
+
+// The share of the opaque pixels (alpha >= 128) that show the most common colour. Runs of one
+// colour are counted at once (a map update per pixel was a third of the cues' time).
+double DominantColor(const cv::Mat& raster) {
+  std::map<uint32_t, int64_t> histogram;
+  int64_t foreground = 0;
+  for (int y = 0; y < raster.rows; ++y) {
+    const cv::Vec4b* row = raster.ptr<cv::Vec4b>(y);
+    for (int x = 0; x < raster.cols;) {
+      if (row[x][3] < 128) {
+        ++x;
+        continue;
+      }
+      const uint32_t color = (uint32_t(row[x][0]) << 16) | (uint32_t(row[x][1]) << 8) | row[x][2];
+      const int begin = x;
+      while (x < raster.cols && row[x][3] >= 128 &&
+             ((uint32_t(row[x][0]) << 16) | (uint32_t(row[x][1]) << 8) | row[x][2]) == color)
+        ++x;
+      foreground += x - begin;
+      histogram[color] += x - begin;
+    }
+  }
+  int64_t top = 0;
+  for (const auto& [color, count] : histogram) top = std::max(top, count);
+  return foreground ? double(top) / double(foreground) : 0;
+}
+
+}  // namespace
+
 ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal_root) {
   ShapeCues cues;
   cv::Mat alpha;
@@ -155,67 +247,12 @@ ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal
   const double axis = box.x + box.width / 2.0;
   cues.centred_mirror_symmetry = MirrorIou(silhouette, axis);
   cues.mirror_symmetry = std::max(cues.centred_mirror_symmetry, BestMirrorIou(silhouette, box));
-  // Silhouette extent of every row.
-  std::vector<int> row_left(silhouette.rows, -1), row_right(silhouette.rows, -1);
-  for (int y = 0; y < silhouette.rows; ++y)
-    for (int x = 0; x < silhouette.cols; ++x)
-      if (silhouette.at<uint8_t>(y, x)) {
-        if (row_left[y] < 0) row_left[y] = x;
-        row_right[y] = x;
-      }
-  double weight = 0, symmetric = 0;
-  for (size_t i = 0; i < drawing.parts.size(); ++i) {
-    if (i < decal_root.size() && decal_root[i] != 0) continue;
-    const cv::Mat mask = LayerMaskOnRaster(drawing.layers[i], silhouette.size());
-    const double area = cv::countNonZero(mask);
-    if (area == 0) continue;
-    weight += area;
-    if (MirrorIou(mask, axis) < 0.8) continue;
-    // A band spans its rows of the silhouette: mean of (its row extent / the silhouette's).
-    double spans = 0;
-    int rows = 0;
-    for (int y = 0; y < mask.rows; ++y) {
-      int left = -1, right = -1;
-      for (int x = 0; x < mask.cols; ++x)
-        if (mask.at<uint8_t>(y, x)) {
-          if (left < 0) left = x;
-          right = x;
-        }
-      if (left < 0 || row_left[y] < 0) continue;
-      spans += double(right - left + 1) / double(row_right[y] - row_left[y] + 1);
-      ++rows;
-    }
-    symmetric += area * (rows ? spans / rows : 0);
-  }
-  cues.symmetric_bands = weight > 0 ? symmetric / weight : 0;
+  cues.symmetric_bands = SymmetricBands(drawing, decal_root, silhouette, box, axis);
   cues.straight_outline = StraightOutline(silhouette);
-  {
-    std::vector<std::vector<cv::Point>> contours;
-    cv::findContours(silhouette.clone(), contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-    double hull_area = 0;
-    for (const auto& contour : contours) {
-      std::vector<cv::Point> hull;
-      cv::convexHull(contour, hull);
-      hull_area += cv::contourArea(hull);
-    }
-    const double area = cv::countNonZero(silhouette);
-    cues.convexity = hull_area > 0 ? std::min(1.0, area / hull_area) : 0;
-    cues.box_fill = area / box.area();
-  }
+  ConvexityAndBoxFill(silhouette, box, cues);
   cues.aspect = box.height > 0 ? double(box.width) / box.height : 0;
   cues.quarter_turn_symmetry = QuarterTurnIou(silhouette(box));
-  std::map<uint32_t, int64_t> histogram;
-  int64_t foreground = 0;
-  for (int y = 0; y < drawing.raster.rows; ++y)
-    for (int x = 0; x < drawing.raster.cols; ++x) {
-      const cv::Vec4b p = drawing.raster.at<cv::Vec4b>(y, x);
-      if (p[3] < 128) continue;
-      ++foreground;
-      histogram[(uint32_t(p[0]) << 16) | (uint32_t(p[1]) << 8) | p[2]]++;
-    }
-  int64_t top = 0;
-  for (const auto& [color, count] : histogram) top = std::max(top, count);
-  cues.dominant_color = foreground ? double(top) / double(foreground) : 0;
+  cues.dominant_color = DominantColor(drawing.raster);
   return cues;
 }
 
