@@ -201,6 +201,13 @@ struct PartExtent {
   cv::Rect Box() const { return count ? cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) : cv::Rect(); }
 };
 
+// The box a part is vectorized in: its extent with room for the overlap under the parts in
+// front and potrace's border, inside the view.
+cv::Rect PartBox(const PartExtent& extent, const cv::Rect& frame, const VectorizeOptions& options) {
+  const int margin = options.overlap_px + 2;
+  return (extent.Box() - cv::Point(margin, margin) + cv::Size(2 * margin, 2 * margin)) & frame;
+}
+
 // Per part, its solid pixels' count and bounding box. A row is walked run by run (a run: equal
 // labels over solid pixels), each run counted and boxed once: per pixel, only the comparisons
 // that end runs (the per-pixel updates were 3 % of a run).
@@ -346,11 +353,15 @@ struct MaskBox {
 };
 
 // Row kernels, vectorized by the compiler: separate functions with __restrict rows and a
-// plain count (inline, the loops stayed scalar: a uint8_t store may alias the bounds).
-void EqualsRow(const uint16_t* __restrict in, uint8_t* __restrict out, int n, uint16_t value) {
+// plain count (inline, the loops stayed scalar: a uint8_t store may alias the bounds). Integer
+// work, so the AVX2 clone (chosen at load time where the CPU has it) gives the same bytes;
+// EqualsRow reads a part's box of per-sample ids, 3 % of a run at SSE2 width.
+__attribute__((target_clones("avx2", "default"))) void EqualsRow(const uint16_t* __restrict in,
+                                                                 uint8_t* __restrict out, int n, uint16_t value) {
   for (int x = 0; x < n; ++x) out[x] = in[x] == value ? 255 : 0;
 }
-void OrAndRow(uint8_t* __restrict to, const uint8_t* __restrict a, const uint8_t* __restrict b, int n) {
+__attribute__((target_clones("avx2", "default"))) void OrAndRow(uint8_t* __restrict to, const uint8_t* __restrict a,
+                                                                const uint8_t* __restrict b, int n) {
   for (int x = 0; x < n; ++x) to[x] |= a[x] & b[x];
 }
 
@@ -457,8 +468,9 @@ struct ViewTracing {
   cv::Mat solid;       // CV_8U, coverage >= 0.5
   bool hires = false;  // tracing the renderer's per-sample part ids
   int ss = 1;          // samples per pixel side of the tracing resolution
-  cv::Mat in_front;
-  cv::Rect in_front_area;  // the union of the traced shapes' boxes
+  cv::Mat in_front;         // over `in_front_box` only: no part's box reaches beyond it
+  cv::Rect in_front_box;    // at tracing resolution
+  cv::Rect in_front_area;   // the union of the traced shapes' boxes
 };
 
 // The mask of colour layer r > 0 of a part: its shape where the pixel's cluster is r or above.
@@ -471,14 +483,14 @@ cv::Mat UpperLayerMask(const cv::Mat& shape, const cv::Mat& layer_of_hi, size_t 
 PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const PartExtent& extent,
                          const VectorizeOptions& options) {
   const ViewRender& view = t.view;
-  const int ss = t.ss, margin = options.overlap_px + 2;
+  const int ss = t.ss;
   PartVector part;
   part.label = label;
   part.opacity = info.opacity;
   part.visible_pixels = extent.count;
   part.gradient = info.fill.kind == Paint::Kind::kGradient;
   const cv::Rect frame(0, 0, view.labels.cols, view.labels.rows);
-  const cv::Rect box = (extent.Box() - cv::Point(margin, margin) + cv::Size(2 * margin, 2 * margin)) & frame;
+  const cv::Rect box = PartBox(extent, frame, options);
   const cv::Rect box_hi(box.x * ss, box.y * ss, box.width * ss, box.height * ss);
   const cv::Mat visible = (view.labels(box) == label) & t.solid(box);
   cv::Rect shape_box;  // in box_hi
@@ -487,7 +499,7 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
   const PartColors colors = ClusterPartColors(view, info, part.gradient, visible, box, part.visible_pixels, options);
   cv::Mat layer_of_hi = colors.layer_of;  // only the upper layers read it, at tracing resolution
   if (t.hires && colors.clusters.size() > 1) cv::resize(colors.layer_of, layer_of_hi, box_hi.size(), 0, 0, cv::INTER_NEAREST);
-  cv::Mat front_box = t.in_front(box_hi);
+  cv::Mat front_box = t.in_front(box_hi - t.in_front_box.tl());
   const cv::Rect front = (t.in_front_area & box_hi) - box_hi.tl();
   // The upper layers read the shape itself: with none, the bottom layer is built in place.
   std::vector<cv::Mat> masks(std::max<size_t>(1, colors.clusters.size()));
@@ -533,8 +545,15 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
   cv::Mat alpha;
   cv::extractChannel(view.rgba, alpha, 3);
   tracing.solid = alpha >= 128;  // antialiased silhouette pixels belong to the shape at coverage >= 0.5
-  tracing.in_front = cv::Mat::zeros(view.labels.size() * tracing.ss, CV_8U);
   const std::vector<PartExtent> extents = VisibleExtents(view.labels, tracing.solid, parts.size());
+  // The parts in front are kept only over the union of the parts' boxes: zeroing the whole
+  // view at tracing resolution (3 MB at 591 px) was 1 % of a run.
+  const cv::Rect frame(0, 0, view.labels.cols, view.labels.rows);
+  cv::Rect boxes;
+  for (size_t label = 1; label < extents.size(); ++label)
+    if (extents[label].count > 0) boxes |= PartBox(extents[label], frame, options);
+  tracing.in_front_box = cv::Rect(boxes.x * tracing.ss, boxes.y * tracing.ss, boxes.width * tracing.ss, boxes.height * tracing.ss);
+  tracing.in_front = cv::Mat::zeros(tracing.in_front_box.size(), CV_8U);
   std::vector<PartVector> reversed;
   for (auto it = order.rbegin(); it != order.rend(); ++it) {
     const int label = *it;
