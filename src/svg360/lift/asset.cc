@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_map>
 
 #include "svg360/util/error.h"
@@ -83,7 +84,19 @@ double ProjectedHalfExtent(const Asset3D& asset, const std::vector<ViewAngle>& v
       half = std::max({half, std::abs(ox + scale * (x - radius)), std::abs(ox + scale * (x + radius)),
                        std::abs(oy + scale * (y - radius)), std::abs(oy + scale * (y + radius))});
     };
-    for (const Eigen::Vector3f& p : asset.mesh.positions) reach(p, 0);
+    // A vertex has no radius, and |o + scale x| is largest at the smallest or the largest x
+    // (rounding keeps o + scale x monotonic in x): the vertices' extremes give the same maximum as
+    // every vertex (a loop of plain minima and maxima, where reach per vertex and view was 0.5 %
+    // of a run).
+    if (!asset.mesh.positions.empty()) {
+      double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+      for (const Eigen::Vector3f& p : asset.mesh.positions) {
+        const double x = p.dot(right), y = -p.dot(up);
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      }
+      half = std::max({half, std::abs(ox + scale * x0), std::abs(ox + scale * x1), std::abs(oy + scale * y0),
+                       std::abs(oy + scale * y1)});
+    }
     for (size_t i = 0; i < g.size(); ++i) reach(g.positions[i], 3 * g.scales[i].maxCoeff());
   }
   return half;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 #include <tbb/enumerable_thread_specific.h>
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -95,26 +96,30 @@ cv::Mat ComputePartMap(const std::vector<Layer>& layers, const cv::Mat& raster) 
   cv::Mat transmittance(rows, cols, CV_32F, cv::Scalar(1.f));
   cv::Mat labels(rows, cols, CV_16U, cv::Scalar(0));
   // Front to back: contribution_i = alpha_i * prod_{j>i}(1 - alpha_j). Strict '>' keeps the
-  // front-most part on ties.
-  for (int i = static_cast<int>(layers.size()) - 1; i >= 0; --i) {
-    const Layer& layer = layers[i];
-    for (int y = 0; y < layer.roi.height; ++y) {
-      const cv::Vec4b* src = layer.rgba.ptr<cv::Vec4b>(y);
-      float* b = best.ptr<float>(y + layer.roi.y) + layer.roi.x;
-      float* t = transmittance.ptr<float>(y + layer.roi.y) + layer.roi.x;
-      uint16_t* l = labels.ptr<uint16_t>(y + layer.roi.y) + layer.roi.x;
-      for (int x = 0; x < layer.roi.width; ++x) {
-        const float a = src[x][3] / 255.f;
-        if (a <= 0.f) continue;
-        const float c = a * t[x];
-        if (c > b[x]) {
-          b[x] = c;
-          l[x] = static_cast<uint16_t>(i + 1);
+  // front-most part on ties. Rows are independent, so they are done in parallel, each pixel
+  // still seeing the layers in the same order.
+  tbb::parallel_for(tbb::blocked_range<int>(0, rows, 16), [&](const tbb::blocked_range<int>& band) {
+    for (int i = static_cast<int>(layers.size()) - 1; i >= 0; --i) {
+      const Layer& layer = layers[i];
+      const int y0 = std::max(band.begin(), layer.roi.y), y1 = std::min(band.end(), layer.roi.y + layer.roi.height);
+      for (int y = y0; y < y1; ++y) {
+        const cv::Vec4b* src = layer.rgba.ptr<cv::Vec4b>(y - layer.roi.y);
+        float* b = best.ptr<float>(y) + layer.roi.x;
+        float* t = transmittance.ptr<float>(y) + layer.roi.x;
+        uint16_t* l = labels.ptr<uint16_t>(y) + layer.roi.x;
+        for (int x = 0; x < layer.roi.width; ++x) {
+          const float a = src[x][3] / 255.f;
+          if (a <= 0.f) continue;
+          const float c = a * t[x];
+          if (c > b[x]) {
+            b[x] = c;
+            l[x] = static_cast<uint16_t>(i + 1);
+          }
+          t[x] *= 1.f - a;
         }
-        t[x] *= 1.f - a;
       }
     }
-  }
+  });
   // Agree with the document raster on what is foreground.
   cv::Mat alpha;
   cv::extractChannel(raster, alpha, 3);

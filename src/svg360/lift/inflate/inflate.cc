@@ -8,11 +8,13 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <algorithm>
 #include <array>
 #include <opencv2/imgproc.hpp>
 #include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include "svg360/util/error.h"
 #include "svg360/util/progress.h"
@@ -1155,19 +1157,32 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
   rep.seconds_solve += Since(tsolve);
 
   auto tmesh = Clock::now();
+  // The bodies' textures depend on neither the mesh nor one another: every planned body's is
+  // composed in parallel while the surface is meshed (the mesher alone was half the lift's wall
+  // time); the mesh then says which bodies it has and in what order.
+  const auto compose = [&](int label) {
+    return ComposeBodyTexture(drawing, label, plan.members.at(label), options.back, plan.hidden_on.at(label));
+  };
+  std::vector<std::optional<BodyTexture>> textures(drawing.parts.size() + 1);  // by label
+  tbb::task_group composing;
+  composing.run([&] {
+    tbb::parallel_for(size_t(1), textures.size(), [&](size_t label) {
+      if (plan.root[label - 1] == 0) textures[label] = compose(int(label));
+    });
+  });
   std::map<int, int> body_of_label;
   auto body_index = [&](int label) { return body_of_label.emplace(label, int(body_of_label.size())).first->second; };
   MeshObject(drawing, frame, field, limbs, float(options.merge_tolerance_px / frame.size), body_index, asset.mesh);
   rep.far_side_twins = static_cast<int>(limbs.size());
-  CheckTriangleLimit(drawing, asset.mesh, options);
+  CheckTriangleLimit(drawing, asset.mesh, options);  // throws after cancelling and waiting for the textures
+  composing.wait();
   std::vector<int> label_of_body(body_of_label.size());
   for (const auto& [label, index] : body_of_label) label_of_body[index] = label;
-  // The bodies' textures are independent of one another: composed in parallel, kept in body order.
   asset.bodies.resize(label_of_body.size());
-  tbb::parallel_for(size_t(0), label_of_body.size(), [&](size_t b) {
-    const int label = label_of_body[b];
-    asset.bodies[b] = ComposeBodyTexture(drawing, label, plan.members.at(label), options.back, plan.hidden_on.at(label));
-  });
+  for (size_t b = 0; b < label_of_body.size(); ++b) {
+    std::optional<BodyTexture>& texture = textures.at(size_t(label_of_body[b]));
+    asset.bodies[b] = texture ? std::move(*texture) : compose(label_of_body[b]);
+  }
   for (size_t f = 0; f < asset.mesh.faces.size(); ++f) rep.parts[label_of_body[asset.mesh.face_body[f]] - 1].triangles++;
   rep.seconds_mesh += Since(tmesh);
 }
