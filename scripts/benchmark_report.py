@@ -144,13 +144,15 @@ if os.path.exists(profile_path):
                "merges flat interior cells, so what is left is mostly the fine band at the outlines, ~5 px² a face); "
                "the render's cost follows the faces' rows more than the samples (`svg360 run --supersample 2` has 2.25x "
                "fewer samples and rendered only ~25 % faster); "
-               "`VectorizeView` (with its inlined part shape, bottom layer and bounding boxes, one pass each), `TraceMask`, "
+               "`VectorizeView`, `EqualsRow` (a part's shape from the per-sample ids, an AVX2 clone), `TraceMask`, "
                "`DilateByDisc` (run-length), `RowRuns` and potrace's symbols (unnamed: the hottest is its "
                "`calc_lon`, whose cost grows with the path length at 3x resolution) are the vectorizer; `pvm_irq_enable` is "
                "kernel time in the VM's paravirtual interrupt handling (a run takes only ~13 k page faults); "
                "`do_lookup_x` and `_dl_relocate_object` the dynamic linker at start-up (not in "
-               "`svg360 bench`'s figures, which time the stages in-process): a run's 0.16 s start-up is mostly linking "
-               "the ~180 libraries that OpenCV's ximgproc and imgcodecs pull in as Debian builds them (GDAL, GDCM, HDF5).")
+               "`svg360 bench`'s figures, which time the stages in-process): 68 libraries, 0.03 s; OpenCV's ximgproc "
+               "and imgcodecs, which pull in ~110 more as Debian builds them (GDAL, GDCM, HDF5) and made the start-up "
+               "0.16 s, are `dlopen()`ed from libsvg360_opencv_extra.so only by the commands that read image files, "
+               "thin line icons or segment renders.")
     out.append("")
     out.append("```")
     out.extend(line.rstrip("\n") for line in open(profile_path))
