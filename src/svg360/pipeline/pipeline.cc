@@ -516,9 +516,8 @@ void WriteContactSheet(const fs::path& out, const StageResults& r, const std::ve
   std::vector<cv::Mat> views(r.vectors.size()), outlines(r.vectors.size());
   tbb::parallel_for(size_t(0), r.vectors.size(), [&](size_t i) {
     InputOptions load;
-    // Drawn at the thumbnail's size: cairo's coverage antialiasing is what a 2x render shrunk by
-    // area gave, at a quarter of the pixels (the 320 px renders were 0.15 s of a 51-view run's
-    // 0.23 s of writing).
+    // Drawn at the thumbnail's size: cairo's coverage antialiasing does what a 2x render shrunk
+    // by area did, at a quarter of the pixels (the light bulb's contact sheet: 0.22 -> 0.18 s).
     load.size = thumb;
     const auto render_thumb = [&](const std::string& svg) {
       return SvgRenderer(ParseSvg(svg, "view.svg", load.load), load.size).RenderDocument();

@@ -34,13 +34,17 @@ std::vector<Layer> RenderLayers(const Document& doc, const SvgRenderer& renderer
   std::atomic<bool> too_many{false};
   tbb::parallel_for(size_t(0), drawables.size(), [&](size_t i) {
     if (too_many.load(std::memory_order_relaxed)) return;
-    std::unique_ptr<SvgRenderer>& own = others.local();
-    if (std::this_thread::get_id() != caller && !own) own = std::make_unique<SvgRenderer>(doc, renderer.transform().size);
-    const SvgRenderer& here = std::this_thread::get_id() == caller ? renderer : *own;
+    const SvgRenderer* here = &renderer;
+    if (std::this_thread::get_id() != caller) {
+      std::unique_ptr<SvgRenderer>& own = others.local();
+      if (!own) own = std::make_unique<SvgRenderer>(doc, renderer.transform().size);
+      here = own.get();
+    }
     Layer& layer = layers[i];
-    layer.rgba = here.RenderElement(drawables[i].id, layer.roi);
+    layer.rgba = here->RenderElement(drawables[i].id, layer.roi);
     // Past the limit for the layers rendered so far, the sum over all of them is past it too.
-    if (bytes += layer.rgba.total() * layer.rgba.elemSize(); bytes > max_bytes) too_many = true;
+    const size_t size = layer.rgba.total() * layer.rgba.elemSize();
+    if (bytes.fetch_add(size) + size > max_bytes) too_many = true;
     progress.Tick();
   });
   if (too_many) {

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 
+#include "svg360/util/error.h"
 #include "svg360/util/image.h"
 #include "svg360/util/testing.h"
 
@@ -87,6 +88,30 @@ TEST(Drawing, GroupModeMakesOnePartPerTopLevelGroup) {
   ASSERT_EQ(groups.parts.size(), 2u);
   EXPECT_EQ(groups.parts[0].tag, "g");
   EXPECT_EQ(groups.parts[0].visible_area, 200);
+}
+
+TEST(Drawing, ElementLayersAreCroppedAndRefusedPastTheirByteLimit) {
+  const std::string svg = R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="10" y="20" width="30" height="40" fill="#ff0000"/>
+      <rect x="50" y="50" width="20" height="10" fill="#0000ff"/>
+      <rect x="200" y="200" width="5" height="5" fill="#00ff00"/></svg>)SVG";
+  const Drawing d = FromText(svg);
+  ASSERT_EQ(d.layers.size(), 2u);  // the off-canvas rect paints nothing and is no part
+  EXPECT_EQ(d.layers[0].roi, cv::Rect(10, 20, 30, 40));
+  EXPECT_EQ(d.layers[1].roi, cv::Rect(50, 50, 20, 10));
+  EXPECT_EQ(d.layers[0].rgba.size(), cv::Size(30, 40));
+  EXPECT_EQ(d.layers[0].rgba.at<cv::Vec4b>(0, 0), (cv::Vec4b{255, 0, 0, 255}));  // straight RGBA
+  // The two painted layers: 30 x 40 + 20 x 10 pixels of 4 bytes, 5600 bytes, fit in 5600, not
+  // in 5599.
+  const std::string two = R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="10" y="20" width="30" height="40" fill="#ff0000"/>
+      <rect x="50" y="50" width="20" height="10" fill="#0000ff"/></svg>)SVG";
+  InputOptions options;
+  options.size = 100;
+  options.max_layer_bytes = 5600;
+  EXPECT_NO_THROW(BuildDrawing(ParseSvg(two, "test.svg", options.load), options));
+  options.max_layer_bytes = 5599;
+  EXPECT_THROW(BuildDrawing(ParseSvg(two, "test.svg", options.load), options), InputError);
 }
 
 TEST(Drawing, NonSquareCanvasIsCentred) {

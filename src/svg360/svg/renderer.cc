@@ -91,8 +91,8 @@ cv::Mat SvgRenderer::Render(const char* id, cv::Rect* crop) const {
   const unsigned char* data = cairo_image_surface_get_data(surface);
   const int stride = cairo_image_surface_get_stride(surface);
   if (crop) {
-    // Only the element's box is converted: a layer covers a small part of the canvas, and
-    // converting the whole canvas per element was most of the input stage's own work.
+    // Only the element's box is converted: a layer covers a small part of the canvas, which
+    // was converted whole for every element.
     *crop = ok ? AlphaBox(data, size, size, stride) : cv::Rect();
     out = crop->empty() ? cv::Mat(0, 0, CV_8UC4)
                         : UnpremultiplyArgb32(data + static_cast<size_t>(crop->y) * stride + size_t(crop->x) * 4,

@@ -2,6 +2,7 @@
 
 #include <dlfcn.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 #include <vector>
@@ -15,10 +16,6 @@ namespace {
 namespace fs = std::filesystem;
 constexpr const char* kModuleFile = "libsvg360_opencv_extra.so";
 
-struct LoadedModule {
-  const OpenCvExtraTable* table = nullptr;
-  std::string path;
-};
 
 // The folders to look in, in order (see opencv_extra.h).
 std::vector<fs::path> ModuleFolders() {
@@ -38,7 +35,7 @@ std::vector<fs::path> ModuleFolders() {
   return folders;
 }
 
-LoadedModule Load() {
+const OpenCvExtraTable* Load() {
   std::string tried;
   for (const fs::path& folder : ModuleFolders()) {
     const fs::path file = (folder / kModuleFile).lexically_normal();
@@ -59,40 +56,38 @@ LoadedModule Load() {
       throw std::runtime_error(file.string() + ": not the OpenCV module this svg360 was built with (version " +
                                std::to_string(table ? table->version : -1) + ", expected " +
                                std::to_string(kOpenCvExtraVersion) + ")");
-    return {table, file.string()};  // kept loaded for the process's life
+    return table;  // the module stays loaded for the process's life
   }
   throw std::runtime_error(std::string("cannot find svg360's OpenCV module ") + kModuleFile + " (image files, line " +
                            "thinning, superpixels); looked for " + tried +
                            "; set SVG360_MODULE_DIR to the folder that holds it");
 }
 
-const LoadedModule& Module() {
-  static const LoadedModule module = Load();  // once, thread-safe; a failure is retried next call
-  return module;
+const OpenCvExtraTable& Module() {
+  static const OpenCvExtraTable* const table = Load();  // once, thread-safe; a failure is retried next call
+  return *table;
 }
 
 }  // namespace
 
-cv::Mat ReadImageFile(const std::string& path, int flags) { return Module().table->read_image(path, flags); }
+cv::Mat ReadImageFile(const std::string& path, int flags) { return Module().read_image(path, flags); }
 
 cv::Mat ThinZhangSuen(const cv::Mat& mask) {
   cv::Mat skeleton;
-  Module().table->thin_zhang_suen(mask, skeleton);
+  Module().thin_zhang_suen(mask, skeleton);
   return skeleton;
 }
 
 cv::Mat GraphSegmentation(const cv::Mat& image, double sigma, float k, int min_size) {
   cv::Mat regions;
-  Module().table->graph_segmentation(image, sigma, k, min_size, regions);
+  Module().graph_segmentation(image, sigma, k, min_size, regions);
   return regions;
 }
 
 cv::Mat SlicoSuperpixels(const cv::Mat& image, int side, int iterations, int min_element_percent, int& count) {
   cv::Mat labels;
-  count = Module().table->slico(image, side, iterations, min_element_percent, labels);
+  count = Module().slico(image, side, iterations, min_element_percent, labels);
   return labels;
 }
-
-std::string OpenCvExtraPath() { return Module().path; }
 
 }  // namespace svg360

@@ -6,7 +6,8 @@
 // render, so these calls live in a module (libsvg360_opencv_extra.so) that is dlopen()ed the
 // first time one of them is called. It is looked for in $SVG360_MODULE_DIR, then beside the
 // binary that holds this code: ../<libdir>/svg360 (an installed program), svg360/ (an installed
-// libsvg360.so) and modules/ (the build tree).
+// libsvg360.so) and modules/ (the build tree). When it cannot be loaded, the call throws
+// std::runtime_error naming the folders it tried.
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -29,9 +30,5 @@ cv::Mat GraphSegmentation(const cv::Mat& image, double sigma, float k, int min_s
 // under `min_element_percent` % of a superpixel merged (cv::ximgproc SuperpixelSLIC): CV_32S
 // labels; `count` receives the number of superpixels.
 cv::Mat SlicoSuperpixels(const cv::Mat& image, int side, int iterations, int min_element_percent, int& count);
-
-// Where the module was loaded from (loading it if needed); throws std::runtime_error naming the
-// folders it tried when it cannot be loaded.
-std::string OpenCvExtraPath();
 
 }  // namespace svg360

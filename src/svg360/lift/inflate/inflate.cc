@@ -1158,8 +1158,8 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
 
   auto tmesh = Clock::now();
   // The bodies' textures depend on neither the mesh nor one another: every planned body's is
-  // composed in parallel while the surface is meshed (the mesher alone was half the lift's wall
-  // time); the mesh then says which bodies it has and in what order.
+  // composed in parallel while the surface is meshed (which runs on one thread); the mesh then
+  // says which bodies it has and in what order.
   const auto compose = [&](int label) {
     return ComposeBodyTexture(drawing, label, plan.members.at(label), options.back, plan.hidden_on.at(label));
   };
