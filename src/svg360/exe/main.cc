@@ -1,6 +1,5 @@
 // The svg360 command line. Exit codes: 0 success, 2 bad input or usage (one line on stderr that
 // names the file and the problem), 1 internal error, 130 interrupted.
-#include <malloc.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
@@ -9,17 +8,14 @@
 
 #include "svg360/exe/commands.h"
 #include "svg360/util/error.h"
+#include "svg360/util/heap.h"
 #include "svg360/util/progress.h"
 
 int main(int argc, char** argv) {
   using namespace svg360;
-  // Every view allocates and frees the same large buffers (per-sample labels, masks, face
-  // set-ups). glibc serves blocks over 128 KiB-32 MiB with fresh mmaps and trims freed heap
-  // tops, so each view page-faulted its buffers in again: 20 % of a run's CPU time was the
-  // kernel zeroing pages (perf, issue 20). Keeping freed memory in the heap for reuse removes
-  // that; peak memory is what the largest view needs either way.
-  mallopt(M_MMAP_THRESHOLD, 256 << 20);
-  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+  // One heap for every thread, its first 256 MiB on transparent huge pages: page faults were
+  // 8-20 % of a run (heap.h, issue 20).
+  PrepareHeap();
   InstallInterruptHandlers();
   auto logger = spdlog::stderr_color_mt("svg360");
   spdlog::set_default_logger(logger);

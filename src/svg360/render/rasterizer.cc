@@ -369,8 +369,9 @@ Camera CameraFor(const Asset3D& asset, const ViewAngle& view) {
 namespace {
 
 // Every vertex in sample space: fixed point for the edge functions, float for interpolation.
-std::vector<ScreenVertex> ProjectVertices(const Mesh& mesh, const Camera& camera, int ss) {
-  std::vector<ScreenVertex> screen(mesh.positions.size());
+// Into `screen`, reused from view to view (every element is written).
+void ProjectVertices(const Mesh& mesh, const Camera& camera, int ss, std::vector<ScreenVertex>& screen) {
+  if (screen.size() != mesh.positions.size()) screen.resize(mesh.positions.size());
   for (size_t i = 0; i < mesh.positions.size(); ++i) {
     const Eigen::Vector3d p = camera.Project(mesh.positions[i].cast<double>());
     ScreenVertex& s = screen[i];
@@ -380,7 +381,6 @@ std::vector<ScreenVertex> ProjectVertices(const Mesh& mesh, const Camera& camera
     s.y = RoundHalfAway(s.fy * kOne);
     s.z = float(p.z());
   }
-  return screen;
 }
 
 // A face's opacity: its body's, or an imported material's alpha.
@@ -400,10 +400,13 @@ struct VisibleFaces {
   std::vector<uint8_t> clear;              // slot -> see-through
 };
 
-VisibleFaces SelectVisibleFaces(const Asset3D& asset, const std::vector<ScreenVertex>& screen, int n) {
+// Into `out`, whose storage is reused from view to view.
+void SelectVisibleFaces(const Asset3D& asset, const std::vector<ScreenVertex>& screen, int n, VisibleFaces& out) {
   const Mesh& mesh = asset.mesh;
   const bool cull = !asset.bodies.empty();
-  VisibleFaces out;
+  out.face.clear();
+  out.triangle.clear();
+  out.clear.clear();
   out.face.reserve(mesh.faces.size() / 2 + 16);  // a closed mesh shows about half its faces
   out.triangle.reserve(mesh.faces.size() / 2 + 16);
   out.clear.reserve(mesh.faces.size() / 2 + 16);
@@ -423,7 +426,6 @@ VisibleFaces SelectVisibleFaces(const Asset3D& asset, const std::vector<ScreenVe
     out.triangle.push_back(t);
     out.clear.push_back(FaceOpacity(asset, int(f)) < 0.98f);
   }
-  return out;
 }
 
 // The view cut into square tiles of `tile` samples; per tile, the slots whose box touches it,
@@ -432,17 +434,19 @@ struct TileBins {
   int tile = 0, columns = 0, rows = 0;
   std::vector<int> start;  // per tile (row-major), + 1 at the end: its range in `slots`
   std::vector<int> slots;
+  std::vector<int> cursor;  // BinFaces' scratch
   cv::Rect Rect(int t, int n) const {
     return cv::Rect((t % columns) * tile, (t / columns) * tile, tile, tile) & cv::Rect(0, 0, n, n);
   }
 };
 
-TileBins BinFaces(const VisibleFaces& faces, int n, int tile) {
-  TileBins bins;
+// Into `bins`, whose storage is reused from view to view.
+void BinFaces(const VisibleFaces& faces, int n, int tile, TileBins& bins) {
   bins.tile = tile;
   bins.columns = bins.rows = (n + tile - 1) / tile;
   const size_t tiles = size_t(bins.columns) * bins.rows;
-  std::vector<int> count(tiles + 1, 0);
+  std::vector<int>& count = bins.start;
+  count.assign(tiles + 1, 0);
   // v / tile by a multiply and a shift: exact for v < 2^32 / tile (44 M samples at tile 96),
   // where four integer divisions per face per pass were 4 % of a run.
   const uint64_t reciprocal = (uint64_t(1) << 32) / uint64_t(tile) + 1;
@@ -455,11 +459,12 @@ TileBins BinFaces(const VisibleFaces& faces, int n, int tile) {
   };
   for (const TriangleSetup& tri : faces.triangle) for_tiles(tri.box, [&](size_t t) { ++count[t + 1]; });
   for (size_t t = 0; t < tiles; ++t) count[t + 1] += count[t];
-  bins.start = count;
   bins.slots.resize(size_t(count[tiles]));
+  // Filled through a cursor per tile (the starts themselves must stay).
+  std::vector<int>& cursor = bins.cursor;
+  cursor.assign(count.begin(), count.end() - 1);
   for (size_t s = 0; s < faces.triangle.size(); ++s)
-    for_tiles(faces.triangle[s].box, [&](size_t t) { bins.slots[size_t(count[t]++)] = int(s); });
-  return bins;
+    for_tiles(faces.triangle[s].box, [&](size_t t) { bins.slots[size_t(cursor[t]++)] = int(s); });
 }
 
 // What the renderer reads of a surface: per face, everything a sample needs (barycentric set-up,
@@ -1137,6 +1142,20 @@ void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int s
 // bytes), 128 px no faster.
 constexpr int kTilePixels = 64;
 
+// RenderView's per-view buffers, kept by each thread from view to view.
+struct RenderScratch {
+  std::vector<ScreenVertex> screen;
+  VisibleFaces visible;
+  TileBins bins;
+  TileLayers layers;
+  bool in_use = false;
+};
+struct ScratchLease {
+  explicit ScratchLease(RenderScratch& s) : scratch(s) { scratch.in_use = true; }
+  ~ScratchLease() { scratch.in_use = false; }
+  RenderScratch& scratch;
+};
+
 ViewRender BlankView(const Camera& camera, int ss, bool keep_samples) {
   const int size = camera.size();
   ViewRender out;
@@ -1168,17 +1187,27 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
   if (IsGaussianAsset(asset)) return SplatView(asset.gaussians, camera, options);
   const FaceTexels own = texels ? FaceTexels{} : SolidFaceTexels(asset);
   const int size = camera.size(), ss = options.supersample, n = size * ss;
-  const std::vector<ScreenVertex> screen = ProjectVertices(asset.mesh, camera, ss);
-  const VisibleFaces visible = SelectVisibleFaces(asset, screen, n);
+  // A thread's views share one set of per-view buffers (megabytes each) instead of allocating
+  // and freeing them per view: median peak memory on the dev set 125 -> 87 MiB (svg360 bench),
+  // the same time. A nested call on the same thread (none today) takes buffers of its own.
+  thread_local RenderScratch thread_scratch;
+  RenderScratch own_scratch;
+  RenderScratch& scratch = thread_scratch.in_use ? own_scratch : thread_scratch;
+  const ScratchLease lease(scratch);
+  std::vector<ScreenVertex>& screen = scratch.screen;
+  VisibleFaces& visible = scratch.visible;
+  TileBins& bins = scratch.bins;
+  ProjectVertices(asset.mesh, camera, ss, screen);
+  SelectVisibleFaces(asset, screen, n, visible);
   const SurfaceReader reader(asset, screen, visible, camera, options, texels ? *texels : own);
-  const TileBins bins = BinFaces(visible, n, kTilePixels * ss);
+  BinFaces(visible, n, kTilePixels * ss, bins);
 
   ViewRender out = BlankView(camera, ss, options.keep_samples);
   // Sample words where every tile takes the raw resolve; slots where some see-through face
   // sends a tile through the general one (ResolvePixel reads slots).
   const bool any_clear = std::find(visible.clear.begin(), visible.clear.end(), 1) != visible.clear.end();
   const int* words = reader.ReadsRawTexels() && !any_clear ? reader.Words().data() : nullptr;
-  TileLayers layers;
+  TileLayers& layers = scratch.layers;
   PixelSum sum;
   for (int t = 0; t < bins.columns * bins.rows; ++t) {
     if (bins.start[t] == bins.start[t + 1]) {  // nothing there: background
