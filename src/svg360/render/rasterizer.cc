@@ -230,7 +230,72 @@ struct Avx2OpaqueSpan {
   }
 };
 
+// A face whose box in the tile is at most eight samples wide (most faces: the outline band's
+// cells are six samples across at 3 x 3), a row in one step: the three edge functions of the
+// row's eight samples as 64-bit lanes (E_k(i) = row_k + a_k i, one add of b_k a row), inside
+// where all three exceed their limits, the depth and z-test as Avx2OpaqueSpan's. The same
+// samples as the edge walk (which is exact), without its set-up: two 64-bit divisions per
+// edge per face, more than the rows themselves on faces this small. Lanes past the box's
+// width are masked off; the loads and stores reach at most seven samples past the box's row
+// (kSpanPad), writing back their own values.
+__attribute__((target("avx2"))) void RasterizeNarrowOpaqueTriangleAvx2(const TriangleSetup& t, int slot,
+                                                                      TileBuffer& tile, const cv::Rect& r) {
+  const cv::Rect& rect = tile.rect;
+  int64_t row[3];
+  __m256i low[3], high[3], step[3], limit[3];
+  for (int k = 0; k < 3; ++k) {
+    row[k] = t.c[k] + t.a[k] * r.x + t.b[k] * r.y;
+    const int64_t a = t.a[k], e = row[k];
+    low[k] = _mm256_setr_epi64x(e, e + a, e + 2 * a, e + 3 * a);
+    high[k] = _mm256_setr_epi64x(e + 4 * a, e + 5 * a, e + 6 * a, e + 7 * a);
+    step[k] = _mm256_set1_epi64x(t.b[k]);
+    limit[k] = _mm256_set1_epi64x(t.limit[k]);
+  }
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256i in_box = _mm256_cmpgt_epi32(_mm256_set1_epi32(r.width), lanes);
+  // The low 32 bits of each 64-bit lane, low lanes first: 64-bit masks to eight 32-bit ones.
+  const __m256i low_halves = _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6);
+  const __m256d step_z = _mm256_set1_pd(t.z_step);
+  const __m256d lanes_low = _mm256_setr_pd(0, 1, 2, 3), lanes_high = _mm256_setr_pd(4, 5, 6, 7);
+  const __m256 slots = _mm256_castsi256_ps(_mm256_set1_epi32(slot));
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    __m256i inside_low = _mm256_cmpgt_epi64(low[0], limit[0]), inside_high = _mm256_cmpgt_epi64(high[0], limit[0]);
+    for (int k = 1; k < 3; ++k) {
+      inside_low = _mm256_and_si256(inside_low, _mm256_cmpgt_epi64(low[k], limit[k]));
+      inside_high = _mm256_and_si256(inside_high, _mm256_cmpgt_epi64(high[k], limit[k]));
+    }
+    const __m256i inside = _mm256_and_si256(
+        in_box, _mm256_blend_epi32(_mm256_permutevar8x32_epi32(inside_low, low_halves),
+                                   _mm256_permutevar8x32_epi32(inside_high, low_halves), 0b11110000));
+    if (!_mm256_testz_si256(inside, inside)) {
+      const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
+      float* depth = tile.depth.data() + offset;
+      int* faces = tile.face.data() + offset;
+      const double z_row = (double(row[0]) * t.z[0] + double(row[1]) * t.z[1] + double(row[2]) * t.z[2]) * t.inv_area;
+      const __m256d base = _mm256_set1_pd(z_row);
+      const __m256 z = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step_z, lanes_high))),
+                                       _mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step_z, lanes_low))));
+      const __m256 old_depth = _mm256_loadu_ps(depth);
+      const __m256 old_faces = _mm256_loadu_ps(reinterpret_cast<const float*>(faces));
+      const __m256 closer = _mm256_and_ps(_mm256_cmp_ps(z, old_depth, _CMP_LT_OQ), _mm256_castsi256_ps(inside));
+      _mm256_storeu_ps(depth, _mm256_blendv_ps(old_depth, z, closer));
+      _mm256_storeu_ps(reinterpret_cast<float*>(faces), _mm256_blendv_ps(old_faces, slots, closer));
+    }
+    for (int k = 0; k < 3; ++k) {
+      low[k] = _mm256_add_epi64(low[k], step[k]);
+      high[k] = _mm256_add_epi64(high[k], step[k]);
+      row[k] += t.b[k];
+    }
+  }
+}
+
 __attribute__((target("avx2"))) void RasterizeOpaqueTriangleAvx2(const TriangleSetup& t, int slot, TileBuffer& tile) {
+  const cv::Rect r = t.box & tile.rect;
+  if (r.empty()) return;
+  if (r.width <= 8) {
+    RasterizeNarrowOpaqueTriangleAvx2(t, slot, tile, r);
+    return;
+  }
   ForEachRowSpan(t, tile, Avx2OpaqueSpan{t, slot, tile});
 }
 #endif
