@@ -17,8 +17,8 @@ struct HeapSetup {
 // 8-20 % of a run. So (glibc's malloc; elsewhere a no-op but for the reservation):
 //   - all threads share the main heap (M_ARENA_MAX 1): per-thread arenas are separate mappings
 //     that grow and fault page by page;
-//   - freed memory stays in the heap (trim threshold 512 MiB) and blocks up to 32 MiB come
-//     from it, not from fresh mmaps (32 MiB is the most mallopt accepts);
+//   - freed memory stays in the heap (trim threshold 512 MiB) and blocks up to 256 MiB come
+//     from it, not from fresh mmaps that fault in again for every view;
 //   - the heap is grown once by `reserve_bytes` (address space only: nothing is touched) and
 //     that range is advised MADV_HUGEPAGE, so the kernel backs it with 2 MiB pages where the
 //     transparent huge page mode is "madvise" (Debian's default) or "always".

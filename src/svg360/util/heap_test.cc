@@ -36,7 +36,7 @@ TEST(Heap, LaterBlocksComeFromTheReservedHugePageRange) {
   const HeapSetup setup = PrepareHeap(size_t(64) << 20);
   if (setup.reserved_bytes == 0) GTEST_SKIP() << "no sbrk heap here (another allocator, e.g. a sanitizer's)";
   EXPECT_GE(setup.reserved_bytes, size_t(60) << 20);
-  // A 16 MiB block (under the 32 MiB mmap threshold) is served from the heap, not mmapped. It
+  // A 16 MiB block (under the 256 MiB mmap threshold) is served from the heap, not mmapped. It
   // may begin in the top chunk left below the reservation: its middle is inside it.
   char* block = static_cast<char*>(std::malloc(size_t(16) << 20));
   ASSERT_NE(block, nullptr);
