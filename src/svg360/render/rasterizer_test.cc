@@ -239,9 +239,10 @@ TEST(Render, ShortcutsGiveTheSampleBySampleResult) {
   }
 }
 
-// The AVX2 kernels (where the CPU has it: the opaque span, the eight-pixel solid blocks of the
-// resolve) and the portable loops give the same views: every view of the grid, the horse's
-// slivers and part boundaries included.
+// The AVX2 kernels (where the CPU has it: the opaque span, the one-step rows of faces at most
+// eight samples wide, the eight-pixel solid blocks of the resolve) and the portable loops give
+// the same views: every view of the grid, the horse's slivers and part boundaries included (at
+// 160 px its outline cells are three samples across, its merged blocks up to 24).
 TEST(Render, Avx2KernelGivesThePortableBytes) {
   const Lifted l = Lift(testing::SharedDataDir() / "dev" / "noto__horse.svg", 160);
   const std::vector<ViewAngle> views = DefaultGrid();
