@@ -230,6 +230,64 @@ struct Avx2OpaqueSpan {
   }
 };
 
+// RasterizeNarrowOpaqueTriangleAvx2 (below) with the edge functions as 32-bit lanes, eight to a
+// register instead of two registers of four (half the compares and adds, no packing of the
+// 64-bit masks), for a face whose edge functions fit 32 bits over its box: the edge functions
+// are affine, so their extremes over the box lie at its corners, which FitsNarrow32 checks.
+// Lanes past the box's width may wrap; they are masked off.
+bool FitsNarrow32(const int64_t row[3], const TriangleSetup& t, const cv::Rect& r) {
+  const auto fits = [](int64_t v) { return v >= std::numeric_limits<int32_t>::min() && v <= std::numeric_limits<int32_t>::max(); };
+  for (int k = 0; k < 3; ++k) {
+    if (!fits(t.a[k]) || !fits(t.b[k])) return false;  // the steps themselves, as 32-bit lanes
+    for (const int64_t corner : {row[k], row[k] + t.a[k] * (r.width - 1), row[k] + t.b[k] * (r.height - 1),
+                                 row[k] + t.a[k] * (r.width - 1) + t.b[k] * (r.height - 1)})
+      if (!fits(corner)) return false;
+  }
+  return true;
+}
+
+__attribute__((target("avx2"))) void RasterizeNarrow32OpaqueTriangleAvx2(const TriangleSetup& t, int slot,
+                                                                        TileBuffer& tile, const cv::Rect& r,
+                                                                        const int64_t row_start[3]) {
+  const cv::Rect& rect = tile.rect;
+  int64_t row[3] = {row_start[0], row_start[1], row_start[2]};
+  const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  __m256i edge[3], step[3], limit[3];
+  for (int k = 0; k < 3; ++k) {
+    // E_k(i) = row_k + a_k i: wrapping 32-bit arithmetic, exact where it matters (in the box).
+    edge[k] = _mm256_add_epi32(_mm256_set1_epi32(int32_t(row[k])), _mm256_mullo_epi32(_mm256_set1_epi32(int32_t(t.a[k])), lanes));
+    step[k] = _mm256_set1_epi32(int32_t(t.b[k]));
+    limit[k] = _mm256_set1_epi32(int32_t(t.limit[k]));
+  }
+  const __m256i in_box = _mm256_cmpgt_epi32(_mm256_set1_epi32(r.width), lanes);
+  const __m256d step_z = _mm256_set1_pd(t.z_step);
+  const __m256d lanes_low = _mm256_setr_pd(0, 1, 2, 3), lanes_high = _mm256_setr_pd(4, 5, 6, 7);
+  const __m256 slots = _mm256_castsi256_ps(_mm256_set1_epi32(slot));
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const __m256i inside = _mm256_and_si256(
+        _mm256_and_si256(in_box, _mm256_cmpgt_epi32(edge[0], limit[0])),
+        _mm256_and_si256(_mm256_cmpgt_epi32(edge[1], limit[1]), _mm256_cmpgt_epi32(edge[2], limit[2])));
+    if (!_mm256_testz_si256(inside, inside)) {
+      const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
+      float* depth = tile.depth.data() + offset;
+      int* faces = tile.face.data() + offset;
+      const double z_row = (double(row[0]) * t.z[0] + double(row[1]) * t.z[1] + double(row[2]) * t.z[2]) * t.inv_area;
+      const __m256d base = _mm256_set1_pd(z_row);
+      const __m256 z = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step_z, lanes_high))),
+                                       _mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step_z, lanes_low))));
+      const __m256 old_depth = _mm256_loadu_ps(depth);
+      const __m256 old_faces = _mm256_loadu_ps(reinterpret_cast<const float*>(faces));
+      const __m256 closer = _mm256_and_ps(_mm256_cmp_ps(z, old_depth, _CMP_LT_OQ), _mm256_castsi256_ps(inside));
+      _mm256_storeu_ps(depth, _mm256_blendv_ps(old_depth, z, closer));
+      _mm256_storeu_ps(reinterpret_cast<float*>(faces), _mm256_blendv_ps(old_faces, slots, closer));
+    }
+    for (int k = 0; k < 3; ++k) {
+      edge[k] = _mm256_add_epi32(edge[k], step[k]);
+      row[k] += t.b[k];
+    }
+  }
+}
+
 // A face whose box in the tile is at most eight samples wide (most faces: the outline band's
 // cells are six samples across at 3 x 3), a row in one step: the three edge functions of the
 // row's eight samples as 64-bit lanes (E_k(i) = row_k + a_k i, one add of b_k a row), inside
@@ -242,9 +300,13 @@ __attribute__((target("avx2"))) void RasterizeNarrowOpaqueTriangleAvx2(const Tri
                                                                       TileBuffer& tile, const cv::Rect& r) {
   const cv::Rect& rect = tile.rect;
   int64_t row[3];
+  for (int k = 0; k < 3; ++k) row[k] = t.c[k] + t.a[k] * r.x + t.b[k] * r.y;
+  if (FitsNarrow32(row, t, r)) {
+    RasterizeNarrow32OpaqueTriangleAvx2(t, slot, tile, r, row);
+    return;
+  }
   __m256i low[3], high[3], step[3], limit[3];
   for (int k = 0; k < 3; ++k) {
-    row[k] = t.c[k] + t.a[k] * r.x + t.b[k] * r.y;
     const int64_t a = t.a[k], e = row[k];
     low[k] = _mm256_setr_epi64x(e, e + a, e + 2 * a, e + 3 * a);
     high[k] = _mm256_setr_epi64x(e + 4 * a, e + 5 * a, e + 6 * a, e + 7 * a);
@@ -935,7 +997,10 @@ void WriteResolvedPixel(int x, int y, const int sum[3], int covered, int samples
 void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x, int y, int ss, bool keep_samples,
                      ViewRender& out) {
   const cv::Rect& rect = tile.rect;
-  std::pair<uint16_t, int> votes[64];
+  // Plain arrays, left unset (std::pair's value-initialising constructor zeroed all 64 for
+  // every pixel: 8 % of this function); only the first `kinds` are read.
+  uint16_t vote_label[64];
+  int vote_count[64];
   int sum[3] = {0, 0, 0}, covered = 0, kinds = 0;
   float min_depth = std::numeric_limits<float>::infinity();
   for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
@@ -965,16 +1030,16 @@ void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x,
       ++covered;
       min_depth = std::min(min_depth, tile.depth[at]);
       int k = 0;
-      while (k < kinds && votes[k].first != label) ++k;
-      if (k == kinds) votes[kinds++] = {label, 0};
-      ++votes[k].second;
+      while (k < kinds && vote_label[k] != label) ++k;
+      if (k == kinds) vote_label[kinds] = label, vote_count[kinds++] = 0;
+      ++vote_count[k];
     }
   }
   if (covered == 0) return;
   int best = 0;
   for (int k = 1; k < kinds; ++k)
-    if (votes[k].second > votes[best].second) best = k;
-  WriteResolvedPixel(x, y, sum, covered, ss * ss, min_depth, votes[best].first, out);
+    if (vote_count[k] > vote_count[best]) best = k;
+  WriteResolvedPixel(x, y, sum, covered, ss * ss, min_depth, vote_label[best], out);
 }
 
 // The faces seen at the samples of one pixel: how many samples show any, the nearest depth
