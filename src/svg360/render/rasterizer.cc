@@ -443,8 +443,20 @@ FaceTexels SolidFaceTexels(const Asset3D& asset) {
   const Mesh& mesh = asset.mesh;
   FaceTexels out;
   out.value.assign(mesh.faces.size(), 0);
+  // The largest part id a sample can show: the bodies' label textures', or the materials'.
+  for (const BodyTexture& body : asset.bodies)
+    for (const cv::Mat* labels : {&body.front_labels, &body.back_labels})
+      if (!labels->empty()) {
+        double high = 0;
+        cv::minMaxLoc(*labels, nullptr, &high);
+        out.max_label = std::max(out.max_label, int(high));
+      }
+  for (const MeshMaterial& m : asset.materials) out.max_label = std::max(out.max_label, m.part_label > 0 ? m.part_label : 1);
   if (asset.bodies.empty()) return out;  // imported: materials, read per sample
-  for (size_t f = 0; f < mesh.faces.size(); ++f) {
+  // Face by face, each writing its own value: in parallel, as it runs before the views start
+  // (0.25 % of the dev set's CPU time, all of it on one thread while the other waited).
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.faces.size(), 4096), [&](const tbb::blocked_range<size_t>& range) {
+  for (size_t f = range.begin(); f < range.end(); ++f) {
     const BodyTexture& body = asset.bodies[size_t(mesh.face_body[f])];
     const bool back = mesh.face_back[f];
     const cv::Mat& rgba = back ? body.back_rgba : body.front_rgba;
@@ -478,6 +490,7 @@ FaceTexels SolidFaceTexels(const Asset3D& asset) {
     }
     if (solid) out.value[f] = PackTexel(value, label);
   }
+  });
   out.distinct = out.value;
   std::sort(out.distinct.begin(), out.distinct.end());
   out.distinct.erase(std::unique(out.distinct.begin(), out.distinct.end()), out.distinct.end());
@@ -966,7 +979,10 @@ void ResolvePixel(const TileLayers& layers, const SurfaceReader& reader, int x, 
   for (int sy = y * ss; sy < (y + 1) * ss; ++sy)
     for (int sx = x * ss; sx < (x + 1) * ss; ++sx) {
       const int label = AddSample(layers, reader, sx, sy, sum);
-      if (keep_samples) out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(label);
+      if (keep_samples) {
+        if (out.sample_labels.depth() == CV_8U) out.sample_labels.at<uint8_t>(sy, sx) = uint8_t(label);
+        else out.sample_labels.at<uint16_t>(sy, sx) = uint16_t(label);
+      }
     }
   if (sum.coverage <= 0) return;
   const float samples = float(ss * ss);
@@ -993,7 +1009,9 @@ void WriteResolvedPixel(int x, int y, const int sum[3], int covered, int samples
 
 // One pixel of a raw tile, sample by sample: each covered sample's texel summed straight from
 // the textures (colours are whole texel values, exact in integers; votes in scan order, as
-// ResolvePixel's). The tile holds slots or sample words (SurfaceReader::Words).
+// ResolvePixel's). The tile holds slots or sample words (SurfaceReader::Words). Id: the type of
+// ViewRender::sample_labels' elements (SampleIdType).
+template <class Id>
 void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x, int y, int ss, bool keep_samples,
                      ViewRender& out) {
   const cv::Rect& rect = tile.rect;
@@ -1005,7 +1023,7 @@ void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x,
   float min_depth = std::numeric_limits<float>::infinity();
   for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
     const size_t row = size_t(sy - rect.y) * rect.width;
-    uint16_t* kept = keep_samples ? out.sample_labels.ptr<uint16_t>(sy) : nullptr;
+    Id* kept = keep_samples ? out.sample_labels.ptr<Id>(sy) : nullptr;
     for (int sx = x * ss; sx < (x + 1) * ss; ++sx) {
       const size_t at = row + size_t(sx - rect.x);
       const int slot = tile.face[at];
@@ -1023,7 +1041,7 @@ void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x,
         reader.RawTexel(slot, sx, sy, read, label);
         c = *read;
       }
-      if (kept) kept[sx] = label;
+      if (kept) kept[sx] = Id(label);
       sum[0] += c[0];
       sum[1] += c[1];
       sum[2] += c[2];
@@ -1094,6 +1112,7 @@ uint64_t OneTexelOver(const PixelFaces& faces, const SurfaceReader& reader, int 
 
 // Pixel (x, y) whose covered samples all show `texel`: their mean is the value (what
 // WriteResolvedPixel's sums give), alpha their share; with keep_samples, its samples' part ids.
+template <class Id>
 void WriteOneTexelPixel(const TileBuffer& tile, int x, int y, int ss, int covered, float min_depth, uint64_t texel,
                         bool keep_samples, ViewRender& out) {
   const int n = ss * ss, k = covered;
@@ -1105,13 +1124,13 @@ void WriteOneTexelPixel(const TileBuffer& tile, int x, int y, int ss, int covere
   if (!keep_samples) return;
   const cv::Rect& rect = tile.rect;
   for (int sy = y * ss; sy < (y + 1) * ss; ++sy) {
-    uint16_t* kept = out.sample_labels.ptr<uint16_t>(sy) + x * ss;
+    Id* kept = out.sample_labels.ptr<Id>(sy) + x * ss;
     if (k == n) {
-      std::fill_n(kept, ss, label);
+      std::fill_n(kept, ss, Id(label));
       continue;
     }
     const int* slot = tile.face.data() + size_t(sy - rect.y) * rect.width + size_t(x * ss - rect.x);
-    for (int i = 0; i < ss; ++i) kept[i] = slot[i] < 0 ? 0 : label;
+    for (int i = 0; i < ss; ++i) kept[i] = slot[i] < 0 ? 0 : Id(label);
   }
 }
 
@@ -1158,6 +1177,19 @@ PixelGlance GlanceAt(const TileBuffer& tile, int x, int y, int run_time_ss) {
 // sample wins only when strictly nearer), so the same bytes as GlanceAt and
 // WriteOneTexelPixel. Returns false, writing nothing, otherwise. Part interiors are long runs
 // of such blocks.
+// Sets the 24 sample ids of row `row` from sample column x * 3 (eight pixels at 3 x 3) to `id`.
+__attribute__((target("avx2"))) inline void SetBlockRow(ViewRender& out, int row, int x, uint16_t id, uint8_t) {
+  uint8_t* kept = out.sample_labels.ptr<uint8_t>(row) + x * 3;
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(kept), _mm_set1_epi8(char(id)));
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(kept + 16), _mm_set1_epi8(char(id)));
+}
+__attribute__((target("avx2"))) inline void SetBlockRow(ViewRender& out, int row, int x, uint16_t id, uint16_t) {
+  uint16_t* kept = out.sample_labels.ptr<uint16_t>(row) + x * 3;
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept), _mm256_set1_epi16(short(id)));
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(kept + 16), _mm_set1_epi16(short(id)));
+}
+
+template <class Id>
 __attribute__((target("avx2"))) bool ResolveSolidBlockAvx2(const TileBuffer& tile, const SurfaceReader& reader, int x,
                                                           int y, bool keep_samples, ViewRender& out) {
   constexpr int ss = 3;
@@ -1175,11 +1207,7 @@ __attribute__((target("avx2"))) bool ResolveSolidBlockAvx2(const TileBuffer& til
   if (_mm256_movemask_epi8(same) != -1) return false;
   if (word < 0) {  // background (the view's images start blank): only the samples' part ids
     if (keep_samples)
-      for (int j = 0; j < ss; ++j) {
-        uint16_t* kept = out.sample_labels.ptr<uint16_t>(y * ss + j) + x * ss;
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept), _mm256_setzero_si256());
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(kept + 16), _mm_setzero_si128());
-      }
+      for (int j = 0; j < ss; ++j) SetBlockRow(out, y * ss + j, x, 0, Id());
     return true;
   }
   // Nearest depth per pixel: samples (row j, column i) in scan order.
@@ -1205,11 +1233,7 @@ __attribute__((target("avx2"))) bool ResolveSolidBlockAvx2(const TileBuffer& til
   _mm256_storeu_ps(out.depth.ptr<float>(y) + x, nearest);
   _mm_storeu_si128(reinterpret_cast<__m128i*>(out.labels.ptr<uint16_t>(y) + x), _mm_set1_epi16(short(label)));
   if (keep_samples)
-    for (int j = 0; j < ss; ++j) {
-      uint16_t* kept = out.sample_labels.ptr<uint16_t>(y * ss + j) + x * ss;
-      _mm256_storeu_si256(reinterpret_cast<__m256i*>(kept), _mm256_set1_epi16(short(label)));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(kept + 16), _mm_set1_epi16(short(label)));
-    }
+    for (int j = 0; j < ss; ++j) SetBlockRow(out, y * ss + j, x, label, Id());
   return true;
 }
 #endif
@@ -1221,7 +1245,7 @@ __attribute__((target("avx2"))) bool ResolveSolidBlockAvx2(const TileBuffer& til
 // by sample. Counted on the penguin: 30 % of covered pixels lie in one face,
 // 47 % in two, 13 % in three; the glance takes 79 % of them (teapot 77 %, cake 79 %), without
 // the distinct-face search and its mispredicted branches.
-template <int kSs>
+template <int kSs, class Id>
 void ResolveRawTileWith(const TileLayers& layers, const SurfaceReader& reader, int run_time_ss, bool keep_samples,
                         ViewRender& out) {
   const int ss = kSs ? kSs : run_time_ss;
@@ -1235,7 +1259,7 @@ void ResolveRawTileWith(const TileLayers& layers, const SurfaceReader& reader, i
       // Eight pixels at once where one solid word (or none) covers all their samples; else eight
       // one by one (block_end), so each block is tried once.
       if (blocks && x >= block_end && x + 8 <= x_end) {
-        if (ResolveSolidBlockAvx2(tile, reader, x, y, keep_samples, out)) {
+        if (ResolveSolidBlockAvx2<Id>(tile, reader, x, y, keep_samples, out)) {
           x += 7;
           continue;
         }
@@ -1245,24 +1269,29 @@ void ResolveRawTileWith(const TileLayers& layers, const SurfaceReader& reader, i
       const PixelGlance glance = GlanceAt<kSs>(tile, x, y, ss);
       if (glance.covered == 0) {  // background
         if (keep_samples)
-          for (int sy = y * ss; sy < (y + 1) * ss; ++sy) std::fill_n(out.sample_labels.ptr<uint16_t>(sy) + x * ss, ss, 0);
+          for (int sy = y * ss; sy < (y + 1) * ss; ++sy) std::fill_n(out.sample_labels.ptr<Id>(sy) + x * ss, ss, Id(0));
         continue;
       }
       if (glance.solid_word >= 0) {
-        WriteOneTexelPixel(tile, x, y, ss, glance.covered, glance.min_depth, reader.SolidValue(glance.solid_word),
-                           keep_samples, out);
+        WriteOneTexelPixel<Id>(tile, x, y, ss, glance.covered, glance.min_depth, reader.SolidValue(glance.solid_word),
+                               keep_samples, out);
         continue;
       }
       const PixelFaces faces = FacesOver(tile, x, y, ss);
       const uint64_t texel = OneTexelOver(faces, reader, x, y, ss);
-      if (texel) WriteOneTexelPixel(tile, x, y, ss, faces.covered, faces.min_depth, texel, keep_samples, out);
-      else ResolveRawPixel(tile, reader, x, y, ss, keep_samples, out);
+      if (texel) WriteOneTexelPixel<Id>(tile, x, y, ss, faces.covered, faces.min_depth, texel, keep_samples, out);
+      else ResolveRawPixel<Id>(tile, reader, x, y, ss, keep_samples, out);
     }
 }
 
+template <class Id>
+void ResolveRawTileAs(const TileLayers& layers, const SurfaceReader& reader, int ss, bool keep_samples, ViewRender& out) {
+  if (ss == 3) ResolveRawTileWith<3, Id>(layers, reader, ss, keep_samples, out);  // the default: unrolled
+  else ResolveRawTileWith<0, Id>(layers, reader, ss, keep_samples, out);
+}
 void ResolveRawTile(const TileLayers& layers, const SurfaceReader& reader, int ss, bool keep_samples, ViewRender& out) {
-  if (ss == 3) ResolveRawTileWith<3>(layers, reader, ss, keep_samples, out);  // the default: unrolled
-  else ResolveRawTileWith<0>(layers, reader, ss, keep_samples, out);
+  if (out.sample_labels.depth() == CV_8U) ResolveRawTileAs<uint8_t>(layers, reader, ss, keep_samples, out);
+  else ResolveRawTileAs<uint16_t>(layers, reader, ss, keep_samples, out);
 }
 
 // Tiles of 64 x 64 pixels: at 3 x 3 samples a tile's depth and face buffers (288 KiB) stay in
@@ -1286,7 +1315,7 @@ struct ScratchLease {
   RenderScratch& scratch;
 };
 
-ViewRender BlankView(const Camera& camera, int ss, bool keep_samples) {
+ViewRender BlankView(const Camera& camera, int ss, bool keep_samples, int sample_id_type) {
   const int size = camera.size();
   ViewRender out;
   out.view = camera.view();
@@ -1301,7 +1330,7 @@ ViewRender BlankView(const Camera& camera, int ss, bool keep_samples) {
   out.supersample = ss;
   // Not cleared here: ResolvePixel writes every sample of a tile with faces, RenderView clears
   // the others (the buffer is 9 x a view's pixels; writing it twice was 7 % of a run).
-  if (keep_samples) out.sample_labels.create(size * ss, size * ss, CV_16U);
+  if (keep_samples) out.sample_labels.create(size * ss, size * ss, sample_id_type);
   return out;
 }
 
@@ -1332,7 +1361,8 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
   const SurfaceReader reader(asset, screen, visible, camera, options, texels ? *texels : own);
   BinFaces(visible, n, kTilePixels * ss, bins);
 
-  ViewRender out = BlankView(camera, ss, options.keep_samples);
+  const FaceTexels& surface_texels = texels ? *texels : own;
+  ViewRender out = BlankView(camera, ss, options.keep_samples, surface_texels.max_label <= 255 ? CV_8U : CV_16U);
   // Sample words where every tile takes the raw resolve; slots where some see-through face
   // sends a tile through the general one (ResolvePixel reads slots).
   const bool any_clear = std::find(visible.clear.begin(), visible.clear.end(), 1) != visible.clear.end();
@@ -1343,7 +1373,8 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
     if (bins.start[t] == bins.start[t + 1]) {  // nothing there: background
       if (options.keep_samples) {
         const cv::Rect r = bins.Rect(t, n);
-        for (int y = r.y; y < r.y + r.height; ++y) std::memset(out.sample_labels.ptr<uint16_t>(y) + r.x, 0, size_t(r.width) * 2);
+        for (int y = r.y; y < r.y + r.height; ++y)
+          std::memset(out.sample_labels.ptr(y) + r.x * out.sample_labels.elemSize(), 0, size_t(r.width) * out.sample_labels.elemSize());
       }
       continue;
     }

@@ -51,8 +51,10 @@ struct ViewRender {
   cv::Mat rgba;    // CV_8UC4 straight alpha
   cv::Mat labels;  // CV_16UC1, 0 = background
   cv::Mat depth;   // CV_32FC1, +inf = background; smaller = closer
-  // With RenderOptions::keep_samples: CV_16UC1 of (size * supersample)^2, the part id of the
-  // surface at every sample (0 = background; see-through surfaces count when opacity > 0.5).
+  // With RenderOptions::keep_samples: (size * supersample)^2 part ids, of the surface at every
+  // sample (0 = background; see-through surfaces count when opacity > 0.5). CV_8UC1 where every
+  // id fits a byte (FaceTexels::max_label <= 255: half the memory of the largest per-view
+  // buffer, which the resolve writes and the vectorizer reads part by part), else CV_16UC1.
   cv::Mat sample_labels;
   int supersample = 1;
 };
@@ -74,6 +76,9 @@ struct FaceTexels {
   // writes per sample so that a pixel covered by several such faces needs no lookup.
   std::vector<uint64_t> distinct;
   std::vector<uint32_t> index;
+  // The largest part id any sample can show (the bodies' label textures, the materials): up to
+  // 255, ViewRender::sample_labels holds bytes.
+  int max_label = 0;
 };
 FaceTexels SolidFaceTexels(const Asset3D& asset);
 

@@ -239,6 +239,33 @@ TEST(Render, ShortcutsGiveTheSampleBySampleResult) {
   }
 }
 
+// Per-sample part ids are bytes where every id fits one (FaceTexels::max_label <= 255), else
+// 16-bit, and the two hold the same ids: every resolve path (eight-pixel blocks, one texel,
+// sample by sample, the see-through blend of the general one) writes both widths alike.
+TEST(Render, SampleIdsAreBytesWhereTheyFitWithTheSameIds) {
+  const Lifted l = Lift(testing::SharedDataDir() / "dev" / "noto__horse.svg", 160);
+  const FaceTexels bytes = SolidFaceTexels(l.asset);
+  ASSERT_GT(bytes.max_label, 1);
+  ASSERT_LE(bytes.max_label, int(l.drawing.parts.size()));
+  FaceTexels wide = bytes;
+  wide.max_label = 256;  // as if some part id needed 16 bits
+  RenderOptions see_through;
+  see_through.shading = Shading::kToon;  // the general resolve (ResolvePixel)
+  for (const RenderOptions& options : {RenderOptions{}, see_through})
+    for (const ViewAngle view : {ViewAngle{0, 0}, ViewAngle{90, 0}, ViewAngle{143, -29}, ViewAngle{200, 60}}) {
+      const Camera camera = CameraFor(l.asset, view);
+      const ViewRender a = RenderView(l.asset, camera, options, &bytes), b = RenderView(l.asset, camera, options, &wide);
+      SCOPED_TRACE(::testing::Message() << "yaw " << view.yaw << " pitch " << view.pitch);
+      ASSERT_EQ(a.sample_labels.type(), CV_8U);
+      ASSERT_EQ(b.sample_labels.type(), CV_16U);
+      cv::Mat widened;
+      a.sample_labels.convertTo(widened, CV_16U);
+      EXPECT_EQ(cv::norm(widened, b.sample_labels, cv::NORM_INF), 0);
+      EXPECT_GT(cv::countNonZero(b.sample_labels), 0);
+      EXPECT_EQ(cv::norm(a.rgba, b.rgba, cv::NORM_INF), 0);
+    }
+}
+
 // The AVX2 kernels (where the CPU has it: the opaque span, the one-step rows of faces at most
 // eight samples wide, the eight-pixel solid blocks of the resolve) and the portable loops give
 // the same views: every view of the grid, the horse's slivers and part boundaries included (at

@@ -352,40 +352,73 @@ struct MaskBox {
   cv::Rect Rect() const { return x1 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1); }
 };
 
-// Row kernel, vectorized by the compiler: a separate function with __restrict rows and a plain
-// count (inline, the loop stayed scalar: a uint8_t store may alias the bounds). Integer work, so
-// the AVX2 clone (chosen at load time where the CPU has it) gives the same bytes; EqualsRow
-// reads a part's box of per-sample ids, 3 % of a run at SSE2 width.
+// Row kernels, vectorized by the compiler: separate functions with __restrict rows and a
+// plain count (inline, the loops stayed scalar: a uint8_t store may alias the bounds). Integer
+// work, so the AVX2 clone (chosen at load time where the CPU has it) gives the same bytes;
+// EqualsRow reads a part's box of per-sample ids, 3 % of a run at SSE2 width.
 __attribute__((target_clones("avx2", "default"))) void EqualsRow(const uint16_t* __restrict in,
                                                                  uint8_t* __restrict out, int n, uint16_t value) {
   for (int x = 0; x < n; ++x) out[x] = in[x] == value ? 255 : 0;
 }
+__attribute__((target_clones("avx2", "default"))) void EqualsRow(const uint8_t* __restrict in,
+                                                                 uint8_t* __restrict out, int n, uint8_t value) {
+  for (int x = 0; x < n; ++x) out[x] = in[x] == value ? 255 : 0;
+}
+__attribute__((target_clones("avx2", "default"))) void OrAndRow(uint8_t* __restrict to, const uint8_t* __restrict a,
+                                                                const uint8_t* __restrict b, int n) {
+  for (int x = 0; x < n; ++x) to[x] |= a[x] & b[x];
+}
 
-// A part's shape at tracing resolution: 255 where `labels` (CV_16U) is `label`, with its
-// bounding box (one pass instead of cv::compare and a cv::boundingRect).
+// A part's shape at tracing resolution: 255 where `labels` (CV_8U or CV_16U, see
+// ViewRender::sample_labels) is `label`, with its bounding box (one pass instead of
+// cv::compare and a cv::boundingRect).
 cv::Mat PartShape(const cv::Mat& labels, uint16_t label, cv::Rect& box) {
+  CheckInvariant(labels.type() == CV_8U || labels.type() == CV_16U, "PartShape: sample ids are CV_8U or CV_16U");
   cv::Mat shape(labels.size(), CV_8U);
+  const bool bytes = labels.type() == CV_8U;
   MaskBox extent;
   for (int y = 0; y < labels.rows; ++y) {
     uint8_t* out = shape.ptr<uint8_t>(y);
-    EqualsRow(labels.ptr<uint16_t>(y), out, labels.cols, label);
+    if (!bytes) EqualsRow(labels.ptr<uint16_t>(y), out, labels.cols, label);
+    else if (label <= 255) EqualsRow(labels.ptr<uint8_t>(y), out, labels.cols, uint8_t(label));
+    else std::memset(out, 0, size_t(labels.cols));  // no byte holds this id
     extent.AddRow(out, 0, labels.cols, y);
   }
   box = extent.Rect();
   return shape;
 }
 
-using Runs = std::vector<std::pair<int, int>>;  // [begin, end) column ranges, ascending
+// The bottom layer: the whole part, extended under the parts in front of it (paper §3.4's
+// overlap, so no background shows through seams), in place on `mask` (the part's shape, whose
+// set bytes lie in `shape_box`): the shape dilated by `radius`, ANDed with `front_mask`, added.
+// Dilated only over `front`, a rectangle holding every set byte of `front_mask` (the dilation is
+// the costliest step of a part; outside the front parts the AND adds nothing, so any such
+// rectangle gives the same mask). `tight` receives the mask's bounding box.
+void ExtendUnderFront(cv::Mat& mask, const cv::Rect& shape_box, const cv::Mat& front_mask, const cv::Rect& front,
+                      int radius, cv::Rect& tight) {
+  MaskBox extent;
+  extent.Add(shape_box);
+  if (front.area() > 0) {
+    const cv::Mat grown = DilateByDisc(mask, front, radius);  // read before any row changes
+    for (int y = 0; y < front.height; ++y) {
+      OrAndRow(mask.ptr<uint8_t>(front.y + y) + front.x, grown.ptr<uint8_t>(y),
+               front_mask.ptr<uint8_t>(front.y + y) + front.x, front.width);
+      extent.AddRow(mask.ptr<uint8_t>(front.y + y), front.x, front.x + front.width, front.y + y);
+    }
+  }
+  tight = extent.Rect();
+}
 
-// The disc dilation of `mask` row by row over `rect` (inside the mask), run-length: a source
-// row's run [a, b) dilated by reach L is [a - L, b + L), so an output row is the union of its
-// disc rows' widened runs, merged (cv::dilate made a pass per disc point, a byte-wise version
-// 26 passes per row at radius 6). Calls row(y, grown, own) for every row y of `rect` whose
-// dilation is not empty: `grown` its merged runs, `own` the mask row's own runs, both relative
-// to rect.x (`own` may reach up to `radius` past either side). Mask rows are read ahead of the
-// row being emitted, never after: `row` may write rows y and above.
-template <class Row>
-void ForEachDilatedRow(const cv::Mat& mask, const cv::Rect& rect, int radius, Row&& row) {
+}  // namespace
+
+// Run-length: a source row's run [a, b) dilated by reach L is [a - L, b + L), so an output row is
+// the union of its disc rows' widened runs, merged and filled once (cv::dilate made a pass per
+// disc point, a byte-wise version 26 passes per row at radius 6).
+cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
+  CheckInvariant(mask.type() == CV_8UC1 && radius >= 0, "DilateByDisc: a CV_8U mask and a radius >= 0");
+  const cv::Rect rect = where & cv::Rect(0, 0, mask.cols, mask.rows);
+  cv::Mat out(where.size(), CV_8U, cv::Scalar(0));
+  if (rect.empty()) return out;
   // The disc's rows: row j (offset j - radius) reaches reach[j] columns either side (-1: none).
   const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1});
   const int rows = 2 * radius + 1;
@@ -396,12 +429,11 @@ void ForEachDilatedRow(const cv::Mat& mask, const cv::Rect& rect, int radius, Ro
   // Per mask row (a ring of the last `rows` rows) its runs over the columns that reach rect.
   const int width = rect.width;
   const int lo = std::max(0, rect.x - radius), hi = std::min(mask.cols, rect.x + width + radius);
-  std::vector<Runs> ring(static_cast<size_t>(rows));
+  std::vector<std::vector<std::pair<int, int>>> ring(static_cast<size_t>(rows));
   // Widened runs as begin << 32 | end (begin >= 0), sorted as plain integers in the order
   // std::pair's would give: its three-way comparison was a third of the dilation's own samples
   // (the penguin, one thread: dilation and its sort 2.5 -> 2.1 % of the run).
   std::vector<uint64_t> spans;
-  Runs grown;
   const int y0 = std::max(0, rect.y - radius), y1 = std::min(mask.rows, rect.y + rect.height + radius);
   int next = y0;  // the first mask row whose runs are not in the ring yet
   for (int y = rect.y; y < rect.y + rect.height; ++y) {
@@ -417,76 +449,20 @@ void ForEachDilatedRow(const cv::Mat& mask, const cv::Rect& rect, int radius, Ro
     }
     if (spans.empty()) continue;
     std::sort(spans.begin(), spans.end());
-    grown.clear();
-    int begin = int(spans[0] >> 32), end = int(spans[0] & 0xffffffffu);
+    uint8_t* o = out.ptr<uint8_t>(y - where.y) + (rect.x - where.x);
+    const auto first_of = [](uint64_t span) { return int(span >> 32); };
+    const auto second_of = [](uint64_t span) { return int(span & 0xffffffffu); };
+    int begin = first_of(spans[0]), end = second_of(spans[0]);
     for (const uint64_t span : spans) {
-      const int a = int(span >> 32), b = int(span & 0xffffffffu);
+      const int a = first_of(span), b = second_of(span);
       if (a > end) {
-        grown.push_back({begin, end});
+        std::memset(o + begin, 255, size_t(end - begin));
         begin = a;
       }
       end = std::max(end, b);
     }
-    grown.push_back({begin, end});
-    row(y, grown, ring[size_t(y % rows)]);
+    std::memset(o + begin, 255, size_t(end - begin));
   }
-}
-
-// The bottom layer: the whole part, extended under the parts in front of it (paper §3.4's
-// overlap, so no background shows through seams), in place on `mask` (the part's shape, whose
-// set bytes lie in `shape_box`): the shape dilated by `radius`, ANDed with `front_mask`, added.
-// Dilated only over `front`, a rectangle holding every set byte of `front_mask` (outside the
-// front parts the AND adds nothing, so any such rectangle gives the same mask). Only the ring
-// the dilation adds is written, row by row as the dilation goes: inside the shape's own runs
-// the mask is set already (a dilated copy of the front rectangle, ANDed and ORed back whole,
-// was 5 % of a run). `tight` receives the mask's bounding box.
-void ExtendUnderFront(cv::Mat& mask, const cv::Rect& shape_box, const cv::Mat& front_mask, const cv::Rect& front,
-                      int radius, cv::Rect& tight) {
-  MaskBox extent;
-  extent.Add(shape_box);
-  const cv::Rect rect = front & cv::Rect(0, 0, mask.cols, mask.rows);
-  if (!rect.empty()) {
-    ForEachDilatedRow(mask, rect, radius, [&](int y, const Runs& grown, const Runs& own) {
-      uint8_t* to = mask.ptr<uint8_t>(y) + rect.x;
-      const uint8_t* in_front = front_mask.ptr<uint8_t>(y) + rect.x;
-      int first = std::numeric_limits<int>::max(), last = -1;  // of the bytes added, relative to rect.x
-      const auto add = [&](int a, int b) {
-        for (int x = a; x < b; ++x)
-          if (in_front[x]) {
-            to[x] |= in_front[x];  // the OR of the AND: the shape's dilation is set here
-            first = std::min(first, x);
-            last = x;
-          }
-      };
-      // grown minus own (both ascending, own within grown): the ring.
-      size_t k = 0;
-      for (const auto& [a, b] : grown) {
-        int at = a;
-        for (; k < own.size() && own[k].first < b; ++k) {
-          if (own[k].second <= at) continue;
-          add(at, std::max(at, own[k].first));
-          at = std::max(at, own[k].second);
-        }
-        if (at < b) add(at, b);
-        if (k > 0 && own[k - 1].second > b) --k;  // a run reaching into the next span
-      }
-      if (last >= 0) extent.Add(cv::Rect(rect.x + first, y, last - first + 1, 1));
-    });
-  }
-  tight = extent.Rect();
-}
-
-}  // namespace
-
-cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
-  CheckInvariant(mask.type() == CV_8UC1 && radius >= 0, "DilateByDisc: a CV_8U mask and a radius >= 0");
-  const cv::Rect rect = where & cv::Rect(0, 0, mask.cols, mask.rows);
-  cv::Mat out(where.size(), CV_8U, cv::Scalar(0));
-  if (rect.empty()) return out;
-  ForEachDilatedRow(mask, rect, radius, [&](int y, const Runs& grown, const Runs&) {
-    uint8_t* o = out.ptr<uint8_t>(y - where.y) + (rect.x - where.x);
-    for (const auto& [a, b] : grown) std::memset(o + a, 255, size_t(b - a));
-  });
   return out;
 }
 

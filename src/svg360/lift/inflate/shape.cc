@@ -47,6 +47,33 @@ nlohmann::json ShapeCues::ToJson() const {
           {"aspect", aspect}};
 }
 
+namespace {
+
+// Counts, over one mask row, the pixels set on both sides of the mirror x -> shift - x (both)
+// and on either (either); a set pixel whose image leaves the row counts in `either` alone. The
+// images of [lo, hi) are a reversed copy of the row read forwards, so the comparison runs over
+// plain arrays (the compiler vectorizes it).
+__attribute__((target_clones("avx2", "default"))) void CountMirrored(const uint8_t* __restrict row,
+                                                                    const uint8_t* __restrict reversed, int cols,
+                                                                    int shift, int64_t& both, int64_t& either) {
+  // x and shift - x both in [0, cols): x in [lo, hi).
+  const int lo = std::max(0, shift - (cols - 1)), hi = std::min(cols, shift + 1);
+  int64_t outside = 0;  // set pixels whose image leaves the row
+  for (int x = 0; x < std::min(lo, cols); ++x) outside += row[x] != 0;
+  for (int x = std::max(hi, 0); x < cols; ++x) outside += row[x] != 0;
+  const int offset = cols - 1 - shift;  // row[shift - x] = reversed[x + offset]
+  int32_t both_row = 0, either_row = 0;
+  for (int x = lo; x < hi; ++x) {
+    const int a = row[x] != 0, m = reversed[x + offset] != 0;
+    both_row += a & m;
+    either_row += a | m;
+  }
+  both += both_row;
+  either += outside + either_row;
+}
+
+}  // namespace
+
 double MirrorIou(const cv::Mat& mask, double axis) {
   // Pixel x (centre x + 0.5) mirrors to 2 axis - x - 0.5 - 0.5 = 2 axis - 1 - x, rounded once
   // per column (-1: outside), not per pixel (the lround calls were most of the shape cues' time).
@@ -56,6 +83,31 @@ double MirrorIou(const cv::Mat& mask, double axis) {
     mirrored[size_t(x)] = mx >= 0 && mx < mask.cols ? int(mx) : -1;
   }
   int64_t both = 0, either = 0;
+  // Wherever the rounding makes the mirror x -> shift - x for one integer shift (every axis but
+  // those a quarter pixel off the half-pixel grid, where lround's ties split the row), each row
+  // is compared with its reversed copy (CountMirrored) instead of gathered through the table
+  // per pixel: the shape cues' largest cost, before the views start. The table itself says
+  // whether it is such a reversal.
+  int shift = 0;
+  bool reversal = true;
+  for (int x = 0; x < mask.cols; ++x)
+    if (mirrored[size_t(x)] >= 0) {
+      shift = mirrored[size_t(x)] + x;
+      break;
+    }
+  for (int x = 0; x < mask.cols && reversal; ++x) {
+    const int image = shift - x;
+    reversal = mirrored[size_t(x)] == (image >= 0 && image < mask.cols ? image : -1);
+  }
+  if (reversal) {
+    std::vector<uint8_t> reversed(size_t(mask.cols));
+    for (int y = 0; y < mask.rows; ++y) {
+      const uint8_t* row = mask.ptr<uint8_t>(y);
+      std::reverse_copy(row, row + mask.cols, reversed.begin());
+      CountMirrored(row, reversed.data(), mask.cols, shift, both, either);
+    }
+    return either ? double(both) / double(either) : 0.0;
+  }
   for (int y = 0; y < mask.rows; ++y) {
     const uint8_t* row = mask.ptr<uint8_t>(y);
     for (int x = 0; x < mask.cols; ++x) {

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <random>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
@@ -11,6 +13,33 @@
 
 namespace svg360 {
 namespace {
+
+// MirrorIou's reversed-row path (axes whose rounding mirrors x to one shift - x) and its table
+// path (a quarter pixel off the half-pixel grid) against the definition: pixel x mirrors to
+// round(2 axis - 1 - x), IoU of the set pixels and their images, an image outside the mask
+// being unset. Axes off the grid and outside the mask included.
+TEST(Shape, MirrorIouIsTheMirroredMasksIou) {
+  std::mt19937 random(3);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = 1 + int(random() % 70), h = 1 + int(random() % 20);
+    cv::Mat mask(h, w, CV_8U);
+    cv::randu(mask, 0, 256);
+    mask = mask < int(random() % 256);
+    for (const double axis : {w / 2.0, w / 2.0 + 0.5, w / 2.0 + 0.25, double(int(random() % (2 * w + 4)) - 2) / 2.0, 0.3 + w / 3.0,
+                              -5.0, w + 7.5}) {
+      int64_t both = 0, either = 0;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          const long mx = std::lround(2 * axis - 1 - x);
+          const bool a = mask.at<uint8_t>(y, x) != 0, b = mx >= 0 && mx < w && mask.at<uint8_t>(y, int(mx)) != 0;
+          both += a && b;
+          either += a || b;
+        }
+      const double expected = either ? double(both) / double(either) : 0.0;
+      EXPECT_EQ(MirrorIou(mask, axis), expected) << "trial " << trial << " w " << w << " axis " << axis;
+    }
+  }
+}
 
 Drawing FromText(const std::string& text, int size = 256) {
   InputOptions options;
