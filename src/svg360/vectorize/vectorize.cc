@@ -1,6 +1,7 @@
 #include "svg360/vectorize/vectorize.h"
 
 #include <algorithm>
+#include <bit>
 #include <cstring>
 #include <cmath>
 #include <limits>
@@ -310,17 +311,43 @@ inline bool NoneZero(uint64_t v) {
   return ((((v & kLow7) + kLow7) | v) & kHigh) == kHigh;  // each byte's top bit: byte != 0
 }
 
+// Per byte of v, its top bit where the byte is zero (SWAR; no carries cross bytes).
+inline uint64_t ZeroBytes(uint64_t v) {
+  constexpr uint64_t kLow7 = 0x7F7F7F7F7F7F7F7FULL, kHigh = 0x8080808080808080ULL;
+  return ~(((v & kLow7) + kLow7) | v) & kHigh;
+}
+
 // The runs of set (non-zero) pixels of a mask row over columns [lo, hi), as [begin, end)
-// relative to column `origin`: eight bytes a step through long runs of zeros or ones.
+// relative to column `origin`: 32 bytes a step through zeros (the eight-byte skip was 13 % of
+// the dilation's samples), eight through ones, and where a run starts or ends inside a word,
+// its byte found from the word's bits (countr_zero: the rows are little-endian words) rather
+// than byte by byte.
 void RowRuns(const uint8_t* row, int lo, int hi, int origin, std::vector<std::pair<int, int>>& runs) {
+  static_assert(std::endian::native == std::endian::little, "RowRuns reads bytes as little-endian words");
   runs.clear();
   for (int x = lo; x < hi;) {
-    while (x + 8 <= hi && Word(row + x) == 0) x += 8;
-    while (x < hi && !row[x]) ++x;
-    if (x >= hi) break;
+    while (x + 32 <= hi && (Word(row + x) | Word(row + x + 8) | Word(row + x + 16) | Word(row + x + 24)) == 0) x += 32;
+    bool found = false;
+    for (; x + 8 <= hi; x += 8)
+      if (const uint64_t v = Word(row + x)) {
+        x += std::countr_zero(v) / 8;
+        found = true;
+        break;
+      }
+    if (!found) {
+      while (x < hi && !row[x]) ++x;
+      if (x >= hi) break;
+    }
     const int begin = x;
-    while (x + 8 <= hi && NoneZero(Word(row + x))) x += 8;
-    while (x < hi && row[x]) ++x;
+    bool ended = false;
+    for (; x + 8 <= hi; x += 8)
+      if (const uint64_t zeros = ZeroBytes(Word(row + x))) {
+        x += std::countr_zero(zeros) / 8;
+        ended = true;
+        break;
+      }
+    if (!ended)
+      while (x < hi && row[x]) ++x;
     runs.push_back({begin - origin, x - origin});
   }
 }
@@ -426,6 +453,12 @@ cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
   for (int j = 0; j < rows; ++j)
     for (int i = 0; i < rows; ++i)
       if (disc.at<uint8_t>(j, i)) reach[size_t(j)] = std::max(reach[size_t(j)], std::abs(i - radius));
+  // The disc's rows from the middle outwards, reach never growing: the widened runs of an edge
+  // then come nearly sorted (their begins a - reach rise), which the sort's insertion pass
+  // takes in one sweep; in row order they fell and rose again (a quarter of the dilation was
+  // the sort). The sorted spans are the same.
+  std::vector<int> widest_first{radius};
+  for (int d = 1; d <= radius; ++d) widest_first.insert(widest_first.end(), {radius - d, radius + d});
   // Per mask row (a ring of the last `rows` rows) its runs over the columns that reach rect.
   const int width = rect.width;
   const int lo = std::max(0, rect.x - radius), hi = std::min(mask.cols, rect.x + width + radius);
@@ -439,7 +472,7 @@ cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
   for (int y = rect.y; y < rect.y + rect.height; ++y) {
     for (; next < std::min(y1, y + radius + 1); ++next) RowRuns(mask.ptr<uint8_t>(next), lo, hi, rect.x, ring[size_t(next % rows)]);
     spans.clear();
-    for (int j = 0; j < rows; ++j) {
+    for (const int j : widest_first) {
       const int from = y + j - radius, r = reach[size_t(j)];
       if (r < 0 || from < y0 || from >= y1) continue;
       for (const auto& [a, b] : ring[size_t(from % rows)]) {
