@@ -560,10 +560,8 @@ void SelectVisibleFaces(const Asset3D& asset, const std::vector<ScreenVertex>& s
     const int y0 = int(std::min({a.y, b.y, c.y}) >> kSubBits), y1 = int(std::max({a.y, b.y, c.y}) >> kSubBits);
     const cv::Rect box = cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1) & view;
     if (box.empty()) continue;
-    TriangleSetup t;
-    SetUpTriangle(a, b, c, box, t);
+    SetUpTriangle(a, b, c, box, out.triangle.emplace_back());  // in place: 152 bytes a face
     out.face.push_back(int(f));
-    out.triangle.push_back(t);
     out.clear.push_back(FaceOpacity(asset, int(f)) < 0.98f);
   }
 }
