@@ -300,18 +300,13 @@ PartColors ClusterPartColors(const ViewRender& view, const Part& part, bool grad
   return out;
 }
 
-// Eight mask bytes at once: whether all are zero, whether none is (SWAR on one word).
+// Eight mask bytes at once, as one word: zero when all are; ZeroBytes says which are (SWAR).
 inline uint64_t Word(const uint8_t* bytes) {
   uint64_t v;
   std::memcpy(&v, bytes, sizeof v);
   return v;
 }
-inline bool NoneZero(uint64_t v) {
-  constexpr uint64_t kLow7 = 0x7F7F7F7F7F7F7F7FULL, kHigh = 0x8080808080808080ULL;
-  return ((((v & kLow7) + kLow7) | v) & kHigh) == kHigh;  // each byte's top bit: byte != 0
-}
-
-// Per byte of v, its top bit where the byte is zero (SWAR; no carries cross bytes).
+// Per byte of v, its top bit where the byte is zero (no carries cross bytes).
 inline uint64_t ZeroBytes(uint64_t v) {
   constexpr uint64_t kLow7 = 0x7F7F7F7F7F7F7F7FULL, kHigh = 0x8080808080808080ULL;
   return ~(((v & kLow7) + kLow7) | v) & kHigh;
