@@ -439,6 +439,43 @@ std::string ToString(SplatFilter filter) {
   return filter == SplatFilter::kAuto ? "auto" : filter == SplatFilter::kReference ? "reference" : "antialiased";
 }
 
+namespace {
+
+// The value (PackTexel) face f of our bodies shows at every sample, or 0 where it shows several.
+uint64_t FaceTexelValue(const Asset3D& asset, size_t f) {
+  const Mesh& mesh = asset.mesh;
+  const BodyTexture& body = asset.bodies[size_t(mesh.face_body[f])];
+  const bool back = mesh.face_back[f];
+  const cv::Mat& rgba = back ? body.back_rgba : body.front_rgba;
+  const cv::Mat& labels = back ? body.back_labels : body.front_labels;
+  if (rgba.empty()) return 0;
+  // The texels a sample of the face can read (SurfaceReader's plane, floored and clamped into
+  // the texture): within its texture triangle's box, widened by half a texel for rounding.
+  float u0 = std::numeric_limits<float>::max(), u1 = -u0, v0 = u0, v1 = -u0;
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector2f& uv = mesh.uvs[size_t(mesh.faces[f][k])];
+    u0 = std::min(u0, uv.x());
+    u1 = std::max(u1, uv.x());
+    v0 = std::min(v0, uv.y());
+    v1 = std::max(v1, uv.y());
+  }
+  const cv::Rect& roi = body.roi;
+  const auto column = [&](double u) { return std::clamp(FloorIndex(u) - roi.x, 0, roi.width - 1); };
+  const auto row = [&](double v) { return std::clamp(FloorIndex(v) - roi.y, 0, roi.height - 1); };
+  const int x0 = column(u0 - 0.5), x1 = column(u1 + 0.5), y0 = row(v0 - 0.5), y1 = row(v1 + 0.5);
+  const cv::Vec4b value = rgba.at<cv::Vec4b>(y0, x0);
+  const uint16_t label = labels.at<uint16_t>(y0, x0);
+  for (int y = y0; y <= y1; ++y) {
+    const cv::Vec4b* c = rgba.ptr<cv::Vec4b>(y);
+    const uint16_t* l = labels.ptr<uint16_t>(y);
+    for (int x = x0; x <= x1; ++x)
+      if (c[x] != value || l[x] != label) return 0;
+  }
+  return PackTexel(value, label);
+}
+
+}  // namespace
+
 FaceTexels SolidFaceTexels(const Asset3D& asset) {
   const Mesh& mesh = asset.mesh;
   FaceTexels out;
@@ -456,40 +493,7 @@ FaceTexels SolidFaceTexels(const Asset3D& asset) {
   // Face by face, each writing its own value: in parallel, as it runs before the views start
   // (0.25 % of the dev set's CPU time, all of it on one thread while the other waited).
   tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.faces.size(), 4096), [&](const tbb::blocked_range<size_t>& range) {
-  for (size_t f = range.begin(); f < range.end(); ++f) {
-    const BodyTexture& body = asset.bodies[size_t(mesh.face_body[f])];
-    const bool back = mesh.face_back[f];
-    const cv::Mat& rgba = back ? body.back_rgba : body.front_rgba;
-    const cv::Mat& labels = back ? body.back_labels : body.front_labels;
-    if (rgba.empty()) continue;
-    // The texels a sample of the face can read (SurfaceReader's plane, floored and clamped into
-    // the texture): within its texture triangle's box, widened by half a texel for rounding.
-    float u0 = std::numeric_limits<float>::max(), u1 = -u0, v0 = u0, v1 = -u0;
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector2f& uv = mesh.uvs[size_t(mesh.faces[f][k])];
-      u0 = std::min(u0, uv.x());
-      u1 = std::max(u1, uv.x());
-      v0 = std::min(v0, uv.y());
-      v1 = std::max(v1, uv.y());
-    }
-    const cv::Rect& roi = body.roi;
-    const auto column = [&](double u) { return std::clamp(FloorIndex(u) - roi.x, 0, roi.width - 1); };
-    const auto row = [&](double v) { return std::clamp(FloorIndex(v) - roi.y, 0, roi.height - 1); };
-    const int x0 = column(u0 - 0.5), x1 = column(u1 + 0.5), y0 = row(v0 - 0.5), y1 = row(v1 + 0.5);
-    const cv::Vec4b value = rgba.at<cv::Vec4b>(y0, x0);
-    const uint16_t label = labels.at<uint16_t>(y0, x0);
-    bool solid = true;
-    for (int y = y0; y <= y1 && solid; ++y) {
-      const cv::Vec4b* c = rgba.ptr<cv::Vec4b>(y);
-      const uint16_t* l = labels.ptr<uint16_t>(y);
-      for (int x = x0; x <= x1; ++x)
-        if (c[x] != value || l[x] != label) {
-          solid = false;
-          break;
-        }
-    }
-    if (solid) out.value[f] = PackTexel(value, label);
-  }
+    for (size_t f = range.begin(); f < range.end(); ++f) out.value[f] = FaceTexelValue(asset, f);
   });
   out.distinct = out.value;
   std::sort(out.distinct.begin(), out.distinct.end());
@@ -1008,7 +1012,7 @@ void WriteResolvedPixel(int x, int y, const int sum[3], int covered, int samples
 // One pixel of a raw tile, sample by sample: each covered sample's texel summed straight from
 // the textures (colours are whole texel values, exact in integers; votes in scan order, as
 // ResolvePixel's). The tile holds slots or sample words (SurfaceReader::Words). Id: the type of
-// ViewRender::sample_labels' elements (SampleIdType).
+// ViewRender::sample_labels' elements (uint8_t where FaceTexels::max_label allows, else uint16_t).
 template <class Id>
 void ResolveRawPixel(const TileBuffer& tile, const SurfaceReader& reader, int x, int y, int ss, bool keep_samples,
                      ViewRender& out) {
@@ -1068,7 +1072,9 @@ struct PixelFaces {
   float min_depth = std::numeric_limits<float>::infinity();
 };
 
-PixelFaces FacesOver(const TileBuffer& tile, int x, int y, int ss) {
+// Always inlined, as GlanceAt: called per pixel from the resolve, whose instantiations (per
+// sample-id type) otherwise left them out of line, a call per pixel.
+__attribute__((always_inline)) inline PixelFaces FacesOver(const TileBuffer& tile, int x, int y, int ss) {
   const cv::Rect& rect = tile.rect;
   const size_t first = size_t(y * ss - rect.y) * rect.width + size_t(x * ss - rect.x);
   PixelFaces out;
@@ -1144,7 +1150,7 @@ struct PixelGlance {
 };
 
 template <int kSs>
-PixelGlance GlanceAt(const TileBuffer& tile, int x, int y, int run_time_ss) {
+__attribute__((always_inline)) inline PixelGlance GlanceAt(const TileBuffer& tile, int x, int y, int run_time_ss) {
   const int ss = kSs ? kSs : run_time_ss;
   const cv::Rect& rect = tile.rect;
   const size_t first = size_t(y * ss - rect.y) * rect.width + size_t(x * ss - rect.x);
