@@ -230,6 +230,30 @@ struct Avx2OpaqueSpan {
   }
 };
 
+// Row y of a narrow face (its box `r` in the tile, at most eight samples wide), the samples
+// `inside` (32-bit lane masks) z-tested as Avx2OpaqueSpan does: the depth the same double
+// multiply-add rounded to float (no FMA), the same ordered less-than; the loads and stores
+// reach up to seven samples past the row (kSpanPad), writing back their own values. `row`:
+// the three edge functions at the row's first sample, whose blend gives the row's depth.
+__attribute__((target("avx2"), always_inline)) inline void NarrowRowZTest(const TriangleSetup& t, int slot,
+                                                                          TileBuffer& tile, const cv::Rect& r, int y,
+                                                                          const int64_t row[3], __m256i inside) {
+  const cv::Rect& rect = tile.rect;
+  const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
+  float* depth = tile.depth.data() + offset;
+  int* faces = tile.face.data() + offset;
+  const double z_row = (double(row[0]) * t.z[0] + double(row[1]) * t.z[1] + double(row[2]) * t.z[2]) * t.inv_area;
+  const __m256d base = _mm256_set1_pd(z_row), step_z = _mm256_set1_pd(t.z_step);
+  const __m256 z = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step_z, _mm256_setr_pd(4, 5, 6, 7)))),
+                                   _mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step_z, _mm256_setr_pd(0, 1, 2, 3)))));
+  const __m256 old_depth = _mm256_loadu_ps(depth);
+  const __m256 old_faces = _mm256_loadu_ps(reinterpret_cast<const float*>(faces));
+  const __m256 closer = _mm256_and_ps(_mm256_cmp_ps(z, old_depth, _CMP_LT_OQ), _mm256_castsi256_ps(inside));
+  _mm256_storeu_ps(depth, _mm256_blendv_ps(old_depth, z, closer));
+  _mm256_storeu_ps(reinterpret_cast<float*>(faces),
+                   _mm256_blendv_ps(old_faces, _mm256_castsi256_ps(_mm256_set1_epi32(slot)), closer));
+}
+
 // RasterizeNarrowOpaqueTriangleAvx2 (below) with the edge functions as 32-bit lanes, eight to a
 // register instead of two registers of four (half the compares and adds, no packing of the
 // 64-bit masks), for a face whose edge functions fit 32 bits over its box: the edge functions
@@ -249,7 +273,6 @@ bool FitsNarrow32(const int64_t row[3], const TriangleSetup& t, const cv::Rect& 
 __attribute__((target("avx2"))) void RasterizeNarrow32OpaqueTriangleAvx2(const TriangleSetup& t, int slot,
                                                                         TileBuffer& tile, const cv::Rect& r,
                                                                         const int64_t row_start[3]) {
-  const cv::Rect& rect = tile.rect;
   int64_t row[3] = {row_start[0], row_start[1], row_start[2]};
   const __m256i lanes = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   __m256i edge[3], step[3], limit[3];
@@ -260,27 +283,11 @@ __attribute__((target("avx2"))) void RasterizeNarrow32OpaqueTriangleAvx2(const T
     limit[k] = _mm256_set1_epi32(int32_t(t.limit[k]));
   }
   const __m256i in_box = _mm256_cmpgt_epi32(_mm256_set1_epi32(r.width), lanes);
-  const __m256d step_z = _mm256_set1_pd(t.z_step);
-  const __m256d lanes_low = _mm256_setr_pd(0, 1, 2, 3), lanes_high = _mm256_setr_pd(4, 5, 6, 7);
-  const __m256 slots = _mm256_castsi256_ps(_mm256_set1_epi32(slot));
   for (int y = r.y; y < r.y + r.height; ++y) {
     const __m256i inside = _mm256_and_si256(
         _mm256_and_si256(in_box, _mm256_cmpgt_epi32(edge[0], limit[0])),
         _mm256_and_si256(_mm256_cmpgt_epi32(edge[1], limit[1]), _mm256_cmpgt_epi32(edge[2], limit[2])));
-    if (!_mm256_testz_si256(inside, inside)) {
-      const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
-      float* depth = tile.depth.data() + offset;
-      int* faces = tile.face.data() + offset;
-      const double z_row = (double(row[0]) * t.z[0] + double(row[1]) * t.z[1] + double(row[2]) * t.z[2]) * t.inv_area;
-      const __m256d base = _mm256_set1_pd(z_row);
-      const __m256 z = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step_z, lanes_high))),
-                                       _mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step_z, lanes_low))));
-      const __m256 old_depth = _mm256_loadu_ps(depth);
-      const __m256 old_faces = _mm256_loadu_ps(reinterpret_cast<const float*>(faces));
-      const __m256 closer = _mm256_and_ps(_mm256_cmp_ps(z, old_depth, _CMP_LT_OQ), _mm256_castsi256_ps(inside));
-      _mm256_storeu_ps(depth, _mm256_blendv_ps(old_depth, z, closer));
-      _mm256_storeu_ps(reinterpret_cast<float*>(faces), _mm256_blendv_ps(old_faces, slots, closer));
-    }
+    if (!_mm256_testz_si256(inside, inside)) NarrowRowZTest(t, slot, tile, r, y, row, inside);
     for (int k = 0; k < 3; ++k) {
       edge[k] = _mm256_add_epi32(edge[k], step[k]);
       row[k] += t.b[k];
@@ -298,7 +305,6 @@ __attribute__((target("avx2"))) void RasterizeNarrow32OpaqueTriangleAvx2(const T
 // (kSpanPad), writing back their own values.
 __attribute__((target("avx2"))) void RasterizeNarrowOpaqueTriangleAvx2(const TriangleSetup& t, int slot,
                                                                       TileBuffer& tile, const cv::Rect& r) {
-  const cv::Rect& rect = tile.rect;
   int64_t row[3];
   for (int k = 0; k < 3; ++k) row[k] = t.c[k] + t.a[k] * r.x + t.b[k] * r.y;
   if (FitsNarrow32(row, t, r)) {
@@ -317,9 +323,6 @@ __attribute__((target("avx2"))) void RasterizeNarrowOpaqueTriangleAvx2(const Tri
   const __m256i in_box = _mm256_cmpgt_epi32(_mm256_set1_epi32(r.width), lanes);
   // The low 32 bits of each 64-bit lane, low lanes first: 64-bit masks to eight 32-bit ones.
   const __m256i low_halves = _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6);
-  const __m256d step_z = _mm256_set1_pd(t.z_step);
-  const __m256d lanes_low = _mm256_setr_pd(0, 1, 2, 3), lanes_high = _mm256_setr_pd(4, 5, 6, 7);
-  const __m256 slots = _mm256_castsi256_ps(_mm256_set1_epi32(slot));
   for (int y = r.y; y < r.y + r.height; ++y) {
     __m256i inside_low = _mm256_cmpgt_epi64(low[0], limit[0]), inside_high = _mm256_cmpgt_epi64(high[0], limit[0]);
     for (int k = 1; k < 3; ++k) {
@@ -329,20 +332,7 @@ __attribute__((target("avx2"))) void RasterizeNarrowOpaqueTriangleAvx2(const Tri
     const __m256i inside = _mm256_and_si256(
         in_box, _mm256_blend_epi32(_mm256_permutevar8x32_epi32(inside_low, low_halves),
                                    _mm256_permutevar8x32_epi32(inside_high, low_halves), 0b11110000));
-    if (!_mm256_testz_si256(inside, inside)) {
-      const size_t offset = size_t(y - rect.y) * rect.width + (r.x - rect.x);
-      float* depth = tile.depth.data() + offset;
-      int* faces = tile.face.data() + offset;
-      const double z_row = (double(row[0]) * t.z[0] + double(row[1]) * t.z[1] + double(row[2]) * t.z[2]) * t.inv_area;
-      const __m256d base = _mm256_set1_pd(z_row);
-      const __m256 z = _mm256_set_m128(_mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step_z, lanes_high))),
-                                       _mm256_cvtpd_ps(_mm256_add_pd(base, _mm256_mul_pd(step_z, lanes_low))));
-      const __m256 old_depth = _mm256_loadu_ps(depth);
-      const __m256 old_faces = _mm256_loadu_ps(reinterpret_cast<const float*>(faces));
-      const __m256 closer = _mm256_and_ps(_mm256_cmp_ps(z, old_depth, _CMP_LT_OQ), _mm256_castsi256_ps(inside));
-      _mm256_storeu_ps(depth, _mm256_blendv_ps(old_depth, z, closer));
-      _mm256_storeu_ps(reinterpret_cast<float*>(faces), _mm256_blendv_ps(old_faces, slots, closer));
-    }
+    if (!_mm256_testz_si256(inside, inside)) NarrowRowZTest(t, slot, tile, r, y, row, inside);
     for (int k = 0; k < 3; ++k) {
       low[k] = _mm256_add_epi64(low[k], step[k]);
       high[k] = _mm256_add_epi64(high[k], step[k]);
