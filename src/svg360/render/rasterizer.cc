@@ -66,6 +66,9 @@ bool OwnsEdge(const ScreenVertex& a, const ScreenVertex& b) {
 // sample inside when E_k > limit_k for all three (the limits carry the ownership rule), its
 // depth the barycentric blend of the vertex depths.
 struct TriangleSetup {
+  // Left unset: SelectVisibleFaces emplaces one per visible face and SetUpTriangle writes every
+  // member; value-initialising the 152 bytes first (rep stos) was a fifth of that loop.
+  TriangleSetup() {}
   int64_t c[3], a[3], b[3], limit[3];
   double z[3], inv_area;
   double z_step;  // the depth's change per sample to the right

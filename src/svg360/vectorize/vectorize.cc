@@ -386,9 +386,9 @@ __attribute__((target_clones("avx2", "default"))) void EqualsRow(const uint8_t* 
                                                                  uint8_t* __restrict out, int n, uint8_t value) {
   for (int x = 0; x < n; ++x) out[x] = in[x] == value ? 255 : 0;
 }
-__attribute__((target_clones("avx2", "default"))) void OrAndRow(uint8_t* __restrict to, const uint8_t* __restrict a,
-                                                                const uint8_t* __restrict b, int n) {
-  for (int x = 0; x < n; ++x) to[x] |= a[x] & b[x];
+__attribute__((target_clones("avx2", "default"))) void OrRow(uint8_t* __restrict to, const uint8_t* __restrict from,
+                                                             int n) {
+  for (int x = 0; x < n; ++x) to[x] |= from[x];
 }
 
 // A part's shape at tracing resolution: 255 where `labels` (CV_8U or CV_16U, see
@@ -412,35 +412,29 @@ cv::Mat PartShape(const cv::Mat& labels, uint16_t label, cv::Rect& box) {
 
 // The bottom layer: the whole part, extended under the parts in front of it (paper §3.4's
 // overlap, so no background shows through seams), in place on `mask` (the part's shape, whose
-// set bytes lie in `shape_box`): the shape dilated by `radius`, ANDed with `front_mask`, added.
-// Dilated only over `front`, a rectangle holding every set byte of `front_mask` (the dilation is
-// the costliest step of a part; outside the front parts the AND adds nothing, so any such
-// rectangle gives the same mask). `tight` receives the mask's bounding box.
+// set bytes lie in `shape_box`): the shape dilated by `radius`, ANDed with `front_mask`, added
+// (GrowUnder). Dilated only over `front`, a rectangle holding every set byte of `front_mask` (the
+// dilation is the costliest step of a part; outside the front parts the AND adds nothing, so any
+// such rectangle gives the same mask). `tight` receives the mask's bounding box.
 void ExtendUnderFront(cv::Mat& mask, const cv::Rect& shape_box, const cv::Mat& front_mask, const cv::Rect& front,
                       int radius, cv::Rect& tight) {
   MaskBox extent;
   extent.Add(shape_box);
   if (front.area() > 0) {
-    const cv::Mat grown = DilateByDisc(mask, front, radius);  // read before any row changes
-    for (int y = 0; y < front.height; ++y) {
-      OrAndRow(mask.ptr<uint8_t>(front.y + y) + front.x, grown.ptr<uint8_t>(y),
-               front_mask.ptr<uint8_t>(front.y + y) + front.x, front.width);
-      extent.AddRow(mask.ptr<uint8_t>(front.y + y), front.x, front.x + front.width, front.y + y);
-    }
+    GrowUnder(mask, front_mask, front, radius);
+    for (int y = front.y; y < front.y + front.height; ++y) extent.AddRow(mask.ptr<uint8_t>(y), front.x, front.x + front.width, y);
   }
   tight = extent.Rect();
 }
 
-}  // namespace
-
 // Run-length: a source row's run [a, b) dilated by reach L is [a - L, b + L), so an output row is
-// the union of its disc rows' widened runs, merged and filled once (cv::dilate made a pass per
-// disc point, a byte-wise version 26 passes per row at radius 6).
-cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
-  CheckInvariant(mask.type() == CV_8UC1 && radius >= 0, "DilateByDisc: a CV_8U mask and a radius >= 0");
-  const cv::Rect rect = where & cv::Rect(0, 0, mask.cols, mask.rows);
-  cv::Mat out(where.size(), CV_8U, cv::Scalar(0));
-  if (rect.empty()) return out;
+// the union of its disc rows' widened runs, merged once (cv::dilate made a pass per disc point,
+// a byte-wise version 26 passes per row at radius 6). Calls emit(y, begin, end) for each merged
+// span of output row y of `rect` (inside the mask), begin and end relative to rect.x, rows in
+// ascending order. Every mask row that output row y reads is read before emit is called for
+// row y, and row y itself no later: emit may write row y of `mask` (GrowUnder).
+template <class Emit>
+void ForEachDilatedSpan(const cv::Mat& mask, const cv::Rect& rect, int radius, Emit&& emit) {
   // The disc's rows: row j (offset j - radius) reaches reach[j] columns either side (-1: none).
   const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1});
   const int rows = 2 * radius + 1;
@@ -477,21 +471,45 @@ cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
     }
     if (spans.empty()) continue;
     std::sort(spans.begin(), spans.end());
-    uint8_t* o = out.ptr<uint8_t>(y - where.y) + (rect.x - where.x);
     const auto first_of = [](uint64_t span) { return int(span >> 32); };
     const auto second_of = [](uint64_t span) { return int(span & 0xffffffffu); };
     int begin = first_of(spans[0]), end = second_of(spans[0]);
     for (const uint64_t span : spans) {
       const int a = first_of(span), b = second_of(span);
       if (a > end) {
-        std::memset(o + begin, 255, size_t(end - begin));
+        emit(y, begin, end);
         begin = a;
       }
       end = std::max(end, b);
     }
-    std::memset(o + begin, 255, size_t(end - begin));
+    emit(y, begin, end);
   }
+}
+
+}  // namespace
+
+cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius) {
+  CheckInvariant(mask.type() == CV_8UC1 && radius >= 0, "DilateByDisc: a CV_8U mask and a radius >= 0");
+  const cv::Rect rect = where & cv::Rect(0, 0, mask.cols, mask.rows);
+  cv::Mat out(where.size(), CV_8U, cv::Scalar(0));
+  if (rect.empty()) return out;
+  ForEachDilatedSpan(mask, rect, radius, [&](int y, int begin, int end) {
+    std::memset(out.ptr<uint8_t>(y - where.y) + (rect.x - where.x) + begin, 255, size_t(end - begin));
+  });
   return out;
+}
+
+void GrowUnder(cv::Mat& mask, const cv::Mat& within, const cv::Rect& where, int radius) {
+  CheckInvariant(mask.type() == CV_8UC1 && within.type() == CV_8UC1 && within.size() == mask.size() && radius >= 0,
+                 "GrowUnder: CV_8U mask and bound of one size, a radius >= 0");
+  const cv::Rect rect = where & cv::Rect(0, 0, mask.cols, mask.rows);
+  if (rect.empty()) return;
+  // In place: ForEachDilatedSpan has read every row that row y's spans come from before it
+  // hands them over, so the rows it writes are never read again.
+  ForEachDilatedSpan(mask, rect, radius, [&](int y, int begin, int end) {
+    const int x = rect.x + begin;
+    OrRow(mask.ptr<uint8_t>(y) + x, within.ptr<uint8_t>(y) + x, end - begin);
+  });
 }
 
 namespace {

@@ -40,5 +40,39 @@ TEST(Vectorize, DiscDilationIsOpenCvsDilation) {
   }
 }
 
+
+// GrowUnder is the bottom layer's overlap in place: the mask ORed with its disc dilation ANDed
+// with the parts in front, over a rect only; it must give the bytes the dilated copy gave, though
+// it writes rows the dilation of later rows still reads.
+TEST(Vectorize, GrowUnderIsTheDilationAndedWithTheBoundInPlace) {
+  std::mt19937 random(11);
+  int grew = 0;  // trials where the overlap added pixels: the comparison is not vacuous
+  for (int trial = 0; trial < 60; ++trial) {
+    const int w = 20 + int(random() % 90), h = 20 + int(random() % 90), radius = int(random() % 9);
+    cv::Mat mask(h, w, CV_8U, cv::Scalar(0)), within(h, w, CV_8U, cv::Scalar(0));
+    for (int k = 0; k < 5; ++k) {
+      const cv::Point c(int(random() % w), int(random() % h));
+      cv::circle(mask, c, 1 + int(random() % 12), 255, -1);
+      cv::circle(within, {int(random() % w), int(random() % h)}, 2 + int(random() % 20), 255, -1);
+      if (k % 2) cv::line(mask, c, {int(random() % w), int(random() % h)}, 255, 1);
+    }
+    if (trial >= 40) {  // noise: many short runs per row
+      cv::Mat noise(h, w, CV_8U);
+      cv::randu(noise, 0, 256);
+      mask.setTo(255, noise < 30);
+    }
+    const cv::Rect where(int(random() % w) - 10, int(random() % h) - 10, 5 + int(random() % w), 5 + int(random() % h));
+    const cv::Rect inside = where & cv::Rect(0, 0, w, h);
+    cv::Mat expected = mask.clone();
+    if (!inside.empty()) expected(inside) |= DilateByDisc(mask, where, radius)(inside - where.tl()) & within(inside);
+    cv::Mat got = mask.clone();
+    GrowUnder(got, within, where, radius);
+    SCOPED_TRACE(::testing::Message() << "trial " << trial << " radius " << radius);
+    EXPECT_EQ(cv::norm(got, expected, cv::NORM_INF), 0);
+    grew += cv::countNonZero(got) > cv::countNonZero(mask);
+  }
+  EXPECT_GT(grew, 20);
+}
+
 }  // namespace
 }  // namespace svg360
