@@ -46,24 +46,47 @@ std::vector<fs::path> CollectSvgFiles(const std::vector<std::string>& inputs, co
 
 namespace {
 
-// One file through RunStages as `svg360 run` streams it (renders dropped as views finish, so the
-// peak memory is run's), keeping the renders of every `roundtrip_every`-th view for the round
-// trips, which are scored after the timed stages.
-nlohmann::json MeasureOne(const fs::path& file, const RunOptions& options, int roundtrip_every) {
-  ThreadScope threads(options.threads);
+// The round-trip figures of every `roundtrip_every`-th view: the file run again, those views'
+// renders kept (the run is deterministic: the same views and paths as the timed one).
+nlohmann::json RoundTripFigures(const fs::path& file, const RunOptions& options, int roundtrip_every) {
   std::mutex mutex;
   std::map<size_t, ViewRender> kept;
   ViewStream stream;
   stream.keep_renders = false;
   stream.on_view = [&](size_t i, const StageResults& r) {
-    if (roundtrip_every <= 0 || i % size_t(roundtrip_every) != 0) return;
+    if (i % size_t(roundtrip_every) != 0) return;
     const std::lock_guard<std::mutex> lock(mutex);
     kept[i] = r.renders[i];  // shares the images, which then outlive the stream's release
   };
   const StageResults r = RunStages(file, options, stream);
-  std::vector<RoundTrip> trips;
-  for (const auto& [i, render] : kept)
-    trips.push_back(CompareRoundTrip(WriteViewSvg(r.vectors[i], r.drawing.parts), render, r.drawing.parts));
+  double min_iou = 1, weighted = 0, delta = 0, cracks = 0;
+  for (const auto& [i, render] : kept) {
+    const RoundTrip rt = CompareRoundTrip(WriteViewSvg(r.vectors[i], r.drawing.parts), render, r.drawing.parts);
+    min_iou = std::min(min_iou, rt.min_part_iou);
+    weighted += rt.weighted_part_iou;
+    delta += rt.mean_delta_e;
+    cracks = std::max(cracks, rt.crack_fraction);
+  }
+  const double count = double(std::max<size_t>(1, kept.size()));
+  return {{"views", kept.size()},
+          {"min_part_iou", min_iou},
+          {"mean_weighted_part_iou", weighted / count},
+          {"mean_delta_e", delta / count},
+          {"max_crack_fraction", cracks}};
+}
+
+// One file through RunStages as `svg360 run` streams it, renders dropped as views finish: the
+// timed run and its peak memory. Then, untimed, the round trips. (They once kept their views'
+// renders in the timed run itself, which put 124 MiB on its peak memory against the 82 that the
+// run needs, dev medians, while --baseline measures the earlier build with --roundtrip-every 0;
+// the times were the same within the machine's noise.)
+nlohmann::json MeasureOne(const fs::path& file, const RunOptions& options, int roundtrip_every) {
+  ThreadScope threads(options.threads);
+  ViewStream stream;
+  stream.keep_renders = false;
+  const StageResults r = RunStages(file, options, stream);
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
   // Samples the rasterizer filled: every view's pixels x supersample^2.
   const double samples = double(r.views.size()) * std::pow(double(r.asset.view_size) * options.render.supersample, 2);
   nlohmann::json j = {{"file", file.filename().string()},
@@ -73,6 +96,7 @@ nlohmann::json MeasureOne(const fs::path& file, const RunOptions& options, int r
                       {"view_px", r.asset.view_size},
                       {"paths_per_view", double(r.PathCount()) / r.views.size()},
                       {"render_msamples_per_cpu_s", r.seconds.render_cpu > 0 ? samples / r.seconds.render_cpu / 1e6 : 0},
+                      {"peak_mib", usage.ru_maxrss / 1024.0},
                       {"seconds",
                        {{"input", r.seconds.input},
                         {"lift", r.seconds.lift},
@@ -81,25 +105,11 @@ nlohmann::json MeasureOne(const fs::path& file, const RunOptions& options, int r
                         {"render_cpu", r.seconds.render_cpu},
                         {"vectorize_refine_cpu", r.seconds.vectorize_cpu},
                         {"total", r.seconds.total}}}};
-  if (!trips.empty()) {
-    double min_iou = 1, weighted = 0, delta = 0, cracks = 0;
-    for (const RoundTrip& rt : trips) {
-      min_iou = std::min(min_iou, rt.min_part_iou);
-      weighted += rt.weighted_part_iou;
-      delta += rt.mean_delta_e;
-      cracks = std::max(cracks, rt.crack_fraction);
-    }
-    const double count = double(trips.size());
-    j["roundtrip"] = {{"views", trips.size()},
-                      {"min_part_iou", min_iou},
-                      {"mean_weighted_part_iou", weighted / count},
-                      {"mean_delta_e", delta / count},
-                      {"max_crack_fraction", cracks}};
-  }
+  if (roundtrip_every > 0 && !r.views.empty()) j["roundtrip"] = RoundTripFigures(file, options, roundtrip_every);
   return j;
 }
 
-// Runs MeasureOne in a child process; adds the child's peak resident memory.
+// Runs MeasureOne in a child process (its peak memory is then its own).
 nlohmann::json MeasureInChild(const fs::path& file, const RunOptions& options, int roundtrip_every) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
@@ -137,7 +147,7 @@ nlohmann::json MeasureInChild(const fs::path& file, const RunOptions& options, i
   wait4(pid, &status, 0, &usage);
   nlohmann::json j = text.empty() ? nlohmann::json{{"file", file.filename().string()}, {"error", "child crashed"}}
                                   : nlohmann::json::parse(text);
-  j["peak_mib"] = usage.ru_maxrss / 1024.0;
+  if (!j.contains("peak_mib")) j["peak_mib"] = usage.ru_maxrss / 1024.0;  // an error: the child's whole peak
   return j;
 }
 
