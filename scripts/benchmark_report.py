@@ -83,7 +83,11 @@ for key, label in [("total", "whole run, s"), ("input", "input, s"), ("lift", "l
 if "speedup" in s:
     out.append("")
     out.append("The baseline is an earlier build (`scripts/build-baseline.sh REV`, then `make bench`), timed by "
-               "`svg360 bench --baseline` on every file right after the current build, under the same load.")
+               "`svg360 bench --baseline` on every file right after the current build, under the same load. Each "
+               "build's timed run of a file follows an untimed run of its own on that file: right after the "
+               "baseline's big run, the current build's was 12 % slower than right after one of its own "
+               "(`kWarmUpRuns` in src/svg360/exe/bench.cc), a cost of the order of the runs, not of either build. "
+               "The round trips are scored in a second, untimed run of each file.")
 run_wall_path = os.path.join(root, "bench/run-wall.json")
 if os.path.exists(run_wall_path):
     rw = json.load(open(run_wall_path))["summary"]
@@ -92,7 +96,9 @@ if os.path.exists(run_wall_path):
     out.append("")
     out.append(f"What a user waits for: the wall time of `svg360 run` on each of the {rw['files']} SVGs, start-up and writing "
                "the output folder (views, contact sheet, viewer page) included, which `svg360 bench` leaves out; the "
-               f"baseline (`{rw['baseline']}`) runs each file right after.")
+               f"baseline (`{rw['baseline']}`) runs each file right after, so each run of this build follows the "
+               "baseline's run of the previous file (the order cost `svg360 bench` now takes out with its warm-up "
+               "runs is still in these figures).")
     out.append("")
     out.append("| build | median, s | max, s |")
     out.append("|---|---|---|")
@@ -147,7 +153,7 @@ if os.path.exists(profile_path):
                "the render's cost follows the faces' rows more than the samples (`svg360 run --supersample 2` has 2.25x "
                "fewer samples and rendered only ~25 % faster); "
                "`VectorizeView`, `EqualsRow` (a part's shape from the per-sample ids, bytes where every id fits one, an AVX2 clone), `TraceMask`, "
-               "`DilateByDisc` (run-length), `RowRuns` and potrace's symbols (unnamed: the hottest is its "
+               "`GrowUnder` (the overlap: a run-length disc dilation ORed in place over the parts in front), `RowRuns` and potrace's symbols (unnamed: the hottest is its "
                "`calc_lon`, whose cost grows with the path length at 3x resolution) are the vectorizer; `pvm_irq_enable` and "
                "`clear_page_erms` are the kernel handing out memory touched for the first time (a page fault, then "
                "zeroing; on this VM ~0.5 ms per MiB), which `PrepareHeap` (util/heap.h) keeps low by putting every "

@@ -159,23 +159,33 @@ std::string ShellQuote(const std::string& text) {
 
 // --baseline: the same file through another svg360 binary's `bench` (an earlier commit's build),
 // in the same run, so the two are timed under the same load. Its figures, or null on failure.
+// The file is given twice and the second run is the one kept: like this build's (see
+// kWarmUpRuns), the baseline's timed run follows a run of its own on the same file.
 nlohmann::json MeasureBaseline(const std::string& binary, const fs::path& file, const RunOptions& options,
                                const std::string& frame) {
   const fs::path json = fs::temp_directory_path() / ("svg360-baseline-" + std::to_string(getpid()) + ".json");
   const std::string command = ShellQuote(binary) + " --threads " + std::to_string(options.threads) + " bench " +
                               ShellQuote(file.string()) + " --size " + std::to_string(options.input.size) + " --grid " +
                               ShellQuote(options.grid) + " --frame " + ShellQuote(frame) + " --roundtrip-every 0 --json " +
-                              ShellQuote(json.string()) + " >/dev/null 2>&1";
+                              ShellQuote(json.string()) + " " + ShellQuote(file.string()) + " >/dev/null 2>&1";
   nlohmann::json out = nullptr;
   if (std::system(command.c_str()) == 0) {
     std::ifstream in(json);
     const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-    if (j.is_object() && j.contains("files") && !j["files"].empty() && !j["files"][0].contains("error")) out = j["files"][0];
+    if (j.is_object() && j.contains("files") && !j["files"].empty() && !j["files"].back().contains("error")) out = j["files"].back();
   }
   std::error_code ignored;
   fs::remove(json, ignored);
   return out;
 }
+
+// With --baseline, this build runs each file once untimed before its timed run. Right after the
+// baseline's run of the previous file (c5752ab: 330 MiB, 2.4 s), this build's run of 20 dev
+// files was 12 % slower (geometric mean; every one slower) than right after a run of its own,
+// on this VM (2026-12-18; presumably the memory the big process had just freed costs more to
+// fault in again): a cost a user's run does not pay, which the order of the runs put on this
+// build alone.
+constexpr int kWarmUpRuns = 1;
 
 void PrintHeader(bool baseline) {
   std::printf("%-36s %5s %7s %6s %6s %6s %6s %9s %7s %7s %6s %7s%s\n", "file", "parts", "tris", "viewpx", "paths", "input",
@@ -262,6 +272,8 @@ Action AddBenchCommand(CLI::App& cmd, const GlobalOptions& global) {
     nlohmann::json all = nlohmann::json::array();
     std::map<std::string, std::vector<double>> columns;
     for (const fs::path& file : files) {
+      if (!state->baseline.empty())
+        for (int k = 0; k < kWarmUpRuns; ++k) MeasureInChild(file, state->options, /*roundtrip_every=*/0);
       nlohmann::json j = MeasureInChild(file, state->options, state->roundtrip_every);
       if (j.contains("error")) {
         all.push_back(j);
