@@ -69,5 +69,7 @@ std::vector<ViewAngle> DefaultGrid();
 // "0/0;90/0;180/-30" of yaw/pitch pairs. Views repeat-free, view 0 must be (0, 0) and is put
 // first when present. Throws InputError with the reason for bad specs.
 std::vector<ViewAngle> ParseGrid(const std::string& spec, int max_views = 1000);
+// The views as an explicit list spec ("0/0;90/0;180/-30") that ParseGrid reads back to them.
+std::string GridSpec(const std::vector<ViewAngle>& views);
 
 }  // namespace svg360

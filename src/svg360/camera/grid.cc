@@ -1,6 +1,7 @@
 // --grid parsing: every malformed spec is refused with the reason.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "svg360/camera/camera.h"
@@ -108,6 +109,16 @@ std::vector<ViewAngle> ParseGrid(const std::string& spec, int max_views) {
                      std::to_string(max_views) + " (--max-views)");
   }
   return unique;
+}
+
+std::string GridSpec(const std::vector<ViewAngle>& views) {
+  std::string spec;
+  char pair[64];
+  for (const ViewAngle& v : views) {
+    std::snprintf(pair, sizeof pair, "%s%.17g/%.17g", spec.empty() ? "" : ";", v.yaw, v.pitch);
+    spec += pair;
+  }
+  return spec;
 }
 
 }  // namespace svg360

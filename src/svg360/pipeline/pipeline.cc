@@ -297,6 +297,7 @@ void InputAndLift(StageResults& r, const fs::path& input, const RunOptions& opti
   if (r.lifter.kind != LifterKind::kInflate && !options.output.export_gaussians.empty()) {
     throw InputError("--export-gaussians: only the built-in lifter's asset can be exported (--lifter " + ToString(r.lifter) + ")");
   }
+  r.ran = options;
   InputOptions input_options = options.input;
   ImportedViews imported_views;
   auto t = Clock::now();
@@ -307,6 +308,8 @@ void InputAndLift(StageResults& r, const fs::path& input, const RunOptions& opti
     r.views = imported_views.views;
     r.views_have_depth = imported_views.has_depth;
     input_options.size = imported_views.size;
+    r.ran.input.size = imported_views.size;
+    r.ran.grid = GridSpec(r.views);
   }
 
   // Stage 1 — input: parse, sanitize, rasterize, parts, part map, palette.
@@ -385,7 +388,7 @@ StageResults RunStages(const fs::path& input, const RunOptions& options, const V
   StageResults r;
   InputAndLift(r, input, options);
 
-  RunOptions resolved = options;
+  RunOptions& resolved = r.ran;
   resolved.render.splat_filter = ResolvedSplatFilter(r, options.render.splat_filter);
   if (resolved.segment.mode == SegmentationMode::kLabels && !r.asset.has_labels) {
     const std::string& why = r.import_report.labels_reason;
@@ -403,7 +406,10 @@ StageResults RunStages(const fs::path& input, const RunOptions& options, const V
     RenderAndVectorize(r, resolved, vectorize, stream);
   } else {
     PropagateAndVectorize(r, resolved, vectorize, stream);
+    resolved.segment.read = r.segmentation.read;
   }
+  // A mesh is not splatted: its filter stays as asked.
+  if (!IsGaussianAsset(r.asset)) resolved.render.splat_filter = options.render.splat_filter;
   r.seconds.total = Since(start);
   return r;
 }
@@ -600,9 +606,9 @@ void WriteFamilyFiles(const fs::path& out, const fs::path& input, const StageRes
     const nlohmann::json manifest = FamilyManifest(input, r, options, views.manifest);
     WriteJson(out / "manifest.json", manifest);
     WriteFamilyPages(out, manifest, views.svgs);
-    nlohmann::json resolved = options.ToJson();
-    resolved["input_file"] = input.string();
-    WriteJson(out / "options.json", resolved);
+    nlohmann::json ran = r.ran.ToJson();
+    ran["input_file"] = input.string();
+    WriteJson(out / "options.json", ran);
   });
   writers.wait();  // rethrows the first writer's error
 }

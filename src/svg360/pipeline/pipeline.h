@@ -45,6 +45,12 @@ struct StageResults {
   std::vector<VectorView> vectors;  // refined
   std::vector<RefineStats> refine_stats;
   StageTimes seconds;
+  // The options as they ran (options.json): every choice the stages resolved is written in,
+  // segment.mode (labels -> spatial for an unlabelled asset) and segment.read (the read the
+  // propagation used), render.splat_filter (auto -> the filter a Gaussian asset was splatted
+  // with), and for views: the folder's grid and raster size. Choices the manifest reports with
+  // their reasons (lines.style, lift.shape) stay as asked.
+  RunOptions ran;
   int64_t PathCount() const;
 };
 

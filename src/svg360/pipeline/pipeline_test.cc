@@ -40,6 +40,49 @@ TEST(Pipeline, WritesOutputAndOptions) {
   EXPECT_TRUE(fs::exists(dir / "out" / "parts.json"));
 }
 
+// options.json is what ran: the choices the stages resolved are written in. A views folder sets
+// the grid and the raster size and carries no part ids (labels -> spatial, read on its depth);
+// a PLY of our own is splatted with the antialiased filter (--splat-filter auto).
+TEST(Pipeline, OptionsJsonRecordsWhatRan) {
+  const fs::path dir = testing::TempDir("pipeline_options_ran");
+  const fs::path input = testing::SourceDir() / "examples" / "dolphin.svg";
+  RunOptions exporting;
+  exporting.input.size = 64;
+  exporting.grid = "0/0;90/0;45/30";
+  exporting.output.export_views = dir / "views";
+  exporting.output.export_gaussians = dir / "dolphin.ply";
+  exporting.output.export_gaussians_count = 20000;
+  RunPipeline(input, dir / "exported", exporting);
+  const auto read_options = [&](const fs::path& out) {
+    std::ifstream in(out / "options.json");
+    return nlohmann::json::parse(in);
+  };
+  const nlohmann::json asked = read_options(dir / "exported");
+  EXPECT_EQ(asked["segment"]["mode"], "labels");
+  EXPECT_EQ(asked["render"]["splat_filter"], "auto");  // a mesh is not splatted
+
+  RunOptions from_views;
+  from_views.input.size = 96;  // the folder's views set the size
+  from_views.lifter = "views:" + (dir / "views").string();
+  RunPipeline(input, dir / "from_views", from_views);
+  const nlohmann::json views_ran = read_options(dir / "from_views");
+  EXPECT_EQ(views_ran["segment"]["mode"], "spatial");
+  EXPECT_EQ(views_ran["segment"]["read"], "geometric");
+  std::ifstream exported_manifest(dir / "exported" / "manifest.json");
+  EXPECT_EQ(views_ran["input"]["size"], nlohmann::json::parse(exported_manifest)["size"]);  // the views' side
+  EXPECT_EQ(ParseGrid(views_ran["grid"].get<std::string>()).size(), 3u);
+  EXPECT_EQ(views_ran["grid"], GridSpec(ParseGrid("0/0;90/0;45/30")));
+
+  RunOptions from_ply;
+  from_ply.input.size = 64;
+  from_ply.grid = "0/0;90/0";
+  from_ply.lifter = "ply:" + (dir / "dolphin.ply").string();
+  RunPipeline(input, dir / "from_ply", from_ply);
+  const nlohmann::json ply_ran = read_options(dir / "from_ply");
+  EXPECT_EQ(ply_ran["render"]["splat_filter"], "antialiased");
+  EXPECT_EQ(ply_ran["segment"]["mode"], "labels");  // our PLY carries its parts
+}
+
 // Determinism: the same input and options write the same bytes, whatever the thread count, with
 // propagated part ids too (whose manifest block once carried the stage's wall time). options.json
 // records the thread count and is left out.
