@@ -122,9 +122,11 @@ expect 0 "" -- "$BIN" run "$T/good.svg" -o "$T/fromviews" --lifter "views:$T/goo
 # Ctrl-C / SIGTERM midway: exit 130, nothing half-written, an existing output folder intact.
 mkdir -p "$T/keep" && echo old >"$T/keep/marker"
 for sig in INT TERM; do
-  "$BIN" run examples/dolphin.svg -o "$T/keep" --force --size 1024 --supersample 4 >"$T/sig.out" 2>&1 &
+  # Killed once the lift is done (its log line), well before the views are: a 2048 px run with
+  # 4 x 4 samples takes seconds, so the signal lands mid-run whatever the machine's speed.
+  "$BIN" run examples/dolphin.svg -o "$T/keep" --force --size 2048 --supersample 4 -v >"$T/sig.out" 2>&1 &
   pid=$!
-  sleep 1.5
+  for _ in $(seq 200); do grep -q "lift:" "$T/sig.out" && break; sleep 0.05; done
   kill -$sig $pid
   wait $pid
   rc=$?

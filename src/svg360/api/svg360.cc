@@ -15,8 +15,8 @@ FamilyResult MakeFamily(const std::string& input_svg, const std::string& output_
     run.input.size = options.size;
     run.grid = options.grid;
     run.lifter = options.lifter;
-    run.lift.shape = ParseShapePrior(options.shape);
-    run.frame = ParseFrameMode(options.frame);
+    run.lift.shape = ValueNamed(kShapePriorNames, options.shape, "FamilyOptions::shape");
+    run.frame = ValueNamed(kFrameModeNames, options.frame, "FamilyOptions::frame");
     run.threads = options.threads;
     run.output.force = options.force;
     const RunSummary summary = RunPipeline(input_svg, output_dir, run);

@@ -111,18 +111,6 @@ ViewBucket BucketOf(const ViewAngle& view) {
   return ViewBucket::kOther;
 }
 
-std::string ToString(ViewBucket bucket) {
-  switch (bucket) {
-    case ViewBucket::kOblique: return "yaw 45/135/225/315";
-    case ViewBucket::kSide: return "yaw 90/270";
-    case ViewBucket::kBack: return "yaw 180";
-    case ViewBucket::kPitch45: return "pitch-45 ring";
-    case ViewBucket::kTopBottom: return "top/bottom";
-    case ViewBucket::kOther: return "other";
-  }
-  return "other";
-}
-
 const std::vector<ViewBucket>& ReportedBuckets() {
   static const std::vector<ViewBucket> buckets = {ViewBucket::kOblique, ViewBucket::kSide, ViewBucket::kBack,
                                                   ViewBucket::kPitch45, ViewBucket::kTopBottom};

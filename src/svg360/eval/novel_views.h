@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "svg360/camera/camera.h"
+#include "svg360/util/enum_names.h"
 
 namespace svg360 {
 
@@ -40,7 +41,8 @@ enum class ViewBucket { kOblique, kSide, kBack, kPitch45, kTopBottom, kOther };
 // pitch 0 at yaw 45/135/225/315 -> oblique; yaw 90/270 -> side; yaw 180 -> back; pitch 45 -> the
 // pitch-45 ring; pitch +-90 -> top/bottom; everything else (other pitch-0 yaws, pitch -45) other.
 ViewBucket BucketOf(const ViewAngle& view);
-std::string ToString(ViewBucket bucket);
+inline constexpr EnumNames<ViewBucket, 6> kViewBucketNames{{{ViewBucket::kOblique, "yaw 45/135/225/315"}, {ViewBucket::kSide, "yaw 90/270"}, {ViewBucket::kBack, "yaw 180"}, {ViewBucket::kPitch45, "pitch-45 ring"}, {ViewBucket::kTopBottom, "top/bottom"}, {ViewBucket::kOther, "other"}}};
+inline std::string ToString(ViewBucket value) { return NameOf(kViewBucketNames, value); }
 const std::vector<ViewBucket>& ReportedBuckets();  // in table order, kOther left out
 
 }  // namespace svg360

@@ -96,7 +96,7 @@ Action AddAblationCommand(CLI::App& cmd, const GlobalOptions& global) {
       input.size = state->size;
       const Drawing drawing = LoadDrawing(file, input);
       InflateOptions lift;
-      lift.depth_model = ParseDepthModel(state->depth_model);
+      lift.depth_model = ValueNamed(kDepthModelNames, state->depth_model, "--depth-model");
       Asset3D asset = InflateDrawing(drawing, lift);
       FitFrame(asset, FrameMode::kFit);
       RenderOptions render;

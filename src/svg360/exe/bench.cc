@@ -262,7 +262,7 @@ Action AddBenchCommand(CLI::App& cmd, const GlobalOptions& global) {
                  "another svg360 binary (an earlier build) timed on every file in the same run; adds its total and the speedup");
   return [state, &global]() {
     const std::vector<fs::path> files = CollectSvgFiles(state->inputs, "bench");
-    state->options.frame = ParseFrameMode(state->frame);
+    state->options.frame = ValueNamed(kFrameModeNames, state->frame, "--frame");
     state->options.threads = global.threads;
     state->options.Check();
     if (!state->baseline.empty() && !fs::exists(state->baseline)) {

@@ -97,7 +97,7 @@ Action AddBenchSplatCommand(CLI::App& cmd, const GlobalOptions& global) {
     const double after_load_mib = PeakMib();
 
     RenderOptions splat;
-    splat.splat_filter = ParseSplatFilter(state->filter);
+    splat.splat_filter = ValueNamed(kSplatFilterNames, state->filter, "--splat-filter");
     // Warm-up (first-touch allocations) and the tile statistics of view 0.
     SplatStats stats;
     SplatView(gaussians.gaussians, CameraFor(gaussians, views[0]), splat, &stats);

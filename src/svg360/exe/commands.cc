@@ -158,25 +158,25 @@ RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with
   set.resolve = [state, segmentation, &global]() {
     RunOptions options = state->options;  // a copy: resolve may be called more than once
     options.segmentation_chosen = segmentation->count() > 0;
-    options.import.axes = ParsePlyAxes(state->axes);
+    options.import.axes = ValueNamed(kPlyAxesNames, state->axes, "--axes");
     options.import.align = !state->keep_file_axes;
     options.output.export_views = state->export_views;
     options.output.export_sprites = state->export_sprites;
-    options.input.parts = ParsePartMode(state->parts);
-    options.lines.style = ParseDrawingStyle(state->style);
-    options.lift.back = ParseBackMode(state->back);
-    options.render.shading = ParseShading(state->shading);
-    options.render.splat_filter = ParseSplatFilter(state->splat_filter);
-    options.frame = ParseFrameMode(state->frame);
-    options.segment.mode = ParseSegmentationMode(state->segmentation);
-    options.lift.shape = ParseShapePrior(state->shape);
-    options.lift.depth_model = ParseDepthModel(state->depth_model);
+    options.input.parts = ValueNamed(kPartModeNames, state->parts, "--parts");
+    options.lines.style = ValueNamed(kDrawingStyleNames, state->style, "--style");
+    options.lift.back = ValueNamed(kBackModeNames, state->back, "--back");
+    options.render.shading = ValueNamed(kShadingNames, state->shading, "--shading");
+    options.render.splat_filter = ValueNamed(kSplatFilterNames, state->splat_filter, "--splat-filter");
+    options.frame = ValueNamed(kFrameModeNames, state->frame, "--frame");
+    options.segment.mode = ValueNamed(kSegmentationModeNames, state->segmentation, "--segmentation");
+    options.lift.shape = ValueNamed(kShapePriorNames, state->shape, "--shape");
+    options.lift.depth_model = ValueNamed(kDepthModelNames, state->depth_model, "--depth-model");
     for (const std::string& spec : state->part_shapes) {
       const size_t eq = spec.find('=');
       if (eq == std::string::npos || eq == 0) throw InputError("--part-shape: expected ID=SHAPE, got '" + spec + "'");
-      options.lift.part_shapes.push_back({spec.substr(0, eq), ParseShapePrior(spec.substr(eq + 1))});
+      options.lift.part_shapes.push_back({spec.substr(0, eq), ValueNamed(kShapePriorNames, spec.substr(eq + 1), "--part-shape " + spec)});
     }
-    options.segment.read = ParseMemoryRead(state->memory_read);
+    options.segment.read = ValueNamed(kMemoryReadNames, state->memory_read, "--memory-read");
     options.output.export_mesh = state->export_mesh;
     options.output.export_gaussians = state->export_gaussians;
     options.threads = global.threads;
@@ -221,7 +221,7 @@ Action AddInspectCommand(CLI::App& cmd, const GlobalOptions& global) {
   cmd.add_flag("--json", state->json, "print JSON for machines");
   AddInputOptions(cmd, state->options, state->parts);
   return [state, &global]() {
-    state->options.parts = ParsePartMode(state->parts);
+    state->options.parts = ValueNamed(kPartModeNames, state->parts, "--parts");
     ThreadScope threads(global.threads);
     const Drawing drawing = LoadDrawing(state->input, state->options);
     if (!global.debug_dir.empty()) WriteInputDebug(drawing, global.debug_dir);

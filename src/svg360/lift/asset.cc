@@ -43,21 +43,6 @@ double BoundingRadius(const Asset3D& asset) {
   return r;
 }
 
-FrameMode ParseFrameMode(const std::string& text) {
-  if (text == "canvas") return FrameMode::kCanvas;
-  if (text == "fit") return FrameMode::kFit;
-  if (text == "input") return FrameMode::kInput;
-  throw InputError("--frame: expected 'canvas', 'fit' or 'input', got '" + text + "'");
-}
-std::string ToString(FrameMode mode) {
-  switch (mode) {
-    case FrameMode::kCanvas: return "canvas";
-    case FrameMode::kFit: return "fit";
-    case FrameMode::kInput: return "input";
-  }
-  return "?";
-}
-
 CanvasTransform ViewFrameTransform(const CanvasTransform& input, const Asset3D& asset) {
   // view pixel = center + k (input pixel - input_center), with k = scale / size.
   const double k = asset.scale / asset.size;

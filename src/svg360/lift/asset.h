@@ -11,6 +11,7 @@
 
 #include "svg360/camera/camera.h"
 #include "svg360/svg/renderer.h"
+#include "svg360/util/enum_names.h"
 
 namespace svg360 {
 
@@ -100,8 +101,8 @@ enum class FrameMode {
   kFit,    // the input's canvas; shrink (never enlarge) so the bounding sphere fits, centred
   kInput,  // the input's canvas, scale and position: clipped where the asset leaves it
 };
-FrameMode ParseFrameMode(const std::string& text);  // "canvas" | "fit" | "input"
-std::string ToString(FrameMode mode);
+inline constexpr EnumNames<FrameMode, 3> kFrameModeNames{{{FrameMode::kCanvas, "canvas"}, {FrameMode::kFit, "fit"}, {FrameMode::kInput, "input"}}};
+inline std::string ToString(FrameMode value) { return NameOf(kFrameModeNames, value); }
 
 // The input's canvas mapping moved into the asset's view frame: rendering the input SVG with it
 // gives the reference that view (0, 0) must reproduce.

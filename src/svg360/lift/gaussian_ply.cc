@@ -203,21 +203,6 @@ float Sigmoid(double x) { return float(1.0 / (1.0 + std::exp(-x))); }
 
 }  // namespace
 
-PlyAxes ParsePlyAxes(const std::string& text) {
-  if (text == "detect") return PlyAxes::kDetect;
-  if (text == "trellis") return PlyAxes::kTrellis;
-  if (text == "inria") return PlyAxes::kInria;
-  throw InputError("--axes: expected 'detect', 'trellis' or 'inria', got '" + text + "'");
-}
-std::string ToString(PlyAxes axes) {
-  switch (axes) {
-    case PlyAxes::kDetect: return "detect";
-    case PlyAxes::kTrellis: return "trellis";
-    case PlyAxes::kInria: return "inria";
-  }
-  return "?";
-}
-
 Eigen::Matrix3f PlyAxesToObject(PlyAxes axes) {
   if (axes == PlyAxes::kTrellis) return Eigen::Vector3f(-1, -1, 1).asDiagonal();
   return Eigen::Matrix3f::Identity();

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "svg360/lift/asset.h"
+#include "svg360/util/enum_names.h"
 
 namespace svg360 {
 
@@ -17,8 +18,8 @@ namespace svg360 {
 //   inria:   the file's axes are ours (x right, y up, z toward the viewer); our own exports.
 //   detect:  inria when the header says the file is ours (`comment svg360 ...`), else trellis.
 enum class PlyAxes { kDetect, kTrellis, kInria };
-PlyAxes ParsePlyAxes(const std::string& text);  // "detect" | "trellis" | "inria"
-std::string ToString(PlyAxes axes);
+inline constexpr EnumNames<PlyAxes, 3> kPlyAxesNames{{{PlyAxes::kDetect, "detect"}, {PlyAxes::kTrellis, "trellis"}, {PlyAxes::kInria, "inria"}}};
+inline std::string ToString(PlyAxes value) { return NameOf(kPlyAxesNames, value); }
 // file point -> object point.
 Eigen::Matrix3f PlyAxesToObject(PlyAxes axes);
 

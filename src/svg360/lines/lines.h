@@ -18,13 +18,14 @@
 #include "svg360/render/rasterizer.h"
 #include "svg360/svg/drawing.h"
 #include "svg360/vectorize/vectorize.h"
+#include "svg360/util/enum_names.h"
 
 namespace svg360 {
 
 // --style: how the input is drawn.
 enum class DrawingStyle { kAuto, kFills, kLines };
-std::string ToString(DrawingStyle style);
-DrawingStyle ParseDrawingStyle(const std::string& text);  // InputError on anything else
+inline constexpr EnumNames<DrawingStyle, 3> kDrawingStyleNames{{{DrawingStyle::kAuto, "auto"}, {DrawingStyle::kFills, "fills"}, {DrawingStyle::kLines, "lines"}}};
+inline std::string ToString(DrawingStyle value) { return NameOf(kDrawingStyleNames, value); }
 
 struct LineOptions {
   // auto (default): lines when at least `min_stroke_ink` of the drawing's ink comes from elements
@@ -59,7 +60,8 @@ enum class LineRole {
   kDecal,  // a stroke lying on a body (a mane, an eye): drawn as its centre line
   kFree,   // a stroke standing free (steam, spokes, a tail): a thin tube, drawn as its centre line
 };
-std::string ToString(LineRole role);
+inline constexpr EnumNames<LineRole, 3> kLineRoleNames{{{LineRole::kBody, "body"}, {LineRole::kDecal, "decal"}, {LineRole::kFree, "free"}}};
+inline std::string ToString(LineRole value) { return NameOf(kLineRoleNames, value); }
 
 // How every line of one part is stroked: the input element's stroke, as resolved.
 struct LineStroke {

@@ -62,7 +62,7 @@ TEST(Lines, StrokedDrawingsTakeTheLinePathAndFilledOnesDoNot) {
   EXPECT_TRUE(UsesLinePath(fills, forced));
   forced.style = DrawingStyle::kFills;
   EXPECT_FALSE(UsesLinePath(lines, forced));
-  EXPECT_THROW(ParseDrawingStyle("outline"), InputError);
+  EXPECT_THROW(ValueNamed(kDrawingStyleNames, "outline", "--style"), InputError);
 }
 
 TEST(Lines, EnclosedRegionsBecomeBodiesAndOtherStrokesStayLines) {

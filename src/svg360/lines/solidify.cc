@@ -13,31 +13,6 @@
 
 namespace svg360 {
 
-std::string ToString(DrawingStyle style) {
-  switch (style) {
-    case DrawingStyle::kAuto: return "auto";
-    case DrawingStyle::kFills: return "fills";
-    case DrawingStyle::kLines: return "lines";
-  }
-  return "?";
-}
-
-DrawingStyle ParseDrawingStyle(const std::string& text) {
-  if (text == "auto") return DrawingStyle::kAuto;
-  if (text == "fills") return DrawingStyle::kFills;
-  if (text == "lines") return DrawingStyle::kLines;
-  throw InputError("--style: '" + text + "' is not one of auto, fills, lines");
-}
-
-std::string ToString(LineRole role) {
-  switch (role) {
-    case LineRole::kBody: return "body";
-    case LineRole::kDecal: return "decal";
-    case LineRole::kFree: return "free";
-  }
-  return "?";
-}
-
 void LineOptions::Check() const {
   CheckOption(min_stroke_ink > 0 && min_stroke_ink <= 1, "lines.min_stroke_ink", "must be in (0, 1]");
   CheckOption(min_body_area_widths >= 0, "lines.min_body_area_widths", "must be >= 0");

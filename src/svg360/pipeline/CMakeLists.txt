@@ -7,4 +7,4 @@ add_custom_command(
 svg360_library(pipeline
   SOURCES options.cc pipeline.cc sprites.cc view_canvas.cc viewer.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_template.cc
   DEPS svg360_eval svg360_segment svg360_import svg360_lines
-  TESTS pipeline_test.cc)
+  TESTS options_test.cc pipeline_test.cc)

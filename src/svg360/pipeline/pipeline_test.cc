@@ -264,7 +264,7 @@ TEST(Pipeline, EverySegmentationModeWritesAConsistentFamily) {
     RunOptions options;
     options.input.size = 128;
     options.grid = "yaw=0:360:30,pitch=0";
-    options.segment.mode = ParseSegmentationMode(mode);
+    options.segment.mode = ValueNamed(kSegmentationModeNames, mode, "mode");
     const fs::path out = dir / mode;
     const RunSummary summary = RunPipeline(svg, out, options);
     EXPECT_EQ(summary.views, 12) << mode;

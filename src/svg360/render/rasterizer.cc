@@ -409,27 +409,10 @@ cv::Vec4f SampleMaterialTexture(const MeshMaterial& m, float u, float v) {
 
 }  // namespace
 
-Shading ParseShading(const std::string& text) {
-  if (text == "flat") return Shading::kFlat;
-  if (text == "toon") return Shading::kToon;
-  throw InputError("--shading: expected 'flat' or 'toon', got '" + text + "'");
-}
-std::string ToString(Shading shading) { return shading == Shading::kFlat ? "flat" : "toon"; }
-
 void RenderOptions::Check() const {
   CheckOption(supersample >= 1 && supersample <= 8, "--supersample", "must be 1 to 8");
   CheckOption(toon_threshold >= 0 && toon_threshold < 1, "toon threshold", "must be in [0, 1)");
   CheckOption(toon_darken > 0 && toon_darken <= 1, "toon darken", "must be in (0, 1]");
-}
-
-SplatFilter ParseSplatFilter(const std::string& text) {
-  if (text == "auto") return SplatFilter::kAuto;
-  if (text == "reference") return SplatFilter::kReference;
-  if (text == "antialiased") return SplatFilter::kAntialiased;
-  throw InputError("--splat-filter: expected 'auto', 'reference' or 'antialiased', got '" + text + "'");
-}
-std::string ToString(SplatFilter filter) {
-  return filter == SplatFilter::kAuto ? "auto" : filter == SplatFilter::kReference ? "reference" : "antialiased";
 }
 
 namespace {

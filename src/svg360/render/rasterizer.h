@@ -9,6 +9,7 @@
 
 #include "svg360/camera/camera.h"
 #include "svg360/lift/asset.h"
+#include "svg360/util/enum_names.h"
 
 namespace svg360 {
 
@@ -16,8 +17,8 @@ enum class Shading {
   kFlat,  // the texture's colours as they are: the look of the input
   kToon,  // plus one darker band on surfaces turned away from the viewer
 };
-Shading ParseShading(const std::string& text);  // "flat" | "toon"
-std::string ToString(Shading shading);
+inline constexpr EnumNames<Shading, 2> kShadingNames{{{Shading::kFlat, "flat"}, {Shading::kToon, "toon"}}};
+inline std::string ToString(Shading value) { return NameOf(kShadingNames, value); }
 
 // How splatting low-passes each 2D Gaussian (render/splat.h).
 enum class SplatFilter {
@@ -25,8 +26,8 @@ enum class SplatFilter {
   kReference,    // + 0.3 px^2 on the covariance, as the 3DGS reference rasterizer (and TRELLIS)
   kAntialiased,  // the same, with the opacity scaled to keep the Gaussian's mass (Mip-Splatting)
 };
-SplatFilter ParseSplatFilter(const std::string& text);  // "auto" | "reference" | "antialiased"
-std::string ToString(SplatFilter filter);
+inline constexpr EnumNames<SplatFilter, 3> kSplatFilterNames{{{SplatFilter::kAuto, "auto"}, {SplatFilter::kReference, "reference"}, {SplatFilter::kAntialiased, "antialiased"}}};
+inline std::string ToString(SplatFilter value) { return NameOf(kSplatFilterNames, value); }
 
 struct RenderOptions {
   // Samples per pixel side (antialiasing by supersampling). Default 3 (9 samples per pixel).

@@ -19,44 +19,6 @@ namespace svg360 {
 
 using namespace segment_internal;
 
-SegmentationMode ParseSegmentationMode(const std::string& text) {
-  if (text == "labels") return SegmentationMode::kLabels;
-  if (text == "spatial") return SegmentationMode::kSpatial;
-  if (text == "tracking") return SegmentationMode::kTracking;
-  if (text == "auto") return SegmentationMode::kAuto;
-  if (text == "none") return SegmentationMode::kNone;
-  throw InputError("--segmentation: expected labels, spatial, tracking, auto or none, got '" + text + "'");
-}
-
-std::string ToString(SegmentationMode mode) {
-  switch (mode) {
-    case SegmentationMode::kLabels: return "labels";
-    case SegmentationMode::kSpatial: return "spatial";
-    case SegmentationMode::kTracking: return "tracking";
-    case SegmentationMode::kAuto: return "auto";
-    case SegmentationMode::kNone: return "none";
-  }
-  return "?";
-}
-
-MemoryRead ParseMemoryRead(const std::string& text) {
-  if (text == "auto") return MemoryRead::kAuto;
-  if (text == "geometric") return MemoryRead::kGeometric;
-  if (text == "appearance") return MemoryRead::kAppearance;
-  if (text == "hull") return MemoryRead::kHull;
-  throw InputError("--memory-read: expected auto, geometric, appearance or hull, got '" + text + "'");
-}
-
-std::string ToString(MemoryRead read) {
-  switch (read) {
-    case MemoryRead::kAuto: return "auto";
-    case MemoryRead::kGeometric: return "geometric";
-    case MemoryRead::kAppearance: return "appearance";
-    case MemoryRead::kHull: return "hull";
-  }
-  return "?";
-}
-
 void SegmentOptions::Check() const {
   CheckOption(memory_views >= 1 && memory_views <= 16, "--memory-views", "must be 1 to 16");
   CheckOption(memory_radius_deg > 0 && memory_radius_deg <= 180, "--memory-radius", "must be in (0, 180] degrees");

@@ -23,6 +23,7 @@
 
 #include "svg360/camera/camera.h"
 #include "svg360/color/color.h"
+#include "svg360/util/enum_names.h"
 
 namespace svg360 {
 
@@ -33,8 +34,8 @@ enum class SegmentationMode {
   kAuto,      // every view segmented on its own, ids matched by order only
   kNone,      // no parts: one region per view, traced by colour only
 };
-SegmentationMode ParseSegmentationMode(const std::string& text);
-std::string ToString(SegmentationMode mode);
+inline constexpr EnumNames<SegmentationMode, 5> kSegmentationModeNames{{{SegmentationMode::kLabels, "labels"}, {SegmentationMode::kSpatial, "spatial"}, {SegmentationMode::kTracking, "tracking"}, {SegmentationMode::kAuto, "auto"}, {SegmentationMode::kNone, "none"}}};
+inline std::string ToString(SegmentationMode value) { return NameOf(kSegmentationModeNames, value); }
 
 enum class MemoryRead {
   kAuto,        // geometric when every view has depth, else hull
@@ -43,8 +44,8 @@ enum class MemoryRead {
   kHull,        // the geometric read on depth carved from the silhouettes and cameras alone
                 // (CarveHullDepth): for views without depth; any depth given is not used
 };
-MemoryRead ParseMemoryRead(const std::string& text);
-std::string ToString(MemoryRead read);
+inline constexpr EnumNames<MemoryRead, 4> kMemoryReadNames{{{MemoryRead::kAuto, "auto"}, {MemoryRead::kGeometric, "geometric"}, {MemoryRead::kAppearance, "appearance"}, {MemoryRead::kHull, "hull"}}};
+inline std::string ToString(MemoryRead value) { return NameOf(kMemoryReadNames, value); }
 
 struct SegmentOptions {
   SegmentationMode mode = SegmentationMode::kLabels;

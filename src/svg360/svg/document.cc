@@ -240,14 +240,6 @@ void LoadOptions::Check() const {
   CheckOption(max_dimension > 0 && max_aspect >= 1, "canvas limits", "must be positive");
 }
 
-PartMode ParsePartMode(const std::string& text) {
-  if (text == "elements") return PartMode::kElements;
-  if (text == "groups") return PartMode::kGroups;
-  throw InputError("--parts: expected 'elements' or 'groups', got '" + text + "'");
-}
-
-std::string ToString(PartMode mode) { return mode == PartMode::kElements ? "elements" : "groups"; }
-
 std::string LocalName(const pugi::xml_node& node) {
   std::string name = node.name();
   const size_t colon = name.find(':');

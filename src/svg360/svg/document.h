@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "svg360/util/enum_names.h"
+
 namespace svg360 {
 
 // Limits that keep hostile files from exhausting the machine; each refusal names the limit.
@@ -38,8 +40,8 @@ enum class PartMode {
   kElements,  // one part per drawable leaf element (path, rect, circle, ..., text, image, use)
   kGroups,    // one part per top-level <g> (and per top-level leaf outside any group)
 };
-PartMode ParsePartMode(const std::string& text);  // "elements" | "groups"; InputError otherwise
-std::string ToString(PartMode mode);
+inline constexpr EnumNames<PartMode, 2> kPartModeNames{{{PartMode::kElements, "elements"}, {PartMode::kGroups, "groups"}}};
+inline std::string ToString(PartMode value) { return NameOf(kPartModeNames, value); }
 
 struct DrawableElement {
   std::string id;    // author's id when unique, else p001, p002, ... in document order

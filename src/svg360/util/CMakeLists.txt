@@ -3,7 +3,7 @@
 svg360_library(util
   SOURCES error.cc heap.cc image.cc opencv_extra.cc output_dir.cc progress.cc text.cc
   DEPS opencv_core opencv_imgproc ${CMAKE_DL_LIBS} PNG::PNG spdlog::spdlog nlohmann_json::nlohmann_json TBB::tbb
-  TESTS heap_test.cc image_test.cc output_dir_test.cc)
+  TESTS enum_names_test.cc heap_test.cc image_test.cc output_dir_test.cc)
 target_include_directories(svg360_util PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(svg360_util PRIVATE SVG360_INSTALL_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
 

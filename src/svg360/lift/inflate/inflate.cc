@@ -229,20 +229,6 @@ void CheckTriangleLimit(const Drawing& drawing, const Mesh& mesh, const InflateO
 
 }  // namespace
 
-BackMode ParseBackMode(const std::string& text) {
-  if (text == "mirror") return BackMode::kMirror;
-  if (text == "base") return BackMode::kBase;
-  throw InputError("--back: expected 'mirror' or 'base', got '" + text + "'");
-}
-std::string ToString(BackMode mode) { return mode == BackMode::kMirror ? "mirror" : "base"; }
-
-DepthModel ParseDepthModel(const std::string& text) {
-  if (text == "object") return DepthModel::kObject;
-  if (text == "parts") return DepthModel::kParts;
-  throw InputError("--depth-model: expected 'object' or 'parts', got '" + text + "'");
-}
-std::string ToString(DepthModel model) { return model == DepthModel::kObject ? "object" : "parts"; }
-
 void InflateOptions::Check() const {
   CheckOption(depth > 0 && depth <= 10, "--depth", "must be in (0, 10]");
   CheckOption(max_half_thickness > 0 && max_half_thickness <= 1, "--max-thickness", "must be in (0, 1]");

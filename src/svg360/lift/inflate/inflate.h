@@ -24,6 +24,7 @@
 #include "svg360/lift/asset.h"
 #include "svg360/lift/inflate/shape.h"
 #include "svg360/svg/drawing.h"
+#include "svg360/util/enum_names.h"
 
 namespace svg360 {
 
@@ -31,8 +32,8 @@ enum class BackMode {
   kMirror,  // back sheet shows the front design: seen from behind it is mirrored (profiles)
   kBase,    // back sheet shows the body's own fill without decals (faces, fronts)
 };
-BackMode ParseBackMode(const std::string& text);  // "mirror" | "base"
-std::string ToString(BackMode mode);
+inline constexpr EnumNames<BackMode, 2> kBackModeNames{{{BackMode::kMirror, "mirror"}, {BackMode::kBase, "base"}}};
+inline std::string ToString(BackMode value) { return NameOf(kBackModeNames, value); }
 
 // How deep the object is and how its parts share that depth (issue 16).
 enum class DepthModel {
@@ -44,8 +45,8 @@ enum class DepthModel {
   // painted before it (the lift before issue 16).
   kParts,
 };
-DepthModel ParseDepthModel(const std::string& text);  // "object" | "parts"
-std::string ToString(DepthModel model);
+inline constexpr EnumNames<DepthModel, 2> kDepthModelNames{{{DepthModel::kObject, "object"}, {DepthModel::kParts, "parts"}}};
+inline std::string ToString(DepthModel value) { return NameOf(kDepthModelNames, value); }
 
 struct InflateOptions {
   // kappa in z = kappa * sqrt(h): 1 turns a disk into a hemisphere. Default 1.0: on the dev set

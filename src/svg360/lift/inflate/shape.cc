@@ -15,26 +15,6 @@ namespace {
 constexpr double kBoxStraight = 0.4;
 }  // namespace
 
-ShapePrior ParseShapePrior(const std::string& text) {
-  if (text == "auto") return ShapePrior::kAuto;
-  if (text == "inflate") return ShapePrior::kInflate;
-  if (text == "revolve") return ShapePrior::kRevolve;
-  if (text == "extrude") return ShapePrior::kExtrude;
-  if (text == "round") return ShapePrior::kRound;
-  throw InputError("--shape: expected auto, inflate, revolve, extrude or round, got '" + text + "'");
-}
-
-std::string ToString(ShapePrior shape) {
-  switch (shape) {
-    case ShapePrior::kAuto: return "auto";
-    case ShapePrior::kInflate: return "inflate";
-    case ShapePrior::kRevolve: return "revolve";
-    case ShapePrior::kExtrude: return "extrude";
-    case ShapePrior::kRound: return "round";
-  }
-  return "?";
-}
-
 nlohmann::json ShapeCues::ToJson() const {
   return {{"mirror_symmetry", mirror_symmetry},
           {"centred_mirror_symmetry", centred_mirror_symmetry},

@@ -11,14 +11,15 @@
 #include <string>
 
 #include "svg360/svg/drawing.h"
+#include "svg360/util/enum_names.h"
 
 namespace svg360 {
 
 //   round    the union of the outline's inscribed balls: every cross-section a circle, so a tube
 //            is as deep as it is wide and a disk a sphere (profiles of animals, vehicles).
 enum class ShapePrior { kAuto, kInflate, kRevolve, kExtrude, kRound };
-ShapePrior ParseShapePrior(const std::string& text);  // "auto" | "inflate" | "revolve" | "extrude" | "round"
-std::string ToString(ShapePrior shape);
+inline constexpr EnumNames<ShapePrior, 5> kShapePriorNames{{{ShapePrior::kAuto, "auto"}, {ShapePrior::kInflate, "inflate"}, {ShapePrior::kRevolve, "revolve"}, {ShapePrior::kExtrude, "extrude"}, {ShapePrior::kRound, "round"}}};
+inline std::string ToString(ShapePrior value) { return NameOf(kShapePriorNames, value); }
 
 // What ChooseShape looks at, all in [0, 1] but the aspect.
 struct ShapeCues {
