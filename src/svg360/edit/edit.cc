@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "svg360/color/color.h"
-#include "svg360/eval/metrics.h"
+#include "svg360/pipeline/manifest.h"
 #include "svg360/pipeline/viewer.h"
 #include "svg360/refine/refine.h"
 #include "svg360/util/error.h"

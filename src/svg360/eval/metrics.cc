@@ -8,6 +8,7 @@
 
 #include "svg360/color/color.h"
 #include "svg360/eval/roundtrip.h"
+#include "svg360/pipeline/manifest.h"
 #include "svg360/svg/drawing.h"
 #include "svg360/util/error.h"
 #include "svg360/util/image.h"
@@ -73,16 +74,6 @@ std::vector<std::pair<int, int>> AdjacentViews(const std::vector<std::pair<doubl
     for (size_t k = 0; k + 1 < column.size(); ++k) pairs.push_back({column[k], column[k + 1]});
   }
   return pairs;
-}
-
-nlohmann::json ReadManifest(const fs::path& folder) {
-  const fs::path path = folder / "manifest.json";
-  if (!fs::exists(path)) throw InputError(folder.string() + ": no manifest.json (not an svg360 output)");
-  try {
-    return nlohmann::json::parse(ReadFileLimited(path, size_t{64} << 20));
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path.string() + ": not valid JSON (" + e.what() + ")");
-  }
 }
 
 cv::Rect InputCanvasPixels(const nlohmann::json& manifest, cv::Size raster) {

@@ -11,9 +11,6 @@
 
 namespace svg360 {
 
-// OUT/manifest.json of an output folder. Throws InputError when it is missing or not JSON.
-nlohmann::json ReadManifest(const std::filesystem::path& folder);
-
 // Reads OUT/manifest.json, the view SVGs and OUT/reference.png; renders every view with librsvg.
 // Throws InputError when the folder is not an svg360 output.
 nlohmann::json EvaluateFamily(const std::filesystem::path& folder);

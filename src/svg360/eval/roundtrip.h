@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "svg360/render/rasterizer.h"
+#include "svg360/render/view_render.h"
 #include "svg360/svg/drawing.h"
 
 namespace svg360 {

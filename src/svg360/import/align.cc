@@ -6,6 +6,7 @@
 #include <set>
 
 #include "svg360/import/import.h"
+#include "svg360/render/rasterizer.h"
 #include "svg360/util/error.h"
 
 namespace svg360 {

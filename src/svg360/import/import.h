@@ -17,7 +17,7 @@
 #include <string>
 
 #include "svg360/lift/gaussian_ply.h"
-#include "svg360/render/rasterizer.h"
+#include "svg360/render/view_render.h"
 #include "svg360/svg/drawing.h"
 
 namespace svg360 {

@@ -8,6 +8,7 @@
 #include "svg360/color/color.h"
 #include "svg360/lift/export.h"
 #include "svg360/lift/inflate/inflate.h"
+#include "svg360/render/rasterizer.h"
 #include "svg360/util/error.h"
 #include "svg360/util/image.h"
 #include "svg360/util/testing.h"

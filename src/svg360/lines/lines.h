@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "svg360/render/rasterizer.h"
+#include "svg360/render/view_render.h"
 #include "svg360/svg/drawing.h"
 #include "svg360/vectorize/vectorize.h"
 #include "svg360/util/enum_names.h"

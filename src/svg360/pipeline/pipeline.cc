@@ -12,7 +12,7 @@
 #include <mutex>
 #include <thread>
 
-#include "svg360/lift/export.h"
+#include "svg360/pipeline/family_files.h"
 #include "svg360/pipeline/sprites.h"
 #include "svg360/pipeline/view_canvas.h"
 #include "svg360/pipeline/viewer.h"
@@ -38,9 +38,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-void WriteJson(const fs::path& path, const nlohmann::json& j) { WriteFile(path, j.dump(2) + "\n"); }
-
 
 // Stages 4-5 of one view: part-wise tracing and refinement, or on the line path its line icon
 // (stroked centre lines need no refinement: their colours are the input's strokes).
@@ -106,30 +103,6 @@ void RenderAndVectorize(StageResults& r, const RunOptions& options, const Vector
   }
 }
 
-// What propagation did, for the manifest: the schedule, each view's memory, the parts it found
-// and, since our own asset knows its part ids, how well it did against them.
-nlohmann::json SegmentationToJson(const StageResults& r) {
-  const FamilySegmentation& f = r.segmentation;
-  nlohmann::json memory = nlohmann::json::array();
-  for (const auto& m : f.memory) memory.push_back(m);
-  int discovered = 0;
-  for (const FamilyPart& p : f.parts) discovered += p.input_label == 0;
-  nlohmann::json against = nullptr;  // no asset labels to score against
-  if (!r.true_labels.empty()) {
-    const SegmentationScore score = ScoreSegmentation(f.labels, r.true_labels);
-    against = {{"mean_iou", score.mean_iou}, {"mean_view_iou", score.mean_view_iou},
-               {"label_consistency", score.label_consistency}, {"true_parts", score.true_parts}};
-  }
-  return {{"mode", ToString(f.mode)},
-          {"read", ToString(f.read)},
-          {"schedule", f.schedule},
-          {"schedule_length_deg", TourLengthDeg(r.views, f.schedule)},
-          {"memory", memory},
-          {"parts", f.parts.size()},
-          {"discovered_parts", discovered},
-          {"merged_parts", f.merged_parts},
-          {"against_asset_labels", against}};
-}
 
 // A part id not used by the input: "n001", "n002", ...
 std::string DiscoveredPartId(const std::set<std::string>& taken, int& counter) {
@@ -416,202 +389,6 @@ StageResults RunStages(const fs::path& input, const RunOptions& options, const V
 
 namespace {
 
-// The input stage's files (input.png, partmap.png, parts.json) and, with --debug-dir, its dump
-// and the lift's (or import's) report.
-void WriteInputFiles(const fs::path& out, const StageResults& r, const fs::path& debug) {
-  WritePng(out / "input.png", r.lines.active ? r.lines.input_raster : r.drawing.raster);
-  WritePng(out / "partmap.png", ColorizeLabels(r.drawing.part_map));
-  WriteJson(out / "parts.json", {{"parts", PartsToJson(r.drawing)}, {"palette", PaletteToJson(r.drawing)}});
-  if (debug.empty()) return;
-  WriteInputDebug(r.drawing, debug / "input");
-  if (r.lifter.kind == LifterKind::kInflate) WriteJson(debug / "lift.json", r.lift_report.ToJson());
-  else WriteJson(debug / "import.json", r.import_report.ToJson());
-}
-
-// The --export-* files beside the output folder: mesh, Gaussians, views folder, sprite sheet.
-void WriteExports(const StageResults& r, const OutputOptions& output) {
-  if (!output.export_mesh.empty()) ExportMesh(r.asset, r.drawing, output.export_mesh);
-  if (!output.export_gaussians.empty()) ExportGaussiansPly(r.asset, output.export_gaussians, output.export_gaussians_count);
-  if (!output.export_views.empty()) WriteViewsFolder(output.export_views, r.renders, r.asset.scale, r.asset.center);
-  if (!output.export_sprites.empty()) {
-    const fs::path& png = output.export_sprites;
-    WriteSpriteSheet(png, PackSpriteSheet(RingFrames(r.renders, output.sprite_pitch), png.filename().string(), "turntable"));
-  }
-}
-
-// What every view wrote: its SVG text, caption and manifest entry.
-struct ViewFiles {
-  std::vector<std::string> svgs, captions;
-  nlohmann::json manifest = nlohmann::json::array();
-};
-
-// The folders the per-view files go into, made before the views stream in.
-void MakeViewFolders(const fs::path& out, const RunOptions& options) {
-  fs::create_directories(out / "views");
-  if (options.output.keep_rasters) fs::create_directories(out / "rasters");
-  if (!options.debug_dir.empty()) fs::create_directories(options.debug_dir / "render");
-}
-
-// One view, as soon as it is done (on a worker thread): views/STEM.svg, rasters/STEM.png
-// (--keep-rasters) and the part-id dumps (--debug-dir). Returns the SVG text.
-std::string WriteOneView(const fs::path& out, const StageResults& r, size_t i, const SvgSize& svg_size,
-                         const RunOptions& options) {
-  const fs::path& debug = options.debug_dir;
-  const ViewRender& render = r.renders[i];
-  const std::string stem = ViewStem(int(i), render.view);
-  if (options.output.keep_rasters) WritePng(out / "rasters" / (stem + ".png"), render.rgba);
-  if (!debug.empty()) {
-    WritePng(debug / "render" / (stem + "_parts.png"), ColorizeLabels(render.labels));
-    WritePng(debug / "render" / (stem + "_part_ids.png"), render.labels);  // 16-bit ids
-    if (!r.true_labels.empty()) {
-      WritePng(debug / "render" / (stem + "_asset_parts.png"), ColorizeLabels(r.true_labels[i]));
-      WritePng(debug / "render" / (stem + "_asset_part_ids.png"), r.true_labels[i]);  // 16-bit ids
-    }
-  }
-  std::string svg = WriteViewSvg(r.vectors[i], r.parts, svg_size);
-  WriteFile(out / "views" / (stem + ".svg"), svg);
-  return svg;
-}
-
-// Every view's caption and manifest entry, with the SVG texts the stream wrote.
-ViewFiles ListViewFiles(const StageResults& r, const RunOptions& options, std::vector<std::string> svgs) {
-  ViewFiles files;
-  files.svgs = std::move(svgs);
-  for (size_t i = 0; i < r.renders.size(); ++i) {
-    const ViewAngle& view = r.renders[i].view;
-    const std::string stem = ViewStem(int(i), view);
-    char caption[48];
-    std::snprintf(caption, sizeof caption, "%d: %+.0f/%+.0f", int(i), view.yaw, view.pitch);
-    files.captions.push_back(caption);
-    nlohmann::json parts_visible = nlohmann::json::array();
-    for (const PartVector& p : r.vectors[i].parts) parts_visible.push_back(r.parts[p.label - 1].id);
-    nlohmann::json v = {{"index", i},
-                        {"yaw", view.yaw},
-                        {"pitch", view.pitch},
-                        {"file", "views/" + stem + ".svg"},
-                        {"paths", r.vectors[i].PathCount()},
-                        {"parts_visible", parts_visible}};
-    if (options.output.keep_rasters) v["raster"] = "rasters/" + stem + ".png";
-    files.manifest.push_back(v);
-  }
-  return files;
-}
-
-// --debug-dir: propagated part ids (top) over the asset's own ones (below), same colours for
-// the same id where propagation kept the input's ids.
-void WriteSegmentSheet(const fs::path& debug, const StageResults& r, const std::vector<std::string>& captions) {
-  if (debug.empty() || r.true_labels.empty()) return;
-  std::vector<cv::Mat> predicted, truth;
-  auto rgba = [](const cv::Mat& labels) {
-    cv::Mat out;
-    cv::cvtColor(ColorizeLabels(labels), out, cv::COLOR_RGB2RGBA);
-    return out;
-  };
-  for (size_t i = 0; i < r.renders.size(); ++i) {
-    predicted.push_back(rgba(r.segmentation.labels[i]));
-    truth.push_back(rgba(r.true_labels[i]));
-  }
-  WritePng(debug / "segment_contact.png", ContactSheet(predicted, captions, 160, 12, &truth));
-}
-
-// contact.png: each rendered view with the path visualization of its SVG under it. A line
-// family shows its stroked SVGs on top (the rendered solid bodies are only what they were
-// traced from).
-void WriteContactSheet(const fs::path& out, const StageResults& r, const std::vector<std::string>& captions) {
-  const int thumb = ContactThumbPx(r.vectors.size());
-  std::vector<cv::Mat> views(r.vectors.size()), outlines(r.vectors.size());
-  tbb::parallel_for(size_t(0), r.vectors.size(), [&](size_t i) {
-    InputOptions load;
-    // Drawn at the thumbnail's size: cairo's coverage antialiasing does what a 2x render shrunk
-    // by area did, at a quarter of the pixels (the light bulb's contact sheet: 0.22 -> 0.18 s).
-    load.size = thumb;
-    const auto render_thumb = [&](const std::string& svg) {
-      return SvgRenderer(ParseSvg(svg, "view.svg", load.load), load.size).RenderDocument();
-    };
-    outlines[i] = render_thumb(WriteViewSvg(r.vectors[i], r.parts, {}, /*outline=*/true));
-    views[i] = r.lines.active ? render_thumb(WriteViewSvg(r.vectors[i], r.parts)) : r.thumbnails[i];
-  });
-  WritePng(out / "contact.png", ContactSheet(views, captions, thumb, 12, &outlines));
-}
-
-// manifest.json: the input, the shared frame, the grid, the part table, the views and what the
-// lift (or import) and the propagation decided.
-nlohmann::json FamilyManifest(const fs::path& input, const StageResults& r, const RunOptions& options,
-                              const nlohmann::json& views) {
-  const Drawing& drawing = r.drawing;
-  const Asset3D& asset = r.asset;
-  nlohmann::json parts = nlohmann::json::array();
-  for (const Part& p : r.parts) {
-    // A line family's parts are seen as their strokes (the bodies' fills only guide the lift).
-    const bool line_part = r.lines.active && p.label <= static_cast<int>(r.lines.parts.size());
-    const Rgb color = line_part ? r.lines.parts[p.label - 1].stroke.color : AlignToPalette(p.color, drawing.palette, options.refine);
-    parts.push_back({{"id", p.id},
-                     {"element", PartElementId(p.id)},
-                     {"name", p.name.empty() ? p.id : p.name},
-                     {"tag", p.tag},
-                     {"color", ToHex(color)},
-                     {"opacity", p.opacity},
-                     {"role", r.roles[p.label - 1]},
-                     {"shape", r.roles[p.label - 1] == "body" ? ToString(r.lift_report.parts[p.label - 1].shape) : "-"}});
-  }
-  nlohmann::json grid = nlohmann::json::array();
-  for (const ViewAngle& v : r.views) grid.push_back({v.yaw, v.pitch});
-  const PathFrame user = UserUnitFrame(drawing.canvas, asset);
-  const cv::Rect2d input_rect = InputCanvasInView(drawing.doc, drawing.canvas, asset);
-  const double side = asset.view_size * user.units_per_pixel;
-  nlohmann::json manifest = {{"input", input.filename().string()},
-                             {"size", asset.view_size},
-                             {"input_size", drawing.size()},
-                             {"frame",
-                              {{"mode", ToString(options.frame)},
-                               {"scale", asset.scale},
-                               {"center", {asset.center.x(), asset.center.y()}},
-                               {"view_box", {user.origin_x, user.origin_y, side, side}},
-                               {"input_rect", {input_rect.x, input_rect.y, input_rect.width, input_rect.height}}}},
-                             {"grid", grid},
-                             {"lifter", ToString(r.lifter)},
-                             {"parts", parts},
-                             {"palette", PaletteToJson(drawing)},
-                             {"views", views}};
-  if (r.lifter.kind == LifterKind::kInflate) {
-    manifest["lift"] = {{"shape", ToString(r.lift_report.shape)},
-                        {"shape_reason", r.lift_report.shape_reason},
-                        {"cues", r.lift_report.cues.ToJson()}};
-  } else {
-    manifest["import"] = r.import_report.ToJson();
-  }
-  if (!r.segmentation.labels.empty()) manifest["segmentation"] = SegmentationToJson(r);
-  manifest["style"] = r.lines.active ? "lines" : "fills";
-  if (r.lines.active) manifest["lines"] = r.lines.ToJson();
-  return manifest;
-}
-
-// The family's files besides the views (which the stream wrote): input and reference images,
-// contact sheet, manifest, viewer page, options. They do not depend on one another, except the
-// viewer page on input.png: written side by side (the contact sheet, its outline renders and its
-// PNG, is the longest).
-void WriteFamilyFiles(const fs::path& out, const fs::path& input, const StageResults& r, const RunOptions& options,
-                      const ViewFiles& views) {
-  tbb::task_group writers;
-  writers.run([&] {
-    // The input as seen in the views' frame: what view (0, 0) reproduces.
-    WritePng(out / "reference.png", SvgRenderer(r.drawing.doc, ViewFrameTransform(r.drawing.canvas, r.asset)).RenderDocument());
-  });
-  writers.run([&] {
-    WriteSegmentSheet(options.debug_dir, r, views.captions);
-    WriteContactSheet(out, r, views.captions);
-  });
-  writers.run([&] {
-    WriteInputFiles(out, r, options.debug_dir);  // index.html embeds input.png
-    const nlohmann::json manifest = FamilyManifest(input, r, options, views.manifest);
-    WriteJson(out / "manifest.json", manifest);
-    WriteFamilyPages(out, manifest, views.svgs);
-    nlohmann::json ran = r.ran.ToJson();
-    ran["input_file"] = input.string();
-    WriteJson(out / "options.json", ran);
-  });
-  writers.wait();  // rethrows the first writer's error
-}
 
 }  // namespace
 

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "svg360/render/rasterizer.h"
+#include "svg360/render/view_render.h"
 
 namespace svg360 {
 

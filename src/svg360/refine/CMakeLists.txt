@@ -5,3 +5,7 @@ svg360_library(refine
 if(SVG360_BUILD_TESTS)
   target_link_libraries(svg360_refine_test PRIVATE svg360_eval)
 endif()
+if(SVG360_BUILD_TESTS)
+  # The round trip (eval) scores the refined views against their renders.
+  target_link_libraries(svg360_refine_test PRIVATE svg360_eval)
+endif()

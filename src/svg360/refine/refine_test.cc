@@ -11,6 +11,7 @@
 
 #include "svg360/eval/roundtrip.h"
 #include "svg360/lift/inflate/inflate.h"
+#include "svg360/render/rasterizer.h"
 #include "svg360/util/image.h"
 #include "svg360/util/testing.h"
 

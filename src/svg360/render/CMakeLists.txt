@@ -1,4 +1,4 @@
 svg360_library(render
-  SOURCES rasterizer.cc splat.cc contact_sheet.cc
+  SOURCES rasterizer.cc raster_tiles.cc surface_reader.cc resolve.cc splat.cc contact_sheet.cc
   DEPS svg360_lift
   TESTS rasterizer_test.cc shape_render_test.cc splat_test.cc)

@@ -9,6 +9,7 @@
 
 #include "svg360/camera/camera.h"
 #include "svg360/lift/asset.h"
+#include "svg360/render/view_render.h"
 #include "svg360/util/enum_names.h"
 
 namespace svg360 {
@@ -45,19 +46,6 @@ struct RenderOptions {
   double toon_darken = 0.82;
 
   void Check() const;
-};
-
-struct ViewRender {
-  ViewAngle view;
-  cv::Mat rgba;    // CV_8UC4 straight alpha
-  cv::Mat labels;  // CV_16UC1, 0 = background
-  cv::Mat depth;   // CV_32FC1, +inf = background; smaller = closer
-  // With RenderOptions::keep_samples: (size * supersample)^2 part ids, of the surface at every
-  // sample (0 = background; see-through surfaces count when opacity > 0.5). CV_8UC1 where every
-  // id fits a byte (FaceTexels::max_label <= 255: half the memory of the largest per-view
-  // buffer, which the resolve writes and the vectorizer reads part by part), else CV_16UC1.
-  cv::Mat sample_labels;
-  int supersample = 1;
 };
 
 // The camera of `view` for `asset`: the input raster's scale and frame for every view, the

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "svg360/color/color.h"
-#include "svg360/render/rasterizer.h"
+#include "svg360/render/view_render.h"
 #include "svg360/svg/drawing.h"
 #include "svg360/vectorize/trace.h"
 

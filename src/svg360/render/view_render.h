@@ -1,0 +1,24 @@
+// One rendered view as every later stage sees it (the rasterizer, the splatter, an imported views
+// folder): colours, part ids, depth and, for tracing, the part id of every sample.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "svg360/camera/camera.h"
+
+namespace svg360 {
+
+struct ViewRender {
+  ViewAngle view;
+  cv::Mat rgba;    // CV_8UC4 straight alpha
+  cv::Mat labels;  // CV_16UC1, 0 = background
+  cv::Mat depth;   // CV_32FC1, +inf = background; smaller = closer
+  // With RenderOptions::keep_samples: (size * supersample)^2 part ids, of the surface at every
+  // sample (0 = background; see-through surfaces count when opacity > 0.5). CV_8UC1 where every
+  // id fits a byte (FaceTexels::max_label <= 255: half the memory of the largest per-view
+  // buffer, which the resolve writes and the vectorizer reads part by part), else CV_16UC1.
+  cv::Mat sample_labels;
+  int supersample = 1;
+};
+
+}  // namespace svg360
