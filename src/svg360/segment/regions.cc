@@ -243,12 +243,11 @@ void DiscoverResiduals(const cv::Mat& rgba, cv::Mat& labels, std::vector<FamilyP
   }
 }
 
-cv::Mat AutoSegment(const cv::Mat& rgba, const SegmentOptions& options) {
-  const cv::Mat foreground = Foreground(rgba);
-  cv::Mat labels(rgba.size(), CV_16U, cv::Scalar(0));
-  const int64_t foreground_pixels = cv::countNonZero(foreground);
-  if (foreground_pixels == 0) return labels;
-  // Felzenszwalb & Huttenlocher's graph segmentation on the colours over white.
+namespace {
+
+// AutoSegment's step 1: Felzenszwalb & Huttenlocher's graph segmentation on the colours over
+// white; each connected foreground piece of a region becomes a label (CV_16U, 1..count).
+cv::Mat GraphRegions(const cv::Mat& rgba, const cv::Mat& foreground, const SegmentOptions& options, int& count) {
   cv::Mat rgb(rgba.size(), CV_8UC3, cv::Scalar(255, 255, 255));
   for (int y = 0; y < rgba.rows; ++y)
     for (int x = 0; x < rgba.cols; ++x) {
@@ -257,33 +256,37 @@ cv::Mat AutoSegment(const cv::Mat& rgba, const SegmentOptions& options) {
       for (int c = 0; c < 3; ++c) rgb.at<cv::Vec3b>(y, x)[c] = uint8_t((p[c] * a + 255 * (255 - a) + 127) / 255);
     }
   const cv::Mat regions = GraphSegmentation(rgb, 0.5, float(options.felzenszwalb_k), 20);
-  // Connected foreground pieces of each region become the initial labels.
   int next = 0;
-  {
-    std::map<int, int> relabel;
-    cv::Mat region_labels(rgba.size(), CV_32S, cv::Scalar(0));
-    for (int y = 0; y < rgba.rows; ++y)
-      for (int x = 0; x < rgba.cols; ++x)
-        if (foreground.at<uint8_t>(y, x)) {
-          auto [it, fresh] = relabel.emplace(regions.at<int>(y, x), next + 1);
-          if (fresh) ++next;
-          region_labels.at<int>(y, x) = it->second;
-        }
-    CheckInvariant(next < 65535, "AutoSegment: too many regions");
-    region_labels.convertTo(labels, CV_16U);
-  }
-  // Merge adjacent regions of close colour, closest pair first (union-find over the adjacency).
-  std::vector<int> parent(next + 1);
+  std::map<int, int> relabel;
+  cv::Mat region_labels(rgba.size(), CV_32S, cv::Scalar(0));
+  for (int y = 0; y < rgba.rows; ++y)
+    for (int x = 0; x < rgba.cols; ++x)
+      if (foreground.at<uint8_t>(y, x)) {
+        auto [it, fresh] = relabel.emplace(regions.at<int>(y, x), next + 1);
+        if (fresh) ++next;
+        region_labels.at<int>(y, x) = it->second;
+      }
+  CheckInvariant(next < 65535, "AutoSegment: too many regions");
+  cv::Mat labels;
+  region_labels.convertTo(labels, CV_16U);
+  count = next;
+  return labels;
+}
+
+// Step 2: adjacent regions of close colour (CIEDE2000 of their mean colours below
+// auto_merge_delta_e) merged, closest pair first (union-find over the adjacency).
+void MergeCloseRegions(const cv::Mat& rgba, cv::Mat& labels, int count, const SegmentOptions& options) {
+  std::vector<int> parent(count + 1);
   std::iota(parent.begin(), parent.end(), 0);
   std::function<int(int)> find = [&](int a) { return parent[a] == a ? a : parent[a] = find(parent[a]); };
-  std::vector<double> sum_r(next + 1), sum_g(next + 1), sum_b(next + 1), count(next + 1);
+  std::vector<double> sum_r(count + 1), sum_g(count + 1), sum_b(count + 1), pixels(count + 1);
   std::map<std::pair<int, int>, int> adjacency;
   for (int y = 0; y < labels.rows; ++y)
     for (int x = 0; x < labels.cols; ++x) {
       const int a = labels.at<uint16_t>(y, x);
       if (a == 0) continue;
       const cv::Vec4b p = rgba.at<cv::Vec4b>(y, x);
-      sum_r[a] += p[0], sum_g[a] += p[1], sum_b[a] += p[2], count[a] += 1;
+      sum_r[a] += p[0], sum_g[a] += p[1], sum_b[a] += p[2], pixels[a] += 1;
       for (const cv::Point d : {cv::Point(1, 0), cv::Point(0, 1)}) {
         if (x + d.x >= labels.cols || y + d.y >= labels.rows) continue;
         const int b = labels.at<uint16_t>(y + d.y, x + d.x);
@@ -291,7 +294,7 @@ cv::Mat AutoSegment(const cv::Mat& rgba, const SegmentOptions& options) {
       }
     }
   auto lab_of = [&](int r) {
-    return ToLab(Rgb{uint8_t(sum_r[r] / count[r] + 0.5), uint8_t(sum_g[r] / count[r] + 0.5), uint8_t(sum_b[r] / count[r] + 0.5)});
+    return ToLab(Rgb{uint8_t(sum_r[r] / pixels[r] + 0.5), uint8_t(sum_g[r] / pixels[r] + 0.5), uint8_t(sum_b[r] / pixels[r] + 0.5)});
   };
   while (true) {
     double best = options.auto_merge_delta_e;
@@ -305,69 +308,74 @@ cv::Mat AutoSegment(const cv::Mat& rgba, const SegmentOptions& options) {
     if (pick.first == 0) break;
     const auto [a, b] = pick;
     parent[b] = a;
-    sum_r[a] += sum_r[b], sum_g[a] += sum_g[b], sum_b[a] += sum_b[b], count[a] += count[b];
+    sum_r[a] += sum_r[b], sum_g[a] += sum_g[b], sum_b[a] += sum_b[b], pixels[a] += pixels[b];
   }
   for (int y = 0; y < labels.rows; ++y)
     for (int x = 0; x < labels.cols; ++x) {
       uint16_t& l = labels.at<uint16_t>(y, x);
       if (l) l = uint16_t(find(l));
     }
-  // The paper's filters: tiny regions join a neighbour; a region whose morphologically closed
-  // mask lies mostly inside a larger region's closed mask is suppressed into it (non-maximum
-  // suppression of heavily overlapping masks).
-  const int tiny = std::max(4, int(options.small_region_share * double(foreground_pixels)));
-  RemoveSpeckles(labels, tiny);
-  // Areas and boxes of the labels, in one scan.
-  auto measure = [&](std::vector<int>& area, std::vector<cv::Rect>& box) {
-    double max_label = 0;
-    cv::minMaxLoc(labels, nullptr, &max_label);
-    area.assign(size_t(max_label) + 1, 0);
-    box.assign(size_t(max_label) + 1, cv::Rect());
-    for (int y = 0; y < labels.rows; ++y)
-      for (int x = 0; x < labels.cols; ++x) {
-        const int l = labels.at<uint16_t>(y, x);
-        if (!l) continue;
-        box[l] = area[l]++ ? (box[l] | cv::Rect(x, y, 1, 1)) : cv::Rect(x, y, 1, 1);
-      }
-  };
-  auto largest_first = [](const std::vector<int>& area) {
-    std::vector<int> order;
-    for (int l = 1; l < int(area.size()); ++l)
-      if (area[l] > 0) order.push_back(l);
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return area[a] > area[b]; });
-    return order;
-  };
-  {
-    std::vector<int> area;
-    std::vector<cv::Rect> box;
-    measure(area, box);
-    const std::vector<int> order = largest_first(area);
-    const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
-    const cv::Rect frame(0, 0, labels.cols, labels.rows);
-    std::vector<cv::Mat> closed(order.size());  // each within its padded box
-    std::vector<cv::Rect> roi(order.size());
-    for (size_t i = 0; i < order.size(); ++i) {
-      roi[i] = (box[order[i]] - cv::Point(4, 4) + cv::Size(8, 8)) & frame;
-      cv::morphologyEx(labels(roi[i]) == order[i], closed[i], cv::MORPH_CLOSE, kernel);
+}
+
+// Areas and bounding boxes of the labels (index = label), in one scan.
+void MeasureLabels(const cv::Mat& labels, std::vector<int>& area, std::vector<cv::Rect>& box) {
+  double max_label = 0;
+  cv::minMaxLoc(labels, nullptr, &max_label);
+  area.assign(size_t(max_label) + 1, 0);
+  box.assign(size_t(max_label) + 1, cv::Rect());
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) {
+      const int l = labels.at<uint16_t>(y, x);
+      if (!l) continue;
+      box[l] = area[l]++ ? (box[l] | cv::Rect(x, y, 1, 1)) : cv::Rect(x, y, 1, 1);
     }
-    for (size_t i = order.size(); i-- > 1;) {
-      const double own = cv::countNonZero(closed[i]);
-      for (size_t j = 0; j < i; ++j) {
-        const cv::Rect both = roi[i] & roi[j];
-        if (both.area() == 0) continue;
-        const cv::Mat a = closed[i](both - roi[i].tl()), b = closed[j](both - roi[j].tl());
-        if (cv::countNonZero(a & b) > 0.8 * own) {
-          labels(roi[i]).setTo(order[j], labels(roi[i]) == order[i]);
-          break;
-        }
+}
+
+// The labels present, largest area first (ties in label order).
+std::vector<int> LargestFirst(const std::vector<int>& area) {
+  std::vector<int> order;
+  for (int l = 1; l < int(area.size()); ++l)
+    if (area[l] > 0) order.push_back(l);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return area[a] > area[b]; });
+  return order;
+}
+
+// Step 3, the paper's filters after the tiny regions are gone: a region whose morphologically
+// closed mask lies mostly (> 0.8) inside a larger region's closed mask is suppressed into it
+// (non-maximum suppression of heavily overlapping masks).
+void SuppressOverlappingRegions(cv::Mat& labels) {
+  std::vector<int> area;
+  std::vector<cv::Rect> box;
+  MeasureLabels(labels, area, box);
+  const std::vector<int> order = LargestFirst(area);
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_ELLIPSE, {5, 5});
+  const cv::Rect frame(0, 0, labels.cols, labels.rows);
+  std::vector<cv::Mat> closed(order.size());  // each within its padded box
+  std::vector<cv::Rect> roi(order.size());
+  for (size_t i = 0; i < order.size(); ++i) {
+    roi[i] = (box[order[i]] - cv::Point(4, 4) + cv::Size(8, 8)) & frame;
+    cv::morphologyEx(labels(roi[i]) == order[i], closed[i], cv::MORPH_CLOSE, kernel);
+  }
+  for (size_t i = order.size(); i-- > 1;) {
+    const double own = cv::countNonZero(closed[i]);
+    for (size_t j = 0; j < i; ++j) {
+      const cv::Rect both = roi[i] & roi[j];
+      if (both.area() == 0) continue;
+      const cv::Mat a = closed[i](both - roi[i].tl()), b = closed[j](both - roi[j].tl());
+      if (cv::countNonZero(a & b) > 0.8 * own) {
+        labels(roi[i]).setTo(order[j], labels(roi[i]) == order[i]);
+        break;
       }
     }
   }
-  // Number the regions 1..R, largest first.
+}
+
+// Step 4: the regions numbered 1..R, largest first.
+void NumberLargestFirst(cv::Mat& labels) {
   std::vector<int> area;
   std::vector<cv::Rect> box;
-  measure(area, box);
-  const std::vector<int> order = largest_first(area);
+  MeasureLabels(labels, area, box);
+  const std::vector<int> order = LargestFirst(area);
   std::vector<uint16_t> rank(area.size(), 0);
   for (size_t i = 0; i < order.size(); ++i) rank[order[i]] = uint16_t(i + 1);
   for (int y = 0; y < labels.rows; ++y)
@@ -375,6 +383,21 @@ cv::Mat AutoSegment(const cv::Mat& rgba, const SegmentOptions& options) {
       uint16_t& l = labels.at<uint16_t>(y, x);
       l = rank[l];
     }
+}
+
+}  // namespace
+
+cv::Mat AutoSegment(const cv::Mat& rgba, const SegmentOptions& options) {
+  const cv::Mat foreground = Foreground(rgba);
+  const int64_t foreground_pixels = cv::countNonZero(foreground);
+  if (foreground_pixels == 0) return cv::Mat(rgba.size(), CV_16U, cv::Scalar(0));
+  int count = 0;
+  cv::Mat labels = GraphRegions(rgba, foreground, options, count);
+  MergeCloseRegions(rgba, labels, count, options);
+  // Tiny regions join a neighbour before the overlap filter.
+  RemoveSpeckles(labels, std::max(4, int(options.small_region_share * double(foreground_pixels))));
+  SuppressOverlappingRegions(labels);
+  NumberLargestFirst(labels);
   return labels;
 }
 

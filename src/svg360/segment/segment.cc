@@ -144,23 +144,24 @@ int MergeDuplicates(FamilySegmentation& family, const SegmentOptions& options) {
 
 namespace {
 
-}  // namespace
+// The views as the reads see them: each with its CIELAB, and the depth the read uses (the
+// rendered depth; for the hull read, depth carved from the silhouettes, with the tolerances
+// widened to a voxel; none for the appearance read). Sets family.read (auto resolved).
+struct ReadViews {
+  std::vector<SegmentView> views;  // shallow copies of the input views
+  SegmentOptions options;          // the read's tolerances
+  bool geometric = false;          // a geometric read (on rendered or carved depth)
+  double DepthStep(const SegmentView& v) const { return v.depth.empty() ? 0.0 : options.depth_step_px / v.camera.scale(); }
+};
 
-FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, const cv::Mat& key_labels,
-                                 const std::vector<FamilyPart>& key_parts, const SegmentOptions& options,
-                                 const std::vector<KeyLayer>& key_layers) {
-  options.Check();
-  std::vector<SegmentView> views = input_views;  // shallow copies; each gets its CIELAB once
+ReadViews PrepareReadViews(const std::vector<SegmentView>& input_views, const SegmentOptions& options,
+                           FamilySegmentation& family) {
+  ReadViews r{input_views, options, false};
+  std::vector<SegmentView>& views = r.views;
   for (SegmentView& v : views)
     if (v.lab.empty()) v.lab = LabOverWhite(v.rgba);
   CheckInvariant(!views.empty() && views[0].view.yaw == 0 && views[0].view.pitch == 0,
                  "SegmentFamily: view 0 must be the key view (yaw 0, pitch 0)");
-  const int n = static_cast<int>(views.size());
-  FamilySegmentation family;
-  family.mode = options.mode;
-  family.labels.resize(n);
-  family.memory.resize(n);
-  family.parts = key_parts;
   const bool all_depth = std::all_of(views.begin(), views.end(), [](const SegmentView& v) { return !v.depth.empty(); });
   // Without depth the silhouettes and cameras still give the shape (the hull read); a single
   // view has nothing to carve with.
@@ -169,100 +170,151 @@ FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, co
                     : options.read;
   if (family.read == MemoryRead::kGeometric && !all_depth)
     throw InputError("--memory-read geometric: some views have no depth");
-  SegmentOptions read_options = options;
   if (family.read == MemoryRead::kHull) {
     // Carve the depth from the silhouettes, then read geometrically with tolerances of a voxel.
     const HullDepth hull = CarveHullDepth(views, options.hull_resolution);
-    for (int i = 0; i < n; ++i) views[i].depth = hull.depth[i];
+    for (size_t i = 0; i < views.size(); ++i) views[i].depth = hull.depth[i];
     const double voxel_px = 1.5 * hull.voxel_size * views[0].camera.scale();
-    read_options.depth_tolerance_px = std::max(options.depth_tolerance_px, voxel_px);
-    read_options.depth_step_px = std::max(options.depth_step_px, voxel_px);
+    r.options.depth_tolerance_px = std::max(options.depth_tolerance_px, voxel_px);
+    r.options.depth_step_px = std::max(options.depth_step_px, voxel_px);
     spdlog::info("segment: visual hull of {} voxels ({} on the surface), voxel {:.2f} px", hull.voxels, hull.surface_voxels,
                  hull.voxel_size * views[0].camera.scale());
   }
   if (family.read == MemoryRead::kAppearance)
     for (SegmentView& v : views) v.depth.release();  // colours only, also for the residuals
-  const bool geometric = family.read == MemoryRead::kGeometric || family.read == MemoryRead::kHull;
+  r.geometric = family.read == MemoryRead::kGeometric || family.read == MemoryRead::kHull;
+  return r;
+}
 
-  if (options.mode == SegmentationMode::kNone || options.mode == SegmentationMode::kLabels) {
-    // One region per view: the whole foreground (kLabels is resolved by the caller; treat it
-    // like none if it gets here without labels).
-    family.parts = {FamilyPart{1, 0, key_parts.empty() ? Rgb{} : key_parts[0].color, 0}};
-    for (int i = 0; i < n; ++i) {
-      family.labels[i] = cv::Mat(views[i].rgba.size(), CV_16U, cv::Scalar(0));
-      family.labels[i].setTo(1, Foreground(views[i].rgba));
-      family.schedule.push_back(i);
-    }
-    return family;
+// --segmentation none (and labels reaching here without labels): one region per view, the whole
+// foreground.
+void OneRegionPerView(const std::vector<SegmentView>& views, const std::vector<FamilyPart>& key_parts,
+                      FamilySegmentation& family) {
+  family.parts = {FamilyPart{1, 0, key_parts.empty() ? Rgb{} : key_parts[0].color, 0}};
+  for (size_t i = 0; i < views.size(); ++i) {
+    family.labels[i] = cv::Mat(views[i].rgba.size(), CV_16U, cv::Scalar(0));
+    family.labels[i].setTo(1, Foreground(views[i].rgba));
+    family.schedule.push_back(int(i));
   }
+}
 
+// View 0's labels: the key frame, a part of its mean colour for every key label without one (an
+// automatic key frame), and residual discovery over what the key frame leaves unlabelled.
+void SeedKeyView(const ReadViews& r, const cv::Mat& key_labels, const SegmentOptions& options,
+                 FamilySegmentation& family) {
+  const SegmentView& key = r.views[0];
   family.labels[0] = key_labels.clone();
-  {  // key labels without a part of their own (an automatic key frame): parts of their colour
-    double max_label = 0;
-    cv::minMaxLoc(key_labels, nullptr, &max_label);
-    for (int l = int(family.parts.size()) + 1; l <= int(max_label); ++l) {
-      const cv::Mat mask = key_labels == l;
-      family.parts.push_back({l, 0, cv::countNonZero(mask) ? MeanColor(views[0].rgba, mask) : Rgb{}, 0});
-    }
+  double max_label = 0;
+  cv::minMaxLoc(key_labels, nullptr, &max_label);
+  for (int l = int(family.parts.size()) + 1; l <= int(max_label); ++l) {
+    const cv::Mat mask = key_labels == l;
+    family.parts.push_back({l, 0, cv::countNonZero(mask) ? MeanColor(key.rgba, mask) : Rgb{}, 0});
   }
-  auto depth_step = [&](const SegmentView& v) { return v.depth.empty() ? 0.0 : read_options.depth_step_px / v.camera.scale(); };
-  DiscoverResiduals(views[0].rgba, family.labels[0], family.parts, 0, options, nullptr, views[0].depth, depth_step(views[0]));
-  Progress progress("segment (" + ToString(options.mode) + ", " + ToString(family.read) + "): views", n);
-  progress.Tick();
+  DiscoverResiduals(key.rgba, family.labels[0], family.parts, 0, options, nullptr, key.depth, r.DepthStep(key));
+}
 
-  if (options.mode == SegmentationMode::kAuto) {
-    // Every view on its own; region r (by area) takes the id of view 0's r-th part by area.
-    std::vector<std::pair<int64_t, int>> key_by_area;
-    for (const FamilyPart& p : family.parts) key_by_area.push_back({-cv::countNonZero(family.labels[0] == p.label), p.label});
-    std::sort(key_by_area.begin(), key_by_area.end());
-    std::vector<int> id_of_rank;
-    for (const auto& [area, label] : key_by_area) id_of_rank.push_back(label);
-    family.schedule.push_back(0);
-    for (int i = 1; i < n; ++i) {
-      const cv::Mat regions = AutoSegment(views[i].rgba, options);
-      double max_region = 0;
-      cv::minMaxLoc(regions, nullptr, &max_region);
-      while (int(id_of_rank.size()) < int(max_region)) {  // more regions than parts: new ids, shared by rank
-        FamilyPart part;
-        part.label = int(family.parts.size()) + 1;
-        part.color = MeanColor(views[i].rgba, regions == int(id_of_rank.size()) + 1);
-        part.discovered_in = i;
-        family.parts.push_back(part);
-        id_of_rank.push_back(part.label);
+// --segmentation auto (the paper's ablation): every view segmented on its own; region r (by
+// area) takes the id of view 0's r-th part by area.
+void SegmentEachViewAlone(const std::vector<SegmentView>& views, const SegmentOptions& options, Progress& progress,
+                          FamilySegmentation& family) {
+  std::vector<std::pair<int64_t, int>> key_by_area;
+  for (const FamilyPart& p : family.parts) key_by_area.push_back({-cv::countNonZero(family.labels[0] == p.label), p.label});
+  std::sort(key_by_area.begin(), key_by_area.end());
+  std::vector<int> id_of_rank;
+  for (const auto& [area, label] : key_by_area) id_of_rank.push_back(label);
+  family.schedule.push_back(0);
+  for (size_t i = 1; i < views.size(); ++i) {
+    const cv::Mat regions = AutoSegment(views[i].rgba, options);
+    double max_region = 0;
+    cv::minMaxLoc(regions, nullptr, &max_region);
+    while (int(id_of_rank.size()) < int(max_region)) {  // more regions than parts: new ids, shared by rank
+      FamilyPart part;
+      part.label = int(family.parts.size()) + 1;
+      part.color = MeanColor(views[i].rgba, regions == int(id_of_rank.size()) + 1);
+      part.discovered_in = int(i);
+      family.parts.push_back(part);
+      id_of_rank.push_back(part.label);
+    }
+    family.labels[i] = cv::Mat(regions.size(), CV_16U, cv::Scalar(0));
+    for (int y = 0; y < regions.rows; ++y)
+      for (int x = 0; x < regions.cols; ++x) {
+        const int region = regions.at<uint16_t>(y, x);
+        if (region) family.labels[i].at<uint16_t>(y, x) = uint16_t(id_of_rank[region - 1]);
       }
-      family.labels[i] = cv::Mat(regions.size(), CV_16U, cv::Scalar(0));
-      for (int y = 0; y < regions.rows; ++y)
-        for (int x = 0; x < regions.cols; ++x) {
-          const int r = regions.at<uint16_t>(y, x);
-          if (r) family.labels[i].at<uint16_t>(y, x) = uint16_t(id_of_rank[r - 1]);
-        }
-      family.schedule.push_back(i);
-      progress.Tick();
-    }
-    return family;
+    family.schedule.push_back(int(i));
+    progress.Tick();
   }
+}
 
+// What the processed views hold for later ones: the labels they remember (less the provisional
+// pieces) and, for the geometric read, how far each remembered label is trusted: the key view
+// fully, a read label by its vote share, the key-view prior's at key_prior_trust, a residual
+// decision at residual_trust, so that one guess does not outvote what other views saw.
+struct FamilyMemory {
+  std::vector<cv::Mat> remembered, trust;
+  std::vector<SuperpixelKeys> keys;  // appearance read: every view's keys
+};
+
+// The geometric read of target view t (SVG360 §3.2's memory read with depth): votes from its
+// memory views and the key view (kept in every memory, as SAM2 keeps its prompted frame), then
+// the key-view prior for what no memory view saw. Fills trust[t]; `read_mask` gets the labels
+// the read and the prior gave.
+cv::Mat GeometricMemoryRead(const ReadViews& r, const std::vector<ViewAngle>& angles, int t, const std::vector<int>& memory,
+                            const std::vector<KeyLayer>& key_layers, const SegmentOptions& options, FamilyMemory& m,
+                            cv::Mat& read_mask) {
+  std::vector<int> voters = memory;
+  std::vector<float> weights;
+  for (int v : memory) weights.push_back(float(std::exp(-AngularDistanceDeg(angles[t], angles[v]) / options.angle_falloff_deg)));
+  if (options.key_view_weight > 0) {
+    const auto key = std::find(voters.begin(), voters.end(), 0);
+    if (key == voters.end()) {
+      voters.push_back(0);
+      weights.push_back(float(options.key_view_weight));
+    } else {
+      weights[key - voters.begin()] = std::max(weights[key - voters.begin()], float(options.key_view_weight));
+    }
+  }
+  std::vector<const SegmentView*> voter_views;
+  std::vector<const cv::Mat*> voter_labels, voter_trust;
+  for (int v : voters) {
+    voter_views.push_back(&r.views[v]);
+    voter_labels.push_back(&m.remembered[v]);
+    voter_trust.push_back(&m.trust[v]);
+  }
+  cv::Mat share;
+  cv::Mat labels = GeometricRead(r.views[t], voter_views, voter_labels, r.options, &share, weights, voter_trust);
+  m.trust[t] = cv::Mat(labels.size(), CV_32F, cv::Scalar(0));
+  share.copyTo(m.trust[t], labels != 0);
+  const cv::Mat unread = labels == 0;
+  if (options.key_projection) KeyProjectionRead(r.views[t], r.views[0], m.remembered[0], key_layers, labels, r.options);
+  m.trust[t].setTo(options.key_prior_trust, unread & (labels != 0));
+  read_mask = labels.clone();
+  return labels;
+}
+
+// --segmentation spatial and tracking: every view after the key view in schedule order reads
+// its labels from its memory (the nearest processed views within tau, or the views processed
+// just before), then speckles go and residual discovery labels the rest.
+void PropagateFromMemory(const ReadViews& r, const std::vector<KeyLayer>& key_layers, const SegmentOptions& options,
+                         Progress& progress, FamilySegmentation& family) {
+  const int n = int(r.views.size());
   std::vector<ViewAngle> angles;
-  for (const SegmentView& v : views) angles.push_back(v.view);
+  for (const SegmentView& v : r.views) angles.push_back(v.view);
   if (options.mode == SegmentationMode::kSpatial) {
     family.schedule = SpatialSchedule(angles);
   } else {
     family.schedule.resize(n);
     std::iota(family.schedule.begin(), family.schedule.end(), 0);
   }
-  // Appearance keys depend only on each view's colours: compute them all at once, in parallel.
-  std::vector<SuperpixelKeys> keys(family.read == MemoryRead::kAppearance ? n : 0);
-  tbb::parallel_for(size_t(0), keys.size(), [&](size_t v) { keys[v] = ComputeSuperpixelKeys(views[v].rgba, options); });
-  auto keys_of = [&](int v) -> const SuperpixelKeys& { return keys[v]; };
-  // What later views read: the labels, less the provisional pieces.
-  std::vector<cv::Mat> remembered(n);
-  remembered[0] = family.labels[0];
+  FamilyMemory m;
+  // Appearance keys depend only on each view's colours: computed all at once, in parallel.
+  m.keys.resize(family.read == MemoryRead::kAppearance ? n : 0);
+  tbb::parallel_for(size_t(0), m.keys.size(), [&](size_t v) { m.keys[v] = ComputeSuperpixelKeys(r.views[v].rgba, options); });
+  m.remembered.resize(n);
+  m.trust.resize(n);
+  m.remembered[0] = family.labels[0];
+  m.trust[0] = cv::Mat(r.views[0].rgba.size(), CV_32F, cv::Scalar(1));
   std::vector<int> processed = {0};
-  // How far each remembered label is trusted (geometric read): the key view fully, a read label
-  // by its vote share, the key-view prior's at key_prior_trust, a residual decision at
-  // residual_trust, so that one guess does not outvote what other views saw.
-  std::vector<cv::Mat> trust(n);
-  trust[0] = cv::Mat(views[0].rgba.size(), CV_32F, cv::Scalar(1));
   for (int step = 1; step < n; ++step) {
     ThrowIfInterrupted();
     const int t = family.schedule[step];
@@ -274,57 +326,58 @@ FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, co
         memory.push_back(family.schedule[back]);
     }
     family.memory[t] = memory;
-    std::vector<const SegmentView*> memory_views;
-    std::vector<const cv::Mat*> memory_labels;
-    for (int m : memory) {
-      memory_views.push_back(&views[m]);
-      memory_labels.push_back(&remembered[m]);
-    }
     cv::Mat labels, read_mask;
-    if (geometric) {
-      // The key view stays in every memory, as SAM2 keeps its prompted frame.
-      std::vector<int> voters = memory;
-      std::vector<float> weights;
-      for (int m : memory) weights.push_back(float(std::exp(-AngularDistanceDeg(angles[t], angles[m]) / options.angle_falloff_deg)));
-      if (options.key_view_weight > 0) {
-        const auto key = std::find(voters.begin(), voters.end(), 0);
-        if (key == voters.end()) {
-          voters.push_back(0);
-          weights.push_back(float(options.key_view_weight));
-        } else {
-          weights[key - voters.begin()] = std::max(weights[key - voters.begin()], float(options.key_view_weight));
-        }
-      }
-      std::vector<const SegmentView*> voter_views;
-      std::vector<const cv::Mat*> voter_labels, voter_trust;
-      for (int m : voters) {
-        voter_views.push_back(&views[m]);
-        voter_labels.push_back(&remembered[m]);
-        voter_trust.push_back(&trust[m]);
-      }
-      cv::Mat share;
-      labels = GeometricRead(views[t], voter_views, voter_labels, read_options, &share, weights, voter_trust);
-      trust[t] = cv::Mat(labels.size(), CV_32F, cv::Scalar(0));
-      share.copyTo(trust[t], labels != 0);
-      const cv::Mat unread = labels == 0;
-      if (options.key_projection) KeyProjectionRead(views[t], views[0], remembered[0], key_layers, labels, read_options);
-      trust[t].setTo(options.key_prior_trust, unread & (labels != 0));
-      read_mask = labels.clone();
+    if (r.geometric) {
+      labels = GeometricMemoryRead(r, angles, t, memory, key_layers, options, m, read_mask);
     } else {
+      std::vector<const SegmentView*> memory_views;
+      std::vector<const cv::Mat*> memory_labels;
       std::vector<const SuperpixelKeys*> memory_keys;
-      for (int m : memory) memory_keys.push_back(&keys_of(m));
-      labels = AppearanceRead(views[t], keys_of(t), memory_views, memory_keys, memory_labels, options);
+      for (int v : memory) {
+        memory_views.push_back(&r.views[v]);
+        memory_labels.push_back(&m.remembered[v]);
+        memory_keys.push_back(&m.keys[v]);
+      }
+      labels = AppearanceRead(r.views[t], m.keys[t], memory_views, memory_keys, memory_labels, options);
     }
     RemoveSpeckles(labels, SpeckleSize(labels));
     cv::Mat provisional;
-    DiscoverResiduals(views[t].rgba, labels, family.parts, t, options, &provisional, views[t].depth, depth_step(views[t]));
-    if (!trust[t].empty()) trust[t].setTo(options.residual_trust, labels != read_mask);  // speckles, residuals
+    DiscoverResiduals(r.views[t].rgba, labels, family.parts, t, options, &provisional, r.views[t].depth, r.DepthStep(r.views[t]));
+    if (!m.trust[t].empty()) m.trust[t].setTo(options.residual_trust, labels != read_mask);  // speckles, residuals
     family.labels[t] = labels;
-    remembered[t] = labels.clone();
-    remembered[t].setTo(0, provisional);
+    m.remembered[t] = labels.clone();
+    m.remembered[t].setTo(0, provisional);
     processed.push_back(t);
     progress.Tick();
   }
+}
+
+}  // namespace
+
+FamilySegmentation SegmentFamily(const std::vector<SegmentView>& input_views, const cv::Mat& key_labels,
+                                 const std::vector<FamilyPart>& key_parts, const SegmentOptions& options,
+                                 const std::vector<KeyLayer>& key_layers) {
+  options.Check();
+  FamilySegmentation family;
+  family.mode = options.mode;
+  family.parts = key_parts;
+  const ReadViews r = PrepareReadViews(input_views, options, family);
+  const int n = static_cast<int>(r.views.size());
+  family.labels.resize(n);
+  family.memory.resize(n);
+  if (options.mode == SegmentationMode::kNone || options.mode == SegmentationMode::kLabels) {
+    // kLabels is resolved by the caller; without labels it is treated as none.
+    OneRegionPerView(r.views, key_parts, family);
+    return family;
+  }
+  SeedKeyView(r, key_labels, options, family);
+  Progress progress("segment (" + ToString(options.mode) + ", " + ToString(family.read) + "): views", n);
+  progress.Tick();
+  if (options.mode == SegmentationMode::kAuto) {
+    SegmentEachViewAlone(r.views, options, progress, family);
+    return family;
+  }
+  PropagateFromMemory(r, key_layers, options, progress, family);
   family.merged_parts = MergeDuplicates(family, options);
   int discovered = 0;
   for (const FamilyPart& p : family.parts) discovered += p.input_label == 0;
