@@ -9,7 +9,7 @@
 #include <fstream>
 #include <string>
 
-#include "svg360/lift/gaussian_ply.h"
+#include "svg360/import/gaussian_ply_reader.h"
 #include "svg360/util/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

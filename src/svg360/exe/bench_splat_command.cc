@@ -12,7 +12,7 @@
 
 #include "svg360/exe/commands.h"
 #include "svg360/lift/export.h"
-#include "svg360/lift/gaussian_ply.h"
+#include "svg360/import/gaussian_ply_reader.h"
 #include "svg360/lift/inflate/inflate.h"
 #include "svg360/render/splat.h"
 #include <thread>

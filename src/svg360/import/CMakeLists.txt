@@ -1,5 +1,5 @@
 svg360_library(import
-  SOURCES align.cc mesh_io.cc views.cc
+  SOURCES align.cc gaussian_ply_reader.cc mesh_io.cc views.cc
   DEPS svg360_render tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF spdlog::spdlog
   TESTS import_test.cc)
 if(SVG360_BUILD_TESTS)

@@ -16,7 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "svg360/lift/gaussian_ply.h"
+#include "svg360/import/gaussian_ply_reader.h"
 #include "svg360/render/view_render.h"
 #include "svg360/svg/drawing.h"
 

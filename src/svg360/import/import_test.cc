@@ -7,6 +7,7 @@
 
 #include "svg360/color/color.h"
 #include "svg360/lift/export.h"
+#include "svg360/lift/gaussian_ply.h"
 #include "svg360/lift/inflate/inflate.h"
 #include "svg360/render/rasterizer.h"
 #include "svg360/util/error.h"

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <random>
 
-#include "svg360/lift/gaussian_ply.h"
+#include "svg360/import/gaussian_ply_reader.h"
 #include "svg360/util/testing.h"
 
 namespace svg360 {
