@@ -2,7 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cstdlib>
 #include <iomanip>
 #include <thread>
@@ -256,6 +258,23 @@ Action AddInspectCommand(CLI::App& cmd, const GlobalOptions& global) {
     for (const auto& w : drawing.doc.warnings) std::cout << "  warning: " << w << "\n";
     return 0;
   };
+}
+
+std::vector<std::filesystem::path> CollectSvgFiles(const std::vector<std::string>& inputs, const std::string& command) {
+  std::vector<std::filesystem::path> files;
+  for (const std::string& in : inputs) {
+    if (std::filesystem::is_directory(in)) {
+      for (const auto& e : std::filesystem::directory_iterator(in))
+        if (e.path().extension() == ".svg") files.push_back(e.path());
+    } else if (std::filesystem::exists(in)) {
+      files.push_back(in);
+    } else {
+      throw InputError(in + ": no such file or folder");
+    }
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw InputError(command + ": no SVG files given");
+  return files;
 }
 
 }  // namespace svg360::cli

@@ -336,6 +336,13 @@ SplatFilter ResolvedSplatFilter(const StageResults& r, SplatFilter chosen) {
 
 }  // namespace
 
+StageResults RunInputAndLift(const fs::path& input, const RunOptions& options) {
+  options.Check();
+  StageResults r;
+  InputAndLift(r, input, options);
+  return r;
+}
+
 StageResults RunLiftAndRender(const fs::path& input, const RunOptions& options) {
   options.Check();
   const auto start = Clock::now();

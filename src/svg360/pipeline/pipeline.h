@@ -83,8 +83,13 @@ struct ViewStream {
 // Runs every stage in memory: input → lift → (render → vectorize → refine) per view.
 StageResults RunStages(const std::filesystem::path& input, const RunOptions& options, const ViewStream& stream = {});
 
+// Stages 1-2 alone: the input and the lifted asset framed for the grid (r.drawing, r.asset,
+// r.views; for views:, r.renders too). For `svg360 bench-splat`.
+StageResults RunInputAndLift(const std::filesystem::path& input, const RunOptions& options);
+
 // Stages 1-2 and the rendered views alone, without part ids or tracing (what the lift makes, for
-// `svg360 bench-3d`): r.renders hold every view's RGBA, labels and depth; r.vectors stay empty.
+// `svg360 bench-3d` and `svg360 ablation`): r.renders hold every view's RGBA, labels and depth;
+// r.vectors stay empty.
 StageResults RunLiftAndRender(const std::filesystem::path& input, const RunOptions& options);
 
 struct RunSummary {

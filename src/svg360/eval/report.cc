@@ -1,4 +1,4 @@
-#include "svg360/exe/report.h"
+#include "svg360/eval/report.h"
 
 #include <sys/utsname.h>
 
@@ -9,7 +9,7 @@
 
 #include "svg360/util/output_dir.h"
 
-namespace svg360::cli {
+namespace svg360 {
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -51,4 +51,4 @@ void WriteReportFile(const std::filesystem::path& path, const std::string& conte
   WriteFileAtomic(path, contents);
 }
 
-}  // namespace svg360::cli
+}  // namespace svg360

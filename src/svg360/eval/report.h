@@ -1,4 +1,4 @@
-// Small helpers the benchmark commands share for their reports: statistics over per-file
+// Small helpers the benchmarks (eval/bench3d, eval/ablation, ...) share for their reports: statistics over per-file
 // figures and the header facts (date, machine) every generated report starts with.
 #pragma once
 
@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace svg360::cli {
+namespace svg360 {
 
 double Median(std::vector<double> values);  // 0 for none
 double Mean(const std::vector<double>& values);
@@ -21,4 +21,9 @@ std::string Fixed(double value, int decimals = 3);
 // Writes `contents` to `path` atomically, making its folder; nothing for an empty path.
 void WriteReportFile(const std::filesystem::path& path, const std::string& contents);
 
-}  // namespace svg360::cli
+// What a benchmark returns: its Markdown report and its JSON results (the caller writes them).
+struct BenchReport {
+  std::string markdown, json;
+};
+
+}  // namespace svg360
