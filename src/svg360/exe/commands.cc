@@ -41,23 +41,22 @@ void RunTestFaultHook(const std::string& input) {
   }
 }
 
-}  // namespace
+// What `svg360 run`'s flags parse into before ResolveRunOptions checks them.
+struct RunFlags {
+  std::string parts = "elements", back = "mirror", shading = "flat", frame = "canvas";
+  std::string export_mesh, export_gaussians, export_views, export_sprites, segmentation = "labels", memory_read = "auto", shape = "auto";
+  std::string depth_model = "object", style = "auto";
+  std::string axes = "detect", splat_filter = "auto";
+  bool keep_file_axes = false;
+  std::vector<std::string> part_shapes;
+  RunOptions options;
+};
 
-RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with_exports) {
-  struct State {
-    std::string parts = "elements", back = "mirror", shading = "flat", frame = "canvas";
-    std::string export_mesh, export_gaussians, export_views, export_sprites, segmentation = "labels", memory_read = "auto", shape = "auto";
-    std::string depth_model = "object", style = "auto";
-    std::string axes = "detect", splat_filter = "auto";
-    bool keep_file_axes = false;
-    std::vector<std::string> part_shapes;
-    RunOptions options;
-  };
-  auto state = std::make_shared<State>();
-  RunOptions& o = state->options;
-  const size_t first_option = cmd.get_options().size();
-  AddInputOptions(cmd, o.input, state->parts);
-  cmd.add_option("--style", state->style,
+// The input, its style, the grid and limits, and where the 3D comes from.
+void AddSourceFlags(CLI::App& cmd, RunFlags& flags) {
+  RunOptions& o = flags.options;
+  AddInputOptions(cmd, o.input, flags.parts);
+  cmd.add_option("--style", flags.style,
                  "auto (lines when most of the ink is stroke) | fills | lines (line icons: strokes in, stroked "
                  "centre lines out)")
       ->capture_default_str();
@@ -70,10 +69,15 @@ RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with
                  "where the 3D comes from: inflate (built in) | ply:FILE (3D Gaussians, e.g. TRELLIS) | mesh:FILE "
                  "(.obj/.gltf/.glb) | views:DIR (PNG views + cameras.json)")
       ->capture_default_str();
-  cmd.add_option("--axes", state->axes, "ply: axes: detect (ours, else trellis) | trellis | inria (x right, y up, z to viewer)")
+  cmd.add_option("--axes", flags.axes, "ply: axes: detect (ours, else trellis) | trellis | inria (x right, y up, z to viewer)")
       ->capture_default_str();
-  cmd.add_flag("--keep-file-axes", state->keep_file_axes,
+  cmd.add_flag("--keep-file-axes", flags.keep_file_axes,
                "ply:/mesh: do not search the 24 axis rotations for the best match with the input");
+}
+
+// The built-in lift's mesh: limits, inflation, decals, grid, merging, backs.
+void AddLiftFlags(CLI::App& cmd, RunFlags& flags) {
+  RunOptions& o = flags.options;
   cmd.add_option("--max-triangles", o.lift.max_triangles, "refuse lifted meshes with more triangles")
       ->capture_default_str();
   cmd.add_option("--depth", o.lift.depth, "inflation kappa (1 = disks become hemispheres)")->capture_default_str();
@@ -85,15 +89,25 @@ RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with
   cmd.add_option("--merge-tolerance", o.lift.merge_tolerance_px,
                  "lift mesh: depth error in pixels up to which flat grid cells merge into larger triangles, 0 = none")
       ->capture_default_str();
-  cmd.add_option("--back", state->back, "back of bodies: mirror | base")->capture_default_str();
-  cmd.add_option("--frame", state->frame, "view frame: canvas (the input's canvas, grown so no view is clipped) | fit (shrunk to fit the input's canvas) | input (the input's canvas, clipped)")
+  cmd.add_option("--back", flags.back, "back of bodies: mirror | base")->capture_default_str();
+}
+
+// The views: frame, supersampling, shading, the splat filter.
+void AddViewFlags(CLI::App& cmd, RunFlags& flags) {
+  RunOptions& o = flags.options;
+  cmd.add_option("--frame", flags.frame, "view frame: canvas (the input's canvas, grown so no view is clipped) | fit (shrunk to fit the input's canvas) | input (the input's canvas, clipped)")
       ->capture_default_str();
   cmd.add_option("--supersample", o.render.supersample, "render samples per pixel side")->capture_default_str();
-  cmd.add_option("--shading", state->shading, "flat | toon")->capture_default_str();
-  cmd.add_option("--splat-filter", state->splat_filter,
+  cmd.add_option("--shading", flags.shading, "flat | toon")->capture_default_str();
+  cmd.add_option("--splat-filter", flags.splat_filter,
                  "ply: 2D filter: auto (antialiased for our exports, else reference) | reference (0.3 px^2, as 3DGS) | "
                  "antialiased (mass-preserving, Mip-Splatting)")
       ->capture_default_str();
+}
+
+// Tracing (potrace, colour layers) and refinement.
+void AddTraceFlags(CLI::App& cmd, RunFlags& flags) {
+  RunOptions& o = flags.options;
   cmd.add_option("--turdsize", o.vectorize.trace.turdsize, "potrace: drop speckles up to this many pixels")
       ->capture_default_str();
   cmd.add_option("--alphamax", o.vectorize.trace.alphamax, "potrace corner threshold (0 = polygons)")->capture_default_str();
@@ -111,9 +125,14 @@ RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with
   cmd.add_option("--min-area", o.refine.min_area, "drop subpaths below this many pixels (0 = auto)")->capture_default_str();
   cmd.add_option("--palette-delta-e", o.refine.palette_delta_e, "snap colours closer than this to the input palette")
       ->capture_default_str();
-  cmd.add_option("--shape", state->shape, "shape prior: auto | inflate | revolve (round about the vertical axis) | extrude (slab; a box in the object model) | round (union of inscribed balls)")
+}
+
+// The lift's shape priors: whole object and per part.
+void AddShapeFlags(CLI::App& cmd, RunFlags& flags) {
+  RunOptions& o = flags.options;
+  cmd.add_option("--shape", flags.shape, "shape prior: auto | inflate | revolve (round about the vertical axis) | extrude (slab; a box in the object model) | round (union of inscribed balls)")
       ->capture_default_str();
-  cmd.add_option("--depth-model", state->depth_model,
+  cmd.add_option("--depth-model", flags.depth_model,
                  "object (one surface over the whole silhouette, parts share its depth) | parts (each body inflated "
                  "on its own, stacked by paint order)")
       ->capture_default_str();
@@ -130,62 +149,91 @@ RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with
       ->capture_default_str();
   cmd.add_option("--profile-box-bevel", o.lift.profile_box_bevel, "object model, that box's bevel / its depth")
       ->capture_default_str();
-  cmd.add_option("--part-shape", state->part_shapes, "per part: ID=inflate|revolve|extrude|round (repeatable)");
+  cmd.add_option("--part-shape", flags.part_shapes, "per part: ID=inflate|revolve|extrude|round (repeatable)");
   cmd.add_option("--thickness", o.lift.thickness, "extrude: slab thickness / drawing size")->capture_default_str();
   cmd.add_option("--bevel", o.lift.bevel, "extrude: bevel width / thickness (0 = sharp)")->capture_default_str();
-  CLI::Option* segmentation = cmd.add_option("--segmentation", state->segmentation,
+}
+
+// Part ids per view and the propagation's memory; returns --segmentation (whether it was given decides what an unlabelled asset does).
+CLI::Option* AddSegmentFlags(CLI::App& cmd, RunFlags& flags) {
+  RunOptions& o = flags.options;
+  CLI::Option* segmentation = cmd.add_option("--segmentation", flags.segmentation,
                  "part ids per view: labels (the asset's own; an asset without labels switches to spatial) | spatial "
                  "(propagated, SVG360 3.2) | tracking | auto | none")
       ->capture_default_str();
-  cmd.add_option("--memory-read", state->memory_read, "propagation read: auto | geometric (depth) | appearance | hull (depth carved from the silhouettes)")
+  cmd.add_option("--memory-read", flags.memory_read, "propagation read: auto | geometric (depth) | appearance | hull (depth carved from the silhouettes)")
       ->capture_default_str();
   cmd.add_option("--memory-views", o.segment.memory_views, "memory views per target view (k)")->capture_default_str();
   cmd.add_option("--memory-radius", o.segment.memory_radius_deg, "memory views lie within this angle (tau, degrees)")
       ->capture_default_str();
+  return segmentation;
+}
+
+// Kept rasters, and (with_exports) the --export-* files, which name one file each.
+void AddOutputFlags(CLI::App& cmd, RunFlags& flags, bool with_exports) {
+  RunOptions& o = flags.options;
   cmd.add_flag("--keep-rasters", o.output.keep_rasters, "write rasters/NNN_yawYYY_pitch+PP.png for every view");
   if (with_exports) {
-    cmd.add_option("--export-mesh", state->export_mesh, "also write the lifted asset as FILE.obj (+ .mtl)");
-    cmd.add_option("--export-gaussians", state->export_gaussians, "also write it as a 3D Gaussian PLY (INRIA layout + part)");
+    cmd.add_option("--export-mesh", flags.export_mesh, "also write the lifted asset as FILE.obj (+ .mtl)");
+    cmd.add_option("--export-gaussians", flags.export_gaussians, "also write it as a 3D Gaussian PLY (INRIA layout + part)");
     cmd.add_option("--export-gaussians-count", o.output.export_gaussians_count, "about this many Gaussians in that PLY")
         ->capture_default_str();
-    cmd.add_option("--export-views", state->export_views,
+    cmd.add_option("--export-views", flags.export_views,
                    "also write every view as a views:DIR folder (RGBA + depth PNGs + cameras.json)");
-    cmd.add_option("--export-sprites", state->export_sprites,
+    cmd.add_option("--export-sprites", flags.export_sprites,
                    "also write one pitch ring as a sprite sheet: FILE.png + FILE.json (TexturePacker JSON hash: "
                    "Phaser, PixiJS, Godot)");
     cmd.add_option("--sprite-pitch", o.output.sprite_pitch, "the ring --export-sprites packs")->capture_default_str();
   }
+}
+
+// The parsed flags as checked RunOptions (InputError on a bad value).
+RunOptions ResolveRunOptions(const RunFlags& flags, bool segmentation_chosen, const GlobalOptions& global) {
+  RunOptions options = flags.options;  // a copy: resolve may be called more than once
+  options.segmentation_chosen = segmentation_chosen;
+  options.import.axes = ValueNamed(kPlyAxesNames, flags.axes, "--axes");
+  options.import.align = !flags.keep_file_axes;
+  options.output.export_views = flags.export_views;
+  options.output.export_sprites = flags.export_sprites;
+  options.input.parts = ValueNamed(kPartModeNames, flags.parts, "--parts");
+  options.lines.style = ValueNamed(kDrawingStyleNames, flags.style, "--style");
+  options.lift.back = ValueNamed(kBackModeNames, flags.back, "--back");
+  options.render.shading = ValueNamed(kShadingNames, flags.shading, "--shading");
+  options.render.splat_filter = ValueNamed(kSplatFilterNames, flags.splat_filter, "--splat-filter");
+  options.frame = ValueNamed(kFrameModeNames, flags.frame, "--frame");
+  options.segment.mode = ValueNamed(kSegmentationModeNames, flags.segmentation, "--segmentation");
+  options.lift.shape = ValueNamed(kShapePriorNames, flags.shape, "--shape");
+  options.lift.depth_model = ValueNamed(kDepthModelNames, flags.depth_model, "--depth-model");
+  for (const std::string& spec : flags.part_shapes) {
+    const size_t eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0) throw InputError("--part-shape: expected ID=SHAPE, got '" + spec + "'");
+    options.lift.part_shapes.push_back({spec.substr(0, eq), ValueNamed(kShapePriorNames, spec.substr(eq + 1), "--part-shape " + spec)});
+  }
+  options.segment.read = ValueNamed(kMemoryReadNames, flags.memory_read, "--memory-read");
+  options.output.export_mesh = flags.export_mesh;
+  options.output.export_gaussians = flags.export_gaussians;
+  options.threads = global.threads;
+  options.debug_dir = global.debug_dir;
+  options.Check();
+  return options;
+}
+
+}  // namespace
+
+RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with_exports) {
+  auto flags = std::make_shared<RunFlags>();
+  const size_t first_option = cmd.get_options().size();
+  AddSourceFlags(cmd, *flags);
+  AddLiftFlags(cmd, *flags);
+  AddViewFlags(cmd, *flags);
+  AddTraceFlags(cmd, *flags);
+  AddShapeFlags(cmd, *flags);
+  CLI::Option* segmentation = AddSegmentFlags(cmd, *flags);
+  AddOutputFlags(cmd, *flags, with_exports);
   RunOptionSet set;
   for (size_t i = first_option; i < cmd.get_options().size(); ++i) set.options.push_back(cmd.get_options()[i]);
-  set.resolve = [state, segmentation, &global]() {
-    RunOptions options = state->options;  // a copy: resolve may be called more than once
-    options.segmentation_chosen = segmentation->count() > 0;
-    options.import.axes = ValueNamed(kPlyAxesNames, state->axes, "--axes");
-    options.import.align = !state->keep_file_axes;
-    options.output.export_views = state->export_views;
-    options.output.export_sprites = state->export_sprites;
-    options.input.parts = ValueNamed(kPartModeNames, state->parts, "--parts");
-    options.lines.style = ValueNamed(kDrawingStyleNames, state->style, "--style");
-    options.lift.back = ValueNamed(kBackModeNames, state->back, "--back");
-    options.render.shading = ValueNamed(kShadingNames, state->shading, "--shading");
-    options.render.splat_filter = ValueNamed(kSplatFilterNames, state->splat_filter, "--splat-filter");
-    options.frame = ValueNamed(kFrameModeNames, state->frame, "--frame");
-    options.segment.mode = ValueNamed(kSegmentationModeNames, state->segmentation, "--segmentation");
-    options.lift.shape = ValueNamed(kShapePriorNames, state->shape, "--shape");
-    options.lift.depth_model = ValueNamed(kDepthModelNames, state->depth_model, "--depth-model");
-    for (const std::string& spec : state->part_shapes) {
-      const size_t eq = spec.find('=');
-      if (eq == std::string::npos || eq == 0) throw InputError("--part-shape: expected ID=SHAPE, got '" + spec + "'");
-      options.lift.part_shapes.push_back({spec.substr(0, eq), ValueNamed(kShapePriorNames, spec.substr(eq + 1), "--part-shape " + spec)});
-    }
-    options.segment.read = ValueNamed(kMemoryReadNames, state->memory_read, "--memory-read");
-    options.output.export_mesh = state->export_mesh;
-    options.output.export_gaussians = state->export_gaussians;
-    options.threads = global.threads;
-    options.debug_dir = global.debug_dir;
-    options.Check();
-    return options;
-  };
+  // Resolve may be called more than once (batch resolves per item).
+  set.resolve = [flags, segmentation, &global]() { return ResolveRunOptions(*flags, segmentation->count() > 0, global); };
   return set;
 }
 

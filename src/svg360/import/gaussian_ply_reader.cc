@@ -204,14 +204,13 @@ Columns FindColumns(const Element& vertex, const std::string& where, int& sh_deg
 
 float Sigmoid(double x) { return float(1.0 / (1.0 + std::exp(-x))); }
 
-// The vertex element's index and the bytes of the (binary) elements before it, which are
-// skipped; the header's claim is checked against the file's size before anything is allocated.
+// The vertex element's index and the bytes of the (binary) elements before it, which are skipped.
 struct VertexRows {
   size_t index = 0;
   size_t skip_bytes = 0;
 };
 
-VertexRows LocateVertexRows(const Header& h, size_t file_size, const std::string& where) {
+VertexRows LocateVertexRows(const Header& h, const std::string& where) {
   VertexRows rows;
   rows.index = h.elements.size();
   for (size_t i = 0; i < h.elements.size(); ++i)
@@ -225,11 +224,17 @@ VertexRows LocateVertexRows(const Header& h, size_t file_size, const std::string
   if (vertex.count > kMaxGaussians) {
     throw InputError(where + ": PLY claims " + std::to_string(vertex.count) + " Gaussians, more than the limit " + std::to_string(kMaxGaussians));
   }
-  const bool binary = h.format != "ascii";
   for (size_t i = 0; i < rows.index; ++i) {
     if (h.elements[i].HasLists()) throw InputError(where + ": element '" + h.elements[i].name + "' before the vertices has list properties");
     rows.skip_bytes += h.elements[i].count * h.elements[i].Stride();
   }
+  return rows;
+}
+
+// The header's claim checked against the file's size, before anything is allocated.
+void CheckVertexDataFits(const Header& h, const VertexRows& rows, size_t file_size, const std::string& where) {
+  const Element& vertex = h.elements[rows.index];
+  const bool binary = h.format != "ascii";
   const size_t n = vertex.count;
   const size_t available = file_size - h.data_offset;
   // Binary rows have a fixed size, ASCII values take at least two bytes ("0 ").
@@ -240,7 +245,6 @@ VertexRows LocateVertexRows(const Header& h, size_t file_size, const std::string
                      " bytes) but the file holds only " + std::to_string(available > before ? available - before : 0) +
                      " bytes after the header (truncated?)");
   }
-  return rows;
 }
 
 // Appends vertices to a cloud, each checked: finite values, positions within +-1e6, log scales
@@ -385,10 +389,11 @@ GaussianCloud ReadGaussianPly(const std::filesystem::path& path, PlyAxes axes, P
   in.seekg(0, std::ios::end);
   const size_t file_size = size_t(in.tellg());
   in.seekg(std::streamoff(h.data_offset));
-  const VertexRows rows = LocateVertexRows(h, file_size, where);
+  const VertexRows rows = LocateVertexRows(h, where);
   const Element& vertex = h.elements[rows.index];
   int sh_degree = 0;
   const Columns c = FindColumns(vertex, where, sh_degree);
+  CheckVertexDataFits(h, rows, file_size, where);
   GaussianCloud g;
   GaussianAppender append(vertex, c, sh_degree, where, g);
   if (h.format != "ascii") ReadBinaryVertices(in, h, rows, where, append);
