@@ -13,6 +13,7 @@
 #include "svg360/refine/refine.h"
 #include "svg360/util/error.h"
 #include "svg360/util/output_dir.h"
+#include "svg360/vectorize/view_svg.h"
 
 namespace fs = std::filesystem;
 

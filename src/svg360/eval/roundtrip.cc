@@ -5,6 +5,7 @@
 
 #include "svg360/refine/refine.h"
 #include "svg360/util/image.h"
+#include "svg360/vectorize/view_svg.h"
 
 namespace svg360 {
 

@@ -7,6 +7,7 @@
 
 #include "svg360/render/view_render.h"
 #include "svg360/svg/drawing.h"
+#include "svg360/vectorize/view_svg.h"
 
 namespace svg360 {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "svg360/camera/camera.h"
-#include "svg360/svg/renderer.h"
+#include "svg360/svg/canvas.h"
 #include "svg360/util/enum_names.h"
 
 namespace svg360 {

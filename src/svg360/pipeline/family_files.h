@@ -10,6 +10,7 @@
 
 #include "svg360/pipeline/pipeline.h"
 #include "svg360/pipeline/view_canvas.h"
+#include "svg360/vectorize/view_svg.h"
 
 namespace svg360 {
 

@@ -20,6 +20,7 @@
 #include "svg360/util/image.h"
 #include "svg360/util/output_dir.h"
 #include "svg360/util/progress.h"
+#include "svg360/vectorize/view_svg.h"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,5 @@
 #include "svg360/pipeline/view_canvas.h"
+#include "svg360/vectorize/view_svg.h"
 
 #include <cmath>
 #include <cstdlib>

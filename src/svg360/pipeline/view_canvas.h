@@ -9,6 +9,7 @@
 #include "svg360/refine/refine.h"
 #include "svg360/svg/drawing.h"
 #include "svg360/vectorize/trace.h"
+#include "svg360/vectorize/view_svg.h"
 
 namespace svg360 {
 

@@ -1,5 +1,5 @@
 svg360_library(refine
-  SOURCES refine.cc svg_writer.cc
+  SOURCES refine.cc
   DEPS svg360_vectorize
   TESTS refine_test.cc)
 if(SVG360_BUILD_TESTS)

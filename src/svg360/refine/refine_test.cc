@@ -14,6 +14,7 @@
 #include "svg360/render/rasterizer.h"
 #include "svg360/util/image.h"
 #include "svg360/util/testing.h"
+#include "svg360/vectorize/view_svg.h"
 
 namespace svg360 {
 namespace {

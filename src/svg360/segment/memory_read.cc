@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "svg360/segment/segment.h"
+#include "svg360/segment/segment_internal.h"
 #include "svg360/util/error.h"
 #include "svg360/util/opencv_extra.h"
 

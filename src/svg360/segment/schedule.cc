@@ -3,6 +3,7 @@
 #include <numeric>
 
 #include "svg360/segment/segment.h"
+#include "svg360/segment/segment_internal.h"
 #include "svg360/util/error.h"
 
 namespace svg360 {

@@ -14,6 +14,7 @@
 //                 bordering part of close colour or become new parts (DiscoverResiduals).
 // The ablations the paper compares against: `tracking` (memory = previous views in grid order,
 // SAM2's temporal tracking), `auto` (every view segmented on its own) and `none`.
+// This header is what other stages use; the steps' own interfaces are in segment_internal.h.
 #pragma once
 
 #include <array>
@@ -120,9 +121,6 @@ struct SegmentView {
   cv::Mat lab;    // CV_32FC3 CIELAB over white (LabOverWhite); computed when empty
 };
 
-// CIELAB (OpenCV's float conversion, L 0..100) of straight-alpha RGBA composited over white.
-cv::Mat LabOverWhite(const cv::Mat& rgba);
-
 // One part of the family's part table: the input's parts first (their labels 1..N), then the
 // parts residual discovery found.
 struct FamilyPart {
@@ -148,19 +146,10 @@ cv::Mat Foreground(const cv::Mat& rgba);
 // labelled pixel.
 void FillFromNearest(cv::Mat& labels, const cv::Mat& foreground);
 
-// ---- schedule and memory selector ----
+// ---- schedule ----
 
 // Sum of angular distances (degrees) between consecutive views of `order`.
 double TourLengthDeg(const std::vector<ViewAngle>& views, const std::vector<int>& order);
-// Nearest-neighbour tour from view 0 over angular distance (SVG360 eq. 1-2).
-std::vector<int> NearestNeighbourSchedule(const std::vector<ViewAngle>& views);
-// The nearest-neighbour tour improved by 2-opt segment reversals and Or-opt moves of runs of up
-// to three views (view 0 stays first); never longer than NearestNeighbourSchedule.
-std::vector<int> SpatialSchedule(const std::vector<ViewAngle>& views);
-// The k processed views nearest to `target` within `radius_deg`; if none is inside, the single
-// nearest processed view. Sorted by distance (ties by index).
-std::vector<int> SelectMemory(const std::vector<ViewAngle>& views, const std::vector<int>& processed, int target,
-                              int k, double radius_deg);
 
 // ---- key frame ----
 
@@ -174,18 +163,7 @@ cv::Mat KeyFrameFromParts(const cv::Mat& input_part_map, double k, cv::Point2d o
 // that overlap heavily after closing.
 cv::Mat AutoSegment(const cv::Mat& rgba, const SegmentOptions& options);
 
-// ---- memory reads (one target view) ----
-
-// Votes for the labels of `target` from the memory views: every foreground pixel is
-// back-projected with its depth, projected into each memory view and accepted where that
-// view's depth agrees (the occlusion test) and its colour does too; accepted labels vote with weight
-// exp(-angle / angle_falloff_deg), or `view_weights` (one per memory view) if given, times the
-// memory pixel's trust (`memory_trust`, CV_32F per memory view, if given). Returns labels (0 = no confident label) and fills
-// `confidence` (CV_32F, the winning label's share of the votes).
-cv::Mat GeometricRead(const SegmentView& target, const std::vector<const SegmentView*>& memory,
-                      const std::vector<const cv::Mat*>& memory_labels, const SegmentOptions& options,
-                      cv::Mat* confidence = nullptr, const std::vector<float>& view_weights = {},
-                      const std::vector<const cv::Mat*>& memory_trust = {});
+// ---- the input's layers in view 0 (for the key-view prior) ----
 
 // The input's layers as view 0 sees them: each part's own layer (also where later parts hide
 // it), warped into view 0's pixels. Seen through the object, they tell which parts lie under the
@@ -202,77 +180,6 @@ struct KeyLayer {
 // = offset + k * input pixel, as KeyFrameFromParts.
 std::vector<KeyLayer> KeyLayersFromInput(const std::vector<std::pair<cv::Rect, cv::Mat>>& layers, double k,
                                          cv::Point2d offset, cv::Size view_size, double decal_inside = 0.95);
-
-// The key-view prior (SegmentOptions::key_projection, SVG360 §3.2 has the key frame as the one
-// trusted view): every foreground pixel of `target` still labelled 0 in `labels` is
-// back-projected and projected into the key view without an occlusion test. Where it lies on
-// the surface view 0 shows, it takes the key label. Where it is hidden from view 0, the input's
-// layer stack there decides. Its bodies (each with the decals painted on it) are met in the
-// order a ray from this side meets them: a surface turned away from view 0 (the back) meets the
-// first painted body first, as a drawing seen from behind; a hidden surface turned toward view 0
-// meets them from the top down, past the one view 0 shows. Within a body its decals come before
-// it, top down: the back of a body shows its design. The layer whose colour there (composited
-// over the layers under it) is closest to the pixel's, within color_tolerance, gives the label;
-// nearly equal colours go to the first met. Without layers, only the key label is tried.
-// Returns the pixels it labelled.
-int KeyProjectionRead(const SegmentView& target, const SegmentView& key, const cv::Mat& key_labels,
-                      const std::vector<KeyLayer>& key_layers, cv::Mat& labels, const SegmentOptions& options);
-
-// Appearance keys of one view: SLICO superpixels over its foreground, each keyed by its mean
-// CIELAB colour and its centroid normalised to the silhouette's bounding box (x position_weight).
-struct SuperpixelKeys {
-  cv::Mat ids;                              // CV_32S, superpixel of every pixel, -1 = background
-  std::vector<std::array<float, 5>> keys;   // L, a, b, weighted x, weighted y
-  std::vector<int> pixels;                  // foreground pixels per superpixel
-};
-SuperpixelKeys ComputeSuperpixelKeys(const cv::Mat& rgba, const SegmentOptions& options);
-// Each target superpixel reads the labels of its top-k nearest memory superpixels (keys by
-// Euclidean distance) with softmax weights (the STCN/XMem memory read with hand-made keys),
-// times the angular weight of their view; a superpixel with no memory superpixel within
-// 2.5 x extend_delta_e Lab units, or without a majority, stays unlabelled.
-cv::Mat AppearanceRead(const SegmentView& target, const SuperpixelKeys& target_keys,
-                       const std::vector<const SegmentView*>& memory, const std::vector<const SuperpixelKeys*>& memory_keys,
-                       const std::vector<const cv::Mat*>& memory_labels, const SegmentOptions& options,
-                       cv::Mat* confidence = nullptr);
-
-// ---- depth from silhouettes ----
-
-struct HullDepth {
-  std::vector<cv::Mat> depth;  // per view, CV_32F as SegmentView::depth (+inf = background)
-  double voxel_size = 0;       // object units
-  int64_t voxels = 0, surface_voxels = 0;
-};
-// The visual hull of the views' silhouettes (alpha >= 128) on a resolution^3 voxel grid around
-// the orbit centre, and its depth rendered into every view (front-most surface voxel; silhouette
-// pixels it misses take the nearest hull depth). Needs only the silhouettes and the cameras.
-HullDepth CarveHullDepth(const std::vector<SegmentView>& views, int resolution);
-
-// ---- residual discovery ----
-
-// Labels every foreground pixel of `labels` (in place). The unlabelled foreground is first split
-// into colour regions (AutoSegment), then: unlabelled connected pieces smaller than
-// options.small_region_share of the foreground join the neighbour with the longest border;
-// larger ones extend the bordering part of the closest colour within options.extend_delta_e or
-// become a new part (appended to `parts`, discovered in `view_index`).
-// A small piece whose colour is far (beyond extend_delta_e) from the neighbour it joins is only
-// provisional: it is marked in `provisional` (CV_8U, if given) so that it is not remembered for
-// later views, where it may show large enough to be decided on its own.
-// With `depth` (and `depth_step`, the largest depth difference between neighbouring pixels of
-// one smooth surface, in depth units), pieces are also cut where depth jumps, and a piece's
-// border counts only where depth continues across it: a newly visible back of a pot continues
-// the pot, not the handle of the same colour in front of it.
-void DiscoverResiduals(const cv::Mat& rgba, cv::Mat& labels, std::vector<FamilyPart>& parts, int view_index,
-                       const SegmentOptions& options, cv::Mat* provisional = nullptr, const cv::Mat& depth = cv::Mat(),
-                       double depth_step = 0);
-// A part boundary must show in the view: colour changes across it, depth jumps or the surface
-// creases. Each connected piece mostly made of `candidates` pixels (CV_8U; e.g. what the
-// key-view prior labelled) whose border with other labels is mostly unsupported so joins the
-// neighbour it shares the most unsupported border with. Returns the pieces merged.
-int MergeUnsupportedPieces(const SegmentView& view, cv::Mat& labels, const cv::Mat& candidates,
-                           const SegmentOptions& options);
-// Relabels connected pieces of any label smaller than `min_pixels` to the neighbour they share
-// the longest border with (removes the speckle of voting).
-void RemoveSpeckles(cv::Mat& labels, int min_pixels);
 
 // ---- the family ----
 

@@ -9,17 +9,10 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "svg360/svg/canvas.h"
 #include "svg360/svg/document.h"
 
 namespace svg360 {
-
-// Canvas mapping: pixel = offset + scale * (user - view origin).
-struct CanvasTransform {
-  int size = 0;          // square raster side in pixels
-  double scale = 1;      // pixels per user unit
-  double offset_x = 0, offset_y = 0;  // where the viewBox's top-left corner lands, in pixels
-  double view_x = 0, view_y = 0;
-};
 
 class SvgRenderer {
  public:

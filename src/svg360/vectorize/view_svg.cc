@@ -1,7 +1,8 @@
+#include "svg360/vectorize/view_svg.h"
+
 #include <cctype>
 #include <sstream>
 
-#include "svg360/refine/refine.h"
 #include "svg360/util/text.h"
 #include "svg360/vectorize/trace.h"
 
