@@ -67,11 +67,17 @@ function(svg360_library name)
   if(SVG360_BUILD_TESTS AND ARG_TESTS)
     add_executable(svg360_${name}_test ${ARG_TESTS})
     target_link_libraries(svg360_${name}_test PRIVATE svg360_${name} svg360_testing GTest::gtest_main)
+    # Once ctest has read the discovered list, cmake/test_labels.cmake labels each case fast or
+    # slow and sets its time limit.
     gtest_discover_tests(svg360_${name}_test
       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+      TEST_LIST svg360_${name}_TESTS
       PROPERTIES ENVIRONMENT "SVG360_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
                  ENVIRONMENT_MODIFICATION "SVG360_MODULE_DIR=set:${PROJECT_BINARY_DIR}/modules"
       DISCOVERY_TIMEOUT 60)
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/svg360_${name}_labels.cmake
+         "include(${PROJECT_SOURCE_DIR}/cmake/test_labels.cmake)\nsvg360_label_tests(\"\${svg360_${name}_TESTS}\")\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/svg360_${name}_labels.cmake)
   endif()
 endfunction()
 

@@ -1,5 +1,5 @@
 # svg360 — top-level entry points. Every target installs what it needs first.
-#   make demo    install deps, build Release, run svg360 on examples/dolphin.svg into out/demo/
+#   make demo    install deps, build the program (Release), run it on examples/dolphin.svg into out/demo/
 #   make test    install deps (with chromium + playwright-core for the viewer test), build, run
 #                every test (ctest, output on failure)
 #   make bench   install deps, build, run the benchmarks over ../shared/data/dev
@@ -20,6 +20,8 @@ CMAKE_FLAGS ?=
 
 .PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d ablation compare-baselines test-asan test-asan-ci test-browser test-editors test-slurm fuzz clean
 SECONDS ?= 60
+# The full sanitized suite leaves out only the editors' tests (make test-editors installs Inkscape).
+ASAN_CTEST_ARGS ?= -LE editors
 FUZZ_TARGETS := svg grid ply gltf obj cameras
 
 deps:
@@ -31,7 +33,9 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
-demo: build
+# The demo builds the program alone (and the OpenCV module it loads), not the test binaries.
+demo: configure
+	@cmake --build $(BUILD) -j $(JOBS) --target svg360
 	$(BUILD)/svg360 run examples/dolphin.svg -o out/demo --force -v
 
 # The browser test's set-up: Debian's chromium and playwright-core from npm (no browser download).
@@ -40,8 +44,10 @@ browser-deps:
 	@mkdir -p $(BUILD)/browser && cp tests/browser/package.json $(BUILD)/browser/
 	@cd $(BUILD)/browser && [ -d node_modules/playwright-core ] || npm install --no-audit --no-fund --silent
 
+# Every test but the editors' (labels: fast, slow, browser, editors; `ctest -L fast` for a quick
+# run, `ctest -R NAME` for one test).
 test: build browser-deps
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE editors
 
 # The benchmark report: svg360 bench, the single-view comparison with VTracer, imagetracerjs and
 # potrace, the multiview comparison; regenerates docs/benchmarks.md (about 25 minutes; 35 with build-baseline/).
@@ -71,8 +77,7 @@ test-browser: build browser-deps
 
 test-editors: build
 	@bash scripts/install-deps.sh --editors
-	bash tests/inkscape_test.sh $(BUILD)/svg360
-	bash tests/inkscape_extension_test.sh $(BUILD)/svg360
+	cd $(BUILD) && ctest --output-on-failure -L editors
 
 # The program into ~/.local/bin and the Inkscape extension into Inkscape's user extensions
 # folder (PREFIX= and INKSCAPE_EXTENSIONS= override them).
@@ -93,11 +98,12 @@ test-asan: deps
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest --output-on-failure -j $(JOBS) $(ASAN_CTEST_ARGS)
 
-# CI's representative subset under the sanitizers: everything but the sweeps over the whole dev
-# set (and the 20 line icons) and the two longest whole-family checks (they run unsanitized in `make test`; their stages
-# have unit tests that do run sanitized; the full sanitized suite takes ~9 min more).
+# CI's representative subset under the sanitizers: the tests labelled fast (the sweeps over whole
+# data sets and the longest whole-family checks are labelled slow in cmake/test_labels.cmake and
+# run unsanitized in `make test`; their stages have unit tests that do run sanitized; the full
+# sanitized suite takes ~9 min more).
 test-asan-ci:
-	$(MAKE) test-asan ASAN_CTEST_ARGS='-E "FrontViewReproducesTheInputOnTheDevSet|ViewZeroIsTheInputOnItsOwnCanvas|ViewsFiveDegreesApartAgree|EveryStressSvg|cli_contract|browser_viewer|SpatialPropagationRecoversThePartIds|RoundTripMatchesTheRenderedViews|batch_catalogue|install_library|k8s_indexed_job|LineIconsBecomeFamiliesOfStrokedViews"'
+	$(MAKE) test-asan ASAN_CTEST_ARGS='-L fast'
 
 fuzz: deps
 	@bash scripts/install-deps.sh --fuzz

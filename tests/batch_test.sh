@@ -11,6 +11,10 @@
 set -u
 BIN=$1
 DATA=$2
+if [ -z "$DATA" ] || [ ! -d "$DATA/dev" ]; then
+  echo "skipped: needs $2/dev (the shared data lives beside the checkout, in ../shared/data)"
+  exit 77
+fi
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 source "$(dirname "$0")/check.sh"

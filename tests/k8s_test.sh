@@ -9,6 +9,10 @@
 set -u
 BIN=$(readlink -f "$1")
 DATA=$(readlink -f "$2")
+if [ -z "$DATA" ] || [ ! -d "$DATA/dev" ]; then
+  echo "skipped: needs $2/dev (the shared data lives beside the checkout, in ../shared/data)"
+  exit 77
+fi
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 JOB=$ROOT/deploy/k8s/svg360-job.yaml
 T=$(mktemp -d)

@@ -1,5 +1,6 @@
-# Stage libraries, stacked in dependency order (each may use only those above it):
-# util → color → svg → camera → lift → render → import → segment → vectorize → lines → refine → pipeline → exe
+# Stage libraries, stacked in dependency order (each may use only those above it; docs/architecture.md):
+# util → color → svg → camera → lift → render → import → segment → vectorize → lines → refine
+#   → pipeline → eval → edit → exe, api
 # (batch, beside them on util only, drives svg360 run in child processes)
 add_subdirectory(util)
 add_subdirectory(color)

@@ -12,6 +12,7 @@ foreach(target svg grid ply gltf obj cameras)
     add_test(NAME fuzz_replay_${target}
              COMMAND svg360_replay_${target} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}
                      ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})
-    set_tests_properties(fuzz_replay_${target} PROPERTIES ENVIRONMENT "SVG360_MODULE_DIR=${PROJECT_BINARY_DIR}/modules")
+    set_tests_properties(fuzz_replay_${target} PROPERTIES ENVIRONMENT "SVG360_MODULE_DIR=${PROJECT_BINARY_DIR}/modules"
+                         LABELS fast TIMEOUT 300)
   endif()
 endforeach()

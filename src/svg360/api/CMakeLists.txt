@@ -24,4 +24,5 @@ if(SVG360_BUILD_TESTS)
   add_test(NAME install_library
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR}
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install_library PROPERTIES LABELS slow TIMEOUT 1800)
 endif()

@@ -22,4 +22,17 @@ if(SVG360_BUILD_TESTS)
   # into build/browser first).
   add_test(NAME browser_viewer
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/run.sh $<TARGET_FILE:svg360> ${PROJECT_BINARY_DIR}/browser)
+  # Inkscape renders our views as librsvg does, and runs our extension headless (make
+  # test-editors installs Inkscape first; make test leaves them out).
+  add_test(NAME inkscape_rendering
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/inkscape_test.sh $<TARGET_FILE:svg360>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  add_test(NAME inkscape_extension
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/inkscape_extension_test.sh $<TARGET_FILE:svg360>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_contract batch_catalogue k8s_indexed_job PROPERTIES LABELS slow TIMEOUT 1800)
+  # The shell tests that read ../shared/data exit 77 when it is missing: ctest reports them skipped.
+  set_tests_properties(batch_catalogue k8s_indexed_job PROPERTIES SKIP_RETURN_CODE 77)
+  set_tests_properties(browser_viewer PROPERTIES LABELS browser TIMEOUT 900)
+  set_tests_properties(inkscape_rendering inkscape_extension PROPERTIES LABELS editors TIMEOUT 1200)
 endif()

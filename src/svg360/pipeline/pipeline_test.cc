@@ -150,6 +150,7 @@ TEST(Pipeline, ViewsAreStreamedOnceThenDropped) {
 }
 
 TEST(Pipeline, ViewZeroIsTheInputOnItsOwnCanvas) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   std::vector<fs::path> inputs;
   for (const auto& entry : fs::directory_iterator(testing::SharedDataDir() / "dev")) {
     if (entry.path().extension() == ".svg") inputs.push_back(entry.path());
@@ -394,6 +395,7 @@ TEST(Pipeline, ImportedAssetsWriteConsistentFamilies) {
 // (gt3d, rendered by Blender from the posed model) at the key views. In the bind pose it scored
 // 0.58-0.88 there.
 TEST(Pipeline, SkinnedGltfIsPosedByItsJoints) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("gt3d");
   const fs::path model = testing::SharedDataDir() / "gt3d" / "animal-stegosaurus";
   ASSERT_TRUE(fs::exists(model / "model.glb")) << "the ground truth is missing: " << model;
   const std::vector<ViewAngle> key_views = {{0, 0}, {45, 0}, {90, 0}, {180, 0}, {45, 45}, {0, 90}};
@@ -435,6 +437,7 @@ double Median(std::vector<double> v) {
 // the input's (stroke-mask IoU at the input's 512 px), as many paths as the input has stroked
 // elements (within 2), and every part of view 0 under the same id in its neighbours.
 TEST(Pipeline, LineIconsBecomeFamiliesOfStrokedViews) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("lines");
   const std::vector<fs::path> icons = testing::SharedSvgs("lines");
   ASSERT_EQ(icons.size(), 20u);
   // The one below 0.9 (0.849, measured 2026-12-17): home-2 is revolved, so its roof's eave line

@@ -51,6 +51,7 @@ TEST(Refine, DropsMicroPathsAndMergesSameColourLayers) {
 }
 
 TEST(Refine, RoundTripMatchesTheRenderedViews) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   const std::vector<ViewAngle> views = ParseGrid("0/0;45/0;90/0;180/0;30/45;135/45;0/90;0/-45");
   int checked = 0;
   double worst_min = 1, worst_weighted = 1, worst_delta = 0, worst_cracks = 0, worst_ssim = 1;

@@ -92,8 +92,8 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
   const FaceTexels own = texels ? FaceTexels{} : SolidFaceTexels(asset);
   const int size = camera.size(), ss = options.supersample, n = size * ss;
   // A thread's views share one set of per-view buffers (megabytes each) instead of allocating
-  // and freeing them per view: median peak memory on the dev set 125 -> 87 MiB (svg360 bench),
-  // the same time. A nested call on the same thread (none today) takes buffers of its own.
+  // and freeing them per view (a third less peak memory at the same speed). A nested call on the
+  // same thread (none today) takes buffers of its own.
   thread_local RenderScratch thread_scratch;
   RenderScratch own_scratch;
   RenderScratch& scratch = thread_scratch.in_use ? own_scratch : thread_scratch;

@@ -71,6 +71,7 @@ int CountCrackPixels(const cv::Mat& rgba) {
 }
 
 TEST(Render, FrontViewReproducesTheInputOnTheDevSet) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   const auto svgs = testing::SharedSvgs("dev");
   ASSERT_FALSE(svgs.empty());
   double agreement_sum = 0;
@@ -109,6 +110,7 @@ TEST(Render, FrontViewReproducesTheInputOnTheDevSet) {
 }
 
 TEST(Render, BackViewIsTheMirroredSilhouette) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   for (const char* name : {"twemoji-file__dolphin.svg", "noto__motor-scooter.svg", "noto__horse.svg"}) {
     const Lifted l = Lift(testing::SharedDataDir() / "dev" / name);
     const cv::Mat front = AlphaMask(Render(l, 0, 0).rgba), back = AlphaMask(Render(l, 180, 0).rgba);
@@ -122,6 +124,7 @@ TEST(Render, BackViewIsTheMirroredSilhouette) {
 }
 
 TEST(Render, SideViewsHaveNoCracks) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   const auto svgs = testing::SharedSvgs("dev");
   ASSERT_FALSE(svgs.empty()) << "shared/data/dev not found";
   for (size_t i = 0; i < svgs.size(); i += 2) {
@@ -135,6 +138,7 @@ TEST(Render, SideViewsHaveNoCracks) {
 // thin-legged or open objects (bicycle 0.80, torii 0.85, kangaroo, horse, giraffe, scooter
 // ~0.89) do not: their side views are a few pixels wide and move a lot in 5 degrees.
 TEST(Render, ViewsFiveDegreesApartAgree) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   const auto svgs = testing::SharedSvgs("dev");
   ASSERT_FALSE(svgs.empty()) << "shared/data/dev not found";
   double worst_mean = 1, worst_tolerant = 1;
@@ -205,6 +209,7 @@ TEST(Render, DecalOverALaterBodyIsPaintedOnItOnce) {
 }
 
 TEST(Render, FitFrameKeepsEveryViewInside) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   const Lifted l = Lift(testing::SharedDataDir() / "dev" / "noto__motor-scooter.svg", 256, FrameMode::kFit);
   for (const ViewAngle& view : DefaultGrid()) {
     const cv::Mat mask = AlphaMask(RenderView(l.asset, CameraFor(l.asset, view), RenderOptions{}).rgba, 1);
@@ -219,6 +224,7 @@ TEST(Render, FitFrameKeepsEveryViewInside) {
 // every sample by itself. Both must give the same bytes, views at odd angles included (slivers,
 // foreshortened texels, decals, part boundaries).
 TEST(Render, ShortcutsGiveTheSampleBySampleResult) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   const Lifted l = Lift(testing::SharedDataDir() / "dev" / "noto__horse.svg", 200);
   RenderOptions flat, per_sample;
   per_sample.shading = Shading::kToon;
@@ -243,6 +249,7 @@ TEST(Render, ShortcutsGiveTheSampleBySampleResult) {
 // 16-bit, and the two hold the same ids: every resolve path (eight-pixel blocks, one texel,
 // sample by sample, the see-through blend of the general one) writes both widths alike.
 TEST(Render, SampleIdsAreBytesWhereTheyFitWithTheSameIds) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   const Lifted l = Lift(testing::SharedDataDir() / "dev" / "noto__horse.svg", 160);
   const FaceTexels bytes = SolidFaceTexels(l.asset);
   ASSERT_GT(bytes.max_label, 1);
@@ -271,6 +278,7 @@ TEST(Render, SampleIdsAreBytesWhereTheyFitWithTheSameIds) {
 // the same views: every view of the grid, the horse's slivers and part boundaries included (at
 // 160 px its outline cells are three samples across, its merged blocks up to 24).
 TEST(Render, Avx2KernelGivesThePortableBytes) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   const Lifted l = Lift(testing::SharedDataDir() / "dev" / "noto__horse.svg", 160);
   const std::vector<ViewAngle> views = DefaultGrid();
   SetRasterKernel(RasterKernel::kPortable);
@@ -287,6 +295,7 @@ TEST(Render, Avx2KernelGivesThePortableBytes) {
 }
 
 TEST(Render, SameBytesWhateverTheThreadCount) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   const Lifted l = Lift(testing::SharedDataDir() / "dev" / "twemoji-file__dolphin.svg", 128);
   const std::vector<ViewAngle> views = DefaultGrid();
   std::vector<ViewRender> one, two;

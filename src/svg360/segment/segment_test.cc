@@ -444,6 +444,7 @@ TEST(Family, KeyFrameMatchesTheRenderedPartIds) {
 }
 
 TEST(Family, SpatialPropagationRecoversThePartIds) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   for (const std::string name : {"dolphin", "fluent-emoji-flat__automobile", "noto__teapot"}) {
     const std::filesystem::path path = name == "dolphin" ? testing::SourceDir() / "examples/dolphin.svg"
                                                          : testing::SharedDataDir() / "dev" / (name + ".svg");

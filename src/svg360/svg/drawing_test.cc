@@ -121,14 +121,18 @@ TEST(Drawing, NonSquareCanvasIsCentred) {
 }
 
 TEST(Drawing, RasterMatchesRsvgConvert) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   const auto svgs = testing::SharedSvgs("dev");
   ASSERT_FALSE(svgs.empty()) << "shared/data/dev not found";
   const fs::path dir = testing::TempDir("rsvg_convert");
-  int compared = 0;
-  for (size_t i = 0; i < svgs.size(); i += 4) {
+  int compared = 0, not_square = 0;
+  for (size_t i = 0; i < svgs.size(); ++i) {
     InputOptions options;
     const Drawing d = LoadDrawing(svgs[i], options);
-    if (d.doc.view_width != d.doc.view_height) continue;  // rsvg-convert keeps the aspect ratio
+    if (d.doc.view_width != d.doc.view_height) {  // rsvg-convert keeps the aspect ratio
+      ++not_square;
+      continue;
+    }
     const fs::path png = dir / (svgs[i].stem().string() + ".png");
     const std::string command = "rsvg-convert -w 512 -h 512 '" + svgs[i].string() + "' -o '" + png.string() + "'";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
@@ -146,7 +150,9 @@ TEST(Drawing, RasterMatchesRsvgConvert) {
     EXPECT_LE(worst, 2.0) << svgs[i];
     ++compared;
   }
-  EXPECT_GE(compared, 5);
+  // Every square dev SVG is compared, and they are most of the set.
+  EXPECT_EQ(compared + not_square, int(svgs.size()));
+  EXPECT_GE(compared, int(svgs.size()) * 3 / 4) << not_square << " of " << svgs.size() << " are not square";
 }
 
 // Every shared SVG loads, and the part map accounts for every foreground pixel exactly once.
@@ -163,8 +169,14 @@ void CheckSubset(const std::string& subset) {
     EXPECT_GT(d.palette.size(), 0u) << path;
   }
 }
-TEST(Drawing, EveryDevSvgLoadsAndPartAreasSumToForeground) { CheckSubset("dev"); }
-TEST(Drawing, EveryStressSvgLoadsAndPartAreasSumToForeground) { CheckSubset("stress"); }
+TEST(Drawing, EveryDevSvgLoadsAndPartAreasSumToForeground) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
+  CheckSubset("dev");
+}
+TEST(Drawing, EveryStressSvgLoadsAndPartAreasSumToForeground) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("stress");
+  CheckSubset("stress");
+}
 
 }  // namespace
 }  // namespace svg360

@@ -20,6 +20,13 @@ fs::path SharedDataDir() {
   return SourceDir() / ".." / "shared" / "data";
 }
 
+std::string MissingSharedData(const std::string& subset) {
+  const fs::path dir = SharedDataDir() / subset;
+  if (fs::exists(dir)) return "";
+  return "needs " + dir.lexically_normal().string() +
+         " (the shared data lives beside the checkout, in ../shared/data; or set SVG360_SHARED_DATA)";
+}
+
 std::vector<fs::path> SharedSvgs(const std::string& subset) {
   std::vector<fs::path> out;
   const fs::path dir = SharedDataDir() / subset;

@@ -1,4 +1,5 @@
 #include "svg360/vectorize/vectorize.h"
+#include "svg360/vectorize/vectorize_internal.h"
 
 #include <algorithm>
 #include <bit>
@@ -13,16 +14,15 @@
 
 namespace svg360 {
 
+using vectorize_internal::Cluster;
+using vectorize_internal::ClusterPartColors;
+using vectorize_internal::PartColors;
+
 namespace {
 
 double LabDistanceSquared(const Lab& a, const Lab& b) {
   return (a.L - b.L) * (a.L - b.L) + (a.a - b.a) * (a.a - b.a) + (a.b - b.b) * (a.b - b.b);
 }
-
-struct Cluster {
-  Lab center;
-  double weight = 0;
-};
 
 // Deterministic weighted k-means in CIELAB over distinct colours: farthest-point start, ten
 // Lloyd iterations.
@@ -237,16 +237,10 @@ std::vector<PartExtent> VisibleExtents(const cv::Mat& labels, const cv::Mat& sol
   return extents;
 }
 
-// A part's colour layers: the clusters, largest first (the bottom layer covers the whole part),
-// and per pixel of its box the cluster it belongs to (255 where the part is not).
-struct PartColors {
-  std::vector<Cluster> clusters;
-  cv::Mat layer_of;  // CV_8U over the part's box
-};
+}  // namespace
 
-// A part painted with one solid colour renders with exactly that colour (flat shading), so it
-// is one layer; otherwise its interior colours are clustered (antialiased edges mix colours and
-// would ask for layers of their own) with as few clusters as hold 98 % of it within the ΔE.
+namespace vectorize_internal {
+
 PartColors ClusterPartColors(const ViewRender& view, const Part& part, bool gradient, const cv::Mat& visible,
                              const cv::Rect& box, int64_t count, const VectorizeOptions& options) {
   PartColors out;
@@ -299,6 +293,10 @@ PartColors ClusterPartColors(const ViewRender& view, const Part& part, bool grad
     }
   return out;
 }
+
+}  // namespace vectorize_internal
+
+namespace {
 
 // Eight mask bytes at once, as one word: zero when all are; ZeroBytes says which are (SWAR).
 inline uint64_t Word(const uint8_t* bytes) {

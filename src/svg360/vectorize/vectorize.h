@@ -84,9 +84,8 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
 cv::Mat DilateByDisc(const cv::Mat& mask, const cv::Rect& where, int radius);
 
 // In place over `where`: mask |= DilateByDisc(mask, where, radius) & within, with `within` a
-// mask-sized CV_8U (0 / 255), the same bytes without the dilated copy (the bottom layer's overlap
-// under the parts in front: zeroing that copy and ANDing it over the front parts' whole box
-// were most of a part's non-tracing cost after the dilation itself).
+// mask-sized CV_8U (0 / 255), the same bytes without the dilated copy: the bottom layer's overlap
+// under the parts in front, made without zeroing a copy and ANDing it over the front parts' box.
 void GrowUnder(cv::Mat& mask, const cv::Mat& within, const cv::Rect& where, int radius);
 
 }  // namespace svg360

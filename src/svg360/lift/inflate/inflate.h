@@ -63,41 +63,32 @@ struct InflateOptions {
   int grid_px = 0;
   // Object model: grid cells merge into blocks of up to 8 x 8 where one body owns them and the
   // surface departs from the merged block's by at most this, in raster pixels (depth); 0 = the
-  // full grid everywhere. Default 0.25 px, below what a view's antialiasing shows: the dolphin's
-  // mesh goes from 130 k to 44 k triangles (0.5 px: 33 k, 1 px: 27 k; issue 20).
+  // full grid everywhere. Default 0.25 px, below what a view's antialiasing shows (about a third
+  // of the full grid's triangles; docs/lift.md).
   double merge_tolerance_px = 0.25;
   BackMode back = BackMode::kMirror;
-  // Default object: on ../shared/data/gt3d it is what brings side views to the object's depth
-  // (docs/novel-views.md).
+  // Default object: one surface brings the side views to the object's depth (docs/lift.md).
   DepthModel depth_model = DepthModel::kObject;
   // Object model, extrude (a box seen from the front): its depth as a fraction of the geometric
   // mean sqrt(width x height) of the silhouette's bounding box. A furniture or building front
-  // is about as deep as the mean of its two sides, not as its smaller side: min(w, h) misses by
-  // far on gt3d's tall bell tower (width 0.46 x its height) and long couch (2.6 x). Default 0.5:
-  // mean silhouette IoU over views 1-50 of gt3d's six frontal boxes then (bell tower, well, sink,
-  // couch, two drawers), 0.05 bevel: 0.6 -> 0.832, 0.5 -> 0.850, 0.45 -> 0.843; the old rule,
-  // 0.75 x the smaller side with a 0.25 bevel, 0.774.
+  // is about as deep as the mean of its two sides, not as its smaller side (a tall tower, a
+  // long couch). Default 0.5 (how it was chosen: docs/lift.md).
   double box_depth = 0.5;
   // Object model, extrude: the box's bevel width as a fraction of its depth. Default 0.05: a
-  // 0.25 bevel turned every part of the front shorter than the bevel (a roof, a drawer, a
-  // well's stone base) into a lens seen from the side (the same six boxes at 0.75 x the smaller
-  // side: 0.25 -> 0.774, 0.05 -> 0.805); thin parts (a pedestal, legs, a gate's posts) keep a
-  // rod's depth anyway (kThinPartRadius, kFrontThinPartRadius).
+  // wide bevel turns every part of the front shorter than it (a roof, a drawer) into a lens seen
+  // from the side; thin parts (a pedestal, legs, a gate's posts) keep a rod's depth anyway
+  // (kThinPartRadius, kFrontThinPartRadius).
   double box_bevel = 0.05;
   // Object model, extrude of a profile (mirror symmetry < 0.85, as a vehicle seen side-on): the
   // box's depth as a fraction of the silhouette's height, and its bevel as a fraction of that
-  // depth. Defaults 1.5 and 0.05: on gt3d's tanks 1.2 / 0.05 scored 0.766 / 0.770, 1.5 / 0.05
-  // 0.847 / 0.813, 1.5 / 0.1 0.799 / 0.783 (a wide bevel turns the box into a lens side-on).
+  // depth. Defaults 1.5 and 0.05 (a wide bevel turns the box into a lens side-on; docs/lift.md).
   double profile_box_depth = 1.5;
   double profile_box_bevel = 0.05;
   // Object model, round prior: the most the lifted object's side silhouette (its widest depth in
   // every row, summed) may cover, as a fraction of the drawing's silhouette; a deeper lift is
   // scaled in depth to it. A drawing shows its object from the side that shows most of it (a
   // fish, a deer, an axe are drawn side-on), so turned a quarter it shows less; round cross
-  // sections make a disc-shaped fish a ball (0.77 of the drawing's area). Default 0.4: on gt3d's
-  // eight round models (five animals, the axe, the revolver, the cruise ship) the mean silhouette
-  // IoU over views 1-50 was 0.783 with no cap, 0.794 at 0.5, 0.798 at 0.4, 0.794 at 0.35 (turbot
-  // 0.721 -> 0.805, deer 0.830 -> 0.839, axe 0.794 -> 0.809). 0 = no cap.
+  // sections would make a disc-shaped fish a ball. Default 0.4 (docs/lift.md); 0 = no cap.
   double max_side_area = 0.4;
   // Object model, profiles (mirror symmetry < 0.85): thin limbs hanging below the body or
   // standing on it (legs, ears, antlers) get a twin on the far side of the mid-plane, so a deer

@@ -41,6 +41,7 @@ TEST(Inflate, DiskBecomesAHemisphereWithinTwoPercent) {
 }
 
 TEST(Inflate, MeshIsClosedAndWatertight) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
       <path d="M10 50 C10 10 90 10 90 50 C90 90 60 60 50 90 C40 60 10 90 10 50z" fill="#c33"/>
       <rect x="40" y="5" width="20" height="50" fill="#3c3"/>
@@ -236,8 +237,26 @@ TEST(Inflate, ASingleStandingLimbIsNotTwinned) {
       <ellipse cx="50" cy="30" rx="30" ry="18" fill="#2e7d32"/></svg>)SVG",
                              256);
   LiftReport report;
-  InflateDrawing(d, InflateOptions{}, &report);
+  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
+  ASSERT_TRUE(IsProfile(report.cues)) << report.cues.ToJson().dump();  // where twins are made
   EXPECT_EQ(report.far_side_twins, 0);
+  // Below the crown (y < -0.08 object units from the bbox centre, 12..92 in the drawing) the
+  // trunk is one post on the mid-plane: its seam at z = 0, as deep on both sides, and no deeper
+  // than it is wide (a twin would sit off the mid-plane, as the legs above do).
+  double nearest = 1, farthest = 0;
+  int positive = 0, negative = 0;
+  const double centre_y = (12 + 92) / 2.0;
+  for (const Eigen::Vector3f& p : asset.mesh.positions) {
+    if (p.y() > (centre_y - 60) / 100.0) continue;
+    nearest = std::min(nearest, double(std::abs(p.z())));
+    farthest = std::max(farthest, double(std::abs(p.z())));
+    if (p.z() > 1e-6f) ++positive;
+    if (p.z() < -1e-6f) ++negative;
+  }
+  EXPECT_LT(nearest, 0.002);
+  EXPECT_LT(farthest, 0.05);
+  EXPECT_GT(positive, 20);
+  EXPECT_EQ(positive, negative);
 }
 
 // A tree in profile whose crown leans off its one trunk (issue 16): the crown is revolved, so

@@ -112,16 +112,12 @@ struct ObjectField {
 };
 
 // Object-model boxes: a part of the outline narrower than a disc of this fraction of the box's
-// half depth is a thin part (see ExtrudedHalfThickness). 0.2: on gt3d the tanks went from
-// 0.847 / 0.675 and 0.813 / 0.757 (IoU / colour, no thin parts) to 0.852 / 0.701 and
-// 0.826 / 0.790, the seven frontal boxes unchanged; 0.35 cut into the tanks' turrets (0.830,
-// 0.777).
+// half depth is a thin part (see ExtrudedHalfThickness): a tank's gun stays a rod. 0.2; more cuts
+// into a turret (docs/lift.md).
 inline constexpr double kThinPartRadius = 0.2;
 
-// The same for a box seen from the front. 0.35: a torii gate's posts and tie beam (a tenth of its
-// width) stay rods instead of slabs across the whole box, where 0.2 made the gate a red block;
-// on gt3d's seven frontal boxes it moved the mean IoU from 0.852 to 0.850 (sink 0.763 -> 0.777,
-// bell tower 0.863 -> 0.851); 0.5 cost 0.005.
+// The same for a box seen from the front. 0.35: a gate's posts and tie beam (a tenth of its width)
+// stay rods instead of slabs across the whole box (docs/lift.md).
 inline constexpr double kFrontThinPartRadius = 0.35;
 
 // ---- thickness.cc

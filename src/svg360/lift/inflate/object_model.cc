@@ -103,8 +103,7 @@ void SolveObjectHalfThickness(const Drawing& drawing, const BodyPlan& plan, cons
 // the whole rest (FindStalk) is re-solved as revolved first when the prior was chosen
 // automatically: a tree's crown, a lampshade or a mushroom's cap is round about its stalk, so
 // seen from the side it is about as wide as from the front, which inflation of the profile
-// (a thin crown) is not. On gt3d's two trees: palm 0.421 -> 0.525, common tree 0.687 -> 0.712
-// (mean silhouette IoU over views 1-50).
+// (a thin crown) is not (docs/lift.md).
 std::vector<Limb> PlanFarSide(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
                               const InflateOptions& options, const std::function<ShapePrior(int)>& body_shape, float cap,
                               float slab_half, LiftReport& rep, ObjectField& field) {

@@ -11,7 +11,7 @@
 namespace svg360 {
 
 namespace {
-// ChooseObjectShape's thresholds (set on ../shared/data/gt3d, see docs/novel-views.md).
+// ChooseObjectShape's thresholds (set on ../shared/data/gt3d, see docs/lift.md).
 constexpr double kBoxStraight = 0.4;
 }  // namespace
 

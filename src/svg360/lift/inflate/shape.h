@@ -69,19 +69,15 @@ ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason = nullptr);
 // turn (>= 0.9: a disc seen face on, whose depth revolving would make its width); a rounded
 // solid or such a disc is inflated; any other frontal drawing (curved, no bands: a double axe,
 // a trophy) is round, so each part is as deep as it is wide; any other profile is round (a torso
-// as deep as it is tall, legs as deep as they are wide). Set on ../shared/data/gt3d
-// (docs/novel-views.md): round beat inflate on four of the five animals (deer 0.790 -> 0.830),
-// the revolver (0.771 -> 0.824) and the double axe (0.703 -> 0.794), lost on the turbot (-0.004)
-// and the cruise ship (-0.021); the profile box lifted the tanks from 0.53 / 0.55 to 0.85 / 0.81
-// (a rule set on two models: say so where it is reported). LiftObjectSurface may still revolve a
-// profile standing on a single stalk (a tree).
+// as deep as it is tall, legs as deep as they are wide). The rules were set on the 20 gt3d models
+// (docs/lift.md says how, and what each gained). LiftObjectSurface may still revolve a profile
+// standing on a single stalk (a tree).
 ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason = nullptr);
 // The mirror symmetry at or above which a drawing is taken as seen from the front.
 inline constexpr double kFrontalSymmetry = 0.85;
 // A profile at least this much wider than tall may be a long vehicle side-on (a tank, a train, a
-// bus). 2.0: gt3d's tanks (2.2, 2.7) are; the dev set's car and SUV (1.47, 1.56) are not, since a
-// box as deep as 1.5 times their height came out deeper than they are long (an SUV 0.96 of its
-// length), and its elephant, turtle, snail, sushi and croissant (1.06-1.25) are not either.
+// bus). 2.0: long enough for a tank, not for a car or an SUV, which a box 1.5 times their height
+// deep would make deeper than they are long (docs/lift.md).
 inline constexpr double kLongProfileAspect = 2.0;
 // A profile (centred mirror symmetry < kFrontalSymmetry), long (aspect >= kLongProfileAspect)
 // and compact (box fill >= 0.6, convexity >= 0.75): a vehicle seen side-on, whose depth follows
@@ -89,9 +85,7 @@ inline constexpr double kLongProfileAspect = 2.0;
 bool IsLongCompactProfile(const ShapeCues& cues);
 // A straight-edged outline (straight outline >= 0.6) that fills its box (box fill >= 0.7) and is
 // not long (aspect < kLongProfileAspect): a house or a cabinet seen from the front, even where a
-// detail (a chimney, a handle) breaks its mirror symmetry. On gt3d the house with its chimney
-// (mirror symmetry 0.82) went from 0.813 (round) to 0.859 as a box; no dev or stress drawing
-// that is not mirror symmetric has such an outline.
+// detail (a chimney, a handle) breaks its mirror symmetry (docs/lift.md).
 bool IsBoxFront(const ShapeCues& cues);
 // Seen side-on: a long compact profile, or not mirror symmetric about any near-central axis and
 // not a box front.

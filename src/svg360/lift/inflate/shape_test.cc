@@ -88,6 +88,7 @@ TEST(Shape, FaceOnDiscsAreNotRevolved) {
 // The automatic choice against a hand-made table of what each dev object is
 // (tests/data/dev_shapes.tsv).
 TEST(Shape, AutoChoiceMatchesTheHandMadeTableOnTheDevSet) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   std::ifstream table(testing::SourceDir() / "tests/data/dev_shapes.tsv");
   ASSERT_TRUE(table) << "tests/data/dev_shapes.tsv missing";
   std::string line;
