@@ -86,7 +86,7 @@ if "speedup" in s:
                "`svg360 bench --baseline` on every file right after the current build, under the same load. Each "
                "build's timed run of a file follows an untimed run of its own on that file: right after the "
                "baseline's big run, the current build's was 12 % slower than right after one of its own "
-               "(`kWarmUpRuns` in src/svg360/exe/bench.cc), a cost of the order of the runs, not of either build. "
+               "(`kWarmUpRuns` in src/svg360/eval/bench_run.cc), a cost of the order of the runs, not of either build. "
                "The round trips are scored in a second, untimed run of each file.")
 run_wall_path = os.path.join(root, "bench/run-wall.json")
 if os.path.exists(run_wall_path):
