@@ -63,7 +63,7 @@ void WriteContactSheet(const fs::path& out, const StageResults& r, const std::ve
   tbb::parallel_for(size_t(0), r.vectors.size(), [&](size_t i) {
     InputOptions load;
     // Drawn at the thumbnail's size: cairo's coverage antialiasing does what a 2x render shrunk
-    // by area did, at a quarter of the pixels (the light bulb's contact sheet: 0.22 -> 0.18 s).
+    // by area did, at a quarter of the pixels.
     load.size = thumb;
     const auto render_thumb = [&](const std::string& svg) {
       return SvgRenderer(ParseSvg(svg, "view.svg", load.load), load.size).RenderDocument();

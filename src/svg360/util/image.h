@@ -44,9 +44,8 @@ double MaskAgreementWithin(const cv::Mat& a, const cv::Mat& b, int r);
 // `image` (8-bit, any channel count) shrunk to `size` by area averaging: each output pixel the
 // mean of the source area it covers, partial pixels weighted by their overlap (what
 // cv::resize's INTER_AREA computes, within one level of rounding). Separable, in fixed point:
-// a 590 px RGBA view to a 160 px thumbnail takes 0.3 ms against INTER_AREA's 1.2-1.8 ms at
-// that non-integer ratio, which made thumbnails 3.5 % of a run. Sizes larger than the image's
-// are refused.
+// several times faster than INTER_AREA at the thumbnails' non-integer ratios. Sizes larger than
+// the image's are refused.
 cv::Mat ShrinkByArea(const cv::Mat& image, cv::Size size);
 
 // Alpha >= threshold (0..255) as a CV_8U 0/255 mask.

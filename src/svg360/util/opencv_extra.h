@@ -1,8 +1,8 @@
 // OpenCV's image codecs and contrib image processing, loaded on first use.
 //
 // imgcodecs and ximgproc pull in about 110 shared libraries (GDAL, DICOM, OpenEXR, codecs, ...):
-// loading and relocating them was 0.12 s of every command's 0.16 s start, and `svg360 batch`
-// starts one command per file. Most commands never read an image file, thin a line or segment a
+// loading and relocating them was most of a command's start-up, and `svg360 batch` starts one
+// command per file. Most commands never read an image file, thin a line or segment a
 // render, so these calls live in a module (libsvg360_opencv_extra.so) that is dlopen()ed the
 // first time one of them is called. It is looked for in $SVG360_MODULE_DIR, then beside the
 // binary that holds this code: ../<libdir>/svg360 (an installed program), svg360/ (an installed

@@ -451,8 +451,7 @@ void ForEachDilatedSpan(const cv::Mat& mask, const cv::Rect& rect, int radius, E
   const int lo = std::max(0, rect.x - radius), hi = std::min(mask.cols, rect.x + width + radius);
   std::vector<std::vector<std::pair<int, int>>> ring(static_cast<size_t>(rows));
   // Widened runs as begin << 32 | end (begin >= 0), sorted as plain integers in the order
-  // std::pair's would give: its three-way comparison was a third of the dilation's own samples
-  // (the penguin, one thread: dilation and its sort 2.5 -> 2.1 % of the run).
+  // std::pair's would give, without its slower three-way comparison.
   std::vector<uint64_t> spans;
   const int y0 = std::max(0, rect.y - radius), y1 = std::min(mask.rows, rect.y + rect.height + radius);
   int next = y0;  // the first mask row whose runs are not in the ring yet

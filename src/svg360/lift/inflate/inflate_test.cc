@@ -197,6 +197,25 @@ TEST(Inflate, LongCompactProfileIsABoxAsDeepAsItsHeightTimesTheProfileDepth) {
   EXPECT_NEAR(MaxDepthIn(asset, -0.05, 0.05, -0.12, -0.05), 0.5 * 1.5 * 0.3, 0.01);
 }
 
+// How the mesh's vertices below drawing row `row` (of a 100-unit viewBox whose bounding box is
+// centred at `centre_y`) lie about the mid-plane z = 0: the nearest and farthest |z|, and how
+// many are in front of it and behind it.
+struct MidPlaneSpread {
+  double nearest = 1, farthest = 0;
+  int positive = 0, negative = 0;
+};
+MidPlaneSpread SpreadBelow(const Asset3D& asset, double centre_y, double row) {
+  MidPlaneSpread s;
+  for (const Eigen::Vector3f& p : asset.mesh.positions) {
+    if (p.y() > (centre_y - row) / 100.0) continue;
+    s.nearest = std::min(s.nearest, double(std::abs(p.z())));
+    s.farthest = std::max(s.farthest, double(std::abs(p.z())));
+    if (p.z() > 1e-6f) ++s.positive;
+    if (p.z() < -1e-6f) ++s.negative;
+  }
+  return s;
+}
+
 TEST(Inflate, ProfileLegsGetAFarSideTwin) {
   // An animal in profile: a body, a head to the right, two legs drawn below the body.
   const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
@@ -209,18 +228,10 @@ TEST(Inflate, ProfileLegsGetAFarSideTwin) {
   EXPECT_EQ(report.far_side_twins, 2);
   // Below the body (y < -0.15 object units from the bbox centre) every vertex is off the
   // mid-plane: two legs at +-offset, none in the middle.
-  double nearest = 1, farthest = 0;
-  int positive = 0, negative = 0;
-  const double centre_y = (25 + 89) / 2.0;
-  for (const Eigen::Vector3f& p : asset.mesh.positions) {
-    if (p.y() > (centre_y - 75) / 100.0) continue;
-    nearest = std::min(nearest, double(std::abs(p.z())));
-    farthest = std::max(farthest, double(std::abs(p.z())));
-    (p.z() > 0 ? positive : negative)++;
-  }
-  EXPECT_GT(nearest, 0.01);
-  EXPECT_GT(positive, 50);
-  EXPECT_EQ(positive, negative);
+  const MidPlaneSpread legs = SpreadBelow(asset, (25 + 89) / 2.0, 75);
+  EXPECT_GT(legs.nearest, 0.01);
+  EXPECT_GT(legs.positive, 50);
+  EXPECT_EQ(legs.positive, legs.negative);
   EXPECT_EQ(asset.mesh.CountNonManifoldEdges(), 0);
   InflateOptions off;
   off.far_side_twins = false;
@@ -243,20 +254,11 @@ TEST(Inflate, ASingleStandingLimbIsNotTwinned) {
   // Below the crown (y < -0.08 object units from the bbox centre, 12..92 in the drawing) the
   // trunk is one post on the mid-plane: its seam at z = 0, as deep on both sides, and no deeper
   // than it is wide (a twin would sit off the mid-plane, as the legs above do).
-  double nearest = 1, farthest = 0;
-  int positive = 0, negative = 0;
-  const double centre_y = (12 + 92) / 2.0;
-  for (const Eigen::Vector3f& p : asset.mesh.positions) {
-    if (p.y() > (centre_y - 60) / 100.0) continue;
-    nearest = std::min(nearest, double(std::abs(p.z())));
-    farthest = std::max(farthest, double(std::abs(p.z())));
-    if (p.z() > 1e-6f) ++positive;
-    if (p.z() < -1e-6f) ++negative;
-  }
-  EXPECT_LT(nearest, 0.002);
-  EXPECT_LT(farthest, 0.05);
-  EXPECT_GT(positive, 20);
-  EXPECT_EQ(positive, negative);
+  const MidPlaneSpread trunk = SpreadBelow(asset, (12 + 92) / 2.0, 60);
+  EXPECT_LT(trunk.nearest, 0.002);
+  EXPECT_LT(trunk.farthest, 0.05);
+  EXPECT_GT(trunk.positive, 20);
+  EXPECT_EQ(trunk.positive, trunk.negative);
 }
 
 // A tree in profile whose crown leans off its one trunk (issue 16): the crown is revolved, so
