@@ -49,6 +49,10 @@ find_package(TBB REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_library(POTRACE_LIBRARY potrace REQUIRED)
+# Animated turntables (pipeline/animation.h): giflib and libwebp's animation encoder.
+find_library(GIF_LIBRARY gif REQUIRED)
+find_path(GIF_INCLUDE_DIR gif_lib.h REQUIRED)
+pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebpmux libwebp)
 find_path(POTRACE_INCLUDE_DIR potracelib.h REQUIRED)
 
 if(SVG360_BUILD_TESTS)

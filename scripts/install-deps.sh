@@ -19,6 +19,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   libtinyobjloader-dev libtinygltf-dev
+  libgif-dev libwebp-dev
+  python3-pil
   libssl-dev
   parallel
 )

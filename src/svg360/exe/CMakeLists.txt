@@ -22,6 +22,12 @@ if(SVG360_BUILD_TESTS)
   # into build/browser first).
   add_test(NAME browser_viewer
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/run.sh $<TARGET_FILE:svg360> ${PROJECT_BINARY_DIR}/browser)
+  # --export-gif / --export-webp read back by Pillow (Debian's python3-pil).
+  add_test(NAME animation_exports
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/animation_test.sh $<TARGET_FILE:svg360>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(animation_exports PROPERTIES LABELS fast TIMEOUT 300
+                       ENVIRONMENT "SVG360_MODULE_DIR=${PROJECT_BINARY_DIR}/modules")
   # Inkscape renders our views as librsvg does, and runs our extension headless (make
   # test-editors installs Inkscape first; make test leaves them out).
   add_test(NAME inkscape_rendering

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <memory>
 
+#include "svg360/color/color.h"
 #include "svg360/pipeline/pipeline.h"
 #include "svg360/svg/drawing.h"
 #include "svg360/util/error.h"
@@ -44,7 +45,7 @@ void RunTestFaultHook(const std::string& input) {
 // What `svg360 run`'s flags parse into before ResolveRunOptions checks them.
 struct RunFlags {
   std::string parts = "elements", back = "mirror", shading = "flat", frame = "canvas";
-  std::string export_mesh, export_gaussians, export_views, export_sprites, segmentation = "labels", memory_read = "auto", shape = "auto";
+  std::string export_mesh, export_gaussians, export_views, export_sprites, export_gif, export_webp, background, segmentation = "labels", memory_read = "auto", shape = "auto";
   std::string depth_model = "object", style = "auto";
   std::string axes = "detect", splat_filter = "auto";
   bool keep_file_axes = false;
@@ -184,6 +185,12 @@ void AddOutputFlags(CLI::App& cmd, RunFlags& flags, bool with_exports) {
                    "also write one pitch ring as a sprite sheet: FILE.png + FILE.json (TexturePacker JSON hash: "
                    "Phaser, PixiJS, Godot)");
     cmd.add_option("--sprite-pitch", o.output.sprite_pitch, "the ring --export-sprites packs")->capture_default_str();
+    cmd.add_option("--export-gif", flags.export_gif, "also write one pitch ring as a looping animated GIF");
+    cmd.add_option("--export-webp", flags.export_webp, "also write one pitch ring as a looping animated WebP (lossless)");
+    cmd.add_option("--animation-pitch", o.output.animation_pitch, "the ring --export-gif/--export-webp animate")
+        ->capture_default_str();
+    cmd.add_option("--animation-fps", o.output.animation.fps, "frames per second of those animations")->capture_default_str();
+    cmd.add_option("--background", flags.background, "CSS colour the animations are composited over (default: transparent)");
   }
 }
 
@@ -195,6 +202,13 @@ RunOptions ResolveRunOptions(const RunFlags& flags, bool segmentation_chosen, co
   options.import.align = !flags.keep_file_axes;
   options.output.export_views = flags.export_views;
   options.output.export_sprites = flags.export_sprites;
+  options.output.export_gif = flags.export_gif;
+  options.output.export_webp = flags.export_webp;
+  if (!flags.background.empty()) {
+    const std::optional<CssColor> color = ParseCssColor(flags.background);
+    if (!color) throw InputError("--background: '" + flags.background + "' is not a CSS colour");
+    options.output.animation.background = color->rgb;
+  }
   options.input.parts = ValueNamed(kPartModeNames, flags.parts, "--parts");
   options.lines.style = ValueNamed(kDrawingStyleNames, flags.style, "--style");
   options.lift.back = ValueNamed(kBackModeNames, flags.back, "--back");

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "svg360/lift/export.h"
+#include "svg360/pipeline/animation.h"
 #include "svg360/pipeline/manifest.h"
 #include "svg360/pipeline/sprites.h"
 #include "svg360/pipeline/view_canvas.h"
@@ -84,6 +85,8 @@ void WriteExports(const StageResults& r, const OutputOptions& output) {
     const fs::path& png = output.export_sprites;
     WriteSpriteSheet(png, PackSpriteSheet(RingFrames(r.renders, output.sprite_pitch), png.filename().string(), "turntable"));
   }
+  if (!output.export_gif.empty()) WriteAnimatedGif(output.export_gif, RingFrames(r.renders, output.animation_pitch), output.animation);
+  if (!output.export_webp.empty()) WriteAnimatedWebp(output.export_webp, RingFrames(r.renders, output.animation_pitch), output.animation);
 }
 
 void MakeViewFolders(const fs::path& out, const RunOptions& options) {

@@ -23,7 +23,8 @@ struct ViewFiles {
   nlohmann::json manifest = nlohmann::json::array();
 };
 
-// The --export-* files beside the output folder: mesh, Gaussians, views folder, sprite sheet.
+// The --export-* files beside the output folder: mesh, Gaussians, views folder, sprite sheet,
+// animated GIF and WebP.
 void WriteExports(const StageResults& r, const OutputOptions& output);
 
 // The folders the per-view files go into, made before the views stream in.

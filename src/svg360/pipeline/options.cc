@@ -28,6 +28,25 @@ void RunOptions::CheckMemory(int views, int view_size) const {
   }
 }
 
+namespace {
+
+// --export-gif / --export-webp: the file's extension and a ring at --animation-pitch (a views:
+// folder's cameras are checked when they are read).
+void CheckAnimationExport(const std::filesystem::path& file, const char* extension, const char* flag,
+                          const std::vector<ViewAngle>& views, const OutputOptions& output, const std::string& lifter) {
+  if (file.empty()) return;
+  CheckOption(file.extension() == extension, flag, std::string("must name a ") + extension + " file");
+  output.animation.Check();
+  const bool in_grid = std::any_of(views.begin(), views.end(), [&](const ViewAngle& v) {
+    return std::abs(v.pitch - output.animation_pitch) < 1e-9;
+  });
+  if (ParseLifter(lifter).kind != LifterKind::kViews) {
+    CheckOption(in_grid, "--animation-pitch", "the grid has no view at pitch " + FormatNumber(output.animation_pitch, 3));
+  }
+}
+
+}  // namespace
+
 void RunOptions::Check() const {
   input.Check();
   lines.Check();
@@ -53,6 +72,8 @@ void RunOptions::Check() const {
       CheckOption(in_grid, "--sprite-pitch", "the grid has no view at pitch " + FormatNumber(output.sprite_pitch, 3));
     }
   }
+  CheckAnimationExport(output.export_gif, ".gif", "--export-gif", views, output, lifter);
+  CheckAnimationExport(output.export_webp, ".webp", "--export-webp", views, output, lifter);
   CheckOption(output.export_gaussians_count >= 1 && output.export_gaussians_count <= (size_t{50} << 20),
               "--export-gaussians-count", "must be 1 to 52428800");
   CheckOption(threads >= 0 && threads <= 1024, "--threads", "must be between 0 (all cores) and 1024");
@@ -126,7 +147,12 @@ nlohmann::json RunOptions::ToJson() const {
             {"export_gaussians_count", output.export_gaussians_count},
             {"export_views", output.export_views.string()},
             {"export_sprites", output.export_sprites.string()},
-            {"sprite_pitch", output.sprite_pitch}}},
+            {"sprite_pitch", output.sprite_pitch},
+            {"export_gif", output.export_gif.string()},
+            {"export_webp", output.export_webp.string()},
+            {"animation_pitch", output.animation_pitch},
+            {"animation_fps", output.animation.fps},
+            {"animation_background", output.animation.background ? ToHex(*output.animation.background) : "none"}}},
           {"max_memory", max_memory},
           {"threads", threads}};
 }

@@ -9,6 +9,7 @@
 #include "svg360/camera/camera.h"
 #include "svg360/import/import.h"
 #include "svg360/lift/inflate/inflate.h"
+#include "svg360/pipeline/animation.h"
 #include "svg360/lines/lines.h"
 #include "svg360/refine/refine.h"
 #include "svg360/render/rasterizer.h"
@@ -31,6 +32,11 @@ struct OutputOptions {
   // FILE.json (TexturePacker JSON hash, frames yaw000, yaw015, ...). Default pitch 0.
   std::filesystem::path export_sprites;
   double sprite_pitch = 0;
+  // Also write the views of the animation_pitch ring (default 0) as a looping animated GIF
+  // and/or a lossless animated WebP, at animation.fps, transparent or over animation.background.
+  std::filesystem::path export_gif, export_webp;
+  double animation_pitch = 0;
+  AnimationOptions animation;
   // Replace an existing output folder.
   bool force = false;
 };

@@ -411,7 +411,8 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   // The grid and the frame are known once the first view streams in (views: sets the grid).
   std::once_flag sized;
   ViewStream stream;
-  stream.keep_renders = !options.output.export_views.empty() || !options.output.export_sprites.empty();
+  const OutputOptions& o = options.output;
+  stream.keep_renders = !o.export_views.empty() || !o.export_sprites.empty() || !o.export_gif.empty() || !o.export_webp.empty();
   stream.on_view = [&](size_t i, const StageResults& r) {
     std::call_once(sized, [&] {
       svgs.resize(r.views.size());
