@@ -329,9 +329,9 @@ void InputAndLift(StageResults& r, const fs::path& input, const RunOptions& opti
 }
 
 // --splat-filter auto: antialiased for our own exports (thin discs seen edge-on), the reference
-// filter for anything else.
+// filter for other Gaussian files; a mesh is not splatted, so its filter stays as asked.
 SplatFilter ResolvedSplatFilter(const StageResults& r, SplatFilter chosen) {
-  if (chosen != SplatFilter::kAuto) return chosen;
+  if (chosen != SplatFilter::kAuto || !IsGaussianAsset(r.asset)) return chosen;
   return r.import_report.ply.written_by_svg360 ? SplatFilter::kAntialiased : SplatFilter::kReference;
 }
 
@@ -389,8 +389,6 @@ StageResults RunStages(const fs::path& input, const RunOptions& options, const V
     PropagateAndVectorize(r, resolved, vectorize, stream);
     resolved.segment.read = r.segmentation.read;
   }
-  // A mesh is not splatted: its filter stays as asked.
-  if (!IsGaussianAsset(r.asset)) resolved.render.splat_filter = options.render.splat_filter;
   r.seconds.total = Since(start);
   return r;
 }
