@@ -42,7 +42,7 @@ demo: configure
 browser-deps:
 	@bash scripts/install-deps.sh --browser
 	@mkdir -p $(BUILD)/browser && cp tests/browser/package.json $(BUILD)/browser/
-	@cd $(BUILD)/browser && [ -d node_modules/playwright-core ] || npm install --no-audit --no-fund --silent
+	@cd $(BUILD)/browser && [ -d node_modules/playwright-core ] && [ -d node_modules/lottie-web ] || npm install --no-audit --no-fund --silent
 
 # Every test but the editors' (labels: fast, slow, browser, editors; `ctest -L fast` for a quick
 # run, `ctest -R NAME` for one test).
@@ -92,7 +92,7 @@ install: build
 test-asan: deps
 	@cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSVG360_SANITIZE=ON >/dev/null
 	@mkdir -p build-asan/browser && cp tests/browser/package.json build-asan/browser/
-	@cd build-asan/browser && [ -d node_modules/playwright-core ] || cp -r ../../$(BUILD)/browser/node_modules . 2>/dev/null || npm install --no-audit --no-fund --silent
+	@cd build-asan/browser && [ -d node_modules/playwright-core ] && [ -d node_modules/lottie-web ] || cp -r ../../$(BUILD)/browser/node_modules . 2>/dev/null || npm install --no-audit --no-fund --silent
 	@cmake --build build-asan -j $(JOBS)
 	cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \

@@ -9,7 +9,8 @@ set(SVG360_SLOW_TESTS
   Render.ViewsFiveDegreesApartAgree
   Pipeline.LineIconsBecomeFamiliesOfStrokedViews
   Family.SpatialPropagationRecoversThePartIds
-  Refine.RoundTripMatchesTheRenderedViews)
+  Refine.RoundTripMatchesTheRenderedViews
+  Lottie.EveryFrameOfTheDevAndLineFamiliesMatchesItsView)
 
 # Labels each of `tests` (a binary's discovered test names) fast or slow, with its time limit.
 function(svg360_label_tests tests)

@@ -20,6 +20,7 @@ PACKAGES=(
   libbenchmark-dev
   libtinyobjloader-dev libtinygltf-dev
   libgif-dev libwebp-dev
+  librlottie-dev
   python3-pil
   libssl-dev
   parallel

@@ -2,7 +2,9 @@
 # --export-gif and --export-webp read back by an independent decoder (Pillow, Debian's
 # python3-pil): the frame count, the delays, the loop, and each frame against the view raster it
 # came from (alpha IoU >= 0.98, colours within a level or two over the opaque pixels); the
-# background option makes every frame opaque; a wrong extension is refused (issue 39 §2).
+# background option makes every frame opaque; a wrong extension is refused (issue 39 §2); the
+# Lottie export's frames and layers, and its flags refused when wrong (its pixels are checked by
+# Lottie.* with rlottie and by tests/browser/lottie_test.mjs with lottie-web).
 # Usage: animation_test.sh path/to/svg360
 set -u
 BIN=$1
@@ -63,4 +65,24 @@ rc=$?
 check "a .png for --export-gif is refused with exit 2" test "$rc" -eq 2
 check "the refusal says why" grep -q "must name a .gif file" "$T/bad.log"
 check "nothing written for the refused run" test ! -e "$T/bad"
+# --export-lottie: one frame per ring view at --lottie-fps, and its flags refused when wrong.
+check "run with a Lottie export" "$BIN" run examples/dolphin.svg -o "$T/lottie" --size 96 --grid "yaw=0:360:90,pitch=0:45:45" \
+  --export-lottie "$T/ring.json" --lottie-fps 8
+check "the Lottie file has 4 frames at 8 fps, a layer per visible part" $PY -c '
+import json, sys
+a = json.load(open(sys.argv[1]))
+m = json.load(open(sys.argv[2]))
+assert (a["fr"], a["ip"], a["op"], a["w"]) == (8, 0, 4, m["size"]), a
+ring = sorted((v for v in m["views"] if v["pitch"] == 0), key=lambda v: v["yaw"] % 360)
+for k, v in enumerate(ring):
+    names = [l["cl"] for l in a["layers"] if l["ip"] == k]
+    assert len(names) == len(v["parts_visible"]), (k, names, v["parts_visible"])
+' "$T/ring.json" "$T/lottie/manifest.json"
+"$BIN" run examples/dolphin.svg -o "$T/bad2" --size 64 --export-lottie "$T/ring.lottie" >"$T/bad2.log" 2>&1
+check "a .lottie name for --export-lottie is refused with exit 2" test "$?" -eq 2
+check "the refusal says why" grep -q "must name a .json file" "$T/bad2.log"
+"$BIN" run examples/dolphin.svg -o "$T/bad3" --size 64 --export-lottie "$T/r.json" --lottie-pitch 10 >"$T/bad3.log" 2>&1
+check "a pitch outside the grid is refused with exit 2" test "$?" -eq 2
+check "that refusal names --lottie-pitch" grep -q "\-\-lottie-pitch.*no view at pitch 10" "$T/bad3.log"
+check "nothing written for the refused runs" test ! -e "$T/bad2" -a ! -e "$T/bad3" -a ! -e "$T/r.json"
 check_summary animation

@@ -22,6 +22,9 @@ if(SVG360_BUILD_TESTS)
   # into build/browser first).
   add_test(NAME browser_viewer
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/run.sh $<TARGET_FILE:svg360> ${PROJECT_BINARY_DIR}/browser)
+  # --export-lottie played by lottie-web (npm) in headless Chromium, canvas and SVG renderers.
+  add_test(NAME browser_lottie
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/lottie_run.sh $<TARGET_FILE:svg360> ${PROJECT_BINARY_DIR}/browser)
   # --export-gif / --export-webp read back by Pillow (Debian's python3-pil).
   add_test(NAME animation_exports
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/animation_test.sh $<TARGET_FILE:svg360>
@@ -39,6 +42,6 @@ if(SVG360_BUILD_TESTS)
   set_tests_properties(cli_contract batch_catalogue k8s_indexed_job PROPERTIES LABELS slow TIMEOUT 1800)
   # The shell tests that read ../shared/data exit 77 when it is missing: ctest reports them skipped.
   set_tests_properties(batch_catalogue k8s_indexed_job PROPERTIES SKIP_RETURN_CODE 77)
-  set_tests_properties(browser_viewer PROPERTIES LABELS browser TIMEOUT 900)
+  set_tests_properties(browser_viewer browser_lottie PROPERTIES LABELS browser TIMEOUT 900)
   set_tests_properties(inkscape_rendering inkscape_extension PROPERTIES LABELS editors TIMEOUT 1200)
 endif()

@@ -45,7 +45,7 @@ void RunTestFaultHook(const std::string& input) {
 // What `svg360 run`'s flags parse into before ResolveRunOptions checks them.
 struct RunFlags {
   std::string parts = "elements", back = "mirror", shading = "flat", frame = "canvas";
-  std::string export_mesh, export_gaussians, export_views, export_sprites, export_gif, export_webp, background, segmentation = "labels", memory_read = "auto", shape = "auto";
+  std::string export_mesh, export_gaussians, export_views, export_sprites, export_gif, export_webp, export_lottie, background, segmentation = "labels", memory_read = "auto", shape = "auto";
   std::string depth_model = "object", style = "auto";
   std::string axes = "detect", splat_filter = "auto";
   bool keep_file_axes = false;
@@ -191,6 +191,10 @@ void AddOutputFlags(CLI::App& cmd, RunFlags& flags, bool with_exports) {
         ->capture_default_str();
     cmd.add_option("--animation-fps", o.output.animation.fps, "frames per second of those animations")->capture_default_str();
     cmd.add_option("--background", flags.background, "CSS colour the animations are composited over (default: transparent)");
+    cmd.add_option("--export-lottie", flags.export_lottie,
+                   "also write one pitch ring as a Lottie animation (FILE.json): a frame per view, a shape layer per part");
+    cmd.add_option("--lottie-pitch", o.output.lottie_pitch, "the ring --export-lottie animates")->capture_default_str();
+    cmd.add_option("--lottie-fps", o.output.lottie.fps, "frames per second of the Lottie animation")->capture_default_str();
   }
 }
 
@@ -204,6 +208,7 @@ RunOptions ResolveRunOptions(const RunFlags& flags, bool segmentation_chosen, co
   options.output.export_sprites = flags.export_sprites;
   options.output.export_gif = flags.export_gif;
   options.output.export_webp = flags.export_webp;
+  options.output.export_lottie = flags.export_lottie;
   if (!flags.background.empty()) {
     const std::optional<CssColor> color = ParseCssColor(flags.background);
     if (!color) throw InputError("--background: '" + flags.background + "' is not a CSS colour");

@@ -9,6 +9,7 @@
 
 #include "svg360/lift/export.h"
 #include "svg360/pipeline/animation.h"
+#include "svg360/pipeline/lottie.h"
 #include "svg360/pipeline/manifest.h"
 #include "svg360/pipeline/sprites.h"
 #include "svg360/pipeline/view_canvas.h"
@@ -77,16 +78,25 @@ void WriteContactSheet(const fs::path& out, const StageResults& r, const std::ve
 
 }  // namespace
 
-void WriteExports(const StageResults& r, const OutputOptions& output) {
+void WriteExports(const StageResults& r, const fs::path& input, const OutputOptions& output) {
   if (!output.export_mesh.empty()) ExportMesh(r.asset, r.drawing, output.export_mesh);
   if (!output.export_gaussians.empty()) ExportGaussiansPly(r.asset, output.export_gaussians, output.export_gaussians_count);
   if (!output.export_views.empty()) WriteViewsFolder(output.export_views, r.renders, r.asset.scale, r.asset.center);
   if (!output.export_sprites.empty()) {
     const fs::path& png = output.export_sprites;
-    WriteSpriteSheet(png, PackSpriteSheet(RingFrames(r.renders, output.sprite_pitch), png.filename().string(), "turntable"));
+    WriteSpriteSheet(png, PackSpriteSheet(RingFrames(r.renders, output.sprite_pitch, "--sprite-pitch"), png.filename().string(), "turntable"));
   }
-  if (!output.export_gif.empty()) WriteAnimatedGif(output.export_gif, RingFrames(r.renders, output.animation_pitch), output.animation);
-  if (!output.export_webp.empty()) WriteAnimatedWebp(output.export_webp, RingFrames(r.renders, output.animation_pitch), output.animation);
+  if (!output.export_gif.empty()) {
+    WriteAnimatedGif(output.export_gif, RingFrames(r.renders, output.animation_pitch, "--animation-pitch"), output.animation);
+  }
+  if (!output.export_webp.empty()) {
+    WriteAnimatedWebp(output.export_webp, RingFrames(r.renders, output.animation_pitch, "--animation-pitch"), output.animation);
+  }
+  if (!output.export_lottie.empty()) {
+    std::vector<const VectorView*> ring;
+    for (size_t i : RingViews(r.views, output.lottie_pitch, "--lottie-pitch")) ring.push_back(&r.vectors[i]);
+    WriteLottie(output.export_lottie, LottieAnimation(ring, r.parts, input.stem().string(), output.lottie));
+  }
 }
 
 void MakeViewFolders(const fs::path& out, const RunOptions& options) {

@@ -24,8 +24,8 @@ struct ViewFiles {
 };
 
 // The --export-* files beside the output folder: mesh, Gaussians, views folder, sprite sheet,
-// animated GIF and WebP.
-void WriteExports(const StageResults& r, const OutputOptions& output);
+// animated GIF and WebP, Lottie (named after `input`'s file name).
+void WriteExports(const StageResults& r, const std::filesystem::path& input, const OutputOptions& output);
 
 // The folders the per-view files go into, made before the views stream in.
 void MakeViewFolders(const std::filesystem::path& out, const RunOptions& options);

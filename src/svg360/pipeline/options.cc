@@ -30,18 +30,23 @@ void RunOptions::CheckMemory(int views, int view_size) const {
 
 namespace {
 
-// --export-gif / --export-webp: the file's extension and a ring at --animation-pitch (a views:
-// folder's cameras are checked when they are read).
-void CheckAnimationExport(const std::filesystem::path& file, const char* extension, const char* flag,
-                          const std::vector<ViewAngle>& views, const OutputOptions& output, const std::string& lifter) {
-  if (file.empty()) return;
-  CheckOption(file.extension() == extension, flag, std::string("must name a ") + extension + " file");
-  output.animation.Check();
-  const bool in_grid = std::any_of(views.begin(), views.end(), [&](const ViewAngle& v) {
-    return std::abs(v.pitch - output.animation_pitch) < 1e-9;
-  });
+// An export of one pitch ring (--export-sprites, -gif, -webp, -lottie): the file's extension and
+// a ring at its pitch. A views: folder brings its own cameras; its ring is checked when they are
+// read.
+struct RingExport {
+  const std::filesystem::path& file;
+  const char* extension;
+  const char* flag;
+  double pitch;
+  const char* pitch_flag;
+};
+void CheckRingExport(const RingExport& e, const std::vector<ViewAngle>& views, const std::string& lifter) {
+  if (e.file.empty()) return;
+  CheckOption(e.file.extension() == e.extension, e.flag, std::string("must name a ") + e.extension + " file");
+  CheckOption(std::abs(e.pitch) <= 90, e.pitch_flag, "must be -90 to 90 degrees");
+  const bool in_grid = std::any_of(views.begin(), views.end(), [&](const ViewAngle& v) { return std::abs(v.pitch - e.pitch) < 1e-9; });
   if (ParseLifter(lifter).kind != LifterKind::kViews) {
-    CheckOption(in_grid, "--animation-pitch", "the grid has no view at pitch " + FormatNumber(output.animation_pitch, 3));
+    CheckOption(in_grid, e.pitch_flag, "the grid has no view at pitch " + FormatNumber(e.pitch, 3));
   }
 }
 
@@ -61,19 +66,12 @@ void RunOptions::Check() const {
   const auto views = ParseGrid(grid, max_views);  // throws on a bad spec
   CheckOption(max_memory >= (size_t{64} << 20), "--max-memory", "must be at least 64 MiB");
   CheckMemory(static_cast<int>(views.size()), input.size);
-  if (!output.export_sprites.empty()) {
-    CheckOption(output.export_sprites.extension() == ".png", "--export-sprites", "must name a .png file");
-    CheckOption(std::abs(output.sprite_pitch) <= 90, "--sprite-pitch", "must be -90 to 90 degrees");
-    const bool in_grid = std::any_of(views.begin(), views.end(), [&](const ViewAngle& v) {
-      return std::abs(v.pitch - output.sprite_pitch) < 1e-9;
-    });
-    // A views: folder brings its own cameras; its ring is checked when they are read.
-    if (ParseLifter(lifter).kind != LifterKind::kViews) {
-      CheckOption(in_grid, "--sprite-pitch", "the grid has no view at pitch " + FormatNumber(output.sprite_pitch, 3));
-    }
-  }
-  CheckAnimationExport(output.export_gif, ".gif", "--export-gif", views, output, lifter);
-  CheckAnimationExport(output.export_webp, ".webp", "--export-webp", views, output, lifter);
+  CheckRingExport({output.export_sprites, ".png", "--export-sprites", output.sprite_pitch, "--sprite-pitch"}, views, lifter);
+  CheckRingExport({output.export_gif, ".gif", "--export-gif", output.animation_pitch, "--animation-pitch"}, views, lifter);
+  CheckRingExport({output.export_webp, ".webp", "--export-webp", output.animation_pitch, "--animation-pitch"}, views, lifter);
+  CheckRingExport({output.export_lottie, ".json", "--export-lottie", output.lottie_pitch, "--lottie-pitch"}, views, lifter);
+  if (!output.export_gif.empty() || !output.export_webp.empty()) output.animation.Check();
+  if (!output.export_lottie.empty()) output.lottie.Check();
   CheckOption(output.export_gaussians_count >= 1 && output.export_gaussians_count <= (size_t{50} << 20),
               "--export-gaussians-count", "must be 1 to 52428800");
   CheckOption(threads >= 0 && threads <= 1024, "--threads", "must be between 0 (all cores) and 1024");
@@ -152,7 +150,10 @@ nlohmann::json RunOptions::ToJson() const {
             {"export_webp", output.export_webp.string()},
             {"animation_pitch", output.animation_pitch},
             {"animation_fps", output.animation.fps},
-            {"animation_background", output.animation.background ? ToHex(*output.animation.background) : "none"}}},
+            {"animation_background", output.animation.background ? ToHex(*output.animation.background) : "none"},
+            {"export_lottie", output.export_lottie.string()},
+            {"lottie_pitch", output.lottie_pitch},
+            {"lottie_fps", output.lottie.fps}}},
           {"max_memory", max_memory},
           {"threads", threads}};
 }

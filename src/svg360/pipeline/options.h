@@ -10,6 +10,7 @@
 #include "svg360/import/import.h"
 #include "svg360/lift/inflate/inflate.h"
 #include "svg360/pipeline/animation.h"
+#include "svg360/pipeline/lottie.h"
 #include "svg360/lines/lines.h"
 #include "svg360/refine/refine.h"
 #include "svg360/render/rasterizer.h"
@@ -37,6 +38,11 @@ struct OutputOptions {
   std::filesystem::path export_gif, export_webp;
   double animation_pitch = 0;
   AnimationOptions animation;
+  // Also write the views of the lottie_pitch ring (default 0) as one Lottie animation
+  // (FILE.json): a frame per view at lottie.fps, each part a named shape layer.
+  std::filesystem::path export_lottie;
+  double lottie_pitch = 0;
+  LottieOptions lottie;
   // Replace an existing output folder.
   bool force = false;
 };

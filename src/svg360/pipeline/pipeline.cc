@@ -410,7 +410,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   std::once_flag sized;
   ViewStream stream;
   const OutputOptions& o = options.output;
-  stream.keep_renders = !o.export_views.empty() || !o.export_sprites.empty() || !o.export_gif.empty() || !o.export_webp.empty();
+  stream.keep_renders = !o.export_views.empty() || !o.export_sprites.empty() || !o.export_gif.empty() || !o.export_webp.empty();  // Lottie needs only the paths
   stream.on_view = [&](size_t i, const StageResults& r) {
     std::call_once(sized, [&] {
       svgs.resize(r.views.size());
@@ -421,7 +421,7 @@ RunSummary RunPipeline(const fs::path& input, const fs::path& output, const RunO
   const StageResults r = RunStages(input, options, stream);
 
   const auto write_start = Clock::now();
-  WriteExports(r, options.output);
+  WriteExports(r, input, options.output);
   const ViewFiles views = ListViewFiles(r, options, std::move(svgs));
   WriteFamilyFiles(out.path(), input, r, options, views);
   ThrowIfInterrupted();  // a signal during writing: keep nothing of this run

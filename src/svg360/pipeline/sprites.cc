@@ -104,23 +104,31 @@ SpriteSheet PackSpriteSheet(const std::vector<SpriteFrame>& frames, const std::s
   return sheet;
 }
 
-std::vector<SpriteFrame> RingFrames(const std::vector<ViewRender>& renders, double pitch) {
+std::vector<size_t> RingViews(const std::vector<ViewAngle>& views, double pitch, const std::string& flag) {
   std::vector<std::pair<double, size_t>> ring;
   std::set<double> pitches;
-  for (size_t i = 0; i < renders.size(); ++i) {
-    pitches.insert(renders[i].view.pitch);
-    if (std::abs(renders[i].view.pitch - pitch) > 1e-9) continue;
-    double yaw = std::fmod(renders[i].view.yaw, 360.0);
+  for (size_t i = 0; i < views.size(); ++i) {
+    pitches.insert(views[i].pitch);
+    if (std::abs(views[i].pitch - pitch) > 1e-9) continue;
+    double yaw = std::fmod(views[i].yaw, 360.0);
     ring.push_back({yaw < 0 ? yaw + 360.0 : yaw, i});
   }
   if (ring.empty()) {
     std::string list;
     for (double p : pitches) list += (list.empty() ? "" : ", ") + std::to_string(int(std::lround(p)));
-    throw InputError("--sprite-pitch " + std::to_string(pitch) + ": the grid has no view at that pitch (it has " + list + ")");
+    throw InputError(flag + " " + std::to_string(pitch) + ": the grid has no view at that pitch (it has " + list + ")");
   }
   std::sort(ring.begin(), ring.end());
+  std::vector<size_t> indices;
+  for (const auto& entry : ring) indices.push_back(entry.second);
+  return indices;
+}
+
+std::vector<SpriteFrame> RingFrames(const std::vector<ViewRender>& renders, double pitch, const std::string& flag) {
+  std::vector<ViewAngle> views;
+  for (const ViewRender& render : renders) views.push_back(render.view);
   std::vector<SpriteFrame> frames;
-  for (const auto& [yaw, i] : ring) frames.push_back({SpriteName(yaw), renders[i].rgba});
+  for (size_t i : RingViews(views, pitch, flag)) frames.push_back({SpriteName(renders[i].view.yaw), renders[i].rgba});
   return frames;
 }
 

@@ -36,9 +36,12 @@ SpriteSheet PackSpriteSheet(const std::vector<SpriteFrame>& frames, const std::s
 // "yaw000", "yaw015", "yaw352.5": a ring frame's name from its yaw (taken modulo 360).
 std::string SpriteName(double yaw);
 
-// The renders whose pitch is `pitch`, ordered by yaw modulo 360, as frames. Throws InputError
-// when the grid has no view at that pitch.
-std::vector<SpriteFrame> RingFrames(const std::vector<ViewRender>& renders, double pitch);
+// The indices of the views whose pitch is `pitch`, ordered by yaw modulo 360. Throws InputError
+// naming `flag` (the option that chose the pitch) when the grid has no view at that pitch.
+std::vector<size_t> RingViews(const std::vector<ViewAngle>& views, double pitch, const std::string& flag);
+
+// The renders of RingViews(their angles, pitch, flag), as frames.
+std::vector<SpriteFrame> RingFrames(const std::vector<ViewRender>& renders, double pitch, const std::string& flag);
 
 // Writes `png` and the same path with ".json" (each atomically). `png` must end in ".png".
 void WriteSpriteSheet(const std::filesystem::path& png, const SpriteSheet& sheet);
