@@ -116,5 +116,7 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "one SVG in, a consistent family of editab
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_SECTION graphics)
+# The Python module (/usr/lib/python3/dist-packages/svg360) needs Debian's Python and numpy.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "python3, python3-numpy")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 include(CPack)

@@ -22,6 +22,7 @@ PACKAGES=(
   libgif-dev libwebp-dev
   librlottie-dev
   python3-pil
+  pybind11-dev python3-dev python3-numpy python3-pytest
   libssl-dev
   parallel
 )

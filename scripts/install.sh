@@ -17,7 +17,21 @@ cmake --install "$BUILD" --prefix "$PREFIX" >/dev/null
 install -d "$EXTENSIONS"
 install -m 644 "$ROOT/extensions/inkscape/svg360_turntable.inx" "$EXTENSIONS/"
 install -m 755 "$ROOT/extensions/inkscape/svg360_turntable.py" "$EXTENSIONS/"
-echo "installed $PREFIX/bin/svg360, libsvg360 (lib/, include/svg360/) and the Inkscape extension in $EXTENSIONS"
+# The Python package lies in PREFIX/lib/python3/dist-packages (where Debian's Python looks under
+# /usr); for the default ~/.local prefix a .pth file in the user's site-packages points there.
+PYPKG=$PREFIX/lib/python3/dist-packages
+python_note=""
+if [ -d "$PYPKG/svg360" ] && [ -x /usr/bin/python3 ]; then
+  if [ "$PREFIX" = "$HOME/.local" ]; then
+    site=$(/usr/bin/python3 -c 'import site; print(site.getusersitepackages())')
+    install -d "$site"
+    echo "$PYPKG" >"$site/svg360.pth"
+    python_note=", the Python package ($PYPKG, on the user's path through $site/svg360.pth)"
+  else
+    python_note=", the Python package (add $PYPKG to PYTHONPATH)"
+  fi
+fi
+echo "installed $PREFIX/bin/svg360, libsvg360 (lib/, include/svg360/)$python_note and the Inkscape extension in $EXTENSIONS"
 case ":$PATH:" in
   *":$PREFIX/bin:"*) ;;
   *) echo "note: $PREFIX/bin is not on PATH; add it, or give the program's path in the extension's Advanced tab" ;;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # svg360 installed like a library (issue 19): `cmake --install` into a temporary prefix, then
 # examples/consumer built against it with find_package(svg360) and again with pkg-config, each
-# run on the bundled example; libsvg360 exports only its public interface; `cpack -G DEB` builds a
+# run on the bundled example; the Python package imports and runs from the prefix; libsvg360 exports only its public interface; `cpack -G DEB` builds a
 # .deb that holds the same files and names its shared-library dependencies.
 # Usage: install_test.sh BUILD_DIR
 set -u
@@ -26,6 +26,19 @@ check "the installed program finds its module (a line icon is thinned through it
 check "and says where it is not" bash -c 'd="$1/moved"; mkdir -p "$d/bin" && cp "$2" "$d/bin/"; \
   ! env -u SVG360_MODULE_DIR "$d/bin/svg360" run "$3" -o "$1/lines2" --size 128 2>"$1/err" && grep -q "SVG360_MODULE_DIR" "$1/err" && [ ! -e "$1/lines2" ]' \
   _ "$T" "$P/bin/svg360" "$ROOT/../shared/data/lines/tabler__automatic-gearbox.svg"
+
+# The Python module, where Debian's Python finds it under the prefix, with its own OpenCV module
+# (the sanitized build has none: src/svg360/python/CMakeLists.txt).
+PYPKG=$P/lib/python3/dist-packages
+if [ -d "$BUILD/python/svg360" ]; then
+  check "installed the Python package" bash -c 'ls "$1"/svg360/_svg360.*.so "$1"/svg360/__init__.py "$1"/svg360/modules/libsvg360_opencv_extra.so' _ "$PYPKG"
+  check "the installed module makes a family and finds its OpenCV module (a line icon is thinned through it)" \
+    env -u SVG360_MODULE_DIR PYTHONPATH="$PYPKG" /usr/bin/python3 -c 'import sys, svg360
+fam = svg360.make_family(sys.argv[1], size=96, grid="yaw=0:360:90,pitch=0")
+assert len(fam.views) == 4 and fam.raster(0).shape[2] == 4, fam' "$ROOT/../shared/data/lines/tabler__automatic-gearbox.svg"
+else
+  echo "install: this build has no Python module (sanitized); its checks are skipped"
+fi
 
 # find_package(svg360) -> svg360::svg360
 check "consumer configures with find_package(svg360)" cmake -S "$ROOT/examples/consumer" -B "$T/consumer" -DCMAKE_PREFIX_PATH="$P" -DCMAKE_BUILD_TYPE=Release
@@ -52,6 +65,8 @@ check "cpack builds a .deb" bash -c 'cd "$1" && cpack -G DEB -B "$2/deb"' _ "$BU
 deb=$(ls "$T"/deb/svg360_*.deb 2>/dev/null | head -1)
 check "the .deb holds the program, library, header, CMake package and .pc" bash -c \
   'c=$(dpkg-deb -c "$1"); for f in ./usr/bin/svg360 ./usr/lib/libsvg360.so ./usr/lib/svg360/libsvg360_opencv_extra.so ./usr/include/svg360/svg360.h ./usr/lib/cmake/svg360/svg360Config.cmake ./usr/lib/pkgconfig/svg360.pc; do echo "$c" | grep -q " $f" || { echo "missing $f"; exit 1; }; done' _ "$deb"
+[ -d "$BUILD/python/svg360" ] && check "the .deb holds the Python package" bash -c \
+  'dpkg-deb -c "$1" | grep -qE " ./usr/lib/python3/dist-packages/svg360/_svg360\..*\.so$"' _ "$deb"
 check "the .deb depends on the shared libraries it links (dpkg-shlibdeps)" bash -c 'dpkg-deb -f "$1" Depends | grep -q "libopencv"' _ "$deb"
 check "and on those its module links (ximgproc)" bash -c 'dpkg-deb -f "$1" Depends | grep -q "libopencv-contrib"' _ "$deb"
 

@@ -8,28 +8,13 @@
 #include <string>
 #include <vector>
 
+#include "svg360/exe/run_flags.h"
 #include "svg360/pipeline/options.h"
 
 namespace svg360::cli {
 
-// Options every command shares.
-struct GlobalOptions {
-  int threads = 0;
-  bool verbose = false;
-  std::string debug_dir;
-};
-
 using Action = std::function<int()>;
 
-// The options of `svg360 run` other than its input, output and --force, registered on `cmd`
-// (`svg360 batch` shares them). `options` lists what was registered; `resolve` turns what was
-// parsed into checked RunOptions (InputError on a bad value). Exports name one file each, so
-// `with_exports = false` leaves them out (a batch writes many families).
-struct RunOptionSet {
-  std::vector<CLI::Option*> options;
-  std::function<RunOptions()> resolve;
-};
-RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with_exports);
 // Each Add* registers one subcommand and returns what to run when it is chosen.
 Action AddRunCommand(CLI::App& app, const GlobalOptions& global);
 Action AddInspectCommand(CLI::App& app, const GlobalOptions& global);

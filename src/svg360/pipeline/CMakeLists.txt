@@ -5,7 +5,7 @@ add_custom_command(
   DEPENDS ${PROJECT_SOURCE_DIR}/viewer/index.html ${CMAKE_CURRENT_SOURCE_DIR}/embed_viewer.cmake
   COMMENT "Embedding the turntable viewer")
 svg360_library(pipeline
-  SOURCES options.cc pipeline.cc family_files.cc manifest.cc sprites.cc animation.cc lottie.cc view_canvas.cc viewer.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_template.cc
+  SOURCES options.cc pipeline.cc family_files.cc family_in_memory.cc manifest.cc sprites.cc animation.cc lottie.cc view_canvas.cc viewer.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_template.cc
   DEPS svg360_segment svg360_import svg360_lines svg360_refine ${GIF_LIBRARY} PkgConfig::WEBP
   TESTS animation_test.cc lottie_test.cc options_test.cc pipeline_test.cc)
 if(SVG360_BUILD_TESTS)
