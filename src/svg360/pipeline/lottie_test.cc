@@ -1,5 +1,6 @@
 // The Lottie export played by an independent player: Debian's rlottie renders every frame, which
-// must match librsvg's rendering of the view SVG it came from.
+// must match librsvg's rendering of the view SVG it came from, and the raster that view was
+// traced from.
 #include "svg360/pipeline/lottie.h"
 
 #include <gtest/gtest.h>
@@ -141,14 +142,18 @@ TEST(Lottie, EveryFrameOfTheDevAndLineFamiliesMatchesItsView) {
   SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
   SVG360_SKIP_WITHOUT_SHARED_DATA("lines");
   RunOptions options;
-  double worst_iou = 1, worst_delta_e = 0;
+  double worst_iou = 1, worst_delta_e = 0, worst_raster_iou = 1, worst_raster_delta_e = 0;
   size_t frames = 0, total_bytes = 0, families = 0;
   std::vector<std::filesystem::path> svgs = testing::SharedSvgs("dev");
   for (const auto& line_icon : testing::SharedSvgs("lines")) svgs.push_back(line_icon);
   for (const auto& svg : svgs) {
     const StageResults r = RunStages(svg, options);
     std::vector<const VectorView*> ring;
-    for (size_t i : RingViews(r.views, 0, "--lottie-pitch")) ring.push_back(&r.vectors[i]);
+    std::vector<const cv::Mat*> rendered;  // what each view was traced from
+    for (size_t i : RingViews(r.views, 0, "--lottie-pitch")) {
+      ring.push_back(&r.vectors[i]);
+      rendered.push_back(&r.renders[i].rgba);
+    }
     const std::string json = LottieAnimation(ring, r.parts, svg.stem().string(), LottieOptions{}).dump();
     total_bytes += json.size();
     ++families;
@@ -166,11 +171,21 @@ TEST(Lottie, EveryFrameOfTheDevAndLineFamiliesMatchesItsView) {
       EXPECT_LE(m.mean_delta_e, 2.0) << svg.filename() << " frame " << k;
       worst_iou = std::min(worst_iou, m.alpha_iou);
       worst_delta_e = std::max(worst_delta_e, m.mean_delta_e);
-      ++frames;
+      // Fills: against the raster the view was traced from, the tracing's own error included (a
+      // line icon's views are centre lines drawn from its solid render: their reference is the SVG).
+      if (r.lines.active) continue;
+      const FrameMatch raster = Compare(played, *rendered[k]);
+      EXPECT_GE(raster.alpha_iou, 0.98) << svg.filename() << " frame " << k << " against its raster";
+      EXPECT_LE(raster.mean_delta_e, 2.0) << svg.filename() << " frame " << k << " against its raster";
+      worst_raster_iou = std::min(worst_raster_iou, raster.alpha_iou);
+      worst_raster_delta_e = std::max(worst_raster_delta_e, raster.mean_delta_e);
     }
+    frames += ring.size();
   }
-  std::printf("lottie: %zu families, %zu frames; worst alpha IoU %.4f, worst mean dE00 %.3f; mean %.0f bytes per family\n",
-              families, frames, worst_iou, worst_delta_e, double(total_bytes) / std::max<size_t>(1, families));
+  std::printf("lottie: %zu families, %zu frames; against the view SVGs worst alpha IoU %.4f, worst mean dE00 %.3f; against "
+              "the rasters they were traced from %.4f, %.3f; mean %.0f bytes per family\n",
+              families, frames, worst_iou, worst_delta_e, worst_raster_iou, worst_raster_delta_e,
+              double(total_bytes) / std::max<size_t>(1, families));
 }
 
 }  // namespace
