@@ -4,6 +4,7 @@
 #                every test (ctest, output on failure)
 #   make bench   install deps, build, run the benchmarks over ../shared/data/dev
 #   make bench-3d   score the lift's views against the real 3D of ../shared/data/gt3d
+#   make fidelity   view 0 against the drawing over every shared SVG and tests/constructs
 #   make test-asan   build and run every test with AddressSanitizer + UndefinedBehaviorSanitizer
 #   make fuzz SECONDS=N   build the libFuzzer targets with clang and run each for N seconds
 #   make test-browser     drive OUT/index.html in headless Chromium (playwright-core from npm)
@@ -18,7 +19,7 @@ JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d ablation compare-baselines test-asan test-asan-ci test-browser test-editors test-slurm fuzz clean
+.PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d fidelity ablation compare-baselines test-asan test-asan-ci test-browser test-editors test-slurm fuzz clean
 SECONDS ?= 60
 # The full sanitized suite leaves out only the editors' tests (make test-editors installs Inkscape).
 ASAN_CTEST_ARGS ?= -LE editors
@@ -63,6 +64,12 @@ bench-splat: build
 # its sheets in docs/novel-views/, bench/novel-views.json; about 10 minutes).
 bench-3d: build
 	$(BUILD)/svg360 bench-3d ../shared/data/gt3d --report docs/novel-views.md --json bench/novel-views.json --sheets docs/novel-views
+
+# View 0 against the drawing for every SVG of ../shared/data (dev, stress, lines, the gt3d inputs)
+# and the construct suite tests/constructs (docs/fidelity.md, bench/fidelity.json; about 5 minutes).
+fidelity: build
+	$(BUILD)/svg360 fidelity ../shared/data/dev ../shared/data/stress ../shared/data/lines $(wildcard ../shared/data/gt3d/*/input.svg) \
+	  tests/constructs --known-failures tests/constructs/known-failures.tsv --report docs/fidelity.md --json bench/fidelity.json
 
 # The propagation ablation over the dev set (docs/ablation.md, bench/ablation.json).
 ablation: build

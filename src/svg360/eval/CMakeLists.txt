@@ -1,4 +1,4 @@
 svg360_library(eval
-  SOURCES roundtrip.cc metrics.cc novel_views.cc report.cc bench3d.cc ablation.cc bench_run.cc bench_splat.cc
+  SOURCES roundtrip.cc metrics.cc novel_views.cc report.cc bench3d.cc ablation.cc bench_run.cc bench_splat.cc fidelity.cc
   DEPS svg360_pipeline
   TESTS metrics_test.cc novel_views_test.cc)

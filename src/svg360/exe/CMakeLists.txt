@@ -2,7 +2,7 @@
 add_library(svg360_run_flags STATIC run_flags.cc)
 target_link_libraries(svg360_run_flags PUBLIC svg360_pipeline CLI11::CLI11)
 
-add_executable(svg360 main.cc commands.cc bench3d_command.cc bench.cc edit_command.cc compare_command.cc eval_command.cc ablation_command.cc bench_splat_command.cc batch_command.cc)
+add_executable(svg360 main.cc commands.cc bench3d_command.cc bench.cc edit_command.cc compare_command.cc eval_command.cc ablation_command.cc bench_splat_command.cc fidelity_command.cc batch_command.cc)
 target_link_libraries(svg360 PRIVATE svg360_run_flags svg360_pipeline svg360_eval svg360_edit svg360_batch CLI11::CLI11)
 target_compile_definitions(svg360 PRIVATE SVG360_VERSION="${PROJECT_VERSION}")
 set_target_properties(svg360 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
@@ -26,6 +26,14 @@ if(SVG360_BUILD_TESTS)
   # into build/browser first).
   add_test(NAME browser_viewer
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/run.sh $<TARGET_FILE:svg360> ${PROJECT_BINARY_DIR}/browser)
+  # The construct suite (issue 40): view 0 of every tests/constructs drawing against the drawing;
+  # those listed in known-failures.tsv must fail, the rest pass (about a minute).
+  add_test(NAME fidelity_constructs
+           COMMAND $<TARGET_FILE:svg360> fidelity tests/constructs --known-failures tests/constructs/known-failures.tsv
+                   --check --report ${PROJECT_BINARY_DIR}/fidelity-constructs.md
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(fidelity_constructs PROPERTIES LABELS slow TIMEOUT 1200
+                       ENVIRONMENT "SVG360_MODULE_DIR=${PROJECT_BINARY_DIR}/modules")
   # --export-lottie played by lottie-web (npm) in headless Chromium, canvas and SVG renderers.
   add_test(NAME browser_lottie
            COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/lottie_run.sh $<TARGET_FILE:svg360> ${PROJECT_BINARY_DIR}/browser)

@@ -25,6 +25,7 @@ Action AddEvalCommand(CLI::App& app, const GlobalOptions& global);
 Action AddAblationCommand(CLI::App& app, const GlobalOptions& global);
 Action AddBenchSplatCommand(CLI::App& app, const GlobalOptions& global);
 Action AddBench3dCommand(CLI::App& app, const GlobalOptions& global);
+Action AddFidelityCommand(CLI::App& app, const GlobalOptions& global);
 Action AddBatchCommand(CLI::App& app, const GlobalOptions& global);
 Action AddBatchReportCommand(CLI::App& app, const GlobalOptions& global);
 

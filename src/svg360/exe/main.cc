@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   add("compare", "alpha IoU, SSIM and CIEDE2000 between two renderings (PNG or SVG)", cli::AddCompareCommand);
   add("ablation", "propagation modes (--segmentation) scored against the asset's own part ids", cli::AddAblationCommand);
   add("bench", "time every stage over a folder of SVGs (medians, max, peak memory)", cli::AddBenchCommand);
+  add("fidelity", "judge view 0 against the drawing for every SVG given (view 0 IoU, colour, parts)", cli::AddFidelityCommand);
   add("bench-splat", "time CPU splatting of a Gaussian asset against the mesh rasterizer", cli::AddBenchSplatCommand);
   add("batch", "turn a catalogue of SVGs into families: one child process per item, a resumable ledger, shards",
       cli::AddBatchCommand);

@@ -35,6 +35,21 @@ void GaussianCloud::Transform(const Eigen::Matrix3f& rotation, float scale, cons
 
 bool IsGaussianAsset(const Asset3D& asset) { return asset.gaussians.size() > 0; }
 
+bool HasSeeThroughDecals(const Asset3D& asset) {
+  for (const BodyTexture& body : asset.bodies)
+    if (!body.front_under_labels.empty()) return true;
+  return false;
+}
+
+Asset3D UnderSeeThroughDecals(const Asset3D& asset) {
+  Asset3D under = asset;
+  for (BodyTexture& body : under.bodies) {
+    if (!body.front_under_labels.empty()) body.front_labels = body.front_under_labels;
+    if (!body.back_under_labels.empty()) body.back_labels = body.back_under_labels;
+  }
+  return under;
+}
+
 double BoundingRadius(const Asset3D& asset) {
   double r = 0;
   for (const Eigen::Vector3f& p : asset.mesh.positions) r = std::max(r, double(p.norm()));

@@ -22,8 +22,16 @@ struct BodyTexture {
   cv::Mat back_rgba;
   cv::Mat front_labels;  // roi-sized CV_16U: the part each texel shows (body or one of its decals)
   cv::Mat back_labels;
+  // Where the body carries see-through decals (opacity < kSeeThroughOpacity): the part each
+  // texel shows with those decals taken away, so a part under one is traced whole under it
+  // (issue 40 §3). Empty when it carries none.
+  cv::Mat front_under_labels, back_under_labels;
   float opacity = 1.f;  // < 1: the body is see-through (blended by the renderer)
 };
+
+// Below this opacity a part is see-through: the renderer blends it (a body) and the tracer draws
+// what lies under it whole (a decal).
+inline constexpr double kSeeThroughOpacity = 0.98;
 
 // The material of an imported mesh (OBJ/glTF): base colour, optionally times a texture and the
 // vertex colours, and the part it belongs to when the file names one (0 = unknown).
@@ -92,6 +100,12 @@ struct Asset3D {
   bool has_labels = true;    // texels carry true part ids (false for imported assets)
   double bounding_radius = 0;  // max distance of a vertex from the origin, object units
 };
+
+// True when a body carries see-through decals (BodyTexture::front_under_labels).
+bool HasSeeThroughDecals(const Asset3D& asset);
+// The asset with every body's texel labels replaced by its under-labels where it has them: its
+// renders' part ids are what lies under the see-through decals. Shares the textures' pixels.
+Asset3D UnderSeeThroughDecals(const Asset3D& asset);
 
 enum class FrameMode {
   // The input's scale and position on the input's canvas grown evenly about its centre, just

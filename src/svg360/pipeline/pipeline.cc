@@ -65,6 +65,7 @@ void FinishView(StageResults& r, size_t i, const ViewStream& stream) {
   v.labels.release();
   v.depth.release();
   v.sample_labels.release();
+  v.under_labels.release();
 }
 
 void ResizeViewResults(StageResults& r) {
@@ -83,15 +84,26 @@ void RenderAndVectorize(StageResults& r, const RunOptions& options, const Vector
   ResizeViewResults(r);
   std::vector<double> render_seconds(n), vectorize_seconds(n);
   const FaceTexels texels = SolidFaceTexels(r.asset);
+  // See-through decals: a second render of each view's part ids with them taken away.
+  const bool see_through = HasSeeThroughDecals(r.asset);
+  const Asset3D under = see_through ? UnderSeeThroughDecals(r.asset) : Asset3D{};
+  const FaceTexels under_texels = see_through ? SolidFaceTexels(under) : FaceTexels{};
   {
     Progress progress("render + vectorize + refine: views", static_cast<int>(n));
     tbb::parallel_for(size_t(0), n, [&](size_t i) {
       auto tv = Clock::now();
-      r.renders[i] = RenderView(r.asset, CameraFor(r.asset, r.views[i]), options.render, &texels);
+      const Camera camera = CameraFor(r.asset, r.views[i]);
+      r.renders[i] = RenderView(r.asset, camera, options.render, &texels);
+      if (see_through) {
+        ViewRender beneath = RenderView(under, camera, options.render, &under_texels);
+        r.renders[i].under_labels = beneath.labels;
+        r.renders[i].under_sample_labels = beneath.sample_labels;
+      }
       render_seconds[i] = Since(tv);
       tv = Clock::now();
       VectorizeAndRefine(r, i, options, vectorize);
       r.renders[i].sample_labels.release();
+      r.renders[i].under_sample_labels.release();
       vectorize_seconds[i] = Since(tv);
       FinishView(r, i, stream);
       progress.Tick();

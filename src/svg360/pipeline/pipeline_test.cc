@@ -199,6 +199,47 @@ TEST(Pipeline, ViewZeroIsTheInputOnItsOwnCanvas) {
 // Issue 17 §4: --export-sprites packs the pitch-0 ring into an atlas whose TexturePacker JSON
 // hash locates every view exactly: the atlas pixels at `frame` are the view's raster at
 // `spriteSourceSize`, the raster is transparent outside that box, and no two frames overlap.
+// Issue 40 §3: a see-through decal (a veil at 0.45 over a face and a body) is drawn over the
+// parts under it, which are traced whole beneath it: in every view where the veil shows, the
+// parts under it (their groups alone) cover what the veil covers, and view 0 matches the input.
+TEST(Pipeline, PartsUnderASeeThroughDecalAreTracedWholeBeneathIt) {
+  const fs::path dir = testing::TempDir("see-through");
+  const fs::path svg = testing::WriteText(dir, "veil.svg", R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 64 64">
+    <rect x="4" y="4" width="56" height="56" rx="8" fill="#3b7dd8"/>
+    <circle cx="32" cy="30" r="10" fill="#e0a370"/>
+    <path d="M4 30h56v30H4z" fill="#ffffff" opacity=".45"/></svg>)SVG");
+  RunOptions options;
+  options.input.size = 128;
+  options.grid = "yaw=0:360:45,pitch=0";
+  const StageResults r = RunStages(svg, options);
+  ASSERT_EQ(r.parts.size(), 3u);
+  EXPECT_LT(r.parts[2].opacity, 0.5);
+  int views_with_veil = 0;
+  for (size_t i = 0; i < r.vectors.size(); ++i) {
+    const VectorView& view = r.vectors[i];
+    VectorView veil = view, beneath = view;
+    std::erase_if(veil.parts, [](const PartVector& p) { return p.label != 3; });
+    std::erase_if(beneath.parts, [](const PartVector& p) { return p.label == 3; });
+    if (veil.parts.empty()) continue;
+    ++views_with_veil;
+    const auto alpha = [&](const VectorView& v) {
+      const cv::Mat rgba = SvgRenderer(ParseSvg(WriteViewSvg(v, r.parts), "view.svg", LoadOptions{}), view.size).RenderDocument();
+      cv::Mat a;
+      cv::extractChannel(rgba, a, 3);
+      return a;
+    };
+    const cv::Mat veil_mask = alpha(veil) >= 64, under = alpha(beneath) >= 128;
+    const int veil_pixels = cv::countNonZero(veil_mask), covered = cv::countNonZero(veil_mask & under);
+    EXPECT_GE(covered, 0.98 * veil_pixels) << "view " << i << ": the veil lies over nothing on " << veil_pixels - covered << " px";
+  }
+  EXPECT_GE(views_with_veil, 5);
+  const fs::path out = dir / "family";
+  RunPipeline(svg, out, options);
+  const nlohmann::json front = EvaluateFamily(out)["front"];
+  EXPECT_GE(front["alpha_iou"].get<double>(), 0.98);
+  EXPECT_LE(front["mean_delta_e2000_foreground"].get<double>(), 1.0);
+}
+
 TEST(Pipeline, SpriteSheetFramesAreTheRingsRasters) {
   const fs::path dir = testing::TempDir("pipeline_sprites");
   RunOptions options;

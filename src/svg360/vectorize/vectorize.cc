@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "svg360/lift/asset.h"
 #include "svg360/util/error.h"
 
 namespace svg360 {
@@ -245,7 +246,9 @@ PartColors ClusterPartColors(const ViewRender& view, const Part& part, bool grad
                              const cv::Rect& box, int64_t count, const VectorizeOptions& options) {
   PartColors out;
   out.layer_of = cv::Mat(box.size(), CV_8U, cv::Scalar(255));
-  if (options.trust_part_colors && part.fill.kind == Paint::Kind::kColor) {
+  // A flat fill is its own colour; a fill with a stroke around it shows two (issue 40 §2):
+  // those are clustered from the render like any other.
+  if (options.trust_part_colors && part.fill.kind == Paint::Kind::kColor && !part.stroke) {
     out.clusters.push_back({ToLab(part.color), double(count)});
     out.layer_of.setTo(0, visible);
     return out;
@@ -517,6 +520,11 @@ namespace {
 struct ViewTracing {
   explicit ViewTracing(const ViewRender& v) : view(v) {}
   const ViewRender& view;
+  // The part ids the parts' shapes are traced from, per pixel and per sample: the view's own,
+  // except that with see-through decals a part that is not one of them takes its under-labels
+  // (it is traced whole under them; issue 40 §3).
+  cv::Mat opaque_labels, opaque_samples;
+  std::vector<uint8_t> see_through;  // per label: opacity below kSeeThroughOpacity
   cv::Mat solid;       // CV_8U, coverage >= 0.5
   bool hires = false;  // tracing the renderer's per-sample part ids
   int ss = 1;          // samples per pixel side of the tracing resolution
@@ -526,6 +534,25 @@ struct ViewTracing {
 };
 
 // The mask of colour layer r > 0 of a part: its shape where the pixel's cluster is r or above.
+// Under a see-through decal a part's colour layers (a gradient's bands) go on as they are next
+// to it: each pixel of `traced` without a layer takes the nearest pixel's layer.
+void ContinueLayersUnder(cv::Mat& layer_of, const cv::Mat& traced) {
+  const cv::Mat assigned = layer_of != 255;
+  if (cv::countNonZero(assigned) == 0) return;
+  cv::Mat distance, nearest;
+  cv::distanceTransform(~assigned, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  std::vector<uint8_t> layer_at(1, 255);  // by distanceTransform's pixel label, 1-based in scan order
+  for (int y = 0; y < layer_of.rows; ++y)
+    for (int x = 0; x < layer_of.cols; ++x)
+      if (assigned.at<uint8_t>(y, x)) layer_at.push_back(layer_of.at<uint8_t>(y, x));
+  for (int y = 0; y < layer_of.rows; ++y)
+    for (int x = 0; x < layer_of.cols; ++x) {
+      if (!traced.at<uint8_t>(y, x) || assigned.at<uint8_t>(y, x)) continue;
+      const int k = nearest.at<int>(y, x);
+      if (k > 0 && size_t(k) < layer_at.size()) layer_of.at<uint8_t>(y, x) = layer_at[size_t(k)];
+    }
+}
+
 cv::Mat UpperLayerMask(const cv::Mat& shape, const cv::Mat& layer_of_hi, size_t r) {
   return shape & (layer_of_hi >= uint8_t(r)) & (layer_of_hi != 255);
 }
@@ -544,11 +571,17 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
   const cv::Rect frame(0, 0, view.labels.cols, view.labels.rows);
   const cv::Rect box = PartBox(extent, frame, options);
   const cv::Rect box_hi(box.x * ss, box.y * ss, box.width * ss, box.height * ss);
-  const cv::Mat visible = (view.labels(box) == label) & t.solid(box);
+  const bool own = t.opaque_labels.empty() || t.see_through[label];  // traced from the view's own ids
+  const cv::Mat& labels = own ? view.labels : t.opaque_labels;
+  const cv::Mat traced = (labels(box) == label) & t.solid(box);
   cv::Rect shape_box;  // in box_hi
-  cv::Mat shape = t.hires ? PartShape(view.sample_labels(box_hi), uint16_t(label), shape_box) : visible;
-  if (!t.hires) shape_box = cv::boundingRect(visible);
-  const PartColors colors = ClusterPartColors(view, info, part.gradient, visible, box, part.visible_pixels, options);
+  cv::Mat shape = t.hires ? PartShape((own ? view.sample_labels : t.opaque_samples)(box_hi), uint16_t(label), shape_box) : traced;
+  if (!t.hires) shape_box = cv::boundingRect(traced);
+  // Colours from where the part itself shows (all of its shape when a see-through decal covers it).
+  cv::Mat visible = own ? traced : (view.labels(box) == label) & t.solid(box);
+  if (!own && cv::countNonZero(visible) == 0) visible = traced;
+  PartColors colors = ClusterPartColors(view, info, part.gradient, visible, box, part.visible_pixels, options);
+  if (!own) ContinueLayersUnder(colors.layer_of, traced);
   cv::Mat layer_of_hi = colors.layer_of;  // only the upper layers read it, at tracing resolution
   if (t.hires && colors.clusters.size() > 1) cv::resize(colors.layer_of, layer_of_hi, box_hi.size(), 0, 0, cv::INTER_NEAREST);
   cv::Mat front_box = t.in_front(box_hi - t.in_front_box.tl());
@@ -580,6 +613,43 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
   return part;
 }
 
+// With see-through decals (ViewRender::under_labels): the maps the other parts are traced from
+// (ViewTracing::opaque_labels and opaque_samples), and the paint order: the other parts in the
+// order of those maps, then the see-through ones over them in their own order. Without: the
+// view's PartOrder.
+std::vector<int> SeeThroughAware(ViewTracing& t, const std::vector<Part>& parts) {
+  const ViewRender& view = t.view;
+  t.see_through.assign(parts.size() + 1, 0);
+  for (size_t i = 0; i < parts.size(); ++i) t.see_through[i + 1] = parts[i].opacity < kSeeThroughOpacity;
+  if (view.under_labels.empty()) return PartOrder(view);
+  const auto replace = [&](const cv::Mat& own, const cv::Mat& under) {
+    cv::Mat out = own.clone(), beneath;
+    under.convertTo(beneath, own.type());
+    for (int y = 0; y < own.rows; ++y)
+      for (int x = 0; x < own.cols; ++x) {
+        const int label = own.depth() == CV_8U ? own.at<uint8_t>(y, x) : own.at<uint16_t>(y, x);
+        if (label <= 0 || size_t(label) > parts.size() || !t.see_through[label]) continue;
+        if (own.depth() == CV_8U) out.at<uint8_t>(y, x) = beneath.at<uint8_t>(y, x);
+        else out.at<uint16_t>(y, x) = beneath.at<uint16_t>(y, x);
+      }
+    return out;
+  };
+  t.opaque_labels = replace(view.labels, view.under_labels);
+  if (t.hires && !view.under_sample_labels.empty()) t.opaque_samples = replace(view.sample_labels, view.under_sample_labels);
+  else t.opaque_samples = t.opaque_labels;
+  ViewRender opaque_view;
+  opaque_view.rgba = view.rgba;
+  opaque_view.depth = view.depth;
+  opaque_view.labels = t.opaque_labels;
+  const auto see_through = [&](int label) { return label > 0 && size_t(label) <= parts.size() && t.see_through[label]; };
+  std::vector<int> order;
+  for (int label : PartOrder(opaque_view))
+    if (!see_through(label)) order.push_back(label);
+  for (int label : PartOrder(view))
+    if (see_through(label)) order.push_back(label);
+  return order;
+}
+
 }  // namespace
 
 // Paper §3.4: each visible part of a view, back to front, becomes colour layers traced to
@@ -589,7 +659,6 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
   VectorView out;
   out.size = view.rgba.cols;
   out.frame = options.frame;
-  const std::vector<int> order = PartOrder(view);
   ViewTracing tracing(view);
   // Sub-pixel boundaries: trace the renderer's per-sample part ids when it kept them.
   tracing.hires = !view.sample_labels.empty() && view.supersample > 1;
@@ -597,7 +666,13 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
   cv::Mat alpha;
   cv::extractChannel(view.rgba, alpha, 3);
   tracing.solid = alpha >= 128;  // antialiased silhouette pixels belong to the shape at coverage >= 0.5
-  const std::vector<PartExtent> extents = VisibleExtents(view.labels, tracing.solid, parts.size());
+  const std::vector<int> order = SeeThroughAware(tracing, parts);
+  std::vector<PartExtent> extents = VisibleExtents(view.labels, tracing.solid, parts.size());
+  if (!tracing.opaque_labels.empty()) {  // a part under see-through decals: its whole shape
+    const std::vector<PartExtent> whole = VisibleExtents(tracing.opaque_labels, tracing.solid, parts.size());
+    for (size_t label = 1; label < extents.size(); ++label)
+      if (!tracing.see_through[label]) extents[label] = whole[label];
+  }
   // The parts in front are kept only over the union of the parts' boxes: zeroing the whole
   // view at tracing resolution (3 MB at 591 px) was 1 % of a run.
   const cv::Rect frame(0, 0, view.labels.cols, view.labels.rows);

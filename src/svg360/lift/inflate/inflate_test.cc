@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "svg360/util/testing.h"
 
 namespace svg360 {
@@ -72,6 +74,33 @@ TEST(Inflate, DecalsArePartsInsideAnEarlierPart) {
   EXPECT_EQ(root[1], 1);  // eye on the square
   EXPECT_EQ(root[2], 1);  // pupil -> eye -> square: chains resolve to the root body
   EXPECT_EQ(root[3], 0);  // sticks out: a body of its own
+}
+
+// Issue 40 §3: a veil at opacity 0.4 over a decal on a body. Its texels show the veil wherever it
+// is drawn (by coverage, not opacity), and the under-labels what lies beneath it; a body with no
+// see-through decal has none.
+TEST(Inflate, SeeThroughDecalsShowWhereDrawnAndKeepWhatLiesUnderThem) {
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="10" y="10" width="80" height="80" fill="#36c"/>
+      <circle cx="50" cy="40" r="15" fill="#fc9"/>
+      <rect x="10" y="50" width="80" height="40" fill="#fff" opacity="0.4"/>
+      <rect x="0" y="0" width="8" height="8" fill="#000"/></svg>)SVG");
+  const Asset3D asset = InflateDrawing(d, InflateOptions{});
+  const auto body = std::find_if(asset.bodies.begin(), asset.bodies.end(), [](const BodyTexture& b) { return b.part_label == 1; });
+  ASSERT_NE(body, asset.bodies.end());
+  ASSERT_FALSE(body->front_under_labels.empty());
+  // Texel coordinates: input raster pixels (256 px for 100 units) less the texture's origin.
+  const auto at = [&](const cv::Mat& labels, double ux, double uy) {
+    return labels.at<uint16_t>(int(uy * 2.56) - body->roi.y, int(ux * 2.56) - body->roi.x);
+  };
+  EXPECT_EQ(at(body->front_labels, 50, 52), 3);        // the veil over the face
+  EXPECT_EQ(at(body->front_under_labels, 50, 52), 2);  // the face under it
+  EXPECT_EQ(at(body->front_labels, 20, 80), 3);        // the veil over the body
+  EXPECT_EQ(at(body->front_under_labels, 20, 80), 1);  // the body under it
+  EXPECT_EQ(at(body->front_under_labels, 50, 40), 2);  // elsewhere the same as front_labels
+  for (const BodyTexture& other : asset.bodies)
+    if (other.part_label != 1) EXPECT_TRUE(other.front_under_labels.empty());
+  EXPECT_TRUE(HasSeeThroughDecals(asset));
 }
 
 TEST(Inflate, LaterBodiesAreInFrontWhereTheyOverlap) {

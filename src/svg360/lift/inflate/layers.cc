@@ -1,4 +1,5 @@
 // Decal classification and body textures (steps 2 and 6 of inflate.h).
+#include <algorithm>
 #include <opencv2/imgproc.hpp>
 
 #include "svg360/lift/inflate/inflate.h"
@@ -85,6 +86,41 @@ std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction) 
   return root;
 }
 
+// Each texel's part: the member with the largest contribution, front to back over `members`
+// (the part-map rule of the input stage, restricted to this body and its decals, with a
+// see-through part's contribution taken at its coverage); with
+// `skip_see_through`, the decals below kSeeThroughOpacity taken away (what lies under them).
+template <class HiddenAt>
+cv::Mat TexelLabels(const Drawing& drawing, const std::vector<int>& members, const cv::Rect& roi, int body_label,
+                    const HiddenAt& hidden_at, bool skip_see_through) {
+  cv::Mat labels(roi.size(), CV_16U, cv::Scalar(body_label));
+  cv::Mat best(roi.size(), CV_32F, cv::Scalar(0)), trans(roi.size(), CV_32F, cv::Scalar(1));
+  std::vector<float> opacity(drawing.parts.size());
+  for (size_t i = 0; i < opacity.size(); ++i) opacity[i] = float(std::clamp(drawing.parts[i].opacity, 1e-3, 1.0));
+  for (auto it = members.rbegin(); it != members.rend(); ++it) {
+    if (skip_see_through && *it != body_label && drawing.parts[*it - 1].opacity < kSeeThroughOpacity) continue;
+    const Layer& layer = drawing.layers[*it - 1];
+    const cv::Rect both = layer.roi & roi;
+    for (int y = both.y; y < both.y + both.height; ++y) {
+      for (int x = both.x; x < both.x + both.width; ++x) {
+        const float a = layer.rgba.at<cv::Vec4b>(y - layer.roi.y, x - layer.roi.x)[3] / 255.f;
+        if (a <= 0 || hidden_at(*it, y, x)) continue;
+        const int ty = y - roi.y, tx = x - roi.x;
+        float& t = trans.at<float>(ty, tx);
+        // A see-through part competes by its coverage, not its opacity: a veil at 0.45 shows
+        // wherever it is drawn over the parts under it.
+        const float weight = std::min(1.f, a / opacity[*it - 1]) * t;
+        if (weight > best.at<float>(ty, tx)) {
+          best.at<float>(ty, tx) = weight;
+          labels.at<uint16_t>(ty, tx) = static_cast<uint16_t>(*it);
+        }
+        t *= 1 - a;
+      }
+    }
+  }
+  return labels;
+}
+
 BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std::vector<int>& members,
                                BackMode back,
                                const std::map<int, cv::Mat>& hidden) {
@@ -93,11 +129,8 @@ BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std
   tex.part_label = body_label;
   tex.roi = body_layer.roi;
   const cv::Rect roi = tex.roi;
-  // Straight-alpha "over" compositing in paint order, in float; labels by largest contribution
-  // (the part-map rule of the input stage, restricted to this body and its decals).
+  // Straight-alpha "over" compositing in paint order, in float; labels by largest contribution.
   cv::Mat color(roi.size(), CV_32FC3, cv::Scalar::all(0)), alpha(roi.size(), CV_32F, cv::Scalar(0));
-  cv::Mat best(roi.size(), CV_32F, cv::Scalar(0)), trans(roi.size(), CV_32F, cv::Scalar(1));
-  tex.front_labels = cv::Mat(roi.size(), CV_16U, cv::Scalar(body_label));
   // Where a member is not painted on this body (a decal that a later body carries there).
   auto hidden_at = [&](int label, int y, int x) {
     const auto found = hidden.find(label);
@@ -122,24 +155,11 @@ BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std
       }
     }
   }
-  // Labels: front to back over members.
-  for (auto it = members.rbegin(); it != members.rend(); ++it) {
-    const Layer& layer = drawing.layers[*it - 1];
-    const cv::Rect both = layer.roi & roi;
-    for (int y = both.y; y < both.y + both.height; ++y) {
-      for (int x = both.x; x < both.x + both.width; ++x) {
-        const float a = layer.rgba.at<cv::Vec4b>(y - layer.roi.y, x - layer.roi.x)[3] / 255.f;
-        if (a <= 0 || hidden_at(*it, y, x)) continue;
-        const int ty = y - roi.y, tx = x - roi.x;
-        float& t = trans.at<float>(ty, tx);
-        if (a * t > best.at<float>(ty, tx)) {
-          best.at<float>(ty, tx) = a * t;
-          tex.front_labels.at<uint16_t>(ty, tx) = static_cast<uint16_t>(*it);
-        }
-        t *= 1 - a;
-      }
-    }
-  }
+  tex.front_labels = TexelLabels(drawing, members, roi, body_label, hidden_at, /*skip_see_through=*/false);
+  const bool see_through_decal = std::any_of(members.begin(), members.end(), [&](int label) {
+    return label != body_label && drawing.parts[label - 1].opacity < kSeeThroughOpacity;
+  });
+  if (see_through_decal) tex.front_under_labels = TexelLabels(drawing, members, roi, body_label, hidden_at, true);
   tex.front_rgba = cv::Mat(roi.size(), CV_8UC4);
   for (int y = 0; y < roi.height; ++y) {
     for (int x = 0; x < roi.width; ++x) {
@@ -149,10 +169,15 @@ BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std
                                             cv::saturate_cast<uint8_t>(alpha.at<float>(y, x) * 255.f)};
     }
   }
+  if (see_through_decal) {
+    cv::Mat rgba = tex.front_rgba.clone();  // bled the same way as the labels it stands beside
+    BleedOutward(rgba, tex.front_under_labels);
+  }
   BleedOutward(tex.front_rgba, tex.front_labels);
   if (back == BackMode::kMirror) {
     tex.back_rgba = tex.front_rgba;
     tex.back_labels = tex.front_labels;
+    tex.back_under_labels = tex.front_under_labels;
   } else {
     tex.back_rgba = body_layer.rgba.clone();
     tex.back_labels = cv::Mat(roi.size(), CV_16U, cv::Scalar(body_label));
