@@ -98,6 +98,10 @@ struct Asset3D {
   // Input-raster position of the object origin (the drawing's bounding-box centre).
   Eigen::Vector2d input_center{0, 0};
   bool has_labels = true;    // texels carry true part ids (false for imported assets)
+  // The opacity of each part by label (index 0 unused), from the lifter's part table: a texel of
+  // a see-through body shows its own part's opacity (an opaque decal on a glass is opaque; issue
+  // 40 §1). Empty: every texel takes its face's opacity.
+  std::vector<float> part_opacity;
   double bounding_radius = 0;  // max distance of a vertex from the origin, object units
 };
 

@@ -240,6 +240,34 @@ TEST(Pipeline, PartsUnderASeeThroughDecalAreTracedWholeBeneathIt) {
   EXPECT_LE(front["mean_delta_e2000_foreground"].get<double>(), 1.0);
 }
 
+// Issue 40 §1: a glass at opacity 0.5 with opaque parts inside it. Its texels show their own
+// parts' opacity (the beer is opaque, the glass half), the glass is traced although it is only
+// half opaque over the background, and what lies on it stays on it in every view.
+TEST(Pipeline, ASeeThroughBodyKeepsItsOpaquePartsOnIt) {
+  const fs::path dir = testing::TempDir("glass");
+  const fs::path svg = testing::WriteText(dir, "glass.svg", R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 64 64">
+    <path d="M12 8h32v44a6 6 0 0 1-6 6H18a6 6 0 0 1-6-6z" fill="#ffffff" opacity=".5"/>
+    <path d="M15 20h26v30a4 4 0 0 1-4 4H19a4 4 0 0 1-4-4z" fill="#f2a71b"/></svg>)SVG");
+  RunOptions options;
+  options.input.size = 128;
+  options.grid = "yaw=0:360:45,pitch=0";
+  const StageResults r = RunStages(svg, options);
+  ASSERT_EQ(r.parts.size(), 2u);
+  const cv::Mat& front = r.renders[0].rgba;
+  const int px = front.cols / 2;  // the view's centre: the beer
+  EXPECT_EQ(front.at<cv::Vec4b>(int(front.rows * 0.62), px)[3], 255);
+  EXPECT_NEAR(front.at<cv::Vec4b>(int(front.rows * 0.2), px)[3], 128, 3);  // the empty top of the glass
+  for (size_t i = 0; i < r.vectors.size(); ++i) {
+    std::set<int> drawn;
+    for (const PartVector& p : r.vectors[i].parts) drawn.insert(p.label);
+    EXPECT_TRUE(drawn.count(1)) << "view " << i << " lost the glass";
+    if (i == 0) EXPECT_TRUE(drawn.count(2)) << "view 0 lost the beer";
+  }
+  const auto glass = std::find_if(r.vectors[0].parts.begin(), r.vectors[0].parts.end(), [](const PartVector& p) { return p.label == 1; });
+  ASSERT_NE(glass, r.vectors[0].parts.end());
+  EXPECT_NEAR(glass->opacity, 0.5, 1e-9);
+}
+
 TEST(Pipeline, SpriteSheetFramesAreTheRingsRasters) {
   const fs::path dir = testing::TempDir("pipeline_sprites");
   RunOptions options;

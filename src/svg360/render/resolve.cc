@@ -21,12 +21,12 @@ int AddSample(const TileLayers& layers, const SurfaceReader& reader, int sx, int
   if (fo < 0 && fc < 0) return 0;
   if (fo < 0) {  // see-through over background: straight colour, coverage carries the opacity
     const TexelRead t = reader.Read(fc, sx, sy);
-    const float a = reader.Opacity(fc);
+    const float a = reader.TexelOpacity(fc, t.label);
     sum.Vote(t.label, 1);
     sum.min_depth = std::min(sum.min_depth, layers.clear.depth[idx]);
     sum.color += t.color * a;
     sum.coverage += a;
-    return a > 0.5f ? t.label : 0;
+    return a > 0 ? t.label : 0;  // the part is there however faint: it is traced, drawn with its opacity
   }
   const TexelRead r = reader.Read(fo, sx, sy);
   cv::Vec3f color = r.color;
@@ -34,7 +34,7 @@ int AddSample(const TileLayers& layers, const SurfaceReader& reader, int sx, int
   sum.min_depth = std::min(sum.min_depth, layers.opaque.depth[idx]);
   if (fc >= 0) {
     const TexelRead t = reader.Read(fc, sx, sy);
-    const float a = reader.Opacity(fc);
+    const float a = reader.TexelOpacity(fc, t.label);
     color = t.color * a + color * (1 - a);
     if (a > 0.5f) label = t.label;
     sum.min_depth = std::min(sum.min_depth, layers.clear.depth[idx]);

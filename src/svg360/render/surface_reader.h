@@ -91,6 +91,12 @@ class SurfaceReader {
 
   // The opacity of the face in `slot` (VisibleFaces).
   float Opacity(int slot) const { return setups_[slot].opacity; }
+  // The opacity of a texel of part `label` on the face in `slot`: its part's where the asset
+  // lists them (Asset3D::part_opacity), else the face's.
+  float TexelOpacity(int slot, int label) const {
+    const std::vector<float>& table = asset_.part_opacity;
+    return label > 0 && size_t(label) < table.size() ? table[size_t(label)] : setups_[slot].opacity;
+  }
 
   // The value (PackTexel) the face in `slot` shows everywhere, or 0 where it shows several.
   uint64_t SolidTexel(int slot) const { return solid_[slot]; }

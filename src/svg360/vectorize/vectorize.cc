@@ -613,6 +613,23 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
   return part;
 }
 
+// A see-through part over nothing shows at its opacity: its pixels are solid at half coverage,
+// alpha >= 128 x its opacity (a glass at 0.5 over the background is alpha 127 where whole).
+void AddSeeThroughCoverage(const ViewRender& view, const std::vector<Part>& parts, const std::vector<uint8_t>& see_through,
+                           cv::Mat& solid) {
+  if (std::none_of(see_through.begin(), see_through.end(), [](uint8_t s) { return s != 0; })) return;
+  for (int y = 0; y < view.labels.rows; ++y) {
+    const uint16_t* label = view.labels.ptr<uint16_t>(y);
+    const cv::Vec4b* rgba = view.rgba.ptr<cv::Vec4b>(y);
+    uint8_t* out = solid.ptr<uint8_t>(y);
+    for (int x = 0; x < view.labels.cols; ++x) {
+      const int l = label[x];
+      if (out[x] || l <= 0 || size_t(l) > parts.size() || !see_through[size_t(l)]) continue;
+      if (rgba[x][3] > 0 && rgba[x][3] >= 128.0 * parts[size_t(l) - 1].opacity) out[x] = 255;
+    }
+  }
+}
+
 // With see-through decals (ViewRender::under_labels): the maps the other parts are traced from
 // (ViewTracing::opaque_labels and opaque_samples), and the paint order: the other parts in the
 // order of those maps, then the see-through ones over them in their own order. Without: the
@@ -667,6 +684,7 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
   cv::extractChannel(view.rgba, alpha, 3);
   tracing.solid = alpha >= 128;  // antialiased silhouette pixels belong to the shape at coverage >= 0.5
   const std::vector<int> order = SeeThroughAware(tracing, parts);
+  AddSeeThroughCoverage(view, parts, tracing.see_through, tracing.solid);
   std::vector<PartExtent> extents = VisibleExtents(view.labels, tracing.solid, parts.size());
   if (!tracing.opaque_labels.empty()) {  // a part under see-through decals: its whole shape
     const std::vector<PartExtent> whole = VisibleExtents(tracing.opaque_labels, tracing.solid, parts.size());

@@ -114,6 +114,12 @@ BodyPlan PlanBodies(const Drawing& drawing, double decal_inside, LiftReport& rep
   for (int d = 0; d < n; ++d) {
     if (root[d] == 0) continue;
     const Layer& decal = drawing.layers[d];
+    // Where the decal is drawn: alpha at least half its peak (a see-through decal's is its opacity).
+    cv::Mat decal_alpha;
+    cv::extractChannel(decal.rgba, decal_alpha, 3);
+    double peak = 0;
+    cv::minMaxLoc(decal_alpha, nullptr, &peak);
+    const int drawn = peak >= 255 ? 128 : std::max(1, int(std::lround(peak * 0.5)));
     cv::Mat covered(decal.roi.size(), CV_8U, cv::Scalar(0));
     for (int b = root[d]; b < d; ++b) {  // 0-based b: the bodies painted after the root
       if (root[b] != 0) continue;
@@ -125,7 +131,7 @@ BodyPlan PlanBodies(const Drawing& drawing, double decal_inside, LiftReport& rep
         for (int x = both.x; x < both.x + both.width; ++x)
           if (body.rgba.at<cv::Vec4b>(y - body.roi.y, x - body.roi.x)[3] >= 128) {
             here.at<uint8_t>(y - decal.roi.y, x - decal.roi.x) = 255;
-            shared += decal.rgba.at<cv::Vec4b>(y - decal.roi.y, x - decal.roi.x)[3] >= 128;
+            shared += decal.rgba.at<cv::Vec4b>(y - decal.roi.y, x - decal.roi.x)[3] >= drawn;
           }
       if (shared >= 4) {
         plan.members[b + 1].push_back(d + 1);
@@ -188,6 +194,8 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
   cv::extractChannel(drawing.raster, alpha, 3);
   const cv::Rect bbox = cv::boundingRect(alpha);
   asset.input_center = {bbox.x + bbox.width / 2.0, bbox.y + bbox.height / 2.0};
+  asset.part_opacity.assign(drawing.parts.size() + 1, 1.f);
+  for (size_t i = 0; i < drawing.parts.size(); ++i) asset.part_opacity[i + 1] = float(std::clamp(drawing.parts[i].opacity, 0.0, 1.0));
   asset.center = asset.input_center;
   frame.input_center = asset.input_center;
   const double longest = double(std::max(bbox.width, bbox.height)) / frame.size;

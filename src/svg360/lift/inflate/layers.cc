@@ -49,6 +49,26 @@ void BleedOutward(cv::Mat& rgba, cv::Mat& labels) {
   }
 }
 
+// A see-through part (shading, a veil) over several earlier parts, none of which holds it alone,
+// is a decal when their union holds it: its parent is the earliest of them, so that it is
+// painted on every body after that one it covers (PlanBodies) and drawn over them (issue 40 §3).
+// 0 when the union does not hold it.
+int SeeThroughParent(const std::vector<cv::Mat>& masks, const Drawing& drawing, int i, double inside_fraction) {
+  const cv::Rect ri = drawing.layers[i].roi;
+  cv::Mat under(ri.size(), CV_8U, cv::Scalar(0));
+  int earliest = -1;
+  for (int j = i - 1; j >= 0; --j) {
+    const cv::Rect both = ri & drawing.layers[j].roi;
+    if (both.area() == 0 || masks[j].empty()) continue;
+    const cv::Mat shared = masks[i](both - ri.tl()) & masks[j](both - drawing.layers[j].roi.tl());
+    if (cv::countNonZero(shared) < 4) continue;
+    under(both - ri.tl()) |= shared;
+    earliest = j;
+  }
+  if (earliest < 0 || cv::countNonZero(under) < inside_fraction * cv::countNonZero(masks[i])) return 0;
+  return earliest + 1;
+}
+
 }  // namespace
 
 std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction) {
@@ -75,6 +95,7 @@ std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction) 
         break;
       }
     }
+    if (parent[i] == 0 && drawing.parts[i].opacity < kSeeThroughOpacity) parent[i] = SeeThroughParent(masks, drawing, i, inside_fraction);
   }
   // Chains resolve to the root body.
   std::vector<int> root(n, 0);
