@@ -59,8 +59,10 @@ enum class LineRole {
   kBody,   // a region the strokes enclose: drawn as its visible outline
   kDecal,  // a stroke lying on a body (a mane, an eye): drawn as its centre line
   kFree,   // a stroke standing free (steam, spokes, a tail): a thin tube, drawn as its centre line
+  kFill,   // a filled element among the strokes (--style auto; a cart's wheels): drawn filled
 };
-inline constexpr EnumNames<LineRole, 3> kLineRoleNames{{{LineRole::kBody, "body"}, {LineRole::kDecal, "decal"}, {LineRole::kFree, "free"}}};
+inline constexpr EnumNames<LineRole, 4> kLineRoleNames{
+    {{LineRole::kBody, "body"}, {LineRole::kDecal, "decal"}, {LineRole::kFree, "free"}, {LineRole::kFill, "fill"}}};
 inline std::string ToString(LineRole value) { return NameOf(kLineRoleNames, value); }
 
 // How every line of one part is stroked: the input element's stroke, as resolved.
@@ -75,6 +77,8 @@ struct LinePart {
   LineRole role = LineRole::kBody;
   int host = 0;  // kDecal: the label of the body it lies on
   LineStroke stroke;
+  Rgb fill;                 // kFill: the element's fill colour
+  double fill_opacity = 1;  // kFill
   std::string element;  // the input element whose strokes made it
 };
 
@@ -98,8 +102,10 @@ bool UsesLinePath(const Drawing& drawing, const LineOptions& options);
 // Replaces the drawing's parts, layers, raster, part map and palette by solid ones: one body per
 // region the strokes enclose (grown to the strokes' centre lines, holes filled, outer bodies
 // painted first), then one part per connected run of stroke that separates nothing (decal when a
-// body holds it, free otherwise). Part ids are those of the input element whose strokes made the
-// part (suffixed -2, -3 where one element makes several). The document and canvas are kept.
+// body holds it, free otherwise). With --style auto, an element that is filled and not stroked
+// stays a filled part of its own (kFill: style belongs to each element, issue 40 §2). Part ids
+// are those of the input element whose strokes made the part (suffixed -2, -3 where one element
+// makes several). The document and canvas are kept.
 LineDrawing SolidifyLines(Drawing& drawing, const LineOptions& options);
 
 // One view as a line icon: per visible part, the centre lines it owns (a body its outline where

@@ -96,6 +96,36 @@ TEST(Lines, EnclosedRegionsBecomeBodiesAndOtherStrokesStayLines) {
   EXPECT_GT(drawing.ForegroundPixels(), cv::countNonZero(AlphaMask(lines.input_raster)));
 }
 
+// Issue 40 §2: a cart whose frame is stroked and whose wheels are filled circles. Style belongs
+// to each element: with --style auto the wheels stay filled parts (kFill) of their own colour
+// and shape; --style lines still makes everything lines.
+TEST(Lines, FilledElementsAmongStrokesStayFilled) {
+  const char* cart = R"(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 24 24">
+    <path id="frame" d="M2 3h3l2.5 11h11l2-7H6.5" fill="none" stroke="#222" stroke-width="2" stroke-linecap="round"/>
+    <circle id="wheel" cx="9" cy="19" r="2" fill="#a33"/><circle id="wheel2" cx="17" cy="19" r="2" fill="#a33"/></svg>)";
+  Drawing drawing = DrawingOf(cart);
+  ASSERT_TRUE(UsesLinePath(drawing, {}));
+  const LineDrawing lines = SolidifyLines(drawing, {});
+  std::map<std::string, std::pair<LinePart, Part>> by_id;
+  for (size_t i = 0; i < drawing.parts.size(); ++i) by_id[drawing.parts[i].id] = {lines.parts[i], drawing.parts[i]};
+  ASSERT_TRUE(by_id.count("wheel") && by_id.count("wheel2"));
+  const double unit = 512 / 24.0;
+  for (const char* id : {"wheel", "wheel2"}) {
+    const auto& [line, part] = by_id[id];
+    EXPECT_EQ(line.role, LineRole::kFill) << id;
+    EXPECT_EQ(ToHex(line.fill), "#aa3333");
+    EXPECT_EQ(ToHex(part.color), "#aa3333");
+    // The disc itself, not a ring around it: pi r^2 with r = 2 units.
+    EXPECT_NEAR(double(part.coverage_area), CV_PI * std::pow(2 * unit, 2), 0.05 * CV_PI * std::pow(2 * unit, 2)) << id;
+  }
+  EXPECT_NE(by_id["frame"].first.role, LineRole::kFill);
+  EXPECT_EQ(lines.ToJson()["parts"][drawing.parts.size() - 1]["role"], "fill");
+  LineOptions forced;
+  forced.style = DrawingStyle::kLines;
+  Drawing all_lines = DrawingOf(cart);
+  for (const LinePart& p : SolidifyLines(all_lines, forced).parts) EXPECT_NE(p.role, LineRole::kFill);
+}
+
 TEST(Lines, CentreLineOfAStraightStrokeReachesItsEnds) {
   const std::vector<cv::Point> bar = {{60, 200}, {340, 200}};
   const auto lines = StrokeCentreLines(StrokeMask(bar, 40), 12, 40);

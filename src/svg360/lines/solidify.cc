@@ -25,9 +25,14 @@ void LineOptions::Check() const {
 nlohmann::json LineDrawing::ToJson() const {
   nlohmann::json roles = nlohmann::json::array();
   for (const LinePart& p : parts) {
-    nlohmann::json j = {{"role", ToString(p.role)}, {"element", p.element}, {"stroke", ToHex(p.stroke.color)},
-                        {"stroke_width", p.stroke.width}, {"linecap", p.stroke.linecap},
-                        {"linejoin", p.stroke.linejoin}};
+    nlohmann::json j = {{"role", ToString(p.role)}, {"element", p.element}};
+    if (p.role == LineRole::kFill) {  // a filled element: drawn filled, not stroked
+      j["fill"] = ToHex(p.fill);
+      j["fill_opacity"] = p.fill_opacity;
+    } else {
+      j.update({{"stroke", ToHex(p.stroke.color)}, {"stroke_width", p.stroke.width}, {"linecap", p.stroke.linecap},
+                {"linejoin", p.stroke.linejoin}});
+    }
     if (p.role == LineRole::kDecal) j["host"] = p.host;
     roles.push_back(std::move(j));
   }
@@ -268,6 +273,24 @@ Rgb BodyTint(Rgb stroke) {
 
 // The pieces as the drawing's parts and layers, bodies first (outer before the ones they hold),
 // then decals, then free strokes; ids are the making element's, suffixed where taken.
+// The elements that are filled and not stroked, each a kFill piece over the pixels it shows
+// (the part map's), taken out of `ink` so that the strokes alone make bodies and lines.
+std::vector<SolidPiece> FillPieces(const Drawing& drawing, cv::Mat& ink) {
+  std::vector<SolidPiece> fills;
+  for (const Part& part : drawing.parts) {
+    if (part.fill.kind == Paint::Kind::kNone || part.stroke) continue;
+    SolidPiece piece;
+    piece.mask = (drawing.part_map == part.label) & ink;
+    piece.area = cv::countNonZero(piece.mask);
+    if (piece.area == 0) continue;
+    piece.role = LineRole::kFill;
+    piece.element = part.label;
+    ink.setTo(0, piece.mask);
+    fills.push_back(std::move(piece));
+  }
+  return fills;
+}
+
 void ReplaceParts(Drawing& drawing, std::vector<SolidPiece>& pieces, const std::vector<Part>& input_parts,
                   LineDrawing& lines) {
   std::stable_sort(pieces.begin(), pieces.end(), [](const SolidPiece& a, const SolidPiece& b) {
@@ -301,7 +324,7 @@ void ReplaceParts(Drawing& drawing, std::vector<SolidPiece>& pieces, const std::
                       element.stroke_width > 0 ? element.stroke_width : 1.0, element.stroke_linecap,
                       element.stroke_linejoin};
     part.fill.kind = Paint::Kind::kColor;
-    part.color = piece.role == LineRole::kBody ? BodyTint(stroke.color) : stroke.color;
+    part.color = piece.role == LineRole::kBody ? BodyTint(stroke.color) : piece.role == LineRole::kFill ? element.color : stroke.color;
     part.fill.color = part.color;
     part.bbox = cv::boundingRect(piece.mask);
     part.coverage_area = cv::countNonZero(piece.mask);
@@ -317,6 +340,8 @@ void ReplaceParts(Drawing& drawing, std::vector<SolidPiece>& pieces, const std::
     line.role = piece.role;
     line.host = piece.role == LineRole::kDecal ? label_of_region[piece.host_region] : 0;
     line.stroke = stroke;
+    line.fill = element.color;
+    line.fill_opacity = element.opacity;
     line.element = element.id;
     lines.parts.push_back(line);
   }
@@ -358,6 +383,9 @@ LineDrawing SolidifyLines(Drawing& drawing, const LineOptions& options) {
   // per run of stroke that separates nothing; the pieces as the drawing's parts.
   const double w = lines.width_px;
   cv::Mat ink = InkMask(drawing.raster);
+  // Filled elements among the strokes keep their fills (auto only: --style lines outlines them).
+  std::vector<SolidPiece> fills;
+  if (options.style == DrawingStyle::kAuto) fills = FillPieces(drawing, ink);
   int count = 0;
   const cv::Mat regions = EnclosedRegions(ink, options.min_body_area_widths * w * w, count);
   const InkClass ink_class = ClassifyInk(ink, regions, count, w);
@@ -379,6 +407,7 @@ LineDrawing SolidifyLines(Drawing& drawing, const LineOptions& options) {
   for (int r = 1; r <= count; ++r)
     AddStrokePieces(ink_class.decal == r, LineRole::kDecal, r, min_stroke_area, drawing.layers, pieces);
   AddStrokePieces(ink_class.free, LineRole::kFree, 0, min_stroke_area, drawing.layers, pieces);
+  for (SolidPiece& fill : fills) pieces.push_back(std::move(fill));
   if (pieces.empty()) {
     throw InputError(drawing.doc.source + ": --style lines found no stroke to draw (no ink at " +
                      std::to_string(drawing.size()) + " px)");

@@ -9,6 +9,7 @@
 #include "svg360/lines/lines.h"
 #include "svg360/segment/segment.h"
 #include "svg360/util/opencv_extra.h"
+#include "svg360/vectorize/trace.h"
 
 namespace svg360 {
 
@@ -60,7 +61,7 @@ cv::Mat BodyLabels(const cv::Mat& labels, const std::vector<LinePart>& parts) {
 std::vector<LinePart> ViewRoles(const cv::Mat& labels, const std::vector<LinePart>& parts, double px_per_unit) {
   std::vector<LinePart> roles = parts;
   for (size_t i = 0; i < roles.size(); ++i) {
-    if (roles[i].role == LineRole::kBody) continue;
+    if (roles[i].role == LineRole::kBody || roles[i].role == LineRole::kFill) continue;
     const cv::Mat mask = labels == static_cast<int>(i + 1);
     const cv::Rect box = (cv::boundingRect(mask) - cv::Point(1, 1) + cv::Size(2, 2)) & cv::Rect(0, 0, mask.cols, mask.rows);
     if (box.area() == 0) continue;
@@ -326,6 +327,27 @@ std::vector<std::vector<cv::Point2f>> StrokeCentreLines(const cv::Mat& mask, dou
   return out;
 }
 
+namespace {
+
+// A filled element of a mixed drawing (LineRole::kFill): its shape in the view traced as one
+// filled layer of its own colour, at the renderer's sample resolution where it kept it.
+PartVector FilledPart(const ViewRender& view, int label, const LinePart& part, const PathFrame& frame) {
+  PartVector out;
+  out.label = label;
+  out.opacity = part.fill_opacity;
+  const bool hires = !view.sample_labels.empty() && view.supersample > 1;
+  const cv::Mat mask = hires ? view.sample_labels == label : view.labels == label;
+  if (cv::countNonZero(mask) == 0) return out;
+  ColorLayer layer;
+  layer.color = part.fill;
+  layer.subpaths = TraceMask(mask, cv::Point2d(0, 0), TraceOptions{}, hires ? view.supersample : 1, frame);
+  layer.pixels = cv::countNonZero(view.labels == label);
+  if (!layer.subpaths.empty()) out.layers.push_back(std::move(layer));
+  return out;
+}
+
+}  // namespace
+
 VectorView TraceLineView(const ViewRender& view, const LineDrawing& lines, const LineOptions& options,
                          const PathFrame& frame, double pixels_per_unit) {
   VectorView out;
@@ -352,7 +374,7 @@ VectorView TraceLineView(const ViewRender& view, const LineDrawing& lines, const
   for (int y = 0; y < view.labels.rows; ++y) {
     const uint16_t* l = view.labels.ptr<uint16_t>(y);
     for (int x = 0; x < view.labels.cols; ++x)
-      if (l[x] && RoleOf(parts, l[x]).role != LineRole::kBody) strokes_visible.insert(l[x]);
+      if (l[x] && RoleOf(parts, l[x]).role != LineRole::kBody && RoleOf(parts, l[x]).role != LineRole::kFill) strokes_visible.insert(l[x]);
   }
   for (int label : strokes_visible) {
     const double width_px = RoleOf(parts, label).stroke.width * view_px_per_unit;
@@ -366,9 +388,14 @@ VectorView TraceLineView(const ViewRender& view, const LineDrawing& lines, const
   }
 
   for (int label : PartOrder(view)) {
+    const LinePart& part = RoleOf(parts, label);
+    if (part.role == LineRole::kFill) {
+      PartVector filled = FilledPart(view, label, part, frame);
+      if (!filled.layers.empty()) out.parts.push_back(std::move(filled));
+      continue;
+    }
     auto it = traced.find(label);
     if (it == traced.end() || it->second.empty()) continue;
-    const LinePart& part = RoleOf(parts, label);
     StrokeLayer stroke;
     stroke.color = part.stroke.color;
     stroke.opacity = part.stroke.opacity;
