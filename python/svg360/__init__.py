@@ -99,11 +99,11 @@ def make_family(svg, size=512, grid="default", *, name="drawing.svg", threads=0,
     The GIL is released while the family is made, so other Python threads run meanwhile.
     """
     if isinstance(svg, bytes):
-        svg = svg.decode("utf-8")
+        svg = svg.decode("utf-8-sig")
     if isinstance(svg, os.PathLike):
         svg, is_text = os.fspath(svg), False
     elif isinstance(svg, str):
-        is_text = svg.lstrip().startswith("<")
+        is_text = svg.lstrip("\ufeff \t\r\n").startswith("<")  # SVG text (a byte-order mark allowed)
     else:
         raise TypeError(f"make_family: svg must be a path or SVG text, not {type(svg).__name__}")
     args = ["--size", str(size), "--grid", str(grid)] + _flags(run_options)

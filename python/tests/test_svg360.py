@@ -87,6 +87,9 @@ def test_svg_text_is_the_same_family_as_its_file(dolphin):
     assert [v.svg for v in fam.views] == [v.svg for v in dolphin.views]
     assert fam.manifest == dolphin.manifest
     assert svg360.make_family(text.encode(), size=128, grid=RING).manifest["input"] == "drawing.svg"
+    # A byte-order mark before the text (as some editors save it) is still text.
+    assert svg360.make_family("\ufeff" + text, size=128, grid=RING).views[0].svg == dolphin.views[0].svg
+    assert svg360.make_family(b"\xef\xbb\xbf" + text.encode(), size=128, grid=RING).views[0].svg == dolphin.views[0].svg
 
 
 def test_run_options_are_the_programs_flags(tmp_path):

@@ -27,11 +27,16 @@ target_compile_definitions(svg360_python PRIVATE SVG360_VERSION="${PROJECT_VERSI
 # The stages stay private to the module, as in libsvg360.
 target_link_options(svg360_python PRIVATE -Wl,--exclude-libs,ALL)
 set_target_properties(svg360_python PROPERTIES OUTPUT_NAME _svg360 LIBRARY_OUTPUT_DIRECTORY ${SVG360_PYTHON_PACKAGE})
-add_custom_command(TARGET svg360_python POST_BUILD
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${PROJECT_SOURCE_DIR}/python/svg360/__init__.py ${SVG360_PYTHON_PACKAGE}/__init__.py
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${SVG360_PYTHON_PACKAGE}/modules
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:svg360_opencv_extra> ${SVG360_PYTHON_PACKAGE}/modules/
+# The package's Python files follow their sources on every build; the OpenCV module is copied
+# beside the native part whenever that is linked.
+add_custom_command(OUTPUT ${SVG360_PYTHON_PACKAGE}/__init__.py
+  COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/python/svg360/__init__.py ${SVG360_PYTHON_PACKAGE}/__init__.py
   DEPENDS ${PROJECT_SOURCE_DIR}/python/svg360/__init__.py)
+add_custom_target(svg360_python_files ALL DEPENDS ${SVG360_PYTHON_PACKAGE}/__init__.py)
+add_dependencies(svg360_python svg360_python_files)
+add_custom_command(TARGET svg360_python POST_BUILD
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SVG360_PYTHON_PACKAGE}/modules
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:svg360_opencv_extra> ${SVG360_PYTHON_PACKAGE}/modules/)
 
 # Installed where Debian's Python looks (PREFIX/lib/python3/dist-packages: /usr for the .deb;
 # scripts/install.sh points the user's Python at a ~/.local prefix with a .pth file).
