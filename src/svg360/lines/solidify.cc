@@ -41,7 +41,7 @@ nlohmann::json LineDrawing::ToJson() const {
 
 namespace {
 
-bool IsStrokeOnly(const Part& part) { return part.fill.kind == Paint::Kind::kNone && part.stroke.has_value(); }
+bool IsStrokeOnly(const Part& part) { return part.fill.kind == Paint::Kind::kNone && part.stroke.has_value() && !part.markers; }
 
 // The ink: where the drawing paints at least half opaque.
 cv::Mat InkMask(const cv::Mat& raster) { return AlphaMask(raster, 128); }

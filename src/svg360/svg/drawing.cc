@@ -148,6 +148,23 @@ cv::Mat ComputePartMap(const std::vector<Layer>& layers, const cv::Mat& raster) 
   return labels;
 }
 
+namespace {
+
+// Whether the element or an ancestor (markers are inherited) names a marker, as an attribute or
+// in its style attribute.
+bool DrawsMarkers(pugi::xml_node node) {
+  for (; node && node.type() == pugi::node_element; node = node.parent()) {
+    for (const char* name : {"marker-start", "marker-mid", "marker-end", "marker"}) {
+      const std::string_view value = node.attribute(name).value();
+      if (!value.empty() && value != "none") return true;
+    }
+    if (std::string_view(node.attribute("style").value()).find("marker") != std::string_view::npos) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 Drawing BuildDrawing(Document doc, const InputOptions& options) {
   options.Check();
   Drawing drawing;
@@ -157,6 +174,10 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
   drawing.raster = renderer.RenderDocument();
 
   std::vector<Layer> layers = RenderLayers(doc, renderer, drawables, options.max_layer_bytes);
+  // A <style> sheet with rules: its selectors are rendered by librsvg but not resolved here.
+  bool style_sheet = false;
+  for (const pugi::xpath_node& node : doc.xml().select_nodes("//*[local-name()='style']"))
+    style_sheet |= std::string_view(node.node().child_value()).find('{') != std::string_view::npos;
   for (size_t i = 0; i < drawables.size(); ++i) {
     const DrawableElement& element = drawables[i];
     Layer& layer = layers[i];
@@ -168,6 +189,7 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
     part.paint_order = static_cast<int>(drawing.parts.size());
     part.label = part.paint_order + 1;
     const ComputedStyle style = ResolveStyle(doc, element.node);
+    part.markers = DrawsMarkers(element.node);
     part.fill = style.fill;
     part.opacity = style.opacity * style.fill_opacity * (style.fill.kind == Paint::Kind::kColor ? style.fill.alpha : 1.0);
     if (style.stroke.kind == Paint::Kind::kColor && style.stroke_width > 0) {
@@ -178,7 +200,10 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
       part.stroke_linejoin = style.stroke_linejoin;
     }
     const std::optional<Rgb> measured = MeanColor(layer);
-    if (style.fill.kind == Paint::Kind::kColor) {
+    if (style_sheet && measured) {  // the attributes may not be what is drawn
+      part.color = *measured;
+      part.color_measured = true;
+    } else if (style.fill.kind == Paint::Kind::kColor) {
       part.color = style.fill.color;
     } else if (style.fill.kind == Paint::Kind::kNone && part.stroke) {
       part.color = *part.stroke;

@@ -39,11 +39,17 @@ struct Part {
   // The part's representative colour: its solid fill; for a gradient, the area-weighted mean of
   // its rendered pixels; for stroke-only shapes, the stroke; else the measured mean colour.
   Rgb color;
+  // The colour is its rendered pixels' mean, not a fill the document states: the document has
+  // a <style> sheet, whose rules svg360 does not resolve (librsvg renders them).
+  bool color_measured = false;
   double opacity = 1.0;  // opacity x fill-opacity (x colour alpha), as resolved
   std::optional<Rgb> stroke;
   double stroke_width = 0;  // user units of the element (before its transforms)
   double stroke_opacity = 1.0;  // opacity x stroke-opacity
   std::string stroke_linecap = "butt", stroke_linejoin = "miter";
+  // It draws markers (marker-start, -mid, -end: arrowheads), painted as shapes of their own, so
+  // it is not a plain stroke for the line path.
+  bool markers = false;
   int64_t visible_area = 0;   // pixels where this part wins the part map
   int64_t coverage_area = 0;  // pixels its own layer covers (alpha > 0), also where hidden
   cv::Rect bbox;              // of its coverage, in raster pixels

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "svg360/color/color.h"
+
 #include <cstdlib>
 
 #include "svg360/util/error.h"
@@ -77,6 +79,26 @@ TEST(Drawing, GradientPartHasMeanColourAndStopsInPalette) {
   EXPECT_EQ(d.parts[0].fill.kind, Paint::Kind::kGradient);
   EXPECT_NEAR(d.parts[0].color.r, 128, 6);  // mean of a black-to-white ramp
   ASSERT_EQ(d.palette.size(), 2u);
+}
+
+// Issue 40: what the attributes do not say. A <style> sheet's rules are rendered by librsvg but
+// not resolved here, so such parts take their rendered colour (and say so); an element that
+// draws markers is flagged (its arrowheads are shapes, not its stroke).
+TEST(Drawing, StyleSheetColoursAreMeasuredAndMarkersFlagged) {
+  const Drawing sheet = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <style>.a { fill: #2a9d8f }</style><rect class="a" x="10" y="10" width="80" height="80"/></svg>)SVG");
+  ASSERT_EQ(sheet.parts.size(), 1u);
+  EXPECT_TRUE(sheet.parts[0].color_measured);
+  EXPECT_LT(DeltaE2000(sheet.parts[0].color, Rgb{0x2a, 0x9d, 0x8f}), 1.0) << ToHex(sheet.parts[0].color);
+  const Drawing plain = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect fill="#2a9d8f" x="10" y="10" width="80" height="80"/></svg>)SVG");
+  EXPECT_FALSE(plain.parts[0].color_measured);
+  EXPECT_FALSE(plain.parts[0].markers);
+  const Drawing arrow = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <defs><marker id="m" viewBox="0 0 10 10" refX="5" refY="5" markerWidth="4" markerHeight="4"><path d="M0 0L10 5L0 10z"/></marker></defs>
+      <g marker-end="url(#m)"><path d="M10 90L80 20" fill="none" stroke="#000" stroke-width="6"/></g></svg>)SVG");
+  ASSERT_EQ(arrow.parts.size(), 1u);
+  EXPECT_TRUE(arrow.parts[0].markers);  // inherited from the group
 }
 
 TEST(Drawing, GroupModeMakesOnePartPerTopLevelGroup) {

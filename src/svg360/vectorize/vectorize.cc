@@ -248,7 +248,7 @@ PartColors ClusterPartColors(const ViewRender& view, const Part& part, bool grad
   out.layer_of = cv::Mat(box.size(), CV_8U, cv::Scalar(255));
   // A flat fill is its own colour; a fill with a stroke around it shows two (issue 40 §2):
   // those are clustered from the render like any other.
-  if (options.trust_part_colors && part.fill.kind == Paint::Kind::kColor && !part.stroke) {
+  if (options.trust_part_colors && part.fill.kind == Paint::Kind::kColor && !part.stroke && !part.color_measured) {
     out.clusters.push_back({ToLab(part.color), double(count)});
     out.layer_of.setTo(0, visible);
     return out;
