@@ -87,6 +87,35 @@ PartEdit ParsePartEdit(const std::string& text) {
   return edit;
 }
 
+nlohmann::json EditToJson(const PartEdit& edit) {
+  switch (edit.action) {
+    case PartEdit::Action::kFill: return {{"part", edit.part}, {"fill", edit.value}};
+    case PartEdit::Action::kRename: return {{"part", edit.part}, {"rename", edit.value}};
+    case PartEdit::Action::kRemove: break;
+  }
+  return {{"part", edit.part}, {"remove", true}};
+}
+
+std::vector<PartEdit> RecordedEdits(const nlohmann::json& manifest) {
+  std::vector<PartEdit> edits;
+  if (!manifest.contains("edits")) return edits;
+  for (const nlohmann::json& j : manifest.at("edits")) {
+    PartEdit e;
+    e.part = j.value("part", std::string());
+    if (j.contains("fill")) {
+      e.action = PartEdit::Action::kFill;
+      e.value = j.at("fill").get<std::string>();
+    } else if (j.contains("rename")) {
+      e.action = PartEdit::Action::kRename;
+      e.value = j.at("rename").get<std::string>();
+    } else {
+      e.action = PartEdit::Action::kRemove;
+    }
+    edits.push_back(e);
+  }
+  return edits;
+}
+
 EditSummary EditFamily(const fs::path& folder, const std::vector<PartEdit>& requested) {
   const fs::path manifest_path = folder / "manifest.json";
   nlohmann::json manifest = ReadManifest(folder);
@@ -152,6 +181,7 @@ EditSummary EditFamily(const fs::path& folder, const std::vector<PartEdit>& requ
     if (e.action == PartEdit::Action::kFill) p["color"] = ToHex(ParseFill(e.value, "--fill"));
     if (e.action == PartEdit::Action::kRename) p["name"] = e.value;
     if (e.action == PartEdit::Action::kRemove) p["removed"] = true;
+    manifest["edits"].push_back(EditToJson(e));  // what a re-lift applies again (RecordedEdits)
   }
   new_files["manifest.json"] = manifest.dump(2) + "\n";
   std::vector<std::string> all_views;

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace svg360 {
 
 struct PartEdit {
@@ -22,6 +24,13 @@ struct EditSummary {
   int views_changed = 0;
   int paths_changed = 0;
 };
+
+// An edit as manifest.json's "edits" records it: {"part", "fill"|"rename": VALUE} or
+// {"part", "remove": true}.
+nlohmann::json EditToJson(const PartEdit& edit);
+// The edits a family's manifest records, in the order they were applied (EditFamily appends
+// them), so a family lifted again (svg360 edit --depth) gets its colours, names and removals back.
+std::vector<PartEdit> RecordedEdits(const nlohmann::json& manifest);
 
 // Applies `edits` in order to the family in `folder` (an output of `svg360 run`). Unknown part
 // ids or names, names several parts share, bad colours and a folder without manifest.json are InputErrors and change nothing. The

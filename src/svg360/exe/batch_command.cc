@@ -39,21 +39,6 @@ int64_t ParseBytes(const std::string& text, const std::string& what) {
   return static_cast<int64_t>(value * scale);
 }
 
-// The `run` options given on the batch's command line, as arguments for each item's `svg360 run`.
-std::vector<std::string> ForwardedRunArguments(const RunOptionSet& set) {
-  std::vector<std::string> args;
-  for (const CLI::Option* option : set.options) {
-    if (option->count() == 0 || option->get_lnames().empty()) continue;
-    const std::string name = "--" + option->get_lnames().front();
-    if (option->get_type_size() == 0) {  // a flag
-      args.push_back(name);
-      continue;
-    }
-    for (const std::string& value : option->results()) args.push_back(name + "=" + value);
-  }
-  return args;
-}
-
 // SHA-256 of what makes two runs of an item the same: the resolved options (not the thread count
 // or the debug folder, which change no output byte) and the program's version.
 std::string OptionsHash(const RunOptions& options) {
@@ -93,7 +78,7 @@ Action AddBatchCommand(CLI::App& cmd, const GlobalOptions& global) {
   return [state, run, &global]() {
     batch::BatchOptions& options = state->options;
     const RunOptions resolved = run.resolve();  // bad run options fail here, before any item
-    options.run_args = ForwardedRunArguments(run);
+    options.run_args = GivenRunFlags(run.options);
     if (global.verbose) options.run_args.push_back("-v");
     options.options_sha256 = OptionsHash(resolved);
     options.limits.memory_bytes = ParseBytes(state->item_memory, "--item-memory");

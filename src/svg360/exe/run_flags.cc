@@ -28,7 +28,7 @@ struct RunFlags {
   std::string depth_model = "object", style = "auto";
   std::string axes = "detect", splat_filter = "auto";
   bool keep_file_axes = false;
-  std::vector<std::string> part_shapes;
+  std::vector<std::string> part_shapes, part_depths;
   RunOptions options;
 };
 
@@ -130,6 +130,9 @@ void AddShapeFlags(CLI::App& cmd, RunFlags& flags) {
   cmd.add_option("--profile-box-bevel", o.lift.profile_box_bevel, "object model, that box's bevel / its depth")
       ->capture_default_str();
   cmd.add_option("--part-shape", flags.part_shapes, "per part: ID=inflate|revolve|extrude|round (repeatable)");
+  cmd.add_option("--part-depth", flags.part_depths, "per part: ID=S, that body's thickness x S in (0, 8] (repeatable)");
+  cmd.add_option("--part-flat", o.lift.flat_parts, "per part: ID is a sticker on the part under it (repeatable)");
+  cmd.add_option("--depth-scale", o.lift.depth_scale, "the whole object's depth x S, in (0, 8]")->capture_default_str();
   cmd.add_option("--thickness", o.lift.thickness, "extrude: slab thickness / drawing size")->capture_default_str();
   cmd.add_option("--bevel", o.lift.bevel, "extrude: bevel width / thickness (0 = sharp)")->capture_default_str();
 }
@@ -178,6 +181,22 @@ void AddOutputFlags(CLI::App& cmd, RunFlags& flags, bool with_exports) {
 }
 
 // The parsed flags as checked RunOptions (InputError on a bad value).
+// "ID=S" of --part-depth.
+std::pair<std::string, double> ParsePartDepth(const std::string& spec) {
+  const size_t eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError("--part-depth: expected ID=S, got '" + spec + "'");
+  const std::string number = spec.substr(eq + 1);
+  size_t used = 0;
+  double scale = 0;
+  try {
+    scale = std::stod(number, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != number.size()) throw InputError("--part-depth: '" + number + "' is not a number (" + spec + ")");
+  return {spec.substr(0, eq), scale};
+}
+
 RunOptions ResolveRunOptions(const RunFlags& flags, bool segmentation_chosen, const GlobalOptions& global) {
   RunOptions options = flags.options;  // a copy: resolve may be called more than once
   options.segmentation_chosen = segmentation_chosen;
@@ -207,6 +226,7 @@ RunOptions ResolveRunOptions(const RunFlags& flags, bool segmentation_chosen, co
     if (eq == std::string::npos || eq == 0) throw InputError("--part-shape: expected ID=SHAPE, got '" + spec + "'");
     options.lift.part_shapes.push_back({spec.substr(0, eq), ValueNamed(kShapePriorNames, spec.substr(eq + 1), "--part-shape " + spec)});
   }
+  for (const std::string& spec : flags.part_depths) options.lift.part_depths.push_back(ParsePartDepth(spec));
   options.segment.read = ValueNamed(kMemoryReadNames, flags.memory_read, "--memory-read");
   options.output.export_mesh = flags.export_mesh;
   options.output.export_gaussians = flags.export_gaussians;
@@ -231,8 +251,39 @@ RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with
   RunOptionSet set;
   for (size_t i = first_option; i < cmd.get_options().size(); ++i) set.options.push_back(cmd.get_options()[i]);
   // Resolve may be called more than once (batch resolves per item).
-  set.resolve = [flags, segmentation, &global]() { return ResolveRunOptions(*flags, segmentation->count() > 0, global); };
+  set.resolve = [flags, segmentation, &global, given = set.options]() {
+    RunOptions options = ResolveRunOptions(*flags, segmentation->count() > 0, global);
+    options.flags = GivenRunFlags(given);
+    return options;
+  };
   return set;
+}
+
+std::vector<std::string> GivenRunFlags(const std::vector<CLI::Option*>& options) {
+  std::vector<std::string> args;
+  for (const CLI::Option* option : options) {
+    if (option->count() == 0 || option->get_lnames().empty()) continue;
+    const std::string& name = option->get_lnames().front();
+    if (name.rfind("export-", 0) == 0) continue;
+    if (option->get_type_size() == 0) {  // a flag
+      args.push_back("--" + name);
+      continue;
+    }
+    for (const std::string& value : option->results()) args.push_back("--" + name + "=" + value);
+  }
+  return args;
+}
+
+RunOptions ParseRunFlagList(const std::vector<std::string>& flags, const GlobalOptions& global, const std::string& context) {
+  CLI::App app("svg360 run");
+  const RunOptionSet set = AddRunOptions(app, global, /*with_exports=*/false);
+  std::vector<std::string> reversed(flags.rbegin(), flags.rend());  // CLI11 parses a reversed vector
+  try {
+    app.parse(reversed);
+  } catch (const CLI::ParseError& e) {
+    throw InputError(context + ": " + e.what());
+  }
+  return set.resolve();
 }
 
 

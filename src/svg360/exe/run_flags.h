@@ -32,4 +32,13 @@ struct RunOptionSet {
 };
 RunOptionSet AddRunOptions(CLI::App& cmd, const GlobalOptions& global, bool with_exports);
 
+// The options of `options` that were given, as flags in registration order ("--name=value", one
+// per value; "--name" for a flag), exports (--export-*) left out: the same options give the same
+// list however they were ordered (RunOptions::flags, a batch's arguments for its items).
+std::vector<std::string> GivenRunFlags(const std::vector<CLI::Option*>& options);
+
+// `flags` (as GivenRunFlags writes them) parsed into checked RunOptions through the same
+// registration; `context` names the source in messages. InputError on a bad flag.
+RunOptions ParseRunFlagList(const std::vector<std::string>& flags, const GlobalOptions& global, const std::string& context);
+
 }  // namespace svg360::cli

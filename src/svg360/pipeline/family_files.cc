@@ -166,6 +166,9 @@ void WriteFamilyFiles(const fs::path& out, const fs::path& input, const StageRes
     nlohmann::json ran = r.ran.ToJson();
     ran["input_file"] = input.string();
     WriteJson(out / "options.json", ran);
+    // The input itself, so `svg360 edit --depth/--shape/--flat` can lift it again.
+    fs::create_directories(out / "source");
+    WriteFile(out / "source" / input.filename(), r.drawing.doc.text);
   });
   writers.wait();  // rethrows the first writer's error
 }

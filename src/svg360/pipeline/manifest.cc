@@ -57,6 +57,12 @@ nlohmann::json FamilyManifest(const fs::path& input, const StageResults& r, cons
                      {"opacity", p.opacity},
                      {"role", r.roles[p.label - 1]},
                      {"shape", r.roles[p.label - 1] == "body" ? ToString(r.lift_report.parts[p.label - 1].shape) : "-"}});
+    // What the user set for the part's lift (--part-depth, --part-flat), only where set.
+    if (r.lifter.kind == LifterKind::kInflate && size_t(p.label) <= r.lift_report.parts.size()) {
+      const LiftReport::Entry& lifted = r.lift_report.parts[p.label - 1];
+      if (lifted.depth_scale != 1) parts.back()["depth"] = lifted.depth_scale;
+      if (lifted.flat) parts.back()["flat"] = true;
+    }
   }
   nlohmann::json grid = nlohmann::json::array();
   for (const ViewAngle& v : r.views) grid.push_back({v.yaw, v.pitch});
@@ -81,6 +87,7 @@ nlohmann::json FamilyManifest(const fs::path& input, const StageResults& r, cons
     manifest["lift"] = {{"shape", ToString(r.lift_report.shape)},
                         {"shape_reason", r.lift_report.shape_reason},
                         {"cues", r.lift_report.cues.ToJson()}};
+    if (options.lift.depth_scale != 1) manifest["lift"]["depth_scale"] = options.lift.depth_scale;
   } else {
     manifest["import"] = r.import_report.ToJson();
   }

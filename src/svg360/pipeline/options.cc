@@ -86,6 +86,7 @@ nlohmann::json RunOptions::ToJson() const {
             {"max_depth", input.load.max_depth},
             {"max_expanded_elements", input.load.max_expanded_elements}}},
           {"grid", grid},
+          {"flags", flags},
           {"lifter", lifter},
           {"import", {{"axes", ToString(import.axes)}, {"align", import.align}, {"align_size", import.align_size},
                       {"warn_iou", import.warn_iou}, {"trust_own_frame", import.trust_own_frame}}},

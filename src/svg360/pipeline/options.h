@@ -84,6 +84,11 @@ struct RunOptions {
   // tests again once the frame has grown the canvas.
   void CheckMemory(int views, int view_size) const;
 
+  // The `svg360 run` flags these options were parsed from, in the order the options are
+  // registered (exports left out): what `svg360 edit --depth/--shape/--flat` lifts the stored
+  // input again with. Empty for options made in code.
+  std::vector<std::string> flags;
+
   // Worker threads; 0 = all cores. Outputs are byte-identical whatever the count.
   int threads = 0;
   // Where every stage dumps its intermediates (PNG/JSON) for a person to look at; empty = none.

@@ -366,6 +366,7 @@ std::string Document::PartName(const std::string& id) const {
 Document ParseSvg(std::string_view text, const std::string& source, const LoadOptions& options) {
   Document doc;
   doc.source = source;
+  doc.text = std::string(text);
   if (std::all_of(text.begin(), text.end(), [](char c) { return std::isspace(static_cast<unsigned char>(c)); })) {
     throw InputError(source + ": empty file");
   }

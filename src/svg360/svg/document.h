@@ -53,6 +53,7 @@ struct DrawableElement {
 class Document {
  public:
   std::string source;  // the file name, for messages
+  std::string text;    // the input's bytes as read (an output folder keeps them: source/NAME)
   // The canvas: the viewBox in user units (or 0 0 width height when there is none).
   double view_x = 0, view_y = 0, view_width = 0, view_height = 0;
   std::vector<std::string> warnings;  // what sanitizing removed

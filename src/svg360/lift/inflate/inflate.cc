@@ -40,6 +40,9 @@ void InflateOptions::Check() const {
   CheckOption(profile_box_bevel >= 0 && profile_box_bevel <= 1, "--profile-box-bevel", "must be in [0, 1]");
   for (const auto& [id, shape] : part_shapes)
     CheckOption(shape != ShapePrior::kAuto, "--part-shape", "a part takes inflate, revolve or extrude, not auto (" + id + ")");
+  for (const auto& [id, scale] : part_depths)
+    CheckOption(scale > 0 && scale <= 8, "--part-depth", "a part's depth scale must be in (0, 8] (" + id + ")");
+  CheckOption(depth_scale > 0 && depth_scale <= 8, "--depth-scale", "must be in (0, 8]");
 }
 
 nlohmann::json InflateOptions::ToJson() const {
@@ -62,6 +65,13 @@ nlohmann::json InflateOptions::ToJson() const {
              for (const auto& [id, s] : part_shapes) j[id] = ToString(s);
              return j;
            }()},
+          {"part_depths", [&] {
+             nlohmann::json j = nlohmann::json::object();
+             for (const auto& [id, d] : part_depths) j[id] = d;
+             return j;
+           }()},
+          {"flat_parts", flat_parts},
+          {"depth_scale", depth_scale},
           {"thickness", thickness},
           {"bevel", bevel}};
 }
@@ -75,7 +85,9 @@ nlohmann::json LiftReport::ToJson() const {
       j["shape"] = ToString(e.shape);
       j["triangles"] = e.triangles;
       j["max_half_thickness"] = e.max_half_thickness;
+      if (e.depth_scale != 1) j["depth"] = e.depth_scale;
     }
+    if (e.flat) j["flat"] = true;
     parts_json.push_back(j);
   }
   return {{"depth_model", ToString(depth_model)},
@@ -91,9 +103,34 @@ nlohmann::json LiftReport::ToJson() const {
 
 namespace {
 
-BodyPlan PlanBodies(const Drawing& drawing, double decal_inside, LiftReport& rep) {
+// The part index of every id in `ids`; an id the drawing lacks is an InputError naming `flag`.
+std::vector<int> PartIndices(const Drawing& drawing, const std::vector<std::string>& ids, const std::string& flag) {
+  std::vector<int> indices;
+  for (const std::string& id : ids) {
+    const auto it = std::find_if(drawing.parts.begin(), drawing.parts.end(), [&](const Part& p) { return p.id == id; });
+    if (it == drawing.parts.end()) throw InputError(flag + ": " + drawing.doc.source + " has no part with id '" + id + "'");
+    indices.push_back(int(it - drawing.parts.begin()));
+  }
+  return indices;
+}
+
+// Each part's depth scale (--part-depth); a part that is a decal takes none.
+std::vector<float> PartDepthScales(const Drawing& drawing, const BodyPlan& plan, const InflateOptions& options) {
+  std::vector<float> scale(drawing.parts.size(), 1.f);
+  for (const auto& [id, s] : options.part_depths) {
+    const int i = PartIndices(drawing, {id}, "--part-depth").front();
+    if (plan.root[i] != 0)
+      throw InputError("--part-depth: part '" + id + "' of " + drawing.doc.source + " is painted on part '" +
+                       drawing.parts[plan.root[i] - 1].id + "' (a sticker): change that part's depth");
+    scale[i] = float(s);
+  }
+  return scale;
+}
+
+BodyPlan PlanBodies(const Drawing& drawing, const InflateOptions& options, LiftReport& rep) {
   BodyPlan plan;
-  plan.root = ClassifyDecals(drawing, decal_inside);
+  const std::vector<int> flat = PartIndices(drawing, options.flat_parts, "--part-flat");
+  plan.root = ClassifyDecals(drawing, options.decal_inside, flat);
   const std::vector<int>& root = plan.root;
   const int n = static_cast<int>(drawing.parts.size());
   plan.members.assign(n + 1, {});
@@ -105,8 +142,11 @@ BodyPlan PlanBodies(const Drawing& drawing, double decal_inside, LiftReport& rep
     e.label = label;
     e.role = root[i] == 0 ? "body" : "decal";
     e.parent = root[i];
+    e.flat = std::find(flat.begin(), flat.end(), i) != flat.end();
     rep.parts.push_back(e);
   }
+  plan.depth_scale = PartDepthScales(drawing, plan, options);
+  for (int i = 0; i < n; ++i) rep.parts[i].depth_scale = plan.depth_scale[i];
   // A decal painted over a body that lies between it and its root in paint order (a mouth line
   // on the muzzle in front of the head it is painted on) is painted on that body too, or the
   // body would hide it in the front view. On its root it is left out where such a body covers
@@ -207,7 +247,7 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
   rep.depth_model = options.depth_model;
 
   auto t0 = Clock::now();
-  const BodyPlan plan = PlanBodies(drawing, options.decal_inside, rep);  // step 2
+  const BodyPlan plan = PlanBodies(drawing, options, rep);  // step 2
   rep.seconds_layers = Since(t0);
   const std::function<ShapePrior(int)> body_shape = ResolveShapes(drawing, plan, options, bbox, rep);
   if (options.depth_model == DepthModel::kObject) {
@@ -224,6 +264,10 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
   } else {
     const float slab_half = static_cast<float>(0.5 * options.thickness * longest);
     LiftBodiesOnTheirOwn(drawing, plan, frame, options, body_shape, cap, slab_half, rep, asset);
+  }
+  if (options.depth_scale != 1) {
+    for (Eigen::Vector3f& p : asset.mesh.positions) p.z() *= float(options.depth_scale);
+    for (LiftReport::Entry& e : rep.parts) e.max_half_thickness *= float(options.depth_scale);
   }
   for (const Eigen::Vector3f& p : asset.mesh.positions) asset.bounding_radius = std::max<double>(asset.bounding_radius, p.norm());
   spdlog::info("lift: {} bodies, {} triangles, bounding radius {:.3f}", asset.bodies.size(), asset.mesh.faces.size(),

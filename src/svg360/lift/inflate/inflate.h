@@ -98,6 +98,17 @@ struct InflateOptions {
   ShapePrior shape = ShapePrior::kAuto;
   // Per-part overrides, by part id (--part-shape ID=revolve); they win over `shape`.
   std::vector<std::pair<std::string, ShapePrior>> part_shapes;
+  // Per-part thickness, by part id (--part-depth ID=S): that body's half thickness x S, in
+  // (0, 8]; what is painted on it follows. A part the lift paints on another (a decal) takes
+  // none: its body's depth is the one to change.
+  std::vector<std::pair<std::string, double>> part_depths;
+  // Parts made stickers, by part id (--part-flat ID): painted on the part under it (the one it
+  // overlaps most among those painted before it) instead of being a body of its own. Where it
+  // reaches past that part it is cut to it.
+  std::vector<std::string> flat_parts;
+  // The whole object's depth x S (--depth-scale), after every other rule: every vertex's z about
+  // the drawing's plane. Default 1; in (0, 8].
+  double depth_scale = 1.0;
   // Extrude: slab thickness as a fraction of the drawing's longest side (default 0.12) and the
   // bevel width as a fraction of the thickness (default 0.25; 0 = sharp edges).
   double thickness = 0.12;
@@ -118,6 +129,8 @@ struct LiftReport {
     int triangles = 0;
     float max_half_thickness = 0;  // object units
     ShapePrior shape = ShapePrior::kInflate;  // bodies: the prior that made them
+    float depth_scale = 1;  // bodies: --part-depth
+    bool flat = false;      // made a decal by --part-flat
   };
   std::vector<Entry> parts;
   DepthModel depth_model = DepthModel::kObject;
@@ -136,7 +149,9 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
 
 // Step 2 alone: for each part (paint order), the label of the root body it is painted on, or 0
 // when it is a body itself.
-std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction);
+// `flat` (0-based part indices, --part-flat) are decals of the earlier part they overlap most
+// whatever the fraction; one that overlaps no earlier part is an InputError.
+std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction, const std::vector<int>& flat = {});
 
 // Step 6 alone: the texture of one body (its layer composited with its decals in paint order),
 // leaving out each decal in `hidden` (label -> mask in the decal's layer roi) where it is masked.

@@ -62,6 +62,68 @@ TEST(Inflate, MeshIsClosedAndWatertight) {
   }
 }
 
+// The user's per-part controls (issue 38 §1): --part-depth thickens that body alone (in both
+// depth models), --depth-scale the whole object, --part-flat paints a body on the part under it.
+TEST(Inflate, PartDepthFlatAndDepthScaleDoWhatTheySay) {
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="5" y="30" width="50" height="40" fill="#c33"/>
+      <circle cx="70" cy="50" r="22" fill="#3c3"/></svg>)SVG");
+  const auto depth_of = [](const Asset3D& a, int body) {  // the body's extent in z
+    float lo = 1e9f, hi = -1e9f;
+    for (size_t f = 0; f < a.mesh.faces.size(); ++f)
+      if (a.mesh.face_body[f] == body)
+        for (int k = 0; k < 3; ++k) {
+          lo = std::min(lo, a.mesh.positions[a.mesh.faces[f][k]].z());
+          hi = std::max(hi, a.mesh.positions[a.mesh.faces[f][k]].z());
+        }
+    return hi - lo;
+  };
+  const auto body_of = [](const Asset3D& a, int label) {
+    for (size_t b = 0; b < a.bodies.size(); ++b)
+      if (a.bodies[b].part_label == label) return int(b);
+    return -1;
+  };
+  for (const DepthModel model : {DepthModel::kObject, DepthModel::kParts}) {
+    InflateOptions plain;
+    plain.depth_model = model;
+    LiftReport before, after;
+    const Asset3D a = InflateDrawing(d, plain, &before);
+    InflateOptions thick = plain;
+    thick.part_depths = {{"p002", 2.0}};
+    const Asset3D b = InflateDrawing(d, thick, &after);
+    EXPECT_NEAR(after.parts[1].max_half_thickness, 2 * before.parts[1].max_half_thickness, 1e-4) << ToString(model);
+    EXPECT_NEAR(after.parts[0].max_half_thickness, before.parts[0].max_half_thickness, 1e-4) << ToString(model);
+    // (depth model parts: the mid-surface moves with the thickness, so the extent grows less)
+    EXPECT_GT(depth_of(b, body_of(b, 2)), 1.5f * depth_of(a, body_of(a, 2))) << ToString(model);
+    EXPECT_EQ(b.mesh.CountNonManifoldEdges(), 0) << ToString(model);
+
+    InflateOptions shallow = plain;
+    shallow.depth_scale = 0.5;
+    const Asset3D c = InflateDrawing(d, shallow);
+    ASSERT_EQ(c.mesh.positions.size(), a.mesh.positions.size());
+    for (size_t v = 0; v < a.mesh.positions.size(); v += 97) {
+      EXPECT_FLOAT_EQ(c.mesh.positions[v].z(), 0.5f * a.mesh.positions[v].z());
+      EXPECT_FLOAT_EQ(c.mesh.positions[v].x(), a.mesh.positions[v].x());
+    }
+  }
+  InflateOptions flat;
+  flat.flat_parts = {"p002"};
+  LiftReport rep;
+  const Asset3D f = InflateDrawing(d, flat, &rep);
+  EXPECT_EQ(rep.parts[1].role, "decal");
+  EXPECT_EQ(rep.parts[1].parent, 1);
+  EXPECT_TRUE(rep.parts[1].flat);
+  EXPECT_EQ(f.bodies.size(), 1u);
+  InflateOptions bad;
+  bad.flat_parts = {"p001"};  // nothing is painted before the first part
+  EXPECT_THROW(InflateDrawing(d, bad), InputError);
+  bad.flat_parts = {"nope"};
+  EXPECT_THROW(InflateDrawing(d, bad), InputError);
+  InflateOptions on_a_decal = flat;
+  on_a_decal.part_depths = {{"p002", 2.0}};  // a sticker has no depth of its own
+  EXPECT_THROW(InflateDrawing(d, on_a_decal), InputError);
+}
+
 TEST(Inflate, DecalsArePartsInsideAnEarlierPart) {
   const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
       <rect x="10" y="10" width="60" height="60" fill="#c33"/>

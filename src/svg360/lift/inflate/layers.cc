@@ -71,7 +71,28 @@ int SeeThroughParent(const std::vector<cv::Mat>& masks, const Drawing& drawing, 
 
 }  // namespace
 
-std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction) {
+namespace {
+
+// A part made flat (--part-flat): the 1-based label of the earlier part it overlaps most (the
+// latest of equals), or an InputError when it overlaps none.
+int FlatPartParent(const std::vector<cv::Mat>& masks, const Drawing& drawing, int i) {
+  int best = 0, best_shared = 0;
+  const cv::Rect ri = drawing.layers[i].roi;
+  for (int j = i - 1; j >= 0; --j) {
+    const cv::Rect both = ri & drawing.layers[j].roi;
+    if (both.area() == 0) continue;
+    const int shared = cv::countNonZero(masks[i](both - ri.tl()) & masks[j](both - drawing.layers[j].roi.tl()));
+    if (shared > best_shared) best = j + 1, best_shared = shared;
+  }
+  if (best == 0)
+    throw InputError("--part-flat: part '" + drawing.parts[i].id + "' of " + drawing.doc.source +
+                     " lies over no part painted before it (nothing to be a sticker on)");
+  return best;
+}
+
+}  // namespace
+
+std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction, const std::vector<int>& flat) {
   const int n = static_cast<int>(drawing.parts.size());
   std::vector<cv::Mat> masks(n);
   std::vector<int> areas(n);
@@ -82,6 +103,10 @@ std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction) 
   std::vector<int> parent(n, 0);  // 1-based label of the direct parent, 0 = body
   for (int i = 0; i < n; ++i) {
     if (areas[i] == 0) continue;
+    if (std::find(flat.begin(), flat.end(), i) != flat.end()) {
+      parent[i] = FlatPartParent(masks, drawing, i);
+      continue;
+    }
     const cv::Rect ri = drawing.layers[i].roi;
     // Of the earlier parts that contain it, the decal is painted on the latest one: that is the
     // surface directly beneath it in the input (a part with the largest overlap may be hidden

@@ -86,6 +86,7 @@ struct BodyPlan {
   std::vector<int> root;                          // per part (0-based): its root body's label, 0 = a body
   std::vector<std::vector<int>> members;          // per label: the labels painted on its texture, paint order
   std::vector<std::map<int, cv::Mat>> hidden_on;  // per root: decal label -> mask (decal roi) left out there
+  std::vector<float> depth_scale;                 // per part (0-based): --part-depth, 1 = none
 };
 
 // Far-side completion (issue 16; Monster Mash duplicates the parts a profile draws once): in a

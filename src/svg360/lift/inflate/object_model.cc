@@ -88,6 +88,17 @@ void CapSideArea(const BodyGrid& grid, const LiftFrame& frame, double max_side_a
   for (float& h : half) h *= float(rep.side_area_scale);
 }
 
+// --part-depth: the surface is that much thicker where the part is the top layer (the mesher
+// joins the sides where the thickness steps, as for --part-shape).
+void ScalePartDepths(const BodyPlan& plan, const LiftFrame& frame, ObjectField& field) {
+  if (std::all_of(plan.depth_scale.begin(), plan.depth_scale.end(), [](float s) { return s == 1.f; })) return;
+  for (size_t u = 0; u < field.grid.inside_points.size(); ++u) {
+    const int idx = field.grid.inside_points[u];
+    const int label = field.owner[size_t(idx / field.grid.w - 1) * frame.n + (idx % field.grid.w - 1)];
+    if (label > 0) field.half[u] *= plan.depth_scale[label - 1];
+  }
+}
+
 // Step 3 of the object model: the half thickness under the drawing's prior, parts given their
 // own shape (--part-shape) following theirs.
 void SolveObjectHalfThickness(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
@@ -97,6 +108,7 @@ void SolveObjectHalfThickness(const Drawing& drawing, const BodyPlan& plan, cons
                              IsProfile(rep.cues) ? kThinPartRadius : kFrontThinPartRadius);
   ApplyPartShapes(drawing, plan, field.owner, field.grid, frame, options, body_shape, cap, slab_half, rep, field.half);
   if (rep.shape == ShapePrior::kRound) CapSideArea(field.grid, frame, options.max_side_area, rep, field.half);
+  ScalePartDepths(plan, frame, field);
 }
 
 // Step 4 (profiles): the limbs to twin on the far side. A profile standing on one stalk under

@@ -175,7 +175,8 @@ void LiftBodiesOnTheirOwn(const Drawing& drawing, const BodyPlan& plan, const Li
     const auto crossing = ContourCrossings(grid, sample, frame.g);
     const ShapePrior shape = body_shape(i);
     rep.parts[i].shape = shape;
-    const std::vector<float> half = HalfThickness(shape, grid, crossing, frame, options, cap, slab_half, false);
+    std::vector<float> half = HalfThickness(shape, grid, crossing, frame, options, cap, slab_half, false);
+    for (float& h : half) h *= plan.depth_scale[i];  // --part-depth
     std::vector<float> mid = AttachMidSurface(grid, half, shape, front_so_far, frame.n);
     for (float& v : mid) v += lift_eps;
     for (size_t u = 0; u < mid.size(); ++u) {
