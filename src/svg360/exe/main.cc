@@ -37,7 +37,9 @@ int main(int argc, char** argv) {
   };
   add("run", "lift, render, vectorize and refine one SVG into a family of view SVGs", cli::AddRunCommand);
   add("inspect", "print the canvas, part table and palette of one SVG", cli::AddInspectCommand);
-  add("edit", "recolour, remove or rename a part in every view of a family at once", cli::AddEditCommand);
+  add("edit", "recolour, remove, rename or re-lift (depth, shape, sticker) a part in every view of a family at once", cli::AddEditCommand);
+  add("sprites", "the sprite sheet of a family's pitch ring as its view SVGs draw it (after edits)", cli::AddSpritesCommand);
+  add("serve", "a local web app: drop SVGs, turn their families, fix the lift part by part", cli::AddServeCommand);
   add("eval", "family metrics (path/colour consistency, drift, front fidelity, continuity)", cli::AddEvalCommand);
   add("compare", "alpha IoU, SSIM and CIEDE2000 between two renderings (PNG or SVG)", cli::AddCompareCommand);
   add("ablation", "propagation modes (--segmentation) scored against the asset's own part ids", cli::AddAblationCommand);
