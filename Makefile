@@ -19,7 +19,7 @@ JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d fidelity ablation compare-baselines test-asan test-asan-ci test-browser test-editors test-slurm fuzz clean
+.PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d bench-serve fidelity ablation compare-baselines test-asan test-asan-ci test-browser test-editors test-slurm fuzz clean
 SECONDS ?= 60
 # The full sanitized suite leaves out only the editors' tests (make test-editors installs Inkscape).
 ASAN_CTEST_ARGS ?= -LE editors
@@ -70,6 +70,11 @@ bench-3d: build
 fidelity: build
 	$(BUILD)/svg360 fidelity ../shared/data/dev ../shared/data/stress ../shared/data/lines $(wildcard ../shared/data/gt3d/*/input.svg) \
 	  tests/constructs --known-failures tests/constructs/known-failures.tsv --report docs/fidelity.md --json bench/fidelity.json
+
+# svg360 serve as a designer waits on it: first views of each dev SVG dropped, new views after a
+# thickness change (bench/serve.json; docs/serve.md; about a minute).
+bench-serve: build
+	/usr/bin/python3 bench/serve_bench.py --bin $(BUILD)/svg360 --out bench/serve.json ../shared/data/dev
 
 # The propagation ablation over the dev set (docs/ablation.md, bench/ablation.json).
 ablation: build

@@ -24,6 +24,7 @@ PACKAGES=(
   python3-pil
   pybind11-dev python3-dev python3-numpy python3-pytest
   libssl-dev
+  libcpp-httplib-dev libzip-dev
   parallel
 )
 
@@ -49,7 +50,7 @@ if [ "${1:-}" = "--scale" ]; then
 fi
 # --browser: Debian's Chromium and Node.js/npm for the viewer's browser test.
 if [ "${1:-}" = "--browser" ]; then
-  PACKAGES+=(chromium)
+  PACKAGES+=(chromium unzip)
   command -v npm >/dev/null 2>&1 || PACKAGES+=(nodejs npm)
 fi
 

@@ -54,6 +54,17 @@ if(SVG360_BUILD_TESTS)
   set_tests_properties(cli_contract batch_catalogue k8s_indexed_job PROPERTIES LABELS slow TIMEOUT 1800)
   # The shell tests that read ../shared/data exit 77 when it is missing: ctest reports them skipped.
   set_tests_properties(batch_catalogue k8s_indexed_job PROPERTIES SKIP_RETURN_CODE 77)
-  set_tests_properties(browser_viewer browser_lottie PROPERTIES LABELS browser TIMEOUT 900)
+  # svg360 serve's page in headless Chromium: upload, turn, thickness, recolour, zip, undo.
+  add_test(NAME browser_serve
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/browser/serve_run.sh $<TARGET_FILE:svg360> ${PROJECT_BINARY_DIR}/browser
+                   ${PROJECT_SOURCE_DIR}/../shared/data)
+  set_tests_properties(browser_viewer browser_lottie browser_serve PROPERTIES LABELS browser TIMEOUT 900)
+  # svg360 serve over HTTP: refusals, traversal, tokens, 50 uploads with J = 2, kill -9 and a
+  # restart, 1,000 GETs (figures in build/serve-figures.json).
+  add_test(NAME serve_http
+           COMMAND /usr/bin/python3 -m pytest -q -s -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/serve
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(serve_http PROPERTIES LABELS slow TIMEOUT 900
+                       ENVIRONMENT "SVG360=$<TARGET_FILE:svg360>;SVG360_DATA=${PROJECT_SOURCE_DIR}/../shared/data;SVG360_SERVE_REPORT=${PROJECT_BINARY_DIR}/serve-figures.json")
   set_tests_properties(inkscape_rendering inkscape_extension PROPERTIES LABELS editors TIMEOUT 1200)
 endif()

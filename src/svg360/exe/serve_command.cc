@@ -18,7 +18,7 @@ Action AddServeCommand(CLI::App& cmd, const GlobalOptions&) {
   cmd.add_option("--max-upload", options->max_upload, "largest request body in bytes (more: 413)")->capture_default_str();
   cmd.add_option("--item-timeout", options->item_timeout, "seconds a run or edit may take")->capture_default_str();
   cmd.add_option("--item-memory", options->item_memory, "address space of each child, bytes")->capture_default_str();
-  cmd.add_option("--threads-per-job", options->threads_per_job, "--threads of each child (0 = cores / jobs)")->capture_default_str();
+  cmd.add_option("--threads-per-job", options->threads_per_job, "--threads of each child (0 = all cores)")->capture_default_str();
   cmd.add_option("--size", *size, "view size of new families, pixels")->capture_default_str();
   cmd.add_option("--run-flag", options->run_flags, "more `svg360 run` flags for new families, e.g. --run-flag=--grid=coarse (repeatable)");
   return [options, size]() {

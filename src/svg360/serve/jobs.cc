@@ -203,7 +203,7 @@ std::vector<std::string> JobRunner::Arguments(const Job& job, const fs::path& fo
     const std::vector<std::string> edit = EditArguments(job.edit);
     args.insert(args.end(), edit.begin(), edit.end());
   }
-  args.insert(args.end(), {"--threads", std::to_string(settings_.threads_per_job)});
+  if (settings_.threads_per_job > 0) args.insert(args.end(), {"--threads", std::to_string(settings_.threads_per_job)});
   return args;
 }
 

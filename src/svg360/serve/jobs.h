@@ -48,7 +48,7 @@ struct JobSettings {
   std::string executable;           // the svg360 binary the children run
   std::vector<std::string> run_flags;  // given to every first run (e.g. --size=512)
   int jobs = 2;                     // children at once
-  int threads_per_job = 1;          // --threads of each child
+  int threads_per_job = 0;          // --threads of each child, 0 = all cores
   batch::ChildLimits limits;        // per child
 };
 

@@ -31,7 +31,7 @@ void ServeOptions::Check() const {
   CheckOption(jobs >= 1 && jobs <= 64, "--jobs", "must be 1 to 64");
   CheckOption(max_upload > 0, "--max-upload", "must be positive");
   CheckOption(item_timeout > 0, "--item-timeout", "must be positive");
-  CheckOption(threads_per_job >= 0, "--threads-per-job", "must be 0 (cores / jobs) or more");
+  CheckOption(threads_per_job >= 0, "--threads-per-job", "must be 0 (all cores) or more");
   if (!IsLoopbackHost(host) && token.empty())
     throw InputError("--host " + host + ": serving beyond this machine needs --token (or SVG360_TOKEN)");
 }
@@ -70,6 +70,7 @@ class App {
       : options_(options), store_(options.data), runner_(store_, events_, std::move(settings)) {
     server_.new_task_queue = [] { return new httplib::ThreadPool(48); };
     server_.set_payload_max_length(size_t(options.max_upload));
+    server_.set_tcp_nodelay(true);  // a response's header and body go out without waiting for an ACK
     server_.set_pre_routing_handler([this](const Request& req, Response& res) { return Guard(req, res); });
     server_.set_error_handler([](const Request&, Response& res) {
       if (res.body.empty()) SendError(res, res.status, res.status == 413 ? "request body over --max-upload" : "HTTP " + std::to_string(res.status));
@@ -305,8 +306,7 @@ int Serve(const ServeOptions& options) {
   settings.executable = options.executable.empty() ? batch::SelfExecutable() : options.executable;
   settings.run_flags = options.run_flags;
   settings.jobs = options.jobs;
-  const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
-  settings.threads_per_job = options.threads_per_job > 0 ? options.threads_per_job : std::max(1, cores / options.jobs);
+  settings.threads_per_job = options.threads_per_job;
   settings.limits.timeout_seconds = options.item_timeout;
   settings.limits.memory_bytes = options.item_memory;
   std::signal(SIGPIPE, SIG_IGN);

@@ -23,7 +23,8 @@ struct ServeOptions {
   int64_t max_upload = int64_t{10} << 20;   // bytes of one request body; more is 413
   double item_timeout = 300;                // seconds per child
   int64_t item_memory = int64_t{4} << 30;   // address space per child (RLIMIT_AS)
-  int threads_per_job = 0;                  // --threads of each child; 0 = cores / jobs
+  int threads_per_job = 0;                  // --threads of each child; 0 = all cores (one designer's
+                                            // edit runs alone most of the time)
   std::string executable;                   // the svg360 the children run (default: this one)
   std::vector<std::string> run_flags;       // `svg360 run` flags of every new family
   void Check() const;
