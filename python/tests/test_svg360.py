@@ -100,6 +100,16 @@ def test_run_options_are_the_programs_flags(tmp_path):
     assert (tmp_path / "ring.json").is_file() and len(list((tmp_path / "out" / "rasters").glob("*.png"))) == 4
 
 
+def test_per_part_lift_controls(tmp_path):
+    fam = svg360.make_family(DOLPHIN, size=96, grid="yaw=0:360:90,pitch=0", part_depth=["p001=2"], part_flat=["p003"],
+                             depth_scale=0.8)
+    parts = {p["id"]: p for p in fam.manifest["parts"]}
+    assert parts["p001"]["depth"] == 2 and parts["p003"]["flat"] and parts["p003"]["role"] == "decal"
+    assert fam.manifest["lift"]["depth_scale"] == 0.8
+    fam.write(tmp_path / "out")
+    assert (tmp_path / "out" / "source" / "dolphin.svg").read_bytes() == DOLPHIN.read_bytes()
+
+
 def test_bad_input_raises_input_error_with_the_one_line_message(tmp_path):
     with pytest.raises(svg360.InputError, match=r"^drawing\.svg: not valid XML") as e:
         svg360.make_family("<svg")

@@ -9,6 +9,7 @@
 #include "svg360/batch/report.h"
 #include "svg360/exe/commands.h"
 #include "svg360/util/error.h"
+#include "svg360/util/text.h"
 
 namespace fs = std::filesystem;
 
@@ -19,12 +20,7 @@ namespace {
 // "0", "512M", "4G", "1.5GiB", "2000000000": bytes.
 int64_t ParseBytes(const std::string& text, const std::string& what) {
   size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
+  const double value = LeadingNumber(text, used);
   if (used == 0 || value < 0) throw InputError(what + ": expected a size like 4G or 512M, got '" + text + "'");
   std::string unit = text.substr(used);
   for (const char* suffix : {"iB", "B"}) {

@@ -5,6 +5,7 @@
 
 #include "svg360/color/color.h"
 #include "svg360/util/error.h"
+#include "svg360/util/text.h"
 
 namespace svg360::cli {
 
@@ -187,12 +188,7 @@ std::pair<std::string, double> ParsePartDepth(const std::string& spec) {
   if (eq == std::string::npos || eq == 0) throw InputError("--part-depth: expected ID=S, got '" + spec + "'");
   const std::string number = spec.substr(eq + 1);
   size_t used = 0;
-  double scale = 0;
-  try {
-    scale = std::stod(number, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
+  const double scale = LeadingNumber(number, used);
   if (used == 0 || used != number.size()) throw InputError("--part-depth: '" + number + "' is not a number (" + spec + ")");
   return {spec.substr(0, eq), scale};
 }

@@ -1,5 +1,7 @@
 #include "svg360/util/text.h"
 
+#include <stdexcept>
+
 namespace svg360 {
 
 std::string XmlEscape(const std::string& text) {
@@ -15,6 +17,16 @@ std::string XmlEscape(const std::string& text) {
     }
   }
   return out;
+}
+
+double LeadingNumber(const std::string& text, size_t& used) {
+  used = 0;
+  try {
+    return std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+    return 0;
+  }
 }
 
 }  // namespace svg360
