@@ -291,6 +291,31 @@ def test_a_thousand_gets(server):
                                    "max": round(latencies[-1] * 1000, 2)}
 
 
+def test_events_carry_each_runs_progress(server):
+    conn = http.client.HTTPConnection("127.0.0.1", server.port, timeout=60)
+    conn.request("GET", "/api/events")
+    stream = conn.getresponse()
+    assert stream.status == 200 and stream.getheader("Content-Type").startswith("text/event-stream")
+    _, f = server.upload(EXAMPLE)
+    seen, progress = [], []
+    end = time.time() + 60
+    while time.time() < end:
+        line = stream.fp.readline().decode()
+        if line.startswith("data: "):
+            event = json.loads(line[6:])
+            if event.get("id") != f["id"]:
+                continue
+            seen.append(event["status"])
+            if "progress" in event:
+                progress.append(event["progress"])
+            if event["status"] == "done":
+                break
+    conn.close()
+    assert seen[0] == "queued" and "running" in seen and seen[-1] == "done", seen
+    assert progress and all(":" in p for p in progress), progress  # the child's -v lines (every 0.25 s at most)
+    assert not any(str(server.data) in p for p in progress)  # no server paths in events
+
+
 def test_edits_and_undo_keep_serving(server):
     _, f = server.upload(EXAMPLE)
     fid = f["id"]

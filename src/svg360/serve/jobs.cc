@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <optional>
 
 #include "svg360/color/color.h"
 #include "svg360/util/error.h"
@@ -73,6 +74,32 @@ std::string ChildMessage(const batch::ChildOutcome& outcome, const batch::ChildL
     return "killed by signal " + std::to_string(outcome.signal) + " (over the memory limit or a crash)";
   return "svg360 exited with code " + std::to_string(outcome.exit_code);
 }
+
+// The last progress line of a child's stderr ("svg360: info: render + vectorize + refine: views:
+// 19/51"), at most every 0.25 s and only when it changed.
+class ProgressRelay {
+ public:
+  std::optional<std::string> Next(const std::string& stderr_tail) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_ < std::chrono::milliseconds(250)) return std::nullopt;
+    const std::string prefix = "svg360: info: ";
+    const size_t end = stderr_tail.rfind('\n');
+    if (end == std::string::npos) return std::nullopt;
+    const size_t start = stderr_tail.rfind(prefix, end);
+    if (start == std::string::npos) return std::nullopt;
+    std::string line = stderr_tail.substr(start + prefix.size(), end - start - prefix.size());
+    if (line.rfind("wrote ", 0) == 0) line = "writing the family's files";  // (no server paths in events)
+    if (line.size() > 160) line = line.substr(0, 157) + "...";
+    if (line == sent_) return std::nullopt;
+    last_ = now;
+    sent_ = line;
+    return line;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point last_{};
+  std::string sent_;
+};
 
 }  // namespace
 
@@ -194,7 +221,7 @@ void JobRunner::Work() {
 }
 
 std::vector<std::string> JobRunner::Arguments(const Job& job, const fs::path& folder) const {
-  std::vector<std::string> args = {settings_.executable};
+  std::vector<std::string> args = {settings_.executable, "-v"};  // -v: progress on stderr, relayed as events
   if (job.edit.is_null()) {
     args.insert(args.end(), {"run", store_.InputFile(job.family).string(), "-o", folder.string(), "--force"});
     args.insert(args.end(), settings_.run_flags.begin(), settings_.run_flags.end());
@@ -224,7 +251,14 @@ void JobRunner::Run(const Job& job) {
   store_.Started(job.family, job.revision);
   events_.Publish(FamilyJson(store_, *store_.Find(job.family), false));
   batch::ChildProcess child(Arguments(job, folder), settings_.limits);
+  ProgressRelay progress;
   while (!child.Poll()) {
+    if (const auto line = progress.Next(child.outcome().stderr_tail)) {  // the child's -v progress, live
+      nlohmann::json event = FamilyJson(store_, *record, false);
+      event["status"] = "running";
+      event["progress"] = *line;
+      events_.Publish(event);
+    }
     if (stopping_) {  // the server is stopping: the run is given up, and said so in the ledger
       child.Stop(2);
       store_.Failed(job.family, job.revision, "the server stopped during this run; upload or edit again");

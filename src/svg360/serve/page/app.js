@@ -62,7 +62,7 @@ function renderLibrary() {
     name.textContent = f.name;
     const status = document.createElement("span");
     status.className = "status" + (f.status === "failed" ? " failed" : "");
-    status.textContent = f.status + (f.message ? ": " + f.message : "");
+    status.textContent = f.status + (f.progress && f.status === "running" ? ": " + f.progress : f.message ? ": " + f.message : "");
     status.title = f.message || "";
     const text = document.createElement("div");
     text.style.flex = "1";
@@ -80,6 +80,7 @@ function onFamilyEvent(f) {
     if (state.open === f.id) closeFamily();
   } else {
     const known = state.families.get(f.id) || {};
+    if (!("progress" in f)) delete known.progress;  // a progress line lasts until the next change
     state.families.set(f.id, Object.assign(known, f));
     if (known.uploadStarted && f.revision > 0 && !known.uploadTimed) {
       known.uploadTimed = true;
@@ -112,7 +113,8 @@ async function openFamily(id) {
 
 function statusLine(f) {
   const pending = f.pending > 0 ? " · " + f.pending + " change" + (f.pending > 1 ? "s" : "") + " running" : "";
-  return "revision " + f.revision + " · " + f.status + (f.message ? ": " + f.message : "") + pending;
+  const progress = f.progress && f.status === "running" ? " (" + f.progress + ")" : "";
+  return "revision " + f.revision + " · " + f.status + progress + (f.message ? ": " + f.message : "") + pending;
 }
 
 // Shows `f` (the API's family JSON); loads its views when its revision is new.
