@@ -19,7 +19,7 @@ JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d bench-serve fidelity ablation compare-baselines test-asan test-asan-ci test-browser test-editors test-slurm fuzz clean
+.PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d bench-serve corpus corpus-list fidelity ablation compare-baselines test-asan test-asan-ci test-browser test-editors test-slurm fuzz clean
 SECONDS ?= 60
 # The full sanitized suite leaves out only the editors' tests (make test-editors installs Inkscape).
 ASAN_CTEST_ARGS ?= -LE editors
@@ -70,6 +70,19 @@ bench-3d: build
 fidelity: build
 	$(BUILD)/svg360 fidelity ../shared/data/dev ../shared/data/stress ../shared/data/lines $(wildcard ../shared/data/gt3d/*/input.svg) \
 	  tests/constructs --known-failures tests/constructs/known-failures.tsv --report docs/fidelity.md --json bench/fidelity.json
+
+# The lift's corpus (issue 36; docs/corpus.md): CLONE is a local clone of github
+# trebeljahr/quaternius-showcase. `make corpus-list` checks every model and rewrites the committed
+# case list bench/corpus/cases.tsv (about 5 minutes); `make corpus` writes the cases of the
+# validation packs to $(CORPUS) and scores the default lift on them (bench/corpus-validation.json).
+CLONE ?= ../quaternius-showcase
+CORPUS ?= $(BUILD)/corpus
+VALIDATION_PACKS := dinosaurs_pack fish_pack buildings_pack_2 simple_nature_pack street_pack medieval_weapons_pack ships_pack survival_pack
+corpus-list: build
+	$(BUILD)/svg360 corpus $(CLONE) -o bench/corpus --list-only
+corpus: build
+	$(BUILD)/svg360 corpus $(CLONE) -o $(CORPUS) $(addprefix --packs ,$(VALIDATION_PACKS))
+	$(BUILD)/svg360 bench-3d $(CORPUS) --rows default --report docs/corpus-validation.md --json bench/corpus-validation.json
 
 # svg360 serve as a designer waits on it: first views of each dev SVG dropped, new views after a
 # thickness change (bench/serve.json; docs/serve.md; about a minute).

@@ -62,6 +62,7 @@ const std::vector<LiftRow>& AllRows() {
 struct TruthModel {
   fs::path dir;
   std::string id, category;
+  std::string pack, split;  // corpus cases (svg360 corpus); empty for gt3d's
   std::vector<ViewAngle> views;
   std::vector<fs::path> view_files;
   int size = 512;
@@ -81,6 +82,8 @@ TruthModel ReadTruthModel(const fs::path& dir) {
   m.dir = dir;
   m.id = j.value("id", dir.filename().string());
   m.category = j.value("category", std::string("uncategorised"));
+  m.pack = j.value("pack", std::string());
+  m.split = j.value("split", std::string());
   m.size = j.value("size", 512);
   if (!j.contains("views") || !j["views"].is_array() || j["views"].empty())
     throw InputError(gt.string() + ": no views list");
@@ -189,6 +192,8 @@ std::string Pair(double a, double b) { return Fixed(a) + " / " + Fixed(b); }
 struct Figures {
   std::map<std::string, std::vector<double>> all;
   std::map<std::string, std::map<std::string, std::vector<double>>> by_category;  // category -> "iou"/"color"
+  // Corpus cases: per split (train / validation) and per pack, likewise.
+  std::map<std::string, std::map<std::string, std::vector<double>>> by_split, by_pack;
 };
 
 // What the models gave, for the report: figures per row, each model's JSON and table line, the sheets.
@@ -223,6 +228,13 @@ void RecordRow(const TruthModel& model, const LiftRow& row, const RowResult& r, 
     }
     f.by_category[model.category]["iou"].push_back(iou);
     f.by_category[model.category]["color"].push_back(color);
+    if (!model.pack.empty()) {
+      for (auto* group : {&f.by_split[model.split], &f.by_pack[model.pack]}) {
+        (*group)["iou"].push_back(iou);
+        (*group)["color"].push_back(color);
+        for (ViewBucket b : ReportedBuckets()) (*group)[ToString(b) + " iou"].push_back(r.MeanOver(model.views, false, b));
+      }
+    }
     // Per view, one compact row (fields in the file's "view_fields").
     auto round4 = [](double v) { return std::round(v * 1e4) / 1e4; };
     for (size_t i = 0; i < r.scores.size(); ++i)
@@ -241,6 +253,7 @@ void RunModel(const fs::path& dir, const Bench3dOptions& options, const RunOptio
   std::vector<cv::Mat> truth;
   for (const fs::path& f : model.view_files) truth.push_back(ReadPngRgba(f));
   nlohmann::json mj = {{"id", model.id}, {"category", model.category}};
+  if (!model.pack.empty()) mj["pack"] = model.pack, mj["split"] = model.split;
   std::map<std::string, RowResult> results;
   std::string line = "| " + model.id + " | " + model.category + " |";
   for (const LiftRow& row : res.rows) {
@@ -257,6 +270,38 @@ void RunModel(const fs::path& dir, const Bench3dOptions& options, const RunOptio
     fs::create_directories(sheet.parent_path());
     WritePng(sheet, ModelSheet(model, truth, res.sheet_rows, results));
     res.sheets.push_back({model.id, sheet});
+  }
+}
+
+// A table of one grouping (the corpus' splits or packs): per group, models and each row's IoU /
+// colour (and the side and top/bottom IoU of the first row); into `summary` too.
+void GroupTable(std::ostringstream& md, Bench3dResults& res, const std::string& title,
+                std::map<std::string, std::map<std::string, std::vector<double>>> Figures::*group, nlohmann::json& summary) {
+  std::map<std::string, size_t> count;
+  for (const LiftRow& r : res.rows)
+    for (const auto& [name, values] : res.figures[r.name].*group) count[name] = std::max(count[name], values.at("iou").size());
+  if (count.empty()) return;
+  md << "\n## Per " << title << " (IoU / colour)\n\n| " << title << " | models |";
+  for (const LiftRow& r : res.rows) md << " " << r.name << " |";
+  md << " " << res.rows[0].name << " side IoU | " << res.rows[0].name << " top/bottom IoU |\n|---|---|";
+  for (size_t i = 0; i < res.rows.size() + 2; ++i) md << "---|";
+  md << "\n";
+  for (const auto& [name, n] : count) {
+    md << "| " << name << " | " << n << " |";
+    for (const LiftRow& r : res.rows) {
+      const auto& by = res.figures[r.name].*group;
+      const auto it = by.find(name);
+      md << " " << (it == by.end() ? std::string("-") : Pair(Mean(it->second.at("iou")), Mean(it->second.at("color")))) << " |";
+      if (it != by.end())
+        summary[r.name][title][name] = {{"iou", Mean(it->second.at("iou"))}, {"color", Mean(it->second.at("color"))}, {"models", n}};
+    }
+    const auto& first = res.figures[res.rows[0].name].*group;
+    const auto it = first.find(name);
+    for (const ViewBucket bucket : {ViewBucket::kSide, ViewBucket::kTopBottom}) {
+      const std::string key = ToString(bucket) + " iou";
+      md << " " << (it != first.end() && it->second.count(key) ? Fixed(Mean(it->second.at(key))) : std::string("-")) << " |";
+    }
+    md << "\n";
   }
 }
 
@@ -315,6 +360,8 @@ std::string Bench3dMarkdown(Bench3dResults& res, size_t models, const Bench3dOpt
     }
     md << "\n";
   }
+  GroupTable(md, res, "split", &Figures::by_split, summary);
+  GroupTable(md, res, "pack", &Figures::by_pack, summary);
   md << "\n## Per model (IoU / colour)\n\n| model | category |";
   for (const LiftRow& r : res.rows) md << " " << r.name << " |";
   md << "\n|---|---|";

@@ -2,7 +2,7 @@
 add_library(svg360_run_flags STATIC run_flags.cc)
 target_link_libraries(svg360_run_flags PUBLIC svg360_pipeline CLI11::CLI11)
 
-add_executable(svg360 main.cc commands.cc bench3d_command.cc bench.cc edit_command.cc compare_command.cc eval_command.cc ablation_command.cc bench_splat_command.cc fidelity_command.cc batch_command.cc sprites_command.cc serve_command.cc)
+add_executable(svg360 main.cc commands.cc bench3d_command.cc bench.cc edit_command.cc compare_command.cc eval_command.cc ablation_command.cc bench_splat_command.cc fidelity_command.cc batch_command.cc sprites_command.cc serve_command.cc corpus_command.cc)
 target_link_libraries(svg360 PRIVATE svg360_run_flags svg360_pipeline svg360_eval svg360_edit svg360_batch svg360_serve CLI11::CLI11)
 target_compile_definitions(svg360 PRIVATE SVG360_VERSION="${PROJECT_VERSION}")
 set_target_properties(svg360 PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -30,6 +30,7 @@ Action AddBatchCommand(CLI::App& app, const GlobalOptions& global);
 Action AddBatchReportCommand(CLI::App& app, const GlobalOptions& global);
 Action AddSpritesCommand(CLI::App& app, const GlobalOptions& global);
 Action AddServeCommand(CLI::App& app, const GlobalOptions& global);
+Action AddCorpusCommand(CLI::App& app, const GlobalOptions& global);
 
 // The SVG files named by `inputs` (files, or folders whose *.svg are taken), sorted; throws
 // InputError for a missing path or when there is none. `command` names the caller in messages.

@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   add("batch", "turn a catalogue of SVGs into families: one child process per item, a resumable ledger, shards",
       cli::AddBatchCommand);
   add("batch-report", "merge batch ledgers (shards) into one summary and a catalogue page", cli::AddBatchReportCommand);
+  add("corpus", "turn a clone of quaternius-showcase into the lift's corpus (cases like gt3d's)", cli::AddCorpusCommand);
   add("bench-3d", "score the lift's views against real 3D ground truth (../shared/data/gt3d)", cli::AddBench3dCommand);
 
   try {
