@@ -37,7 +37,7 @@ std::string PackCategory(const std::string& pack) {
       {"buildings", "building"}, {"medieval_village", "building"}, {"modular_", "kit"},
       {"crops", "plant"}, {"nature", "plant"}, {"house_interior", "furniture"},
       {"weapons", "item"}, {"guns", "item"}, {"rpg_items", "item"}, {"survival", "item"},
-      {"ships", "vehicle"}, {"spaceships", "vehicle"}, {"tank", "vehicle"}, {"street", "vehicle"},
+      {"ships", "vehicle"}, {"spaceships", "vehicle"}, {"tank", "vehicle"}, {"street", "item"},
       {"mech", "vehicle"}, {"cyberpunk", "item"}, {"platformer", "item"}, {"real_time_strategy", "building"},
       {"ultimate_space", "item"}};
   for (const auto& [prefix, category] : table)
@@ -81,7 +81,8 @@ namespace {
 // Rule 2's file names: pieces of a kit, not objects.
 bool IsKitPiece(std::string name) {
   std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return std::tolower(c); });
-  for (const char* word : {"tile", "wall", "floor", "terrain", "path", "stairs", "fence", "ground", "corner", "plane"})
+  for (const char* word : {"tile", "wall", "floor", "terrain", "path", "stairs", "fence", "ground", "corner", "plane", "street_",
+                           "streets_", "road"})
     if (name.find(word) != std::string::npos) return true;
   return false;
 }
@@ -110,7 +111,7 @@ std::vector<CorpusCase> ListCorpus(const fs::path& clone, const std::set<std::st
     if (excluded.count(c.blob)) c.status = "excluded: an evaluation model or a variant (exclusion list)";
     else if (c.category == "kit" || c.pack == "modular_men" || c.pack == "modular_women")
       c.status = "left out: a pack of modules or of characters in T-pose";
-    else if (IsKitPiece(e.path().stem().string())) c.status = "left out: a tile, wall, floor, terrain or fence piece";
+    else if (IsKitPiece(e.path().stem().string())) c.status = "left out: a tile, wall, floor, terrain, fence or road piece";
     else c.status = "ok";
     cases.push_back(c);
   }

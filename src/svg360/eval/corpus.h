@@ -8,7 +8,7 @@
 //   2. objects, not kits: the packs of wall, floor and corridor modules (modular_dungeon_*,
 //      modular_sci_fi, modular_medieval_buildings_pack) and of characters in T-pose
 //      (modular_men, modular_women) are left out, as is any file whose name says it is a tile,
-//      wall, floor, terrain, path, stairs or fence piece;
+//      wall, floor, terrain, path, stairs, fence or road piece;
 //   3. flat colours: a model with a textured material is left out;
 //   4. something to see: a model whose input view covers under 1 % of the canvas is left out.
 // Each case: the model normalised as gt3d's (bounding-box centre at the orbit centre, bounding

@@ -81,7 +81,10 @@ Action AddCorpusCommand(CLI::App& cmd, const GlobalOptions&) {
       kept += written[i];
     }
     WriteFileAtomic(fs::path(state->out) / "cases.tsv", tsv);
-    std::cout << "corpus: " << cases.size() << " files, " << ok << " eligible, " << kept << " cases written to " << state->out << "\n";
+    int checked_ok = 0;
+    for (size_t i : chosen) checked_ok += cases[i].status == "ok";
+    std::cout << "corpus: " << cases.size() << " files, " << ok << " pass the rules checked, " << chosen.size()
+              << " models checked (" << checked_ok << " are cases), " << kept << " cases written to " << state->out << "\n";
     return 0;
   };
 }
