@@ -74,7 +74,7 @@ fidelity: build
 # The lift's corpus (issue 36; docs/corpus.md): CLONE is a local clone of github
 # trebeljahr/quaternius-showcase. `make corpus-list` checks every model and rewrites the committed
 # case list bench/corpus/cases.tsv (about 5 minutes); `make corpus` writes the cases of the
-# validation packs to $(CORPUS) and scores the default lift on them (bench/corpus-validation.json).
+# validation packs to $(CORPUS) and scores the lift on them (docs/corpus-validation.md, about 25 minutes).
 CLONE ?= ../quaternius-showcase
 CORPUS ?= $(BUILD)/corpus
 VALIDATION_PACKS := dinosaurs_pack fish_pack buildings_pack_2 simple_nature_pack street_pack medieval_weapons_pack ships_pack survival_pack
@@ -82,7 +82,7 @@ corpus-list: build
 	$(BUILD)/svg360 corpus $(CLONE) -o bench/corpus --list-only
 corpus: build
 	$(BUILD)/svg360 corpus $(CLONE) -o $(CORPUS) $(addprefix --packs ,$(VALIDATION_PACKS))
-	$(BUILD)/svg360 bench-3d $(CORPUS) --rows default --report docs/corpus-validation.md --json bench/corpus-validation.json
+	$(BUILD)/svg360 bench-3d $(CORPUS) --rows default --rows inflate --rows round --rows card --rows oracle --report docs/corpus-validation.md --json bench/corpus-validation.json
 
 # svg360 serve as a designer waits on it: first views of each dev SVG dropped, new views after a
 # thickness change (bench/serve.json; docs/serve.md; about a minute).
