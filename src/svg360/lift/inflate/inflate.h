@@ -49,9 +49,8 @@ inline constexpr EnumNames<DepthModel, 2> kDepthModelNames{{{DepthModel::kObject
 inline std::string ToString(DepthModel value) { return NameOf(kDepthModelNames, value); }
 
 struct InflateOptions {
-  // kappa in z = kappa * sqrt(h): 1 turns a disk into a hemisphere. Default 1.0: on the dev set
-  // it raised the mean 5-degree silhouette IoU from 0.89 (kappa 0.6, cap 0.18) to 0.93 while
-  // the side views of dolphin and automobile still read as round toys, not balloons.
+  // kappa in z = kappa * sqrt(h): 1 turns a disk into a hemisphere. Default 1.0: round toys,
+  // not balloons (how it was chosen: docs/lift.md).
   double depth = 1.0;
   // Soft cap of a body's half thickness, as a fraction of the drawing's longest side
   // (z -> cap * tanh(z / cap)). Default 0.25: a wide body (a car) does not become a barrel.
