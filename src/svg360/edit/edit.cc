@@ -35,21 +35,6 @@ Rgb Recolor(Rgb old, Rgb from, Rgb to) {
   return ToRgb({std::clamp(o.L + t.L - f.L, 0.0, 100.0), o.a + t.a - f.a, o.b + t.b - f.b});
 }
 
-// The part a user named: its id, else its name (manifest.json "parts"[].name) when one part
-// alone has it.
-std::string ResolvePart(const std::map<std::string, nlohmann::json*>& parts, const std::string& wanted, const fs::path& folder) {
-  if (parts.count(wanted)) return wanted;
-  std::vector<std::string> named;
-  for (const auto& [id, p] : parts)
-    if (p->value("name", std::string()) == wanted) named.push_back(id);
-  if (named.size() == 1) return named[0];
-  if (named.empty()) throw InputError(folder.string() + ": no part with id or name '" + wanted + "' (see manifest.json)");
-  std::string ids;
-  for (const std::string& id : named) ids += (ids.empty() ? "" : ", ") + id;
-  throw InputError(folder.string() + ": " + std::to_string(named.size()) + " parts are named '" + wanted + "' (" + ids +
-                   "): give the id");
-}
-
 // A part group's name lives in data-name, inkscape:label and its <title> (see WriteViewSvg).
 void RenameGroup(pugi::xml_node g, const std::string& name) {
   for (const char* attribute : {"data-name", "inkscape:label"}) {
@@ -87,6 +72,20 @@ PartEdit ParsePartEdit(const std::string& text) {
   return edit;
 }
 
+std::string ResolvePartId(const nlohmann::json& manifest, const std::string& wanted, const fs::path& folder) {
+  std::vector<std::string> named;
+  for (const nlohmann::json& p : manifest.value("parts", nlohmann::json::array())) {
+    if (p.value("id", std::string()) == wanted) return wanted;
+    if (p.value("name", std::string()) == wanted) named.push_back(p.value("id", std::string()));
+  }
+  if (named.size() == 1) return named[0];
+  if (named.empty()) throw InputError(folder.string() + ": no part with id or name '" + wanted + "' (see manifest.json)");
+  std::string ids;
+  for (const std::string& id : named) ids += (ids.empty() ? "" : ", ") + id;
+  throw InputError(folder.string() + ": " + std::to_string(named.size()) + " parts are named '" + wanted + "' (" + ids +
+                   "): give the id");
+}
+
 nlohmann::json EditToJson(const PartEdit& edit) {
   switch (edit.action) {
     case PartEdit::Action::kFill: return {{"part", edit.part}, {"fill", edit.value}};
@@ -122,7 +121,7 @@ EditSummary EditFamily(const fs::path& folder, const std::vector<PartEdit>& requ
   std::map<std::string, nlohmann::json*> parts;
   for (auto& p : manifest["parts"]) parts[p["id"].get<std::string>()] = &p;
   std::vector<PartEdit> edits = requested;
-  for (PartEdit& e : edits) e.part = ResolvePart(parts, e.part, folder);
+  for (PartEdit& e : edits) e.part = ResolvePartId(manifest, e.part, folder);
 
   // Load every view, apply every edit in memory.
   EditSummary summary;

@@ -25,6 +25,10 @@ struct EditSummary {
   int paths_changed = 0;
 };
 
+// The part a user named in a family's manifest: its id, else its name (manifest.json
+// "parts"[].name) when one part alone has it. InputError naming `folder` otherwise.
+std::string ResolvePartId(const nlohmann::json& manifest, const std::string& wanted, const std::filesystem::path& folder);
+
 // An edit as manifest.json's "edits" records it: {"part", "fill"|"rename": VALUE} or
 // {"part", "remove": true}.
 nlohmann::json EditToJson(const PartEdit& edit);

@@ -10,6 +10,7 @@
 #include "svg360/pipeline/pipeline.h"
 #include "svg360/util/error.h"
 #include "svg360/util/output_dir.h"
+#include "svg360/util/text.h"
 
 namespace svg360::cli {
 
@@ -24,18 +25,6 @@ struct LiftEdit {
   std::string shape;  // inflate | revolve | extrude | round, or auto (no override)
   int flat = -1;      // 1: --part-flat ID; 0: no longer flat
 };
-
-// The id of the part named `wanted` (an id, or a name only one part has) in `manifest`.
-std::string PartIdIn(const nlohmann::json& manifest, const std::string& wanted, const fs::path& folder) {
-  std::vector<std::string> named;
-  for (const nlohmann::json& p : manifest.at("parts")) {
-    if (p.value("id", std::string()) == wanted) return wanted;
-    if (p.value("name", std::string()) == wanted) named.push_back(p.value("id", std::string()));
-  }
-  if (named.size() == 1) return named[0];
-  if (named.empty()) throw InputError(folder.string() + ": no part with id or name '" + wanted + "' (see manifest.json)");
-  throw InputError(folder.string() + ": several parts are named '" + wanted + "': give the id");
-}
 
 // `flags` without the entries of `flag` for `part`, then `value` for it when not empty.
 void SetPartFlag(std::vector<std::string>& flags, const std::string& flag, const std::string& part, const std::string& value) {
@@ -59,8 +48,12 @@ void LiftFamilyAgain(const fs::path& folder, const LiftEdit& edit, const GlobalO
     throw InputError(folder.string() + ": lifted by " + manifest.value("lifter", std::string("?")) +
                      "; depth, shape and sticker edits are for the built-in lift");
   std::vector<std::string> flags = ran.at("flags").get<std::vector<std::string>>();
-  const std::string id = PartIdIn(manifest, edit.part, folder);
-  if (!edit.depth.empty()) SetPartFlag(flags, "--part-depth", id, edit.depth == "1" ? "" : edit.depth);
+  const std::string id = ResolvePartId(manifest, edit.part, folder);
+  if (!edit.depth.empty()) {
+    size_t used = 0;
+    const bool one = LeadingNumber(edit.depth, used) == 1 && used == edit.depth.size();  // 1 drops the override
+    SetPartFlag(flags, "--part-depth", id, one ? "" : edit.depth);
+  }
   if (!edit.shape.empty()) SetPartFlag(flags, "--part-shape", id, edit.shape == "auto" ? "" : edit.shape);
   if (edit.flat >= 0) SetPartFlag(flags, "--part-flat", id, edit.flat ? "-" : "");
   RunOptions options = ParseRunFlagList(flags, global, options_path.string());
