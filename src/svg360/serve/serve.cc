@@ -205,8 +205,8 @@ void App::Upload(const Request& req, Response& res) {
   }
   const FamilyRecord record = store_.Create(name, body);
   const int revision = store_.Queue(record.id, nullptr);
+  events_.Publish(FamilyJson(store_, *store_.Find(record.id), false));  // "queued", before a worker can start it
   runner_.Submit({record.id, revision, nullptr});
-  events_.Publish(FamilyJson(store_, *store_.Find(record.id), false));
   SendJson(res, 202, {{"id", record.id}, {"name", name}, {"revision", revision}});
 }
 
@@ -223,8 +223,8 @@ void App::Edit(const Request& req, Response& res) {
     return SendError(res, 400, e.what());
   }
   const int revision = store_.Queue(id, edit);
+  events_.Publish(FamilyJson(store_, *store_.Find(id), false));  // "queued", before a worker can start it
   runner_.Submit({id, revision, edit});
-  events_.Publish(FamilyJson(store_, *store_.Find(id), false));
   SendJson(res, 202, {{"id", id}, {"revision", revision}});
 }
 
