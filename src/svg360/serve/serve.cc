@@ -3,6 +3,8 @@
 #include <httplib.h>
 #include <spdlog/spdlog.h>
 
+#include <sys/socket.h>
+
 #include <csignal>
 #include <iostream>
 #include <thread>
@@ -71,6 +73,10 @@ class App {
     server_.new_task_queue = [] { return new httplib::ThreadPool(48); };
     server_.set_payload_max_length(size_t(options.max_upload));
     server_.set_tcp_nodelay(true);  // a response's header and body go out without waiting for an ACK
+    server_.set_socket_options([this](int sock) {
+      httplib::default_socket_options(sock);
+      listen_socket_ = sock;  // the last socket made is the one that bound
+    });
     server_.set_pre_routing_handler([this](const Request& req, Response& res) { return Guard(req, res); });
     server_.set_error_handler([](const Request&, Response& res) {
       if (res.body.empty()) SendError(res, res.status, res.status == 413 ? "request body over --max-upload" : "HTTP " + std::to_string(res.status));
@@ -94,6 +100,8 @@ class App {
   int Run();
 
  private:
+  static constexpr int kListenBacklog = 256;
+  int listen_socket_ = -1;
   httplib::Server::HandlerResponse Guard(const Request& req, Response& res);
   void AddPageRoutes();
   void AddFamilyRoutes();
@@ -287,6 +295,10 @@ int App::Run() {
   if (port == 0) port = server_.bind_to_any_port(options_.host);
   const bool bound = options_.port == 0 ? port > 0 : server_.bind_to_port(options_.host, options_.port);
   if (!bound) throw InputError("--host " + options_.host + " --port " + std::to_string(options_.port) + ": cannot listen there (in use?)");
+  // Debian's libcpp-httplib listens with a backlog of 5, compiled in: a burst of uploads (a page
+  // dropping many files, the test's 50) overflows it, and with SYN cookies the kernel then resets
+  // connections whose handshake it dropped. listen() again on the bound socket sets a deeper one.
+  if (listen_socket_ >= 0 && ::listen(listen_socket_, kListenBacklog) != 0) spdlog::warn("serve: cannot deepen the listen backlog");
   std::thread listener([this] { server_.listen_after_bind(); });
   std::cout << "svg360 serve: http://" << (options_.host.find(':') != std::string::npos ? "[" + options_.host + "]" : options_.host)
             << ":" << port << "/ (data " << store_.data().string() << ", " << options_.jobs << " jobs)" << std::endl;
