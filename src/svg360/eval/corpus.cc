@@ -18,6 +18,7 @@
 #include "svg360/util/error.h"
 #include "svg360/util/image.h"
 #include "svg360/util/output_dir.h"
+#include "svg360/util/text.h"
 #include "svg360/vectorize/trace.h"
 
 namespace svg360 {
@@ -171,8 +172,10 @@ int LargestSideTurn(const Asset3D& asset, std::vector<int>& areas) {
   return best;
 }
 
-// One <path> per connected region of one material in `view`, far to near by median depth.
-std::string TraceDrawing(const ViewRender& view, const std::vector<MeshMaterial>& materials, int size, nlohmann::json& regions) {
+// One <path> per connected region of one material in `view`, far to near by median depth, under a
+// <title> naming the model (its file stem, as icon sets name their files: the lift reads names).
+std::string TraceDrawing(const ViewRender& view, const std::vector<MeshMaterial>& materials, int size, const std::string& title,
+                         nlohmann::json& regions) {
   struct Region {
     std::string id, fill, d;
     float depth;
@@ -211,6 +214,7 @@ std::string TraceDrawing(const ViewRender& view, const std::vector<MeshMaterial>
   std::stable_sort(found.begin(), found.end(), [](const Region& a, const Region& b) { return a.depth > b.depth; });
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " + std::to_string(size) + " " +
                     std::to_string(size) + "\" width=\"" + std::to_string(size) + "\" height=\"" + std::to_string(size) + "\">\n";
+  svg += "  <title>" + XmlEscape(title) + "</title>\n";
   char id[16];
   for (size_t i = 0; i < found.size(); ++i) {
     std::snprintf(id, sizeof id, "r%02zu-", i);
@@ -270,7 +274,7 @@ std::string WriteCorpusCase(const CorpusCase& c, const fs::path& clone, const fs
   const std::vector<ViewRender> views = RenderViews(asset, grid, render);
 
   nlohmann::json regions = nlohmann::json::array();
-  const std::string svg = TraceDrawing(views[0], asset.materials, options.size, regions);
+  const std::string svg = TraceDrawing(views[0], asset.materials, options.size, fs::path(c.source).stem().string(), regions);
   const double iou = AlphaIou(SvgRenderer(ParseSvg(svg, c.id + "/input.svg", LoadOptions{}), options.size).RenderDocument(), views[0].rgba);
   AtomicOutputDir dir(out / c.id, /*force=*/true);
   fs::create_directories(dir.path() / "views");

@@ -261,7 +261,9 @@ TEST(Pipeline, ASeeThroughBodyKeepsItsOpaquePartsOnIt) {
     std::set<int> drawn;
     for (const PartVector& p : r.vectors[i].parts) drawn.insert(p.label);
     EXPECT_TRUE(drawn.count(1)) << "view " << i << " lost the glass";
-    if (i == 0) EXPECT_TRUE(drawn.count(2)) << "view 0 lost the beer";
+    if (i == 0) {
+      EXPECT_TRUE(drawn.count(2)) << "view 0 lost the beer";
+    }
   }
   const auto glass = std::find_if(r.vectors[0].parts.begin(), r.vectors[0].parts.end(), [](const PartVector& p) { return p.label == 1; });
   ASSERT_NE(glass, r.vectors[0].parts.end());

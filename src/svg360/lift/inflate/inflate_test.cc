@@ -160,8 +160,11 @@ TEST(Inflate, SeeThroughDecalsShowWhereDrawnAndKeepWhatLiesUnderThem) {
   EXPECT_EQ(at(body->front_labels, 20, 80), 3);        // the veil over the body
   EXPECT_EQ(at(body->front_under_labels, 20, 80), 1);  // the body under it
   EXPECT_EQ(at(body->front_under_labels, 50, 40), 2);  // elsewhere the same as front_labels
-  for (const BodyTexture& other : asset.bodies)
-    if (other.part_label != 1) EXPECT_TRUE(other.front_under_labels.empty());
+  for (const BodyTexture& other : asset.bodies) {
+    if (other.part_label != 1) {
+      EXPECT_TRUE(other.front_under_labels.empty());
+    }
+  }
   EXPECT_TRUE(HasSeeThroughDecals(asset));
 }
 
