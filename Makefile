@@ -19,7 +19,7 @@ JOBS ?= $(shell nproc)
 BUILD ?= build
 CMAKE_FLAGS ?=
 
-.PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d bench-serve corpus corpus-list fidelity ablation compare-baselines test-asan test-asan-ci test-browser test-editors test-slurm fuzz clean
+.PHONY: deps browser-deps configure build install demo test bench bench-splat bench-3d bench-serve corpus corpus-list fit-depth-prior fidelity ablation compare-baselines test-asan test-asan-ci test-browser test-editors test-slurm fuzz clean
 SECONDS ?= 60
 # The full sanitized suite leaves out only the editors' tests (make test-editors installs Inkscape).
 ASAN_CTEST_ARGS ?= -LE editors
@@ -82,7 +82,18 @@ corpus-list: build
 	$(BUILD)/svg360 corpus $(CLONE) -o bench/corpus --list-only
 corpus: build
 	$(BUILD)/svg360 corpus $(CLONE) -o $(CORPUS) $(addprefix --packs ,$(VALIDATION_PACKS))
-	$(BUILD)/svg360 bench-3d $(CORPUS) --rows default --rows inflate --rows round --rows card --rows oracle --report docs/corpus-validation.md --json bench/corpus-validation.json
+	$(BUILD)/svg360 bench-3d $(CORPUS) --rows default --rows no-depth-prior --rows inflate --rows round --rows card --rows oracle --report docs/corpus-validation.md --json bench/corpus-validation.json
+
+# The lift's depth prior (issue 36 §3; docs/corpus.md): PER_PACK cases of each train pack (0 = all),
+# scored without the table, and scripts/fit-depth-prior.py fits the table on them (rewrites
+# src/svg360/lift/inflate/depth_prior_table.inc and bench/corpus/depth-prior-fit.json; about 35
+# minutes at PER_PACK=40). The validation packs are never fitted on: `make corpus` judges the result.
+PER_PACK ?= 40
+TRAIN_PACKS = $(shell awk -F'\t' '$$7 == "ok" && $$6 == "train" {print $$4}' bench/corpus/cases.tsv | sort -u)
+fit-depth-prior: build
+	$(BUILD)/svg360 corpus $(CLONE) -o $(CORPUS)-train --per-pack $(PER_PACK) $(addprefix --packs ,$(TRAIN_PACKS))
+	$(BUILD)/svg360 bench-3d $(CORPUS)-train --rows no-depth-prior --report '' --json $(BUILD)/depth-prior-train.json --sheets ''
+	/usr/bin/python3 scripts/fit-depth-prior.py --row no-depth-prior $(BUILD)/depth-prior-train.json
 
 # svg360 serve as a designer waits on it: first views of each dev SVG dropped, new views after a
 # thickness change (bench/serve.json; docs/serve.md; about a minute).

@@ -13,6 +13,7 @@
 
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "svg360/pipeline/pipeline.h"
@@ -38,6 +39,8 @@ const std::vector<LiftRow>& AllRows() {
   static const std::vector<LiftRow> rows = {
       {"default", "the built-in lift with default options (depth model object, --shape auto)",
        [](RunOptions&, const fs::path&) {}},
+      {"no-depth-prior", "--no-depth-prior: the default without the depth fitted on the corpus' train packs",
+       [](RunOptions& o, const fs::path&) { o.lift.depth_prior = false; }},
       {"parts", "--depth-model parts: each body inflated on its own, --shape auto (the default before issue 16)",
        [](RunOptions& o, const fs::path&) { o.lift.depth_model = DepthModel::kParts; }},
       {"inflate", "--shape inflate", [](RunOptions& o, const fs::path&) { o.lift.shape = ShapePrior::kInflate; }},
@@ -56,6 +59,24 @@ const std::vector<LiftRow>& AllRows() {
        [](RunOptions& o, const fs::path& dir) { o.lifter = "mesh:" + (dir / "model.glb").string(); }},
   };
   return rows;
+}
+
+// Row "depth:S": the default lift without its fitted depth prior and with --depth-scale S (how
+// deep the lift should have been, per model: what scripts/fit-depth-prior.py fits on).
+std::optional<LiftRow> DepthScaleRow(const std::string& name) {
+  if (name.rfind("depth:", 0) != 0) return std::nullopt;
+  double scale = 0;
+  try {
+    size_t used = 0;
+    scale = std::stod(name.substr(6), &used);
+    if (used != name.size() - 6) scale = 0;
+  } catch (const std::exception&) {
+  }
+  if (!(scale > 0 && scale <= 8)) throw InputError("--rows " + name + ": depth:S needs S in (0, 8]");
+  return LiftRow{name, "--no-depth-prior --depth-scale " + name.substr(6), [scale](RunOptions& o, const fs::path&) {
+                   o.lift.depth_prior = false;
+                   o.lift.depth_scale *= scale;
+                 }};
 }
 
 // One ground-truth model: its folder, id, category and true views.
@@ -111,6 +132,8 @@ struct RowResult {
   std::vector<cv::Mat> renders;        // the sheet's views (RGBA), in SheetViews() order
   double seconds = 0;
   std::string error;
+  std::string shape, shape_reason;  // the built-in lift's prior and why (empty for imports)
+  double depth_prior = 1;           // the fitted depth factor it got
   double MeanOver(const std::vector<ViewAngle>& views, bool color, std::optional<ViewBucket> bucket) const {
     double sum = 0;
     int n = 0;
@@ -149,6 +172,11 @@ RowResult RunRow(const TruthModel& model, const LiftRow& row, const RunOptions& 
   try {
     StageResults r = RunLiftAndRender(model.dir / "input.svg", options);
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (r.lifter.kind == LifterKind::kInflate) {
+      result.shape = ToString(r.lift_report.shape);
+      result.shape_reason = r.lift_report.shape_reason;
+      result.depth_prior = r.lift_report.depth_prior.factor;
+    }
     result.scores.resize(r.renders.size());
     tbb::parallel_for(size_t(0), r.renders.size(), [&](size_t i) {
       result.scores[i] = ScoreNovelView(truth[i], r.renders[i].rgba, score_options);
@@ -216,6 +244,7 @@ void RecordRow(const TruthModel& model, const LiftRow& row, const RowResult& r, 
   } else {
     const double iou = r.MeanOver(model.views, false, {}), color = r.MeanOver(model.views, true, {});
     rj = {{"iou", iou}, {"color", color}, {"seconds", r.seconds}, {"side_width_ratio", r.SideWidthRatio(model.views)}};
+    if (!r.shape.empty()) rj["lift"] = {{"shape", r.shape}, {"shape_reason", r.shape_reason}, {"depth_prior", r.depth_prior}};
     f.all["iou"].push_back(iou);
     f.all["color"].push_back(color);
     f.all["side_width_ratio"].push_back(r.SideWidthRatio(model.views));
@@ -423,11 +452,13 @@ BenchReport RunBench3d(const std::vector<fs::path>& model_dirs, const Bench3dOpt
   Bench3dResults res;
   for (const LiftRow& r : AllRows())
     if (options.rows.empty() || std::count(options.rows.begin(), options.rows.end(), r.name)) res.rows.push_back(r);
+  for (const std::string& name : options.rows)
+    if (std::optional<LiftRow> r = DepthScaleRow(name)) res.rows.push_back(*r);
   if (res.rows.empty()) throw InputError("--rows: none of the given rows exists");
   for (const std::string& name : options.sheet_rows)
     if (std::any_of(res.rows.begin(), res.rows.end(), [&](const LiftRow& r) { return r.name == name; }))
       res.sheet_rows.push_back(name);
-  RunOptions base;
+  RunOptions base = options.base;
   base.threads = options.threads;
   for (const fs::path& dir : model_dirs) RunModel(dir, options, base, res);
   nlohmann::json summary = nlohmann::json::object();

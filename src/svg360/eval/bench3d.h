@@ -12,6 +12,7 @@
 
 #include "svg360/eval/novel_views.h"
 #include "svg360/eval/report.h"
+#include "svg360/pipeline/options.h"
 
 namespace svg360 {
 
@@ -23,6 +24,9 @@ struct Bench3dOptions {
   std::filesystem::path report = "docs/novel-views.md", sheets = "docs/novel-views";
   NovelViewScoreOptions score;
   int threads = 0;  // for every lift (0 = all cores)
+  // Every row starts from these options (svg360 bench-3d --base-flags: run flags, e.g. to score a
+  // lift parameter on the corpus' train packs before it is fitted). Default: svg360 run's defaults.
+  RunOptions base;
   void Check() const;
 };
 

@@ -117,6 +117,8 @@ void AddShapeFlags(CLI::App& cmd, RunFlags& flags) {
                  "object (one surface over the whole silhouette, parts share its depth) | parts (each body inflated "
                  "on its own, stacked by paint order)")
       ->capture_default_str();
+  cmd.add_flag("!--no-depth-prior", o.lift.depth_prior,
+               "no depth from the drawing's name (<title>, aria-label, file name; a table fitted on the corpus)");
   cmd.add_flag("!--no-far-side-twins", o.lift.far_side_twins,
                "object model, profiles: do not twin legs, ears and antlers on the far side");
   cmd.add_option("--box-depth", o.lift.box_depth, "object model, extrude: box depth / sqrt(width x height) of the silhouette")

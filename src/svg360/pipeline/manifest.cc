@@ -86,7 +86,8 @@ nlohmann::json FamilyManifest(const fs::path& input, const StageResults& r, cons
   if (r.lifter.kind == LifterKind::kInflate) {
     manifest["lift"] = {{"shape", ToString(r.lift_report.shape)},
                         {"shape_reason", r.lift_report.shape_reason},
-                        {"cues", r.lift_report.cues.ToJson()}};
+                        {"cues", r.lift_report.cues.ToJson()},
+                        {"depth_prior", DepthPriorJson(r.lift_report.depth_prior)}};
     if (options.lift.depth_scale != 1) manifest["lift"]["depth_scale"] = options.lift.depth_scale;
   } else {
     manifest["import"] = r.import_report.ToJson();

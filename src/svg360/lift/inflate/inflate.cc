@@ -72,8 +72,13 @@ nlohmann::json InflateOptions::ToJson() const {
            }()},
           {"flat_parts", flat_parts},
           {"depth_scale", depth_scale},
+          {"depth_prior", depth_prior},
           {"thickness", thickness},
           {"bevel", bevel}};
+}
+
+nlohmann::json DepthPriorJson(const DepthPrior& prior) {
+  return {{"name", prior.name}, {"words", prior.words}, {"factor", prior.factor}};
 }
 
 nlohmann::json LiftReport::ToJson() const {
@@ -97,6 +102,7 @@ nlohmann::json LiftReport::ToJson() const {
           {"cues", cues.ToJson()},
           {"side_over_front_area", side_over_front_area},
           {"side_area_scale", side_area_scale},
+          {"depth_prior", DepthPriorJson(depth_prior)},
           {"parts", parts_json},
           {"seconds", {{"layers", seconds_layers}, {"solve", seconds_solve}, {"mesh", seconds_mesh}}}};
 }
@@ -265,9 +271,13 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
     const float slab_half = static_cast<float>(0.5 * options.thickness * longest);
     LiftBodiesOnTheirOwn(drawing, plan, frame, options, body_shape, cap, slab_half, rep, asset);
   }
-  if (options.depth_scale != 1) {
-    for (Eigen::Vector3f& p : asset.mesh.positions) p.z() *= float(options.depth_scale);
-    for (LiftReport::Entry& e : rep.parts) e.max_half_thickness *= float(options.depth_scale);
+  rep.depth_prior = DepthPrior{};
+  rep.depth_prior.name = DrawingName(drawing.doc);
+  if (options.depth_prior && options.shape == ShapePrior::kAuto && options.depth_model == DepthModel::kObject)
+    rep.depth_prior = LookUpDepthPrior(rep.depth_prior.name);
+  if (const double z_scale = options.depth_scale * rep.depth_prior.factor; z_scale != 1) {
+    for (Eigen::Vector3f& p : asset.mesh.positions) p.z() *= float(z_scale);
+    for (LiftReport::Entry& e : rep.parts) e.max_half_thickness *= float(z_scale);
   }
   for (const Eigen::Vector3f& p : asset.mesh.positions) asset.bounding_radius = std::max<double>(asset.bounding_radius, p.norm());
   spdlog::info("lift: {} bodies, {} triangles, bounding radius {:.3f}", asset.bodies.size(), asset.mesh.faces.size(),

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "svg360/lift/asset.h"
+#include "svg360/lift/inflate/depth_prior.h"
 #include "svg360/lift/inflate/shape.h"
 #include "svg360/svg/drawing.h"
 #include "svg360/util/enum_names.h"
@@ -108,6 +109,11 @@ struct InflateOptions {
   // The whole object's depth x S (--depth-scale), after every other rule: every vertex's z about
   // the drawing's plane. Default 1; in (0, 8].
   double depth_scale = 1.0;
+  // The depth the drawing's name says it has (depth_prior.h: a table of words fitted on the
+  // corpus' train packs; the name is its <title>, aria-label or file name), applied with
+  // depth_scale where the shape is --shape auto in the object model. Default on; off =
+  // --no-depth-prior.
+  bool depth_prior = true;
   // Extrude: slab thickness as a fraction of the drawing's longest side (default 0.12) and the
   // bevel width as a fraction of the thickness (default 0.25; 0 = sharp edges).
   double thickness = 0.12;
@@ -140,9 +146,12 @@ struct LiftReport {
   // Round prior (object model): the side silhouette's area over the drawing's before the cap
   // (InflateOptions::max_side_area), and the depth scale the cap applied (1 = none).
   double side_over_front_area = 0, side_area_scale = 1;
+  DepthPrior depth_prior;  // the fitted depth factor (1 with --no-depth-prior)
   double seconds_layers = 0, seconds_solve = 0, seconds_mesh = 0;
   nlohmann::json ToJson() const;
 };
+
+nlohmann::json DepthPriorJson(const DepthPrior& prior);
 
 Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, LiftReport* report = nullptr);
 

@@ -1,0 +1,45 @@
+// Written by scripts/fit-depth-prior.py from 455 train cases of the corpus (docs/corpus.md),
+// chosen leave-pack-out: {"drop_modifiers": true, "k": 8, "min_packs": 2, "shapes": false, "words": true}. Log factors.
+// Do not edit by hand: `make fit-depth-prior` rewrites it.
+t.word_log_factor["arrow"] = -0.2310;  // 4 cases
+t.word_log_factor["bag"] = 0.0000;  // 4 cases
+t.word_log_factor["berrie"] = 0.0000;  // 4 cases
+t.word_log_factor["brick"] = 0.0000;  // 4 cases
+t.word_log_factor["bridge"] = 0.1386;  // 2 cases
+t.word_log_factor["bush"] = 0.0000;  // 6 cases
+t.word_log_factor["cactus"] = 0.0000;  // 6 cases
+t.word_log_factor["center"] = 0.3235;  // 7 cases
+t.word_log_factor["character"] = 0.0945;  // 3 cases
+t.word_log_factor["chest"] = 0.0693;  // 2 cases
+t.word_log_factor["cloud"] = -0.2666;  // 5 cases
+t.word_log_factor["coin"] = -0.0693;  // 2 cases
+t.word_log_factor["column"] = 0.0945;  // 3 cases
+t.word_log_factor["crate"] = 0.2310;  // 4 cases
+t.word_log_factor["cube"] = 0.3235;  // 7 cases
+t.word_log_factor["dirt"] = 0.1386;  // 2 cases
+t.word_log_factor["door"] = -0.4013;  // 11 cases
+t.word_log_factor["flower"] = 0.0000;  // 6 cases
+t.word_log_factor["grass"] = 0.3466;  // 8 cases
+t.word_log_factor["gun"] = 0.2971;  // 6 cases
+t.word_log_factor["heart"] = 0.0000;  // 5 cases
+t.word_log_factor["key"] = 0.0945;  // 3 cases
+t.word_log_factor["mushroom"] = 0.0000;  // 3 cases
+t.word_log_factor["pine"] = 0.3235;  // 7 cases
+t.word_log_factor["pipe"] = 0.1155;  // 4 cases
+t.word_log_factor["plant"] = 0.1890;  // 3 cases
+t.word_log_factor["platform"] = 0.2357;  // 17 cases
+t.word_log_factor["rock"] = 0.0000;  // 16 cases
+t.word_log_factor["rope"] = 0.0000;  // 2 cases
+t.word_log_factor["saw"] = -0.1386;  // 2 cases
+t.word_log_factor["side"] = 0.0945;  // 3 cases
+t.word_log_factor["sign"] = -0.3851;  // 10 cases
+t.word_log_factor["stack"] = 0.0693;  // 2 cases
+t.word_log_factor["stand"] = 0.0000;  // 4 cases
+t.word_log_factor["star"] = -0.0945;  // 3 cases
+t.word_log_factor["sword"] = -0.1890;  // 3 cases
+t.word_log_factor["tower"] = -0.2034;  // 15 cases
+t.word_log_factor["tree"] = 0.0000;  // 21 cases
+t.word_log_factor["watch"] = 0.2310;  // 4 cases
+t.word_log_factor["wheat"] = 0.2971;  // 6 cases
+t.word_log_factor["wide"] = 0.0000;  // 5 cases
+t.word_log_factor["window"] = -0.3670;  // 9 cases
