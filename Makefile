@@ -82,7 +82,7 @@ corpus-list: build
 	$(BUILD)/svg360 corpus $(CLONE) -o bench/corpus --list-only
 corpus: build
 	$(BUILD)/svg360 corpus $(CLONE) -o $(CORPUS) $(addprefix --packs ,$(VALIDATION_PACKS))
-	$(BUILD)/svg360 bench-3d $(CORPUS) --rows default --rows no-depth-prior --rows inflate --rows round --rows card --rows oracle --report docs/corpus-validation.md --json bench/corpus-validation.json
+	$(BUILD)/svg360 bench-3d $(CORPUS) --rows default --rows no-depth-prior --rows inflate --rows round --rows card --rows oracle --report docs/corpus-validation.md --json bench/corpus-validation.json --sheets ''
 
 # The lift's depth prior (issue 36 §3; docs/corpus.md): PER_PACK cases of each train pack (0 = all),
 # scored without the table, and scripts/fit-depth-prior.py fits the table on them (rewrites
