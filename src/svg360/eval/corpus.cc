@@ -215,7 +215,7 @@ std::string TraceDrawing(const ViewRender& view, const std::vector<MeshMaterial>
   std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " + std::to_string(size) + " " +
                     std::to_string(size) + "\" width=\"" + std::to_string(size) + "\" height=\"" + std::to_string(size) + "\">\n";
   svg += "  <title>" + XmlEscape(title) + "</title>\n";
-  char id[16];
+  char id[32];
   for (size_t i = 0; i < found.size(); ++i) {
     std::snprintf(id, sizeof id, "r%02zu-", i);
     const std::string element = id + found[i].id;

@@ -300,9 +300,6 @@ std::vector<DrawableElement> Document::Drawables(PartMode mode) const {
   return out;
 }
 
-namespace {
-
-// Whitespace collapsed and trimmed, cut at 120 bytes on a UTF-8 character boundary.
 std::string CleanName(std::string_view text) {
   std::string out;
   bool space = false;
@@ -323,6 +320,8 @@ std::string CleanName(std::string_view text) {
   }
   return out;
 }
+
+namespace {
 
 // What a designer's tool shows as an element's name: inkscape:label, a <title> child,
 // aria-label, data-name (Illustrator's name when it is not a valid id). Empty when none.

@@ -84,6 +84,10 @@ Document ParseSvg(std::string_view text, const std::string& source, const LoadOp
 // Reads and parses a file (refusing files over options.max_file_bytes).
 Document LoadSvgFile(const std::filesystem::path& path, const LoadOptions& options);
 
+// A name as svg360 shows it: whitespace collapsed and trimmed, control characters dropped, cut at
+// 120 bytes on a UTF-8 character boundary.
+std::string CleanName(std::string_view text);
+
 // The local name of an element ("svg:path" -> "path").
 std::string LocalName(const pugi::xml_node& node);
 // The target id of a same-document reference ("#a" -> "a"; "url(#a)" -> "a"), or "".

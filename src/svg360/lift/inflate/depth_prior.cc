@@ -26,19 +26,6 @@ const DepthPriorTable& Table() {
   return table;
 }
 
-std::string CollapseSpaces(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (std::isspace(static_cast<unsigned char>(c))) {
-      if (!out.empty() && out.back() != ' ') out += ' ';
-    } else {
-      out += c;
-    }
-  }
-  while (!out.empty() && out.back() == ' ') out.pop_back();
-  return out;
-}
-
 // The word as the table keys it, or "" when it is left out.
 std::string TableWord(std::string word) {
   const bool number = std::all_of(word.begin(), word.end(), [](unsigned char c) { return std::isdigit(c); });
@@ -55,10 +42,10 @@ std::string DrawingName(const Document& doc) {
   const pugi::xml_node root = doc.xml().document_element();
   for (const pugi::xml_node& child : root.children())
     if (LocalName(child) == "title") {
-      const std::string title = CollapseSpaces(child.text().get());
+      const std::string title = CleanName(child.text().get());
       if (!title.empty()) return title;
     }
-  if (const std::string label = CollapseSpaces(root.attribute("aria-label").value()); !label.empty()) return label;
+  if (const std::string label = CleanName(root.attribute("aria-label").value()); !label.empty()) return label;
   return std::filesystem::path(doc.source).stem().string();
 }
 
