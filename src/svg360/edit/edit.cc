@@ -155,7 +155,21 @@ EditSummary EditFamily(const fs::path& folder, const std::vector<PartEdit>& requ
           const Rgb from = current[e.part];
           const Rgb to = ParseFill(e.value, "--fill");
           current[e.part] = to;
+          // A part drawn with a gradient keeps it: its stops move as its colour does.
+          for (pugi::xml_node gradient : g.children()) {
+            const std::string name = gradient.name();
+            if (name != "linearGradient" && name != "radialGradient") continue;
+            for (pugi::xml_node stop : gradient.children("stop")) {
+              pugi::xml_attribute color = stop.attribute("stop-color");
+              const auto old = ParseCssColor(color.value());
+              color.set_value(ToHex(Recolor(old ? old->rgb : from, from, to)).c_str());
+            }
+          }
           for (pugi::xml_node path : g.children("path")) {
+            if (std::string_view(path.attribute("fill").value()).rfind("url(", 0) == 0) {
+              ++summary.paths_changed;  // its gradient's stops changed above
+              continue;
+            }
             // A line family's paths are stroked, not filled: their stroke takes the colour.
             const bool stroked = std::string(path.attribute("fill").value()) == "none" && path.attribute("stroke");
             pugi::xml_attribute paint = path.attribute(stroked ? "stroke" : "fill");

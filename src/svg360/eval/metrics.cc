@@ -129,6 +129,26 @@ nlohmann::json LineFamilyMetrics(const nlohmann::json& manifest, const std::vect
   return out;
 }
 
+// A path's fill colour: its fill attribute's, or for a gradient of the same document (ours
+// reference one in the part's group) the mean of its stops' colours, the same in every view.
+std::optional<CssColor> FillColor(const pugi::xml_document& doc, const pugi::xml_node& path) {
+  const std::string fill = path.attribute("fill").value();
+  if (fill.rfind("url(#", 0) != 0) return ParseCssColor(fill);
+  const std::string id = ReferenceId(fill);
+  const pugi::xml_node gradient = doc.find_node([&](const pugi::xml_node& n) { return id == n.attribute("id").value(); });
+  double sum[3] = {0, 0, 0};
+  int stops = 0;
+  for (pugi::xml_node stop = gradient.child("stop"); stop; stop = stop.next_sibling("stop")) {
+    const std::optional<CssColor> c = ParseCssColor(stop.attribute("stop-color").value());
+    if (!c) continue;
+    sum[0] += c->rgb.r, sum[1] += c->rgb.g, sum[2] += c->rgb.b;
+    ++stops;
+  }
+  if (stops == 0) return std::nullopt;
+  auto mean = [&](int i) { return uint8_t(std::lround(sum[i] / stops)); };
+  return CssColor{{mean(0), mean(1), mean(2)}, 1.0};
+}
+
 // One view SVG of a family: its paths (every filled <path> and, in line families, every stroked
 // one, wherever it is: our views group them by part in <g data-part>; other tracers' SVGs, as
 // the baselines of the comparison, need not), their colours, and its librsvg raster.
@@ -142,7 +162,7 @@ ViewInfo ReadView(const fs::path& folder, const nlohmann::json& v, int size) {
   if (!doc.load_string(text.c_str())) throw InputError(file.string() + ": not valid XML");
   for (const pugi::xpath_node& node : doc.select_nodes("//path")) {
     const pugi::xml_node path = node.node();
-    auto c = ParseCssColor(path.attribute("fill").value());
+    auto c = FillColor(doc, path);
     if (c) {
       ++info.filled_paths;
     } else {

@@ -103,6 +103,11 @@ void AddTraceFlags(CLI::App& cmd, RunFlags& flags) {
   cmd.add_option("--gradient-layer-delta-e", o.vectorize.gradient_layer_delta_e,
                  "CIEDE2000 a pixel of a gradient part may be from its layer colour")
       ->capture_default_str();
+  cmd.add_flag("!--gradient-bands", o.vectorize.svg_gradients,
+               "draw gradient fills as bands of flat colour, not as SVG gradients");
+  cmd.add_option("--gradient-fit-delta-e", o.vectorize.gradient_fit_delta_e,
+                 "how far (mean CIEDE2000) a view's SVG gradient may be from the lift's colours; past it, bands")
+      ->capture_default_str();
   cmd.add_option("--min-area", o.refine.min_area, "drop subpaths below this many pixels (0 = auto)")->capture_default_str();
   cmd.add_option("--palette-delta-e", o.refine.palette_delta_e, "snap colours closer than this to the input palette")
       ->capture_default_str();

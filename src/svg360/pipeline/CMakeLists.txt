@@ -7,7 +7,7 @@ add_custom_command(
 svg360_library(pipeline
   SOURCES options.cc pipeline.cc family_files.cc family_in_memory.cc manifest.cc sprites.cc animation.cc lottie.cc view_canvas.cc viewer.cc ${CMAKE_CURRENT_BINARY_DIR}/viewer_template.cc
   DEPS svg360_segment svg360_import svg360_lines svg360_refine ${GIF_LIBRARY} PkgConfig::WEBP
-  TESTS animation_test.cc lottie_test.cc options_test.cc pipeline_test.cc)
+  TESTS animation_test.cc gradient_views_test.cc lottie_test.cc options_test.cc pipeline_test.cc)
 if(SVG360_BUILD_TESTS)
   # The tests score what the pipeline writes with eval's metrics (eval sits above pipeline).
   target_link_libraries(svg360_pipeline_test PRIVATE svg360_eval)

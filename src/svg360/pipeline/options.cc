@@ -132,6 +132,8 @@ nlohmann::json RunOptions::ToJson() const {
             {"max_layers", vectorize.max_layers},
             {"gradient_max_layers", vectorize.gradient_max_layers},
             {"gradient_layer_delta_e", vectorize.gradient_layer_delta_e},
+            {"svg_gradients", vectorize.svg_gradients},
+            {"gradient_fit_delta_e", vectorize.gradient_fit_delta_e},
             {"layer_delta_e", vectorize.layer_delta_e},
             {"overlap_px", vectorize.overlap_px}}},
           {"refine",

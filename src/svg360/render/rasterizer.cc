@@ -130,6 +130,7 @@ ViewRender RenderView(const Asset3D& asset, const Camera& camera, const RenderOp
     }
     ResolveTile(layers, reader, ss, options.keep_samples, sum, out);
   }
+  if (!asset.bodies.empty()) out.from_input = InputProjection{camera, asset.size, asset.input_center};
   return out;
 }
 

@@ -54,6 +54,21 @@ std::vector<Layer> RenderLayers(const Document& doc, const SvgRenderer& renderer
   return layers;
 }
 
+// The element's gradient geometry where it draws what librsvg drew (its layer), else nothing.
+std::optional<GradientGeometry> CheckedGradient(const Document& doc, const DrawableElement& element,
+                                                const SvgRenderer& renderer, double opacity, const Layer& layer) {
+  std::string why;
+  std::optional<GradientGeometry> geometry = ResolveGradientGeometry(doc, element.node, element.id, renderer, why);
+  if (!geometry) return std::nullopt;
+  const GradientMatch match = MatchGradient(*geometry, opacity, layer.rgba, layer.roi);
+  if (match.pixels == 0 || match.mean_delta_e > kGradientMatchDeltaE || match.mean_alpha_error > kGradientMatchAlpha) {
+    spdlog::info("{}: {}'s gradient is drawn as bands: as geometry it is off by mean CIEDE2000 {:.2f}, alpha {:.1f}",
+                 doc.source, element.id, match.mean_delta_e, match.mean_alpha_error);
+    return std::nullopt;
+  }
+  return geometry;
+}
+
 // Alpha-weighted mean colour of a layer (what a gradient looks like on average).
 std::optional<Rgb> MeanColor(const Layer& layer) {
   double sum[3] = {0, 0, 0}, weight = 0;
@@ -211,6 +226,7 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
     } else {
       part.color = measured.value_or(Rgb{0, 0, 0});
     }
+    if (part.fill.kind == Paint::Kind::kGradient) part.gradient = CheckedGradient(doc, element, renderer, part.opacity, layer);
     part.bbox = layer.roi;
     cv::Mat alpha;
     cv::extractChannel(layer.rgba, alpha, 3);
@@ -272,6 +288,10 @@ nlohmann::json PartsToJson(const Drawing& drawing) {
       nlohmann::json stops = nlohmann::json::array();
       for (const Rgb& s : p.fill.stops) stops.push_back(ToHex(s));
       j["gradient"] = {{"id", p.fill.gradient_id}, {"stops", stops}};
+      // Drawn in the views as a gradient (linear or radial) or as bands of flat colour.
+      j["gradient"]["drawn_as"] = !p.gradient ? "bands"
+                                  : p.gradient->type == GradientGeometry::Type::kRadial ? "radial"
+                                                                                       : "linear";
     }
     if (p.stroke) {
       j["stroke"] = ToHex(*p.stroke);

@@ -11,6 +11,7 @@
 
 #include "svg360/color/color.h"
 #include "svg360/svg/document.h"
+#include "svg360/svg/gradient.h"
 #include "svg360/svg/renderer.h"
 #include "svg360/svg/style.h"
 
@@ -29,6 +30,11 @@ struct InputOptions {
   void Check() const;
 };
 
+// How closely a part's gradient geometry must reproduce its element's own rendering to be drawn
+// as a gradient (GradientMatch: mean CIEDE2000, mean alpha error of 255).
+inline constexpr double kGradientMatchDeltaE = 1.0;
+inline constexpr double kGradientMatchAlpha = 3.0;
+
 struct Part {
   int label = 0;        // value in part maps, 1..N in paint order (0 = background)
   std::string id;       // element id, stable across all outputs
@@ -36,6 +42,10 @@ struct Part {
   std::string tag;      // element name
   int paint_order = 0;  // 0-based index in paint order
   Paint fill;           // as resolved from the document
+  // Filled with a gradient that svg360 draws as one: its geometry, kept only where it reproduces
+  // librsvg's rendering of the element (mean CIEDE2000 <= kGradientMatchDeltaE, alpha within
+  // kGradientMatchAlpha); otherwise the views trace the part's colours as bands.
+  std::optional<GradientGeometry> gradient;
   // The part's representative colour: its solid fill; for a gradient, the area-weighted mean of
   // its rendered pixels; for stroke-only shapes, the stroke; else the measured mean colour.
   Rgb color;

@@ -61,20 +61,9 @@ void CollectStops(const Document& doc, pugi::xml_node gradient, Paint& paint) {
     for (pugi::xml_node stop = gradient.first_child(); stop; stop = stop.next_sibling()) {
       if (LocalName(stop) != "stop") continue;
       any = true;
-      const auto decl = Declarations(stop);
-      Rgb color{0, 0, 0};
-      double alpha = 1.0;
-      if (auto it = decl.find("stop-color"); it != decl.end()) {
-        if (auto c = ParseCssColor(it->second)) {
-          color = c->rgb;
-          alpha = c->alpha;
-        }
-      }
-      if (auto it = decl.find("stop-opacity"); it != decl.end()) {
-        if (auto v = ParseNumber(it->second)) alpha *= std::clamp(*v, 0.0, 1.0);
-      }
-      paint.stops.push_back(color);
-      paint.stop_alpha.push_back(alpha);
+      const GradientStopStyle style = ResolveStop(stop);
+      paint.stops.push_back(style.color);
+      paint.stop_alpha.push_back(style.alpha);
     }
     if (any) return;
     gradient = doc.FindById(ReferenceId(HrefAttribute(gradient).value()));
@@ -167,6 +156,22 @@ ComputedStyle InitialStyle() {
 }
 
 }  // namespace
+
+GradientStopStyle ResolveStop(const pugi::xml_node& stop) {
+  GradientStopStyle out;
+  const auto decl = Declarations(stop);
+  if (auto it = decl.find("stop-color"); it != decl.end()) {
+    if (auto c = ParseCssColor(it->second)) {
+      out.color = c->rgb;
+      out.alpha = c->alpha;
+    }
+  }
+  if (auto it = decl.find("stop-opacity"); it != decl.end()) {
+    if (auto v = ParseNumber(it->second)) out.alpha *= std::clamp(*v, 0.0, 1.0);
+  }
+  if (auto v = ParseNumber(Trim(stop.attribute("offset").value()))) out.offset = std::clamp(*v, 0.0, 1.0);
+  return out;
+}
 
 ComputedStyle ResolveStyle(const Document& doc, const pugi::xml_node& node) {
   std::vector<pugi::xml_node> chain;

@@ -41,6 +41,15 @@ struct ComputedStyle {
   Rgb color{0, 0, 0};  // the `color` property, for currentColor
 };
 
+// One <stop> of a gradient: its offset (clamped to [0, 1]; percentages allowed), stop-color and
+// stop-opacity (times the colour's own alpha), from its attributes and style.
+struct GradientStopStyle {
+  double offset = 0;
+  Rgb color{0, 0, 0};
+  double alpha = 1.0;
+};
+GradientStopStyle ResolveStop(const pugi::xml_node& stop);
+
 // Computed style of `node` in `doc`. For a <use>, the referenced element's own declarations are
 // applied on top of the <use>'s context, as the shadow tree of SVG 2 does.
 ComputedStyle ResolveStyle(const Document& doc, const pugi::xml_node& node);

@@ -1,5 +1,6 @@
 #include "svg360/vectorize/vectorize.h"
 #include "svg360/vectorize/vectorize_internal.h"
+#include "svg360/vectorize/gradient_fill.h"
 
 #include <algorithm>
 #include <bit>
@@ -17,6 +18,7 @@ namespace svg360 {
 
 using vectorize_internal::Cluster;
 using vectorize_internal::ClusterPartColors;
+using vectorize_internal::GradientInView;
 using vectorize_internal::PartColors;
 
 namespace {
@@ -98,6 +100,7 @@ void VectorizeOptions::Check() const {
   CheckOption(max_layers >= 1 && max_layers <= 16, "--max-layers", "must be 1 to 16");
   CheckOption(layer_delta_e > 0 && layer_delta_e <= 100, "--layer-delta-e", "must be in (0, 100]");
   CheckOption(gradient_max_layers >= 1 && gradient_max_layers <= 16, "--gradient-max-layers", "must be 1 to 16");
+  CheckOption(gradient_fit_delta_e > 0 && gradient_fit_delta_e <= 100, "--gradient-fit-delta-e", "must be in (0, 100]");
   CheckOption(gradient_layer_delta_e > 0 && gradient_layer_delta_e <= 100, "--gradient-layer-delta-e",
               "must be in (0, 100]");
   CheckOption(overlap_px >= 0 && overlap_px <= 16, "--overlap-px", "must be 0 to 16");
@@ -557,6 +560,15 @@ cv::Mat UpperLayerMask(const cv::Mat& shape, const cv::Mat& layer_of_hi, size_t 
   return shape & (layer_of_hi >= uint8_t(r)) & (layer_of_hi != 255);
 }
 
+// A part drawn as one layer of `color` over its visible pixels (a part drawn with a gradient).
+PartColors OneLayer(Rgb color, const cv::Mat& visible, const cv::Rect& box, int64_t count) {
+  PartColors out;
+  out.layer_of = cv::Mat(box.size(), CV_8U, cv::Scalar(255));
+  out.layer_of.setTo(0, visible);
+  out.clusters.push_back({ToLab(color), double(count)});
+  return out;
+}
+
 // One visible part (paper §3.4): its colour layers, the bottom one whole and extended under the
 // parts in front, each traced to paths; then the part joins the ones in front.
 PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const PartExtent& extent,
@@ -580,7 +592,10 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
   // Colours from where the part itself shows (all of its shape when a see-through decal covers it).
   cv::Mat visible = own ? traced : (view.labels(box) == label) & t.solid(box);
   if (!own && cv::countNonZero(visible) == 0) visible = traced;
-  PartColors colors = ClusterPartColors(view, info, part.gradient, visible, box, part.visible_pixels, options);
+  if (info.gradient && options.svg_gradients)
+    part.gradient_fill = GradientInView(view, *info.gradient, visible, box, options.frame, options.gradient_fit_delta_e);
+  PartColors colors = part.gradient_fill ? OneLayer(info.color, visible, box, part.visible_pixels)
+                                         : ClusterPartColors(view, info, part.gradient, visible, box, part.visible_pixels, options);
   if (!own) ContinueLayersUnder(colors.layer_of, traced);
   cv::Mat layer_of_hi = colors.layer_of;  // only the upper layers read it, at tracing resolution
   if (t.hires && colors.clusters.size() > 1) cv::resize(colors.layer_of, layer_of_hi, box_hi.size(), 0, 0, cv::INTER_NEAREST);

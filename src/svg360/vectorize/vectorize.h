@@ -4,6 +4,7 @@
 // with shading or a gradient becomes at most `max_layers` stacked colour layers.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include "svg360/color/color.h"
@@ -25,6 +26,12 @@ struct VectorizeOptions {
   // the croissant's front view was at mean CIEDE2000 1.35 against the input (issue 17 §1).
   int gradient_max_layers = 8;
   double gradient_layer_delta_e = 3.0;
+  // Parts whose gradient the input stage modelled (Part::gradient) are drawn with an SVG
+  // gradient wherever the view's map to the input is near enough affine over the part: within
+  // this mean CIEDE2000 of the gradient at each pixel's own input point (default 1.0); elsewhere,
+  // and with svg_gradients off, as bands of flat colour (the layers above).
+  bool svg_gradients = true;
+  double gradient_fit_delta_e = 1.0;
   // How far (pixels) a part's traced region extends under the parts in front of it (default 2).
   int overlap_px = 2;
   // Parts with a solid fill keep exactly their fill colour as one layer (right for flat
@@ -61,6 +68,9 @@ struct PartVector {
   int64_t visible_pixels = 0;
   // Filled with a gradient: its layer colours sample a ramp, they are not palette colours.
   bool gradient = false;
+  // Drawn with this gradient (one layer, its colour the part's mean): to_raster maps gradient
+  // space to the view's frame units. Unset: the layers' flat colours.
+  std::optional<GradientGeometry> gradient_fill;
 };
 
 struct VectorView {

@@ -14,6 +14,37 @@ std::string PartElementId(const std::string& part_id) {
   return out;
 }
 
+namespace {
+
+// The part's gradient as an element of its group, in the view's user units (its own geometry,
+// the map to the view as gradientTransform), stops as the input has them.
+void WriteGradient(std::ostringstream& out, const GradientGeometry& g, const std::string& id) {
+  auto number = [](double v) { return FormatNumber(v, 6); };
+  const bool radial = g.type == GradientGeometry::Type::kRadial;
+  out << "    <" << (radial ? "radialGradient" : "linearGradient") << " id=\"" << id << "\" gradientUnits=\"userSpaceOnUse\"";
+  if (radial) {
+    out << " cx=\"" << number(g.cx) << "\" cy=\"" << number(g.cy) << "\" r=\"" << number(g.r) << "\" fx=\""
+        << number(g.fx) << "\" fy=\"" << number(g.fy) << "\"";
+    if (g.fr > 0) out << " fr=\"" << number(g.fr) << "\"";
+  } else {
+    out << " x1=\"" << number(g.x1) << "\" y1=\"" << number(g.y1) << "\" x2=\"" << number(g.x2) << "\" y2=\""
+        << number(g.y2) << "\"";
+  }
+  if (g.spread == GradientGeometry::Spread::kReflect) out << " spreadMethod=\"reflect\"";
+  if (g.spread == GradientGeometry::Spread::kRepeat) out << " spreadMethod=\"repeat\"";
+  const Affine2& m = g.to_raster;
+  out << " gradientTransform=\"matrix(" << number(m.a) << " " << number(m.b) << " " << number(m.c) << " "
+      << number(m.d) << " " << number(m.e) << " " << number(m.f) << ")\">\n";
+  for (const GradientGeometry::Stop& stop : g.stops) {
+    out << "      <stop offset=\"" << number(stop.offset) << "\" stop-color=\"" << ToHex(stop.color) << "\"";
+    if (stop.alpha < 0.999) out << " stop-opacity=\"" << FormatNumber(stop.alpha, 3) << "\"";
+    out << "/>\n";
+  }
+  out << "    </" << (radial ? "radialGradient" : "linearGradient") << ">\n";
+}
+
+}  // namespace
+
 std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts, const SvgSize& svg_size, bool outline) {
   const PathFrame& f = view.frame;
   const int decimals = f.Decimals(6);
@@ -31,13 +62,16 @@ std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts,
     const std::string name = XmlEscape(p.name.empty() ? p.id : p.name);
     out << "  <g id=\"" << PartElementId(p.id) << "\" data-part=\"" << XmlEscape(p.id) << "\" data-name=\"" << name
         << "\" inkscape:label=\"" << name << "\">\n    <title>" << name << "</title>\n";
+    const std::string gradient_id = PartElementId(p.id) + "-fill";
+    if (part.gradient_fill && !outline) WriteGradient(out, *part.gradient_fill, gradient_id);
     for (const ColorLayer& layer : part.layers) {
       out << "    <path d=\"";
       for (const Subpath& s : layer.subpaths) out << s.d;
       if (outline) {
         out << "\" fill=\"none\" stroke=\"#000000\" stroke-width=\"" << FormatNumber(view.size * f.units_per_pixel / 256.0, decimals) << "\"";
       } else {
-        out << "\" fill=\"" << ToHex(layer.color) << "\" fill-rule=\"evenodd\"";
+        const std::string fill = part.gradient_fill ? "url(#" + gradient_id + ")" : ToHex(layer.color);
+        out << "\" fill=\"" << fill << "\" fill-rule=\"evenodd\"";
         if (part.opacity < 0.999) out << " fill-opacity=\"" << FormatNumber(part.opacity, 3) << "\"";
       }
       out << "/>\n";

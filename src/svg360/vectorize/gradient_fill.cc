@@ -1,0 +1,101 @@
+#include "svg360/vectorize/gradient_fill.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "svg360/color/color.h"
+
+namespace svg360::vectorize_internal {
+
+namespace {
+
+// At most this many pixels of a part are read (evenly spaced rows and columns).
+constexpr int64_t kMaxSamples = 8192;
+
+struct Sample {
+  cv::Point2d pixel;  // pixel centre in the view
+  cv::Point2d input;  // the input-raster point it shows
+};
+
+std::vector<Sample> SamplePart(const ViewRender& view, const cv::Mat& visible, const cv::Rect& box) {
+  const int64_t count = cv::countNonZero(visible);
+  const int step = std::max(1, int(std::ceil(std::sqrt(double(count) / double(kMaxSamples)))));
+  std::vector<Sample> samples;
+  for (int y = 0; y < box.height; y += step) {
+    for (int x = 0; x < box.width; x += step) {
+      if (!visible.at<uint8_t>(y, x)) continue;
+      const int vx = box.x + x, vy = box.y + y;
+      const float depth = view.depth.at<float>(vy, vx);
+      if (!std::isfinite(depth)) continue;
+      const Eigen::Vector2d p = view.from_input->InputPoint(vx, vy, depth);
+      samples.push_back({{vx + 0.5, vy + 0.5}, {p.x(), p.y()}});
+    }
+  }
+  return samples;
+}
+
+// Least squares affine map from the samples' view pixels to their input points.
+std::optional<Affine2> FitViewToInput(const std::vector<Sample>& samples) {
+  cv::Matx33d normal = cv::Matx33d::zeros();
+  cv::Vec3d right_u(0, 0, 0), right_v(0, 0, 0);
+  for (const Sample& s : samples) {
+    const cv::Vec3d row(s.pixel.x, s.pixel.y, 1.0);
+    normal += row * row.t();
+    right_u += row * s.input.x;
+    right_v += row * s.input.y;
+  }
+  cv::Vec3d u, v;
+  if (!cv::solve(normal, right_u, u, cv::DECOMP_CHOLESKY) || !cv::solve(normal, right_v, v, cv::DECOMP_CHOLESKY))
+    return std::nullopt;
+  const Affine2 map{u[0], v[0], u[1], v[1], u[2], v[2]};
+  if (std::abs(map.Determinant()) < 1e-9) return std::nullopt;
+  return map;
+}
+
+Rgb Bytes(const cv::Vec4d& c) {
+  auto byte = [](double v) { return uint8_t(std::clamp(std::lround(v), 0L, 255L)); };
+  return {byte(c[0]), byte(c[1]), byte(c[2])};
+}
+
+GradientFit MeasureFit(const GradientGeometry& gradient, const Affine2& view_to_input, const std::vector<Sample>& samples) {
+  const Affine2 from_raster = gradient.to_raster.Inverse();
+  auto color_at = [&](const cv::Point2d& input) {
+    const cv::Point2d g = from_raster.Apply(input.x, input.y);
+    return gradient.ColorAt(gradient.Parameter(g.x, g.y));
+  };
+  GradientFit fit;
+  double delta_e = 0, alpha = 0;
+  for (const Sample& s : samples) {
+    const cv::Vec4d want = color_at(s.input);
+    const cv::Vec4d drawn = color_at(view_to_input.Apply(s.pixel.x, s.pixel.y));
+    delta_e += DeltaE2000(Bytes(want), Bytes(drawn));
+    alpha += std::abs(want[3] - drawn[3]);
+  }
+  fit.samples = static_cast<int>(samples.size());
+  fit.mean_delta_e = samples.empty() ? 0 : delta_e / double(samples.size());
+  fit.mean_alpha_error = samples.empty() ? 0 : alpha / double(samples.size());
+  return fit;
+}
+
+}  // namespace
+
+std::optional<GradientGeometry> GradientInView(const ViewRender& view, const GradientGeometry& gradient,
+                                               const cv::Mat& visible, const cv::Rect& box, const PathFrame& frame,
+                                               double max_delta_e, GradientFit* fit) {
+  if (!view.from_input) return std::nullopt;
+  const std::vector<Sample> samples = SamplePart(view, visible, box);
+  if (samples.size() < 16) return std::nullopt;
+  const std::optional<Affine2> view_to_input = FitViewToInput(samples);
+  if (!view_to_input) return std::nullopt;
+  const GradientFit measured = MeasureFit(gradient, *view_to_input, samples);
+  if (fit) *fit = measured;
+  if (measured.mean_delta_e > max_delta_e || measured.mean_alpha_error > 2 * max_delta_e) return std::nullopt;
+  // Gradient space -> input raster -> view pixels -> the view's frame units.
+  const Affine2 to_frame{frame.units_per_pixel, 0, 0, frame.units_per_pixel, frame.origin_x, frame.origin_y};
+  GradientGeometry out = gradient;
+  out.to_raster = to_frame * view_to_input->Inverse() * gradient.to_raster;
+  return out;
+}
+
+}  // namespace svg360::vectorize_internal

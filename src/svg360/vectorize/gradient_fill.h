@@ -1,0 +1,33 @@
+// A part filled with a gradient, drawn in a view as one SVG gradient instead of flat bands
+// (issue 40): the view shows the input raster carried on the lift's surfaces, so where the map
+// from the view's pixels to the input raster is close to affine over the part, the input's
+// gradient composed with that map is the part's gradient in the view. Internal to vectorize/.
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <optional>
+
+#include "svg360/render/view_render.h"
+#include "svg360/svg/gradient.h"
+#include "svg360/vectorize/trace.h"
+
+namespace svg360::vectorize_internal {
+
+// How well the fitted map draws the part's gradient: mean CIEDE2000 and mean alpha difference
+// (of 255) between the gradient at each sampled pixel's own input point and at the fitted one.
+struct GradientFit {
+  double mean_delta_e = 0;
+  double mean_alpha_error = 0;
+  int samples = 0;
+};
+
+// The input's `gradient` (its to_raster: gradient space to input-raster pixels) as seen in
+// `view` over the part's pixels `visible` (CV_8U over `box`), with to_raster remapped to the
+// view's `frame` units; nullopt when the view has no InputProjection, the part shows fewer than
+// 16 pixels, or the fit is off by more than `max_delta_e` (or 2 x that in alpha). `fit` receives
+// the fit's figures.
+std::optional<GradientGeometry> GradientInView(const ViewRender& view, const GradientGeometry& gradient,
+                                               const cv::Mat& visible, const cv::Rect& box, const PathFrame& frame,
+                                               double max_delta_e, GradientFit* fit = nullptr);
+
+}  // namespace svg360::vectorize_internal
