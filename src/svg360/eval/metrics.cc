@@ -175,9 +175,11 @@ ViewInfo ReadView(const fs::path& folder, const nlohmann::json& v, int size) {
     }
     ++info.paths;
     info.colors.insert(c->rgb);
-    const pugi::xml_node g = path.parent();
+    // Its part: the nearest group that names one (an image part's path is in its clipPath).
+    pugi::xml_node g = path.parent();
+    while (g && !g.attribute("data-part")) g = g.parent();
     const char* part = g.attribute("data-part").value();
-    if (*part && g.child("path") == path) info.part_color[part] = c->rgb;
+    if (*part && !info.part_color.count(part)) info.part_color[part] = c->rgb;
   }
   InputOptions options;
   options.size = size;

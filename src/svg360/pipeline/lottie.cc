@@ -1,6 +1,7 @@
 #include "svg360/pipeline/lottie.h"
 
 #include <cmath>
+#include <optional>
 
 #include "svg360/svg/path_data.h"
 #include "svg360/util/error.h"
@@ -22,13 +23,19 @@ double Rounded(double v) { return std::round(v * 1000.0) / 1000.0; }
 nlohmann::ordered_json LottieColor(const Rgb& c) { return {Rounded(c.r / 255.0), Rounded(c.g / 255.0), Rounded(c.b / 255.0), 1}; }
 
 // Maps the view's frame units (its SVG coordinates) to the composition's pixels.
+// `local`, where set, maps those pixels on into a group's own space (a gradient part's).
 struct PixelMap {
   PathFrame frame;
+  std::optional<Affine2> local;
   nlohmann::ordered_json operator()(PathPoint p) const {
-    return {Rounded((p.x - frame.origin_x) / frame.units_per_pixel), Rounded((p.y - frame.origin_y) / frame.units_per_pixel)};
+    cv::Point2d q((p.x - frame.origin_x) / frame.units_per_pixel, (p.y - frame.origin_y) / frame.units_per_pixel);
+    if (local) q = local->Apply(q.x, q.y);
+    return {Rounded(q.x), Rounded(q.y)};
   }
   nlohmann::ordered_json Tangent(PathPoint control, PathPoint vertex) const {
-    return {Rounded((control.x - vertex.x) / frame.units_per_pixel), Rounded((control.y - vertex.y) / frame.units_per_pixel)};
+    cv::Point2d q((control.x - vertex.x) / frame.units_per_pixel, (control.y - vertex.y) / frame.units_per_pixel);
+    if (local) q = {local->a * q.x + local->c * q.y, local->b * q.x + local->d * q.y};
+    return {Rounded(q.x), Rounded(q.y)};
   }
 };
 
@@ -78,6 +85,82 @@ nlohmann::ordered_json PaintedGroup(const std::string& name, const std::string& 
   return {{"ty", "gr"}, {"nm", name}, {"it", std::move(items)}};
 }
 
+// A group transform: translate(x, y) rotate(degrees) scale(sx, sy), as Lottie composes them.
+nlohmann::ordered_json LottieTransform(cv::Point2d position, double degrees, cv::Point2d scale) {
+  return {{"ty", "tr"},
+          {"p", Static({Rounded(position.x), Rounded(position.y)})},
+          {"a", Static({0, 0})},
+          {"s", Static({Rounded(100 * scale.x), Rounded(100 * scale.y)})},
+          {"r", Static(Rounded(degrees))},
+          {"o", Static(100)},
+          {"sk", Static(0)},
+          {"sa", Static(0)}};
+}
+
+// Lottie's gradient fill ("gf") of a part's SVG gradient, exactly: Lottie gradients have no
+// transform of their own, so the part's paths go into a group whose space is the gradient's
+// (scaled to about a pixel a unit), the map to the composition's pixels split by SVD into an
+// outer group's translation, rotation and scale and an inner group's rotation. Spread is pad.
+nlohmann::ordered_json GradientGroup(const std::string& name, const std::string& d, const PixelMap& map,
+                                     const GradientGeometry& g, double opacity) {
+  const double k = 1.0 / map.frame.units_per_pixel;
+  const Affine2 to_pixels = Affine2{k, 0, 0, k, -map.frame.origin_x * k, -map.frame.origin_y * k} * g.to_raster;
+  const double unit = std::sqrt(std::abs(to_pixels.Determinant()));  // pixels per gradient unit
+  const Affine2 local_to_pixels = to_pixels * Affine2::Scale(1 / unit, 1 / unit);
+  cv::Matx22d linear(local_to_pixels.a, local_to_pixels.c, local_to_pixels.b, local_to_pixels.d);
+  cv::Mat w, u, vt;
+  cv::SVD::compute(cv::Mat(linear), w, u, vt);
+  cv::Matx22d uu(u), vv(vt);
+  double s1 = w.at<double>(0), s2 = w.at<double>(1);
+  if (cv::determinant(uu) < 0) {  // a rotation times a reflection: the reflection goes to the scale
+    uu(0, 1) = -uu(0, 1), uu(1, 1) = -uu(1, 1);
+    s2 = -s2;
+  }
+  if (cv::determinant(vv) < 0) {
+    vv(1, 0) = -vv(1, 0), vv(1, 1) = -vv(1, 1);
+    s2 = -s2;
+  }
+  const double degrees = 180 / 3.14159265358979323846;
+  PixelMap local = map;
+  local.local = local_to_pixels.Inverse();
+  auto point = [&](double x, double y) { return nlohmann::ordered_json{Rounded(x * unit), Rounded(y * unit)}; };
+  nlohmann::ordered_json stops = nlohmann::ordered_json::array();
+  bool translucent = false;
+  for (const GradientGeometry::Stop& s : g.stops) {
+    for (double v : {s.offset, s.color.r / 255.0, s.color.g / 255.0, s.color.b / 255.0}) stops.push_back(Rounded(v));
+    translucent |= s.alpha < 0.999;
+  }
+  if (translucent)
+    for (const GradientGeometry::Stop& s : g.stops)
+      for (double v : {s.offset, s.alpha}) stops.push_back(Rounded(v));
+  nlohmann::ordered_json fill = {{"ty", "gf"}, {"o", Static(Rounded(100 * opacity))}, {"r", 2},
+                                 {"g", {{"p", g.stops.size()}, {"k", Static(stops)}}}};
+  if (g.type == GradientGeometry::Type::kLinear) {
+    fill["t"] = 1;
+    fill["s"] = Static(point(g.x1, g.y1));
+    fill["e"] = Static(point(g.x2, g.y2));
+  } else {
+    fill["t"] = 2;
+    fill["s"] = Static(point(g.cx, g.cy));
+    fill["e"] = Static(point(g.cx + g.r, g.cy));
+    const double offset = std::hypot(g.fx - g.cx, g.fy - g.cy);
+    const double highlight = g.r > 0 ? std::min(99.0, 100 * offset / g.r) : 0;
+    fill["h"] = Static(Rounded(highlight));
+    fill["a"] = Static(Rounded(highlight > 0 ? std::atan2(g.fy - g.cy, g.fx - g.cx) * degrees : 0));
+  }
+  nlohmann::ordered_json inner_items = nlohmann::ordered_json::array();
+  for (const CubicContour& c : ParsePathData(d, "Lottie export"))
+    if (!c.segments.empty()) inner_items.push_back(LottiePath(c, local));
+  inner_items.push_back(std::move(fill));
+  inner_items.push_back(LottieTransform({0, 0}, std::atan2(vv(1, 0), vv(0, 0)) * degrees, {1, 1}));
+  nlohmann::ordered_json inner = {{"ty", "gr"}, {"nm", name}, {"it", std::move(inner_items)}};
+  const cv::Point2d origin(local_to_pixels.e, local_to_pixels.f);
+  nlohmann::ordered_json outer_items = nlohmann::ordered_json::array();
+  outer_items.push_back(std::move(inner));
+  outer_items.push_back(LottieTransform(origin, std::atan2(uu(1, 0), uu(0, 0)) * degrees, {s1, s2}));
+  return {{"ty", "gr"}, {"nm", name}, {"it", std::move(outer_items)}};
+}
+
 // Lottie's line caps and joins: 1 butt/miter, 2 round, 3 square/bevel.
 int LottieCap(const std::string& cap) { return cap == "butt" ? 1 : cap == "square" ? 3 : 2; }
 int LottieJoin(const std::string& join) { return join == "miter" ? 1 : join == "bevel" ? 3 : 2; }
@@ -102,6 +185,10 @@ nlohmann::ordered_json PartShapes(const PartVector& part, const PixelMap& map) {
     const ColorLayer& layer = part.layers[l];
     std::string d;
     for (const Subpath& sub : layer.subpaths) d += sub.d;
+    if (part.gradient_fill) {
+      shapes.push_back(GradientGroup("gradient " + ToHex(layer.color), d, map, *part.gradient_fill, part.opacity));
+      continue;
+    }
     const nlohmann::ordered_json paint = {
         {"ty", "fl"}, {"c", Static(LottieColor(layer.color))}, {"o", Static(Rounded(100 * part.opacity))}, {"r", 2}};
     shapes.push_back(PaintedGroup("fill " + ToHex(layer.color), d, map, paint));

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 #include <thread>
 
 #include "svg360/util/error.h"
@@ -67,6 +68,56 @@ std::optional<GradientGeometry> CheckedGradient(const Document& doc, const Drawa
     return std::nullopt;
   }
   return geometry;
+}
+
+// An <image> element copied as the views write it: its placement and its data, nothing else.
+std::string ImageElementText(const pugi::xml_node& element) {
+  pugi::xml_document copy;
+  pugi::xml_node image = copy.append_child("image");
+  for (const char* name : {"x", "y", "width", "height", "preserveAspectRatio", "href", "xlink:href", "image-rendering"})
+    if (pugi::xml_attribute a = element.attribute(name)) image.append_attribute(name) = a.value();
+  std::ostringstream text;
+  copy.save(text, "", pugi::format_raw | pugi::format_no_declaration);
+  return text.str();
+}
+
+// The element drawn as an image through its transforms where that draws what librsvg drew (its
+// layer), else nothing: a document of the copy alone under the element's map to the root,
+// rendered on the same canvas, against the layer.
+std::optional<Part::EmbeddedImage> CheckedImage(const Document& doc, const DrawableElement& element,
+                                                const SvgRenderer& renderer, double opacity, const Layer& layer) {
+  std::string why;
+  const std::optional<Affine2> to_root = ElementToRoot(element.node, why);
+  if (!to_root || layer.rgba.empty()) return std::nullopt;
+  Part::EmbeddedImage image{ImageElementText(element.node), CanvasAffine(renderer.transform()) * *to_root};
+  const Affine2& m = *to_root;
+  char head[512];
+  std::snprintf(head, sizeof head,
+                "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" viewBox=\"%.17g %.17g "
+                "%.17g %.17g\"><g transform=\"matrix(%.17g %.17g %.17g %.17g %.17g %.17g)\">",
+                doc.view_x, doc.view_y, doc.view_width, doc.view_height, m.a, m.b, m.c, m.d, m.e, m.f);
+  const std::string text = head + image.element + "</g></svg>";
+  const cv::Mat drawn = SvgRenderer(ParseSvg(text, doc.source, LoadOptions{}), renderer.transform()).RenderDocument();
+  const cv::Mat mine = drawn(layer.roi);
+  double delta_e = 0, alpha = 0;
+  int64_t colored = 0;
+  for (int y = 0; y < mine.rows; ++y) {
+    for (int x = 0; x < mine.cols; ++x) {
+      const cv::Vec4b a = mine.at<cv::Vec4b>(y, x), b = layer.rgba.at<cv::Vec4b>(y, x);
+      alpha += std::abs(a[3] * opacity - b[3]);
+      if (b[3] < 32) continue;  // a nearly clear pixel's straight colour is rounding noise
+      delta_e += DeltaE2000(Rgb{a[0], a[1], a[2]}, Rgb{b[0], b[1], b[2]});
+      ++colored;
+    }
+  }
+  delta_e = colored ? delta_e / double(colored) : 0;
+  alpha /= double(mine.total());
+  if (colored == 0 || delta_e > kGradientMatchDeltaE || alpha > kGradientMatchAlpha) {
+    spdlog::info("{}: {}'s image is traced as colours: drawn as an image it is off by mean CIEDE2000 {:.2f}, alpha {:.1f}",
+                 doc.source, element.id, delta_e, alpha);
+    return std::nullopt;
+  }
+  return image;
 }
 
 // Alpha-weighted mean colour of a layer (what a gradient looks like on average).
@@ -227,6 +278,7 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
       part.color = measured.value_or(Rgb{0, 0, 0});
     }
     if (part.fill.kind == Paint::Kind::kGradient) part.gradient = CheckedGradient(doc, element, renderer, part.opacity, layer);
+    if (part.tag == "image") part.image = CheckedImage(doc, element, renderer, style.opacity, layer);
     part.bbox = layer.roi;
     cv::Mat alpha;
     cv::extractChannel(layer.rgba, alpha, 3);

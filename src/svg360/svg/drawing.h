@@ -30,8 +30,9 @@ struct InputOptions {
   void Check() const;
 };
 
-// How closely a part's gradient geometry must reproduce its element's own rendering to be drawn
-// as a gradient (GradientMatch: mean CIEDE2000, mean alpha error of 255).
+// How closely a part's gradient geometry (or embedded image placement) must reproduce its
+// element's own rendering to be drawn as a gradient (an image): mean CIEDE2000, mean alpha error
+// of 255.
 inline constexpr double kGradientMatchDeltaE = 1.0;
 inline constexpr double kGradientMatchAlpha = 3.0;
 
@@ -46,6 +47,14 @@ struct Part {
   // librsvg's rendering of the element (mean CIEDE2000 <= kGradientMatchDeltaE, alpha within
   // kGradientMatchAlpha); otherwise the views trace the part's colours as bands.
   std::optional<GradientGeometry> gradient;
+  // An embedded raster <image> that svg360 draws as an image: the element as every view writes
+  // it (x, y, width, height, preserveAspectRatio, href: no id, transform, paint or opacity), and
+  // its user space to the input raster; kept only where drawing it so reproduces its layer.
+  struct EmbeddedImage {
+    std::string element;
+    Affine2 to_raster;
+  };
+  std::optional<EmbeddedImage> image;
   // The part's representative colour: its solid fill; for a gradient, the area-weighted mean of
   // its rendered pixels; for stroke-only shapes, the stroke; else the measured mean colour.
   Rgb color;

@@ -17,28 +17,9 @@
 #include "svg360/svg/canvas.h"
 #include "svg360/svg/document.h"
 #include "svg360/svg/renderer.h"
+#include "svg360/svg/transform.h"
 
 namespace svg360 {
-
-// A 2D affine map as SVG's matrix(a b c d e f): x' = a x + c y + e, y' = b x + d y + f.
-struct Affine2 {
-  double a = 1, b = 0, c = 0, d = 1, e = 0, f = 0;
-  cv::Point2d Apply(double x, double y) const { return {a * x + c * y + e, b * x + d * y + f}; }
-  // This map after `next` (SVG's transform list order: "A B" is A * B).
-  Affine2 operator*(const Affine2& next) const;
-  double Determinant() const { return a * d - b * c; }
-  // The inverse; the caller checks Determinant() != 0.
-  Affine2 Inverse() const;
-  static Affine2 Translate(double x, double y) { return {1, 0, 0, 1, x, y}; }
-  static Affine2 Scale(double sx, double sy) { return {sx, 0, 0, sy, 0, 0}; }
-};
-
-// A transform list (SVG 1.1 §7.6: matrix, translate, scale, rotate, skewX, skewY, separated by
-// spaces or commas), or nullopt when it does not parse (librsvg then ignores it, and so do we).
-std::optional<Affine2> ParseTransformList(std::string_view text);
-
-// The map from the root's user units to the input raster's pixels.
-Affine2 CanvasAffine(const CanvasTransform& canvas);
 
 struct GradientGeometry {
   enum class Type { kLinear, kRadial };

@@ -78,7 +78,26 @@ GradientFit MeasureFit(const GradientGeometry& gradient, const Affine2& view_to_
   return fit;
 }
 
+// Gradient space (or an image's user space) through the input raster to the view's frame units.
+Affine2 ToFrame(const PathFrame& frame, const Affine2& view_to_input, const Affine2& to_raster) {
+  const Affine2 to_frame{frame.units_per_pixel, 0, 0, frame.units_per_pixel, frame.origin_x, frame.origin_y};
+  return to_frame * view_to_input.Inverse() * to_raster;
+}
+
 }  // namespace
+
+std::optional<Affine2> ImageInView(const ViewRender& view, const Affine2& image_to_raster, const cv::Mat& visible,
+                                   const cv::Rect& box, const PathFrame& frame, double max_residual_px) {
+  if (!view.from_input) return std::nullopt;
+  const std::vector<Sample> samples = SamplePart(view, visible, box);
+  if (samples.size() < 16) return std::nullopt;
+  const std::optional<Affine2> view_to_input = FitViewToInput(samples);
+  if (!view_to_input) return std::nullopt;
+  double residual = 0;
+  for (const Sample& s : samples) residual += cv::norm(view_to_input->Apply(s.pixel.x, s.pixel.y) - s.input);
+  if (residual / double(samples.size()) > max_residual_px) return std::nullopt;
+  return ToFrame(frame, *view_to_input, image_to_raster);
+}
 
 std::optional<GradientGeometry> GradientInView(const ViewRender& view, const GradientGeometry& gradient,
                                                const cv::Mat& visible, const cv::Rect& box, const PathFrame& frame,
@@ -91,10 +110,8 @@ std::optional<GradientGeometry> GradientInView(const ViewRender& view, const Gra
   const GradientFit measured = MeasureFit(gradient, *view_to_input, samples);
   if (fit) *fit = measured;
   if (measured.mean_delta_e > max_delta_e || measured.mean_alpha_error > 2 * max_delta_e) return std::nullopt;
-  // Gradient space -> input raster -> view pixels -> the view's frame units.
-  const Affine2 to_frame{frame.units_per_pixel, 0, 0, frame.units_per_pixel, frame.origin_x, frame.origin_y};
   GradientGeometry out = gradient;
-  out.to_raster = to_frame * view_to_input->Inverse() * gradient.to_raster;
+  out.to_raster = ToFrame(frame, *view_to_input, gradient.to_raster);
   return out;
 }
 

@@ -1,5 +1,5 @@
-// A part filled with a gradient, drawn in a view as one SVG gradient instead of flat bands
-// (issue 40): the view shows the input raster carried on the lift's surfaces, so where the map
+// A part filled with a gradient, drawn in a view as one SVG gradient instead of flat bands, and
+// an embedded image drawn as the image (issue 40): the view shows the input raster carried on the lift's surfaces, so where the map
 // from the view's pixels to the input raster is close to affine over the part, the input's
 // gradient composed with that map is the part's gradient in the view. Internal to vectorize/.
 #pragma once
@@ -29,5 +29,13 @@ struct GradientFit {
 std::optional<GradientGeometry> GradientInView(const ViewRender& view, const GradientGeometry& gradient,
                                                const cv::Mat& visible, const cv::Rect& box, const PathFrame& frame,
                                                double max_delta_e, GradientFit* fit = nullptr);
+
+// An embedded image seen in `view`: the map from the image element's user space to the view's
+// `frame` units, through the affine map from the view's pixels to the input raster fitted over
+// the part's pixels (`visible` over `box`); nullopt without an InputProjection, with fewer than
+// 16 pixels, or where the pixels' own input points lie farther than `max_residual_px` (mean,
+// input pixels) from the fitted map.
+std::optional<Affine2> ImageInView(const ViewRender& view, const Affine2& image_to_raster, const cv::Mat& visible,
+                                   const cv::Rect& box, const PathFrame& frame, double max_residual_px);
 
 }  // namespace svg360::vectorize_internal

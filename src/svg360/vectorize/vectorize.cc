@@ -19,6 +19,7 @@ namespace svg360 {
 using vectorize_internal::Cluster;
 using vectorize_internal::ClusterPartColors;
 using vectorize_internal::GradientInView;
+using vectorize_internal::ImageInView;
 using vectorize_internal::PartColors;
 
 namespace {
@@ -100,6 +101,7 @@ void VectorizeOptions::Check() const {
   CheckOption(max_layers >= 1 && max_layers <= 16, "--max-layers", "must be 1 to 16");
   CheckOption(layer_delta_e > 0 && layer_delta_e <= 100, "--layer-delta-e", "must be in (0, 100]");
   CheckOption(gradient_max_layers >= 1 && gradient_max_layers <= 16, "--gradient-max-layers", "must be 1 to 16");
+  CheckOption(image_fit_px > 0 && image_fit_px <= 100, "--image-fit-px", "must be in (0, 100]");
   CheckOption(gradient_fit_delta_e > 0 && gradient_fit_delta_e <= 100, "--gradient-fit-delta-e", "must be in (0, 100]");
   CheckOption(gradient_layer_delta_e > 0 && gradient_layer_delta_e <= 100, "--gradient-layer-delta-e",
               "must be in (0, 100]");
@@ -594,7 +596,8 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
   if (!own && cv::countNonZero(visible) == 0) visible = traced;
   if (info.gradient && options.svg_gradients)
     part.gradient_fill = GradientInView(view, *info.gradient, visible, box, options.frame, options.gradient_fit_delta_e);
-  PartColors colors = part.gradient_fill ? OneLayer(info.color, visible, box, part.visible_pixels)
+  if (info.image) part.image_fill = ImageInView(view, info.image->to_raster, visible, box, options.frame, options.image_fit_px);
+  PartColors colors = part.gradient_fill || part.image_fill ? OneLayer(info.color, visible, box, part.visible_pixels)
                                          : ClusterPartColors(view, info, part.gradient, visible, box, part.visible_pixels, options);
   if (!own) ContinueLayersUnder(colors.layer_of, traced);
   cv::Mat layer_of_hi = colors.layer_of;  // only the upper layers read it, at tracing resolution

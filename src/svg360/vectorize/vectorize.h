@@ -32,6 +32,10 @@ struct VectorizeOptions {
   // and with svg_gradients off, as bands of flat colour (the layers above).
   bool svg_gradients = true;
   double gradient_fit_delta_e = 1.0;
+  // Embedded images the input stage could place (Part::image) are drawn as the image, clipped to
+  // the part's traced shape, wherever the view's map to the input is within this mean distance
+  // (input pixels, default 0.5) of affine over the part; elsewhere traced as colour layers.
+  double image_fit_px = 0.5;
   // How far (pixels) a part's traced region extends under the parts in front of it (default 2).
   int overlap_px = 2;
   // Parts with a solid fill keep exactly their fill colour as one layer (right for flat
@@ -71,6 +75,9 @@ struct PartVector {
   // Drawn with this gradient (one layer, its colour the part's mean): to_raster maps gradient
   // space to the view's frame units. Unset: the layers' flat colours.
   std::optional<GradientGeometry> gradient_fill;
+  // Drawn as the input's embedded image (Part::image), clipped to the one layer's paths: the map
+  // from the image element's user space to the view's frame units. Unset: the layers' colours.
+  std::optional<Affine2> image_fill;
 };
 
 struct VectorView {

@@ -16,6 +16,13 @@ std::string PartElementId(const std::string& part_id) {
 
 namespace {
 
+// "matrix(a b c d e f)", six decimals.
+std::string MatrixText(const Affine2& m) {
+  std::string out = "matrix(";
+  for (double v : {m.a, m.b, m.c, m.d, m.e, m.f}) out += (out.size() > 7 ? " " : "") + FormatNumber(v, 6);
+  return out + ")";
+}
+
 // The part's gradient as an element of its group, in the view's user units (its own geometry,
 // the map to the view as gradientTransform), stops as the input has them.
 void WriteGradient(std::ostringstream& out, const GradientGeometry& g, const std::string& id) {
@@ -32,15 +39,27 @@ void WriteGradient(std::ostringstream& out, const GradientGeometry& g, const std
   }
   if (g.spread == GradientGeometry::Spread::kReflect) out << " spreadMethod=\"reflect\"";
   if (g.spread == GradientGeometry::Spread::kRepeat) out << " spreadMethod=\"repeat\"";
-  const Affine2& m = g.to_raster;
-  out << " gradientTransform=\"matrix(" << number(m.a) << " " << number(m.b) << " " << number(m.c) << " "
-      << number(m.d) << " " << number(m.e) << " " << number(m.f) << ")\">\n";
+  out << " gradientTransform=\"" << MatrixText(g.to_raster) << "\">\n";
   for (const GradientGeometry::Stop& stop : g.stops) {
     out << "      <stop offset=\"" << number(stop.offset) << "\" stop-color=\"" << ToHex(stop.color) << "\"";
     if (stop.alpha < 0.999) out << " stop-opacity=\"" << FormatNumber(stop.alpha, 3) << "\"";
     out << "/>\n";
   }
   out << "    </" << (radial ? "radialGradient" : "linearGradient") << ">\n";
+}
+
+// The part's embedded image through its map to the view, clipped to the part's traced paths
+// (colour-coded in the part's colour, which the clip ignores, for readers that want one).
+void WriteImage(std::ostringstream& out, const PartVector& part, const Part::EmbeddedImage& image, const std::string& clip_id) {
+  out << "    <clipPath id=\"" << clip_id << "\">\n";
+  for (const ColorLayer& layer : part.layers) {
+    out << "      <path d=\"";
+    for (const Subpath& s : layer.subpaths) out << s.d;
+    out << "\" fill=\"" << ToHex(layer.color) << "\" clip-rule=\"evenodd\"/>\n";
+  }
+  out << "    </clipPath>\n    <g clip-path=\"url(#" << clip_id << ")\"";
+  if (part.opacity < 0.999) out << " opacity=\"" << FormatNumber(part.opacity, 3) << "\"";
+  out << "><g transform=\"" << MatrixText(*part.image_fill) << "\">" << image.element << "</g></g>\n";
 }
 
 }  // namespace
@@ -64,6 +83,11 @@ std::string WriteViewSvg(const VectorView& view, const std::vector<Part>& parts,
         << "\" inkscape:label=\"" << name << "\">\n    <title>" << name << "</title>\n";
     const std::string gradient_id = PartElementId(p.id) + "-fill";
     if (part.gradient_fill && !outline) WriteGradient(out, *part.gradient_fill, gradient_id);
+    if (part.image_fill && p.image && !outline) {
+      WriteImage(out, part, *p.image, PartElementId(p.id) + "-clip");
+      out << "  </g>\n";
+      continue;
+    }
     for (const ColorLayer& layer : part.layers) {
       out << "    <path d=\"";
       for (const Subpath& s : layer.subpaths) out << s.d;
