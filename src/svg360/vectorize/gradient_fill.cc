@@ -58,23 +58,30 @@ Rgb Bytes(const cv::Vec4d& c) {
   return {byte(c[0]), byte(c[1]), byte(c[2])};
 }
 
-GradientFit MeasureFit(const GradientGeometry& gradient, const Affine2& view_to_input, const std::vector<Sample>& samples) {
+GradientFit MeasureFit(const GradientGeometry& gradient, const Affine2& view_to_input, const std::vector<Sample>& samples,
+                       const cv::Mat& rgba) {
   const Affine2 from_raster = gradient.to_raster.Inverse();
   auto color_at = [&](const cv::Point2d& input) {
     const cv::Point2d g = from_raster.Apply(input.x, input.y);
     return gradient.ColorAt(gradient.Parameter(g.x, g.y));
   };
   GradientFit fit;
-  double delta_e = 0, alpha = 0;
+  double delta_e = 0, alpha = 0, shown = 0;
+  int64_t opaque = 0;
   for (const Sample& s : samples) {
     const cv::Vec4d want = color_at(s.input);
     const cv::Vec4d drawn = color_at(view_to_input.Apply(s.pixel.x, s.pixel.y));
     delta_e += DeltaE2000(Bytes(want), Bytes(drawn));
     alpha += std::abs(want[3] - drawn[3]);
+    const cv::Vec4b pixel = rgba.at<cv::Vec4b>(int(s.pixel.y), int(s.pixel.x));
+    if (pixel[3] < 255 || drawn[3] < 254.5) continue;
+    shown += DeltaE2000(Bytes(drawn), Rgb{pixel[0], pixel[1], pixel[2]});
+    ++opaque;
   }
   fit.samples = static_cast<int>(samples.size());
   fit.mean_delta_e = samples.empty() ? 0 : delta_e / double(samples.size());
   fit.mean_alpha_error = samples.empty() ? 0 : alpha / double(samples.size());
+  fit.mean_delta_e_shown = opaque ? shown / double(opaque) : 0;
   return fit;
 }
 
@@ -107,9 +114,11 @@ std::optional<GradientGeometry> GradientInView(const ViewRender& view, const Gra
   if (samples.size() < 16) return std::nullopt;
   const std::optional<Affine2> view_to_input = FitViewToInput(samples);
   if (!view_to_input) return std::nullopt;
-  const GradientFit measured = MeasureFit(gradient, *view_to_input, samples);
+  const GradientFit measured = MeasureFit(gradient, *view_to_input, samples, view.rgba);
   if (fit) *fit = measured;
-  if (measured.mean_delta_e > max_delta_e || measured.mean_alpha_error > 2 * max_delta_e) return std::nullopt;
+  if (measured.mean_delta_e > max_delta_e || measured.mean_alpha_error > 2 * max_delta_e ||
+      measured.mean_delta_e_shown > max_delta_e)
+    return std::nullopt;
   GradientGeometry out = gradient;
   out.to_raster = ToFrame(frame, *view_to_input, gradient.to_raster);
   return out;

@@ -14,18 +14,21 @@
 namespace svg360::vectorize_internal {
 
 // How well the fitted map draws the part's gradient: mean CIEDE2000 and mean alpha difference
-// (of 255) between the gradient at each sampled pixel's own input point and at the fitted one.
+// (of 255) between the gradient at each sampled pixel's own input point and at the fitted one;
+// and the mean CIEDE2000 between the drawn gradient and what the view shows there, over its
+// opaque pixels (an overlay the part map gave to this part, a blurred glow over it, shading).
 struct GradientFit {
   double mean_delta_e = 0;
   double mean_alpha_error = 0;
+  double mean_delta_e_shown = 0;
   int samples = 0;
 };
 
 // The input's `gradient` (its to_raster: gradient space to input-raster pixels) as seen in
 // `view` over the part's pixels `visible` (CV_8U over `box`), with to_raster remapped to the
 // view's `frame` units; nullopt when the view has no InputProjection, the part shows fewer than
-// 16 pixels, or the fit is off by more than `max_delta_e` (or 2 x that in alpha). `fit` receives
-// the fit's figures.
+// 16 pixels, the fit is off by more than `max_delta_e` (or 2 x that in alpha), or the drawn
+// gradient is more than `max_delta_e` from what the view shows. `fit` receives the figures.
 std::optional<GradientGeometry> GradientInView(const ViewRender& view, const GradientGeometry& gradient,
                                                const cv::Mat& visible, const cv::Rect& box, const PathFrame& frame,
                                                double max_delta_e, GradientFit* fit = nullptr);

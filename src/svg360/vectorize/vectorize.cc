@@ -594,7 +594,11 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
   // Colours from where the part itself shows (all of its shape when a see-through decal covers it).
   cv::Mat visible = own ? traced : (view.labels(box) == label) & t.solid(box);
   if (!own && cv::countNonZero(visible) == 0) visible = traced;
-  if (info.gradient && options.svg_gradients)
+  // A gradient with translucent stops shows what lies under it: drawn as a gradient only where
+  // that is drawn whole beneath it (a see-through part); otherwise its bands are the composite.
+  const bool opaque_stops = info.gradient && std::all_of(info.gradient->stops.begin(), info.gradient->stops.end(),
+                                                         [](const GradientGeometry::Stop& s) { return s.alpha >= 0.999; });
+  if (info.gradient && options.svg_gradients && (opaque_stops || t.see_through[label]))
     part.gradient_fill = GradientInView(view, *info.gradient, visible, box, options.frame, options.gradient_fit_delta_e);
   if (info.image) part.image_fill = ImageInView(view, info.image->to_raster, visible, box, options.frame, options.image_fit_px);
   PartColors colors = part.gradient_fill || part.image_fill ? OneLayer(info.color, visible, box, part.visible_pixels)
