@@ -108,6 +108,9 @@ void AddTraceFlags(CLI::App& cmd, RunFlags& flags) {
   cmd.add_option("--gradient-fit-delta-e", o.vectorize.gradient_fit_delta_e,
                  "how far (mean CIEDE2000) a view's SVG gradient may be from the lift's colours; past it, bands")
       ->capture_default_str();
+  cmd.add_option("--image-fit-px", o.vectorize.image_fit_px,
+                 "how far (mean input pixels) a view may be from affine over an embedded image to draw it as the image")
+      ->capture_default_str();
   cmd.add_option("--min-area", o.refine.min_area, "drop subpaths below this many pixels (0 = auto)")->capture_default_str();
   cmd.add_option("--palette-delta-e", o.refine.palette_delta_e, "snap colours closer than this to the input palette")
       ->capture_default_str();

@@ -134,6 +134,7 @@ nlohmann::json RunOptions::ToJson() const {
             {"gradient_layer_delta_e", vectorize.gradient_layer_delta_e},
             {"svg_gradients", vectorize.svg_gradients},
             {"gradient_fit_delta_e", vectorize.gradient_fit_delta_e},
+            {"image_fit_px", vectorize.image_fit_px},
             {"layer_delta_e", vectorize.layer_delta_e},
             {"overlap_px", vectorize.overlap_px}}},
           {"refine",

@@ -10,8 +10,11 @@ namespace svg360::vectorize_internal {
 
 namespace {
 
-// At most this many pixels of a part are read (evenly spaced rows and columns).
-constexpr int64_t kMaxSamples = 8192;
+// At most about this many pixels of a part are read (evenly spaced rows and columns): plenty for
+// six affine parameters and a mean colour difference, and cheap next to tracing.
+constexpr int64_t kMaxSamples = 1024;
+// The most a view may squeeze a part one way against the other (about 83 degrees of turn).
+constexpr double kMaxSqueeze = 8.0;
 
 struct Sample {
   cv::Point2d pixel;  // pixel centre in the view
@@ -50,6 +53,11 @@ std::optional<Affine2> FitViewToInput(const std::vector<Sample>& samples) {
     return std::nullopt;
   const Affine2 map{u[0], v[0], u[1], v[1], u[2], v[2]};
   if (std::abs(map.Determinant()) < 1e-9) return std::nullopt;
+  // A part seen nearly edge-on (one direction squeezed over kMaxSqueeze times against the other)
+  // is a sliver: no gradient or image to gain there, and the inverse map is extreme.
+  cv::Mat w;
+  cv::SVD::compute(cv::Mat(cv::Matx22d(map.a, map.c, map.b, map.d)), w, cv::SVD::NO_UV);
+  if (w.at<double>(0) > kMaxSqueeze * w.at<double>(1)) return std::nullopt;
   return map;
 }
 
@@ -65,23 +73,32 @@ GradientFit MeasureFit(const GradientGeometry& gradient, const Affine2& view_to_
     const cv::Point2d g = from_raster.Apply(input.x, input.y);
     return gradient.ColorAt(gradient.Parameter(g.x, g.y));
   };
-  GradientFit fit;
-  double delta_e = 0, alpha = 0, shown = 0;
-  int64_t opaque = 0;
+  // Colours first, then one batch conversion to Lab (per-colour conversions cost more than the rest).
+  std::vector<Rgb> wanted, drawn, shown_drawn, shown;
+  double alpha = 0;
   for (const Sample& s : samples) {
     const cv::Vec4d want = color_at(s.input);
-    const cv::Vec4d drawn = color_at(view_to_input.Apply(s.pixel.x, s.pixel.y));
-    delta_e += DeltaE2000(Bytes(want), Bytes(drawn));
-    alpha += std::abs(want[3] - drawn[3]);
+    const cv::Vec4d here = color_at(view_to_input.Apply(s.pixel.x, s.pixel.y));
+    wanted.push_back(Bytes(want));
+    drawn.push_back(Bytes(here));
+    alpha += std::abs(want[3] - here[3]);
     const cv::Vec4b pixel = rgba.at<cv::Vec4b>(int(s.pixel.y), int(s.pixel.x));
-    if (pixel[3] < 255 || drawn[3] < 254.5) continue;
-    shown += DeltaE2000(Bytes(drawn), Rgb{pixel[0], pixel[1], pixel[2]});
-    ++opaque;
+    if (pixel[3] < 255 || here[3] < 254.5) continue;
+    shown_drawn.push_back(Bytes(here));
+    shown.push_back({pixel[0], pixel[1], pixel[2]});
   }
+  auto mean_delta_e = [](const std::vector<Rgb>& a, const std::vector<Rgb>& b) {
+    if (a.empty()) return 0.0;
+    const std::vector<Lab> la = ToLab(a), lb = ToLab(b);
+    double sum = 0;
+    for (size_t i = 0; i < la.size(); ++i) sum += DeltaE2000(la[i], lb[i]);
+    return sum / double(la.size());
+  };
+  GradientFit fit;
   fit.samples = static_cast<int>(samples.size());
-  fit.mean_delta_e = samples.empty() ? 0 : delta_e / double(samples.size());
+  fit.mean_delta_e = mean_delta_e(wanted, drawn);
   fit.mean_alpha_error = samples.empty() ? 0 : alpha / double(samples.size());
-  fit.mean_delta_e_shown = opaque ? shown / double(opaque) : 0;
+  fit.mean_delta_e_shown = mean_delta_e(shown_drawn, shown);
   return fit;
 }
 
