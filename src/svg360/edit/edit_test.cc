@@ -5,8 +5,10 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <pugixml.hpp>
 #include <sstream>
 
+#include "svg360/color/color.h"
 #include "svg360/pipeline/pipeline.h"
 #include "svg360/util/error.h"
 #include "svg360/util/testing.h"
@@ -34,6 +36,36 @@ fs::path MakeFamily(const std::string& name) {
   options.grid = "0/0;45/0;180/0";
   RunPipeline(svg, dir / "out", options);
   return dir / "out";
+}
+
+// A part drawn with an SVG gradient keeps it through a recolour: its stops move as its colour
+// does (the part's colour is its mean, so the darker stop stays darker), its path keeps the url.
+TEST(Edit, RecolourMovesAGradientsStops) {
+  const fs::path dir = testing::TempDir("edit_gradient");
+  const fs::path svg = testing::WriteText(dir, "in.svg", R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 10 10">
+      <defs><linearGradient id="g" x1="0" y1="0" x2="0" y2="1"><stop offset="0" stop-color="#ff7e5f"/>
+      <stop offset="1" stop-color="#aa2200"/></linearGradient></defs>
+      <rect id="body" x="1" y="1" width="8" height="8" fill="url(#g)"/></svg>)SVG");
+  RunOptions options;
+  options.input.size = 96;
+  options.grid = "0/0;30/0";
+  RunPipeline(svg, dir / "out", options);
+  const fs::path front = dir / "out" / "views" / "000_yaw000_pitch+00.svg";
+  ASSERT_NE(Read(front).find("<linearGradient"), std::string::npos);
+  EditFamily(dir / "out", {ParsePartEdit("body:fill=#2255cc")});
+  const std::string after = Read(front);
+  EXPECT_NE(after.find("<linearGradient"), std::string::npos);
+  EXPECT_NE(after.find("fill=\"url(#part-body-fill)\""), std::string::npos);
+  EXPECT_EQ(after.find("#ff7e5f"), std::string::npos);
+  EXPECT_EQ(after.find("#aa2200"), std::string::npos);
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_string(after.c_str()));
+  std::vector<Rgb> stops;
+  for (const pugi::xpath_node& n : doc.select_nodes("//stop"))
+    stops.push_back(ParseCssColor(n.node().attribute("stop-color").value())->rgb);
+  ASSERT_EQ(stops.size(), 2u);
+  EXPECT_GT(stops[0].b, stops[0].r);  // blue now
+  EXPECT_GT(int(stops[0].r) + stops[0].g + stops[0].b, int(stops[1].r) + stops[1].g + stops[1].b);  // still lighter on top
 }
 
 TEST(Edit, RecolourRenameAndRemoveReachEveryView) {
