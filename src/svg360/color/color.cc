@@ -76,4 +76,12 @@ double DeltaE2000(const Lab& a, const Lab& b) {
 
 double DeltaE2000(Rgb a, Rgb b) { return DeltaE2000(ToLab(a), ToLab(b)); }
 
+double MeanDeltaE2000(const std::vector<Rgb>& a, const std::vector<Rgb>& b) {
+  if (a.empty()) return 0.0;
+  const std::vector<Lab> la = ToLab(a), lb = ToLab(b);
+  double sum = 0;
+  for (size_t i = 0; i < la.size(); ++i) sum += DeltaE2000(la[i], lb[i]);
+  return sum / double(la.size());
+}
+
 }  // namespace svg360

@@ -34,6 +34,8 @@ Rgb ToRgb(const Lab& lab);
 // CIEDE2000 colour difference with kL = kC = kH = 1.
 double DeltaE2000(const Lab& a, const Lab& b);
 double DeltaE2000(Rgb a, Rgb b);
+// The mean CIEDE2000 between a[i] and b[i] (0 for none), with one batch conversion each.
+double MeanDeltaE2000(const std::vector<Rgb>& a, const std::vector<Rgb>& b);
 
 // A parsed CSS colour: RGB plus alpha in [0, 1].
 struct CssColor {

@@ -56,10 +56,10 @@ std::vector<Layer> RenderLayers(const Document& doc, const SvgRenderer& renderer
 }
 
 // The element's gradient geometry where it draws what librsvg drew (its layer), else nothing.
-std::optional<GradientGeometry> CheckedGradient(const Document& doc, const DrawableElement& element,
+std::optional<GradientGeometry> CheckedGradient(const Document& doc, const DrawableElement& element, const Paint& fill,
                                                 const SvgRenderer& renderer, double opacity, const Layer& layer) {
   std::string why;
-  std::optional<GradientGeometry> geometry = ResolveGradientGeometry(doc, element.node, element.id, renderer, why);
+  std::optional<GradientGeometry> geometry = ResolveGradientGeometry(doc, element.node, fill, element.id, renderer, why);
   if (!geometry) return std::nullopt;
   const GradientMatch match = MatchGradient(*geometry, opacity, layer.rgba, layer.roi);
   if (match.pixels == 0 || match.mean_delta_e > kGradientMatchDeltaE || match.mean_alpha_error > kGradientMatchAlpha) {
@@ -99,20 +99,20 @@ std::optional<Part::EmbeddedImage> CheckedImage(const Document& doc, const Drawa
   const std::string text = head + image.element + "</g></svg>";
   const cv::Mat drawn = SvgRenderer(ParseSvg(text, doc.source, LoadOptions{}), renderer.transform()).RenderDocument();
   const cv::Mat mine = drawn(layer.roi);
-  double delta_e = 0, alpha = 0;
-  int64_t colored = 0;
+  double alpha = 0;
+  std::vector<Rgb> drawn_colors, layer_colors;
   for (int y = 0; y < mine.rows; ++y) {
     for (int x = 0; x < mine.cols; ++x) {
       const cv::Vec4b a = mine.at<cv::Vec4b>(y, x), b = layer.rgba.at<cv::Vec4b>(y, x);
       alpha += std::abs(a[3] * opacity - b[3]);
       if (b[3] < 32) continue;  // a nearly clear pixel's straight colour is rounding noise
-      delta_e += DeltaE2000(Rgb{a[0], a[1], a[2]}, Rgb{b[0], b[1], b[2]});
-      ++colored;
+      drawn_colors.push_back({a[0], a[1], a[2]});
+      layer_colors.push_back({b[0], b[1], b[2]});
     }
   }
-  delta_e = colored ? delta_e / double(colored) : 0;
+  const double delta_e = MeanDeltaE2000(drawn_colors, layer_colors);
   alpha /= double(mine.total());
-  if (colored == 0 || delta_e > kGradientMatchDeltaE || alpha > kGradientMatchAlpha) {
+  if (drawn_colors.empty() || delta_e > kGradientMatchDeltaE || alpha > kGradientMatchAlpha) {
     spdlog::info("{}: {}'s image is traced as colours: drawn as an image it is off by mean CIEDE2000 {:.2f}, alpha {:.1f}",
                  doc.source, element.id, delta_e, alpha);
     return std::nullopt;
@@ -277,7 +277,7 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
     } else {
       part.color = measured.value_or(Rgb{0, 0, 0});
     }
-    if (part.fill.kind == Paint::Kind::kGradient) part.gradient = CheckedGradient(doc, element, renderer, part.opacity, layer);
+    if (part.fill.kind == Paint::Kind::kGradient) part.gradient = CheckedGradient(doc, element, style.fill, renderer, part.opacity, layer);
     if (part.tag == "image") part.image = CheckedImage(doc, element, renderer, style.opacity, layer);
     part.bbox = layer.roi;
     cv::Mat alpha;

@@ -199,18 +199,21 @@ std::optional<Affine2> BoxToRaster(const Document& doc, const std::string& id, c
 }  // namespace
 
 std::optional<GradientGeometry> ResolveGradientGeometry(const Document& doc, const pugi::xml_node& element,
-                                                        const std::string& id, const SvgRenderer& renderer,
-                                                        std::string& why) {
+                                                        const Paint& fill, const std::string& id,
+                                                        const SvgRenderer& renderer, std::string& why) {
   if (LocalName(element) == "use") {
     why = "a <use>";
     return std::nullopt;
   }
-  const ComputedStyle style = ResolveStyle(doc, element);
-  if (style.fill.kind != Paint::Kind::kGradient) {
+  if (fill.kind != Paint::Kind::kGradient) {
     why = "not a gradient fill";
     return std::nullopt;
   }
-  const std::vector<pugi::xml_node> chain = GradientChain(doc, doc.FindById(style.fill.gradient_id));
+  const std::vector<pugi::xml_node> chain = GradientChain(doc, doc.FindById(fill.gradient_id));
+  if (chain.empty()) {
+    why = "no gradient element";
+    return std::nullopt;
+  }
   GradientGeometry g;
   g.type = LocalName(chain.front()) == "radialGradient" ? GradientGeometry::Type::kRadial : GradientGeometry::Type::kLinear;
   const char* units = ChainAttribute(chain, "gradientUnits");
@@ -259,8 +262,8 @@ GradientMatch MatchGradient(const GradientGeometry& geometry, double opacity, co
   if (count == 0) return match;
   const int step = std::max(1, int(std::ceil(std::sqrt(double(count) / 4096.0))));
   const Affine2 from_raster = geometry.to_raster.Inverse();
-  double delta_e = 0, alpha_error = 0;
-  int64_t colored = 0;
+  double alpha_error = 0;
+  std::vector<Rgb> wanted, had;
   for (int y = 0; y < rgba.rows; y += step) {
     for (int x = 0; x < rgba.cols; x += step) {
       if (!inside.at<uint8_t>(y, x)) continue;
@@ -271,11 +274,11 @@ GradientMatch MatchGradient(const GradientGeometry& geometry, double opacity, co
       alpha_error += std::abs(want[3] * opacity - have[3]);
       ++match.pixels;
       if (have[3] < 64) continue;  // a nearly clear pixel's straight colour is rounding noise
-      delta_e += DeltaE2000(Rgb{byte(want[0]), byte(want[1]), byte(want[2])}, Rgb{have[0], have[1], have[2]});
-      ++colored;
+      wanted.push_back({byte(want[0]), byte(want[1]), byte(want[2])});
+      had.push_back({have[0], have[1], have[2]});
     }
   }
-  match.mean_delta_e = colored ? delta_e / double(colored) : 0.0;
+  match.mean_delta_e = MeanDeltaE2000(wanted, had);
   match.mean_alpha_error = alpha_error / double(match.pixels);
   return match;
 }

@@ -17,6 +17,7 @@
 #include "svg360/svg/canvas.h"
 #include "svg360/svg/document.h"
 #include "svg360/svg/renderer.h"
+#include "svg360/svg/style.h"
 #include "svg360/svg/transform.h"
 
 namespace svg360 {
@@ -46,13 +47,15 @@ struct GradientGeometry {
   cv::Vec4d ColorAt(double t) const;
 };
 
-// The gradient geometry of `element`'s fill (its drawable id `id`), or nullopt with `why` set.
+// The gradient geometry of `element`'s fill `fill` (as ResolveStyle gave it; its drawable id
+// `id`), or nullopt with `why` set.
 // `renderer` draws the input raster. For objectBoundingBox units the box is measured as librsvg
 // uses it (cairo's user-space fill extents, wider than the shape's own box when the element is
 // rotated): the element drawn with two probe gradients, ramps along the box's x and y, and the
 // map from raster pixels to box units fitted to them by least squares.
 std::optional<GradientGeometry> ResolveGradientGeometry(const Document& doc, const pugi::xml_node& element,
-                                                        const std::string& id, const SvgRenderer& renderer,
+                                                        const Paint& fill, const std::string& id,
+                                                        const SvgRenderer& renderer,
                                                         std::string& why);
 
 // How well `geometry`, drawn at `opacity`, reproduces an element's own rendering `rgba` (straight

@@ -87,18 +87,11 @@ GradientFit MeasureFit(const GradientGeometry& gradient, const Affine2& view_to_
     shown_drawn.push_back(Bytes(here));
     shown.push_back({pixel[0], pixel[1], pixel[2]});
   }
-  auto mean_delta_e = [](const std::vector<Rgb>& a, const std::vector<Rgb>& b) {
-    if (a.empty()) return 0.0;
-    const std::vector<Lab> la = ToLab(a), lb = ToLab(b);
-    double sum = 0;
-    for (size_t i = 0; i < la.size(); ++i) sum += DeltaE2000(la[i], lb[i]);
-    return sum / double(la.size());
-  };
   GradientFit fit;
   fit.samples = static_cast<int>(samples.size());
-  fit.mean_delta_e = mean_delta_e(wanted, drawn);
+  fit.mean_delta_e = MeanDeltaE2000(wanted, drawn);
   fit.mean_alpha_error = samples.empty() ? 0 : alpha / double(samples.size());
-  fit.mean_delta_e_shown = mean_delta_e(shown_drawn, shown);
+  fit.mean_delta_e_shown = MeanDeltaE2000(shown_drawn, shown);
   return fit;
 }
 
