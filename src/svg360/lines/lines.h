@@ -17,6 +17,7 @@
 
 #include "svg360/render/view_render.h"
 #include "svg360/svg/drawing.h"
+#include "svg360/svg/path_data.h"
 #include "svg360/vectorize/vectorize.h"
 #include "svg360/util/enum_names.h"
 
@@ -82,6 +83,15 @@ struct LinePart {
   std::string element;  // the input element whose strokes made it
 };
 
+// One stroked element of the input as view 0 writes it back (issue 40 §2, issue 36 §4: view 0
+// is the input's own strokes): its outline in the root's user units (its transforms applied)
+// and its stroke, the width in root user units too.
+struct InputStroke {
+  std::string element;  // the input element's id
+  LineStroke stroke;
+  std::vector<CubicContour> contours;
+};
+
 // What SolidifyLines found, kept for every view and the manifest.
 struct LineDrawing {
   bool active = false;
@@ -90,6 +100,12 @@ struct LineDrawing {
   int input_paths = 0;         // stroked elements of the input (the paths view 0 should have)
   cv::Mat input_raster;        // the strokes as drawn (the solid drawing replaces the raster)
   std::vector<LinePart> parts;  // per part of the solidified drawing (label - 1)
+  // Every stroked element, in paint order, when all of them can be written back exactly (no
+  // dashes, clips, masks, filters, skews, non-scaling strokes, <use>, style sheets, filled and
+  // stroked elements); empty, with `input_strokes_why` saying what stood in the way, when view 0
+  // traces its lines like every other view.
+  std::vector<InputStroke> input_strokes;
+  std::string input_strokes_why;
 
   nlohmann::json ToJson() const;
 };
@@ -111,7 +127,10 @@ LineDrawing SolidifyLines(Drawing& drawing, const LineOptions& options);
 // One view as a line icon: per visible part, the centre lines it owns (a body its outline where
 // it borders the background or a part behind it, and its creases; a decal or tube its skeleton),
 // in `frame` units, stroked as the input. `pixels_per_unit`: the view's pixels per unit of its
-// depth (the camera's scale), for the creases.
+// depth (the camera's scale), for the creases. The input's own view (yaw 0, pitch 0 of the
+// built-in lift) with `lines.input_strokes` is the input's strokes instead, each cut where the
+// part owning its centre line changes (the owner of the nearest traced line) and written in
+// that part's group: the same drawing, the same part ids, no crease the input lacks.
 VectorView TraceLineView(const ViewRender& view, const LineDrawing& lines, const LineOptions& options,
                          const PathFrame& frame, double pixels_per_unit);
 

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "svg360/lines/input_strokes.h"
 #include "svg360/lines/lines.h"
 #include "svg360/util/error.h"
 #include "svg360/util/image.h"
@@ -36,7 +37,10 @@ nlohmann::json LineDrawing::ToJson() const {
     if (p.role == LineRole::kDecal) j["host"] = p.host;
     roles.push_back(std::move(j));
   }
-  return {{"stroke_ink", stroke_ink}, {"stroke_width_px", width_px}, {"input_paths", input_paths}, {"parts", roles}};
+  // View 0: the input's own strokes, or traced like every view and why.
+  const std::string view_zero = input_strokes.empty() ? "traced lines (" + input_strokes_why + ")" : "the input's strokes";
+  return {{"stroke_ink", stroke_ink}, {"stroke_width_px", width_px}, {"input_paths", input_paths}, {"view_zero", view_zero},
+          {"parts", roles}};
 }
 
 namespace {
@@ -378,6 +382,8 @@ LineDrawing SolidifyLines(Drawing& drawing, const LineOptions& options) {
   for (const Part& p : drawing.parts) lines.input_paths += p.stroke.has_value();
   lines.input_raster = drawing.raster.clone();
   if (drawing.parts.empty()) return lines;
+  lines.input_strokes = lines_internal::CollectInputStrokes(drawing, options.style == DrawingStyle::kAuto, lines.input_strokes_why);
+  if (lines.input_strokes.empty()) spdlog::debug("lines: view 0 traces its lines: {}", lines.input_strokes_why);
 
   // Steps: the ink and the regions it encloses; what each ink pixel is; one piece per body and
   // per run of stroke that separates nothing; the pieces as the drawing's parts.

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "svg360/lines/centre_lines.h"
+#include "svg360/lines/input_strokes.h"
 #include "svg360/lines/lines.h"
 #include "svg360/segment/segment.h"
 #include "svg360/util/opencv_extra.h"
@@ -16,6 +17,7 @@ namespace svg360 {
 namespace {
 
 using lines_internal::CentreLines;
+using lines_internal::InputStrokeView;
 using lines_internal::Polyline;
 using lines_internal::TracedLine;
 
@@ -361,13 +363,17 @@ VectorView TraceLineView(const ViewRender& view, const LineDrawing& lines, const
   const cv::Mat body = BodyLabels(view.labels, parts);
   const std::map<int, int> rank = FrontRank(body, view);
   const int decimals = frame.Decimals(2);
+  // The input's own view writes the input's strokes back; its creases are not the input's.
+  const bool input_view = view.from_input && !lines.input_strokes.empty() && view.view.pitch == 0 &&
+                          std::fmod(std::abs(view.view.yaw), 360.0) == 0;
 
   std::map<int, std::vector<TracedLine>> traced;
   const double width0_px = (parts.empty() ? 1.0 : parts[0].stroke.width) * view_px_per_unit;
-  const cv::Mat crease = CreaseMask(body, view.depth, pixels_per_unit, options.crease_degrees, 0.5 * width0_px);
+  const cv::Mat crease = input_view ? cv::Mat() : CreaseMask(body, view.depth, pixels_per_unit, options.crease_degrees, 0.5 * width0_px);
   for (const auto& [label, r] : rank) {
     const double width_px = RoleOf(parts, label).stroke.width * view_px_per_unit;
     traced[label] = BodyOutline(body, label, rank, 0.25 * width_px);
+    if (input_view) continue;
     for (TracedLine& line : BodyCreases(crease, body, label, width_px)) traced[label].push_back(std::move(line));
   }
   std::set<int> strokes_visible;
@@ -387,7 +393,17 @@ VectorView TraceLineView(const ViewRender& view, const LineDrawing& lines, const
     }
   }
 
-  for (int label : PartOrder(view)) {
+  const std::vector<int> order = PartOrder(view);
+  if (input_view) {
+    std::vector<PartVector> filled;
+    for (int label : order)
+      if (RoleOf(parts, label).role == LineRole::kFill) {
+        PartVector fill = FilledPart(view, label, RoleOf(parts, label), frame);
+        if (!fill.layers.empty()) filled.push_back(std::move(fill));
+      }
+    return InputStrokeView(view, lines.input_strokes, traced, std::move(filled), order, frame);
+  }
+  for (int label : order) {
     const LinePart& part = RoleOf(parts, label);
     if (part.role == LineRole::kFill) {
       PartVector filled = FilledPart(view, label, part, frame);

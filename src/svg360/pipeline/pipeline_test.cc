@@ -504,16 +504,13 @@ double Median(std::vector<double> v) {
 }
 
 // Issue 18: every line icon of ../shared/data/lines takes the line path and writes a family of
-// stroked views: no filled path, the input's stroke width in every view, view 0's strokes over
-// the input's (stroke-mask IoU at the input's 512 px), as many paths as the input has stroked
+// stroked views: no filled path, the input's stroke width in every view, view 0's strokes the
+// input's own (stroke-mask IoU at the input's 512 px), as many paths as the input has stroked
 // elements (within 2), and every part of view 0 under the same id in its neighbours.
 TEST(Pipeline, LineIconsBecomeFamiliesOfStrokedViews) {
   SVG360_SKIP_WITHOUT_SHARED_DATA("lines");
   const std::vector<fs::path> icons = testing::SharedSvgs("lines");
   ASSERT_EQ(icons.size(), 20u);
-  // The one below 0.9 (0.849, measured 2026-12-17): home-2 is revolved, so its roof's eave line
-  // shows in view 0 as the fold it is on the lifted shape.
-  const std::map<std::string, double> floors = {{"tabler__home-2.svg", 0.84}};
   const fs::path dir = testing::TempDir("pipeline_lines");
   RunOptions options;
   options.grid = "0/0;15/0;45/0;90/0;180/0;0/15;0/45;0/90";
@@ -534,12 +531,69 @@ TEST(Pipeline, LineIconsBecomeFamiliesOfStrokedViews) {
     EXPECT_LE(std::abs(lines["view0_paths_minus_input"].get<int>()), 2);
     EXPECT_GE(lines["paths_per_view"]["min"].get<double>(), 1);
     const double iou = lines["view0_stroke_iou"].get<double>();
-    EXPECT_GE(iou, floors.count(name) ? floors.at(name) : 0.9);
+    // View 0 writes the input's strokes back (issue 36 §4 asks 0.95; 0.9992 the lowest, measured
+    // 2026-12-24; traced, home-2's roof showed its fold at 0.849).
+    EXPECT_EQ(manifest["lines"]["view_zero"], "the input's strokes");
+    EXPECT_GE(iou, 0.99);
     lowest = std::min(lowest, iou);
     ious.push_back(iou);
     EXPECT_GE(family["part_consistency_view0_nbr"]["mean"].get<double>(), 0.6);
   }
   std::cout << "lowest view-0 stroke IoU over the line icons: " << lowest << ", median " << Median(ious) << "\n";
+}
+
+// The <path> elements of one part's group in a view SVG.
+std::vector<pugi::xml_node> PartPaths(const pugi::xml_document& svg, const std::string& id) {
+  std::vector<pugi::xml_node> paths;
+  for (const pugi::xpath_node& n : svg.select_nodes(("//*[@data-part='" + id + "']//*[local-name()='path']").c_str()))
+    paths.push_back(n.node());
+  return paths;
+}
+
+// Issue 40 §2 / issue 36 §4: on the line path view 0 is the input's own strokes. The cart's frame
+// is one path that makes two parts (the basket it encloses, the handle that encloses nothing):
+// view 0 cuts that path where the parts meet and writes each piece in its part's group, so view
+// 0 re-rendered is the input's strokes and both ids are there, as in the next view. A dashed
+// copy cannot be cut exactly, and traces its view 0 as the other views do.
+TEST(Pipeline, LineViewZeroIsTheInputsStrokesCutWhereItsPartsMeet) {
+  const fs::path cart = testing::SourceDir() / "tests/constructs/stroked-frame-filled-circles.svg";
+  RunOptions options;
+  options.grid = "0/0;15/0";
+  const StageResults r = RunStages(cart, options);
+  ASSERT_TRUE(r.lines.active);
+  ASSERT_EQ(r.lines.input_strokes.size(), 1u);
+  pugi::xml_document view0, view15;
+  ASSERT_TRUE(view0.load_string(WriteViewSvg(r.vectors[0], r.parts).c_str()));
+  ASSERT_TRUE(view15.load_string(WriteViewSvg(r.vectors[1], r.parts).c_str()));
+  const std::vector<pugi::xml_node> basket = PartPaths(view0, "p001"), handle = PartPaths(view0, "p001-2");
+  ASSERT_EQ(basket.size(), 1u);
+  ASSERT_EQ(handle.size(), 1u);
+  const std::string b = basket[0].attribute("d").value(), h = handle[0].attribute("d").value();
+  // The input's "M2 3h3l2.5 11h11l2-7H6.5": the handle from its start, the basket on from the cut.
+  EXPECT_EQ(h.rfind("M2 3L5 3L", 0), 0u) << h;
+  EXPECT_EQ(b.substr(b.size() - 13), "L20.5 7L6.5 7") << b;
+  EXPECT_EQ(b.substr(0, b.find('L')), "M" + h.substr(h.rfind('L') + 1)) << "the basket starts where the handle ends";
+  EXPECT_EQ(std::string(basket[0].attribute("stroke-width").value()), "2");
+  EXPECT_FALSE(PartPaths(view15, "p001-2").empty());
+  EXPECT_FALSE(PartPaths(view15, "p001").empty());
+
+  // View 0 over the input's viewBox against the input's strokes and circles.
+  const Document& doc = r.drawing.doc;
+  const std::string box = std::to_string(doc.view_x) + " " + std::to_string(doc.view_y) + " " +
+                          std::to_string(doc.view_width) + " " + std::to_string(doc.view_height);
+  view0.document_element().attribute("viewBox").set_value(box.c_str());
+  std::ostringstream text;
+  view0.save(text);
+  const cv::Mat pasted = SvgRenderer(ParseSvg(text.str(), "view0.svg", options.input.load), r.drawing.size()).RenderDocument();
+  EXPECT_GE(MaskIou(AlphaMask(r.lines.input_raster), AlphaMask(pasted)), 0.995);
+
+  std::string dashed = doc.text;
+  dashed.replace(dashed.find("stroke-width=\"2\""), 16, "stroke-width=\"2\" stroke-dasharray=\"4 1\"");
+  const fs::path copy = testing::TempDir("line_view_zero") / "dashed-cart.svg";
+  std::ofstream(copy) << dashed;
+  const StageResults d = RunStages(copy, options);
+  EXPECT_TRUE(d.lines.input_strokes.empty());
+  EXPECT_NE(d.lines.input_strokes_why.find("dashes"), std::string::npos) << d.lines.input_strokes_why;
 }
 
 }  // namespace

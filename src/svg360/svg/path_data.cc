@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <string>
 
 #include "svg360/util/error.h"
@@ -45,6 +46,13 @@ class PathTokens {
     pos_ = static_cast<size_t>(end - d_.data());
     return value;
   }
+  // An arc's large-arc or sweep flag: one '0' or '1', which needs no separator after it ("a1 1 0
+  // 104 4" is flags 1 and 0, then 4 4).
+  bool Flag() {
+    SkipSeparators();
+    if (pos_ >= d_.size() || (d_[pos_] != '0' && d_[pos_] != '1')) Fail("an arc flag must be 0 or 1");
+    return d_[pos_++] == '1';
+  }
   [[noreturn]] void Fail(const std::string& what) const {
     throw InputError(std::string(context_) + ": path data: " + what + " at character " + std::to_string(pos_));
   }
@@ -84,6 +92,44 @@ struct Pen {
     last_quad_control = control;
   }
 };
+
+// An elliptical arc from `from` to `to` as cubics, each spanning at most a quarter turn (SVG 1.1
+// implementation notes F.6.5-F.6.6: the centre parameterization, radii scaled up where they
+// cannot reach; a zero radius is a line, equal ends draw nothing). A quarter-turn cubic with
+// handles 4/3 tan(angle / 4) strays at most 2.7e-4 of the radius from the ellipse.
+void Arc(PathTokens& tokens, Pen& pen, double rx, double ry, double rotation_degrees, bool large_arc, bool sweep, PathPoint to) {
+  const PathPoint from = pen.at;
+  if (from.x == to.x && from.y == to.y) return;
+  rx = std::abs(rx), ry = std::abs(ry);
+  if (rx == 0 || ry == 0) return pen.Line(tokens, to);
+  const double phi = rotation_degrees * M_PI / 180.0, cos_phi = std::cos(phi), sin_phi = std::sin(phi);
+  const double hx = (from.x - to.x) / 2, hy = (from.y - to.y) / 2;
+  const double x1 = cos_phi * hx + sin_phi * hy, y1 = -sin_phi * hx + cos_phi * hy;
+  const double lambda = x1 * x1 / (rx * rx) + y1 * y1 / (ry * ry);
+  if (lambda > 1) rx *= std::sqrt(lambda), ry *= std::sqrt(lambda);
+  const double num = rx * rx * ry * ry - rx * rx * y1 * y1 - ry * ry * x1 * x1;
+  const double den = rx * rx * y1 * y1 + ry * ry * x1 * x1;
+  const double coef = (large_arc != sweep ? 1 : -1) * std::sqrt(std::max(0.0, num / den));
+  const double cx1 = coef * rx * y1 / ry, cy1 = -coef * ry * x1 / rx;
+  const double cx = cos_phi * cx1 - sin_phi * cy1 + (from.x + to.x) / 2;
+  const double cy = sin_phi * cx1 + cos_phi * cy1 + (from.y + to.y) / 2;
+  const double theta1 = std::atan2((y1 - cy1) / ry, (x1 - cx1) / rx);
+  double delta = std::atan2((-y1 - cy1) / ry, (-x1 - cx1) / rx) - theta1;
+  if (sweep && delta < 0) delta += 2 * M_PI;
+  if (!sweep && delta > 0) delta -= 2 * M_PI;
+  // On the unit circle, then onto the ellipse.
+  auto onto = [&](double ux, double uy) {
+    return PathPoint{cx + rx * cos_phi * ux - ry * sin_phi * uy, cy + rx * sin_phi * ux + ry * cos_phi * uy};
+  };
+  const int pieces = std::max(1, static_cast<int>(std::ceil(std::abs(delta) / (M_PI / 2) - 1e-9)));
+  const double step = delta / pieces, k = 4.0 / 3.0 * std::tan(step / 4);
+  for (int i = 0; i < pieces; ++i) {
+    const double a = theta1 + i * step, b = a + step;
+    const PathPoint c1 = onto(std::cos(a) - k * std::sin(a), std::sin(a) + k * std::cos(a));
+    const PathPoint c2 = onto(std::cos(b) + k * std::sin(b), std::sin(b) - k * std::cos(b));
+    pen.Cubic(tokens, c1, c2, i + 1 == pieces ? to : onto(std::cos(b), std::sin(b)));
+  }
+}
 
 PathPoint ReadPoint(PathTokens& tokens, bool relative, PathPoint from) {
   PathPoint p;
@@ -134,7 +180,12 @@ void DrawCommand(PathTokens& tokens, Pen& pen, char command) {
       pen.at = contour.start;
       break;
     }
-    case 'A': tokens.Fail("arcs (A/a) are not supported");
+    case 'A': {
+      const double rx = tokens.Number(), ry = tokens.Number(), rotation = tokens.Number();
+      const bool large_arc = tokens.Flag(), sweep = tokens.Flag();
+      Arc(tokens, pen, rx, ry, rotation, large_arc, sweep, ReadPoint(tokens, rel, pen.at));
+      break;
+    }
     default: tokens.Fail(std::string("unknown command '") + command + "'");
   }
   // After M, implicit repeats are line-tos (SVG 1.1 §8.3.2).

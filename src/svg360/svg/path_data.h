@@ -1,5 +1,6 @@
 // SVG path data (the `d` attribute, SVG 1.1 §8.3) as cubic Bézier contours, for writers of
-// vector formats that store only cubics (Lottie's shapes).
+// vector formats that store only cubics (Lottie's shapes) and for the line path's view 0, which
+// writes the input's own strokes.
 #pragma once
 
 #include <string_view>
@@ -25,9 +26,10 @@ struct CubicContour {
   bool closed = false;
 };
 
-// Parses M/m, L/l, H/h, V/v, C/c, S/s, Q/q, T/t and Z/z with implicit repeats and every number
-// syntax of the grammar (signs, exponents, "1.5.5"). Quadratics become cubics exactly. Throws
-// InputError naming `context` on malformed data and on arcs (A/a), which no writer of ours emits.
+// Parses M/m, L/l, H/h, V/v, C/c, S/s, Q/q, T/t, A/a and Z/z with implicit repeats and every
+// number syntax of the grammar (signs, exponents, "1.5.5", arc flags without separators).
+// Quadratics become cubics exactly; arcs become cubics of at most a quarter turn each (within
+// 2.7e-4 of the radius). Throws InputError naming `context` on malformed data.
 std::vector<CubicContour> ParsePathData(std::string_view d, std::string_view context);
 
 }  // namespace svg360

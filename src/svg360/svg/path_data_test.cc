@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "svg360/util/error.h"
 
 namespace svg360 {
@@ -68,11 +70,55 @@ TEST(PathData, QuadraticsBecomeTheSameCurveAsCubics) {
   ExpectPoint(c[0].segments[1].control2, 10, -4);
 }
 
+// The largest distance from `centre` of points along the contour's cubics, minus `radius`, and
+// the smallest: how far the cubics stray from a circle.
+std::pair<double, double> RadialError(const CubicContour& c, PathPoint centre, double radius) {
+  double most = -1e9, least = 1e9;
+  PathPoint from = c.start;
+  for (const CubicSegment& s : c.segments) {
+    for (int k = 0; k <= 32; ++k) {
+      const double t = k / 32.0, u = 1 - t;
+      const double x = u * u * u * from.x + 3 * u * u * t * s.control1.x + 3 * u * t * t * s.control2.x + t * t * t * s.end.x;
+      const double y = u * u * u * from.y + 3 * u * u * t * s.control1.y + 3 * u * t * t * s.control2.y + t * t * t * s.end.y;
+      const double r = std::hypot(x - centre.x, y - centre.y) - radius;
+      most = std::max(most, r), least = std::min(least, r);
+    }
+    from = s.end;
+  }
+  return {most, least};
+}
+
+TEST(PathData, ArcsBecomeCubicsOnTheirEllipse) {
+  // Tabler's circle: two half arcs, flags without separators in the second.
+  const auto c = ParsePathData("M3 12a9 9 0 1 0 18 0a9 9 0 1 0 -18 0", "v");
+  ASSERT_EQ(c.size(), 1u);
+  ASSERT_EQ(c[0].segments.size(), 4u);  // two quarter turns per half
+  ExpectPoint(c[0].segments[1].end, 21, 12);
+  ExpectPoint(c[0].segments[3].end, 3, 12);
+  const auto [most, least] = RadialError(c[0], {12, 12}, 9);
+  EXPECT_LT(most, 9 * 3e-4);
+  EXPECT_GT(least, -9 * 3e-4);
+  // Sweep 0 from (3, 12) to (21, 12) passes below the centre (y grows downwards): through (12, 21).
+  ExpectPoint(c[0].segments[0].end, 12, 21);
+  // Radii too small to reach are scaled up (a half circle of radius 5 here); compact flags "01".
+  const auto small = ParsePathData("M0 0A1 1 0 0110 0", "v");
+  ASSERT_EQ(small[0].segments.size(), 2u);
+  ExpectPoint(small[0].segments[0].end, 5, -5);
+  EXPECT_LT(RadialError(small[0], {5, 0}, 5).first, 5 * 3e-4);
+  // A rotated ellipse's end lands exactly; a zero radius is a line; equal ends draw nothing.
+  const auto rotated = ParsePathData("M0 0a4 2 30 1 1 3 1", "v");
+  ExpectPoint(rotated[0].segments.back().end, 3, 1);
+  const auto line = ParsePathData("M0 0A0 3 0 0 1 4 4", "v");
+  ASSERT_EQ(line[0].segments.size(), 1u);
+  ExpectPoint(line[0].segments[0].control1, 0, 0);
+  EXPECT_EQ(ParsePathData("M1 1A3 3 0 0 1 1 1", "v")[0].segments.size(), 0u);
+}
+
 TEST(PathData, RefusesMalformedDataNamingTheFile) {
   EXPECT_EQ(ParsePathData("", "v").size(), 0u);
   EXPECT_NE(ErrorOf("L1 2").find("view.svg: path data: path data must begin with M"), std::string::npos);
   EXPECT_NE(ErrorOf("M1").find("a number is missing"), std::string::npos);
-  EXPECT_NE(ErrorOf("M1 2 A1 1 0 0 1 3 4").find("arcs (A/a) are not supported"), std::string::npos);
+  EXPECT_NE(ErrorOf("M1 2 A1 1 0 2 1 3 4").find("an arc flag must be 0 or 1"), std::string::npos);
   EXPECT_NE(ErrorOf("M1 2 X").find("unknown command 'X'"), std::string::npos);
   EXPECT_NE(ErrorOf("M1 2 L#").find("a number is missing"), std::string::npos);
 }

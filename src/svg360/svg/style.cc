@@ -173,6 +173,26 @@ GradientStopStyle ResolveStop(const pugi::xml_node& stop) {
   return out;
 }
 
+std::string DeclaredProperty(const pugi::xml_node& node, std::string_view property) {
+  const std::string style = node.attribute("style").value();
+  std::string found;
+  for (size_t pos = 0; pos < style.size();) {  // the last declaration wins, as in CSS
+    size_t end = style.find(';', pos);
+    if (end == std::string::npos) end = style.size();
+    const std::string decl = style.substr(pos, end - pos);
+    pos = end + 1;
+    const size_t colon = decl.find(':');
+    if (colon == std::string::npos) continue;
+    std::string key = Trim(decl.substr(0, colon));
+    std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (key != property) continue;
+    found = Trim(decl.substr(colon + 1));
+    if (const size_t bang = found.find("!important"); bang != std::string::npos) found = Trim(found.substr(0, bang));
+  }
+  if (!found.empty()) return found;
+  return Trim(node.attribute(std::string(property).c_str()).value());
+}
+
 ComputedStyle ResolveStyle(const Document& doc, const pugi::xml_node& node) {
   std::vector<pugi::xml_node> chain;
   for (pugi::xml_node n = node; n && n.type() == pugi::node_element; n = n.parent()) chain.push_back(n);

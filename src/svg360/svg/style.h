@@ -8,6 +8,7 @@
 
 #include <pugixml.hpp>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "svg360/color/color.h"
@@ -49,6 +50,11 @@ struct GradientStopStyle {
   double alpha = 1.0;
 };
 GradientStopStyle ResolveStop(const pugi::xml_node& stop);
+
+// One element's own declaration of `property` (its style attribute, else its presentation
+// attribute), trimmed; "" when it declares none. For properties ResolveStyle does not model
+// (stroke-dasharray, clip-path, filter, ...), to tell where a drawing uses them.
+std::string DeclaredProperty(const pugi::xml_node& node, std::string_view property);
 
 // Computed style of `node` in `doc`. For a <use>, the referenced element's own declarations are
 // applied on top of the <use>'s context, as the shadow tree of SVG 2 does.
