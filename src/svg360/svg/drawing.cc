@@ -283,6 +283,9 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
     cv::Mat alpha;
     cv::extractChannel(layer.rgba, alpha, 3);
     part.coverage_area = cv::countNonZero(alpha);
+    double peak = 0;
+    cv::minMaxLoc(alpha, nullptr, &peak);
+    part.peak_alpha = peak / 255.0;
     drawing.parts.push_back(std::move(part));
     drawing.layers.push_back(std::move(layer));
   }
@@ -290,6 +293,10 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
   FinishDrawing(drawing);
   drawing.doc = std::move(doc);
   return drawing;
+}
+
+double SeeThroughOpacity(const Part& part) {
+  return part.tag == "image" ? std::min(part.opacity, part.peak_alpha) : part.opacity;
 }
 
 void FinishDrawing(Drawing& drawing) {

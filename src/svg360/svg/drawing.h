@@ -69,10 +69,17 @@ struct Part {
   // It draws markers (marker-start, -mid, -end: arrowheads), painted as shapes of their own, so
   // it is not a plain stroke for the line path.
   bool markers = false;
+  double peak_alpha = 1.0;    // the most opaque its layer paints anywhere (0..1)
   int64_t visible_area = 0;   // pixels where this part wins the part map
   int64_t coverage_area = 0;  // pixels its own layer covers (alpha > 0), also where hidden
   cv::Rect bbox;              // of its coverage, in raster pixels
 };
+
+// The opacity a part is seen through at: its opacity; for an embedded image, at most the peak
+// alpha of its pixels (a translucent picture: what lies under it shows as under a veil). The
+// lift and the tracer treat parts below kSeeThroughOpacity (lift/asset.h) as see-through.
+// Translucent gradient stops do not count: a glow is still cut where it wins the part map.
+double SeeThroughOpacity(const Part& part);
 
 // One element rendered alone, cropped to where its alpha is non-zero.
 struct Layer {

@@ -71,7 +71,8 @@ std::vector<CubicContour> RectOutline(double x, double y, double w, double h, st
   return {c};
 }
 
-// polyline / polygon `points`: pairs of numbers; an odd last number is dropped, as renderers do.
+// polyline / polygon `points`: pairs of numbers. A list in error (an odd count, a stray
+// character) draws nothing, as librsvg does.
 std::vector<CubicContour> PointsOutline(const pugi::xml_node& node, bool closed) {
   std::vector<double> numbers;
   const char* p = node.attribute("points").value();
@@ -80,11 +81,11 @@ std::vector<CubicContour> PointsOutline(const pugi::xml_node& node, bool closed)
     if (!*p) break;
     char* end = nullptr;
     const double v = std::strtod(p, &end);
-    if (end == p || !std::isfinite(v)) break;  // drawn up to the error
+    if (end == p || !std::isfinite(v)) return {};
     numbers.push_back(v);
     p = end;
   }
-  if (numbers.size() < 2) return {};
+  if (numbers.size() < 2 || numbers.size() % 2) return {};
   CubicContour c{At(numbers[0], numbers[1]), {}, closed};
   for (size_t i = 2; i + 1 < numbers.size(); i += 2) {
     const PathPoint from = c.segments.empty() ? c.start : c.segments.back().end;

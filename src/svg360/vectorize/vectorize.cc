@@ -529,7 +529,7 @@ struct ViewTracing {
   // except that with see-through decals a part that is not one of them takes its under-labels
   // (it is traced whole under them; issue 40 §3).
   cv::Mat opaque_labels, opaque_samples;
-  std::vector<uint8_t> see_through;  // per label: opacity below kSeeThroughOpacity
+  std::vector<uint8_t> see_through;  // per label: SeeThroughOpacity below kSeeThroughOpacity
   cv::Mat solid;       // CV_8U, coverage >= 0.5
   bool hires = false;  // tracing the renderer's per-sample part ids
   int ss = 1;          // samples per pixel side of the tracing resolution
@@ -659,7 +659,7 @@ void AddSeeThroughCoverage(const ViewRender& view, const std::vector<Part>& part
 std::vector<int> SeeThroughAware(ViewTracing& t, const std::vector<Part>& parts) {
   const ViewRender& view = t.view;
   t.see_through.assign(parts.size() + 1, 0);
-  for (size_t i = 0; i < parts.size(); ++i) t.see_through[i + 1] = parts[i].opacity < kSeeThroughOpacity;
+  for (size_t i = 0; i < parts.size(); ++i) t.see_through[i + 1] = SeeThroughOpacity(parts[i]) < kSeeThroughOpacity;
   if (view.under_labels.empty()) return PartOrder(view);
   const auto replace = [&](const cv::Mat& own, const cv::Mat& under) {
     cv::Mat out = own.clone(), beneath;

@@ -120,7 +120,7 @@ std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction, 
         break;
       }
     }
-    if (parent[i] == 0 && drawing.parts[i].opacity < kSeeThroughOpacity) parent[i] = SeeThroughParent(masks, drawing, i, inside_fraction);
+    if (parent[i] == 0 && SeeThroughOpacity(drawing.parts[i]) < kSeeThroughOpacity) parent[i] = SeeThroughParent(masks, drawing, i, inside_fraction);
   }
   // Chains resolve to the root body.
   std::vector<int> root(n, 0);
@@ -142,9 +142,9 @@ cv::Mat TexelLabels(const Drawing& drawing, const std::vector<int>& members, con
   cv::Mat labels(roi.size(), CV_16U, cv::Scalar(body_label));
   cv::Mat best(roi.size(), CV_32F, cv::Scalar(0)), trans(roi.size(), CV_32F, cv::Scalar(1));
   std::vector<float> opacity(drawing.parts.size());
-  for (size_t i = 0; i < opacity.size(); ++i) opacity[i] = float(std::clamp(drawing.parts[i].opacity, 1e-3, 1.0));
+  for (size_t i = 0; i < opacity.size(); ++i) opacity[i] = float(std::clamp(SeeThroughOpacity(drawing.parts[i]), 1e-3, 1.0));
   for (auto it = members.rbegin(); it != members.rend(); ++it) {
-    if (skip_see_through && *it != body_label && drawing.parts[*it - 1].opacity < kSeeThroughOpacity) continue;
+    if (skip_see_through && *it != body_label && SeeThroughOpacity(drawing.parts[*it - 1]) < kSeeThroughOpacity) continue;
     const Layer& layer = drawing.layers[*it - 1];
     const cv::Rect both = layer.roi & roi;
     for (int y = both.y; y < both.y + both.height; ++y) {
@@ -203,7 +203,7 @@ BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std
   }
   tex.front_labels = TexelLabels(drawing, members, roi, body_label, hidden_at, /*skip_see_through=*/false);
   const bool see_through_decal = std::any_of(members.begin(), members.end(), [&](int label) {
-    return label != body_label && drawing.parts[label - 1].opacity < kSeeThroughOpacity;
+    return label != body_label && SeeThroughOpacity(drawing.parts[label - 1]) < kSeeThroughOpacity;
   });
   if (see_through_decal) tex.front_under_labels = TexelLabels(drawing, members, roi, body_label, hidden_at, true);
   tex.front_rgba = cv::Mat(roi.size(), CV_8UC4);
