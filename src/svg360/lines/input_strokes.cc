@@ -65,22 +65,20 @@ std::vector<CubicContour> MappedContours(std::vector<CubicContour> contours, con
   return contours;
 }
 
-// One input part as an InputStroke, or "" in `why` and nullopt when it cannot be one.
+// One input part as an InputStroke, or nullopt with `why` set when it cannot be one.
 std::optional<InputStroke> InputStrokeOf(const Part& part, const pugi::xml_node& node, std::string& why) {
-  std::string what = UnmodelledStroke(node, part.stroke_linejoin);
-  std::optional<Affine2> to_root;
-  std::optional<double> scale;
-  std::optional<std::vector<CubicContour>> outline;
-  if (what.empty() && !(to_root = ElementToRoot(node, what))) {
-  } else if (what.empty() && !(scale = SimilarityScale(*to_root))) {
-    what = "a skewed or unevenly scaled transform";
-  } else if (what.empty()) {
-    outline = ShapeOutline(node, what);
-  }
-  if (!outline) {
+  auto refuse = [&](const std::string& what) -> std::optional<InputStroke> {
     why = part.id + ": " + what;
     return std::nullopt;
-  }
+  };
+  std::string what = UnmodelledStroke(node, part.stroke_linejoin);
+  if (!what.empty()) return refuse(what);
+  const std::optional<Affine2> to_root = ElementToRoot(node, what);
+  if (!to_root) return refuse(what);
+  const std::optional<double> scale = SimilarityScale(*to_root);
+  if (!scale) return refuse("a skewed or unevenly scaled transform");
+  std::optional<std::vector<CubicContour>> outline = ShapeOutline(node, what);
+  if (!outline) return refuse(what);
   InputStroke stroke;
   stroke.element = part.id;
   stroke.stroke = {*part.stroke, part.stroke_opacity, part.stroke_width * *scale, part.stroke_linecap, part.stroke_linejoin};

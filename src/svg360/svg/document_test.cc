@@ -165,5 +165,16 @@ TEST(Style, ResolvesStyleInheritanceCurrentColorAndGradients) {
   EXPECT_EQ(style("u").fill.color, (Rgb{0x11, 0x11, 0x11}));
 }
 
+// What the line path asks of properties ResolveStyle does not model: the style attribute wins
+// over the presentation attribute, the last declaration in it wins, "!important" and case go.
+TEST(Style, DeclaredPropertyReadsTheStyleAttributeFirst) {
+  pugi::xml_document doc;
+  ASSERT_TRUE(doc.load_string(R"svg(<path stroke-dasharray="4 2" style="Stroke-Dasharray: 1 1 ; stroke-dasharray:none !important" clip-path="url(#c)"/>)svg"));
+  const pugi::xml_node path = doc.first_child();
+  EXPECT_EQ(DeclaredProperty(path, "stroke-dasharray"), "none");
+  EXPECT_EQ(DeclaredProperty(path, "clip-path"), "url(#c)");
+  EXPECT_EQ(DeclaredProperty(path, "filter"), "");
+}
+
 }  // namespace
 }  // namespace svg360

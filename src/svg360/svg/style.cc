@@ -17,16 +17,11 @@ std::string Trim(std::string s) {
   return s.substr(b, e - b);
 }
 
-// Declarations of one element: presentation attributes, overridden by the style attribute.
-std::map<std::string, std::string> Declarations(const pugi::xml_node& node) {
-  static const char* kProperties[] = {"fill",         "stroke", "fill-opacity", "stroke-opacity",
-                                      "stroke-width", "opacity", "fill-rule",   "color",
-                                      "stop-color",   "stop-opacity", "stroke-linecap", "stroke-linejoin"};
-  std::map<std::string, std::string> out;
-  for (const char* p : kProperties) {
-    if (pugi::xml_attribute a = node.attribute(p)) out[p] = Trim(a.value());
-  }
+// The declarations of a style attribute ("fill: red; stroke: none"): lower-case property names,
+// trimmed values, "!important" dropped; a later declaration of a property wins.
+std::map<std::string, std::string> StyleAttribute(const pugi::xml_node& node) {
   const std::string style = node.attribute("style").value();
+  std::map<std::string, std::string> out;
   size_t pos = 0;
   while (pos < style.size()) {
     size_t end = style.find(';', pos);
@@ -42,6 +37,19 @@ std::map<std::string, std::string> Declarations(const pugi::xml_node& node) {
     }
     pos = end + 1;
   }
+  return out;
+}
+
+// Declarations of one element: presentation attributes, overridden by the style attribute.
+std::map<std::string, std::string> Declarations(const pugi::xml_node& node) {
+  static const char* kProperties[] = {"fill",         "stroke", "fill-opacity", "stroke-opacity",
+                                      "stroke-width", "opacity", "fill-rule",   "color",
+                                      "stop-color",   "stop-opacity", "stroke-linecap", "stroke-linejoin"};
+  std::map<std::string, std::string> out;
+  for (const char* p : kProperties) {
+    if (pugi::xml_attribute a = node.attribute(p)) out[p] = Trim(a.value());
+  }
+  for (auto& [key, value] : StyleAttribute(node)) out[key] = std::move(value);
   return out;
 }
 
@@ -174,22 +182,8 @@ GradientStopStyle ResolveStop(const pugi::xml_node& stop) {
 }
 
 std::string DeclaredProperty(const pugi::xml_node& node, std::string_view property) {
-  const std::string style = node.attribute("style").value();
-  std::string found;
-  for (size_t pos = 0; pos < style.size();) {  // the last declaration wins, as in CSS
-    size_t end = style.find(';', pos);
-    if (end == std::string::npos) end = style.size();
-    const std::string decl = style.substr(pos, end - pos);
-    pos = end + 1;
-    const size_t colon = decl.find(':');
-    if (colon == std::string::npos) continue;
-    std::string key = Trim(decl.substr(0, colon));
-    std::transform(key.begin(), key.end(), key.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (key != property) continue;
-    found = Trim(decl.substr(colon + 1));
-    if (const size_t bang = found.find("!important"); bang != std::string::npos) found = Trim(found.substr(0, bang));
-  }
-  if (!found.empty()) return found;
+  const std::map<std::string, std::string> style = StyleAttribute(node);
+  if (auto it = style.find(std::string(property)); it != style.end() && !it->second.empty()) return it->second;
   return Trim(node.attribute(std::string(property).c_str()).value());
 }
 
