@@ -35,17 +35,19 @@ void GaussianCloud::Transform(const Eigen::Matrix3f& rotation, float scale, cons
 
 bool IsGaussianAsset(const Asset3D& asset) { return asset.gaussians.size() > 0; }
 
-bool HasSeeThroughDecals(const Asset3D& asset) {
+bool HasSeeThroughParts(const Asset3D& asset) {
   for (const BodyTexture& body : asset.bodies)
-    if (!body.front_under_labels.empty()) return true;
+    if (!body.front_under_labels.empty() || body.fades) return true;
   return false;
 }
 
-Asset3D UnderSeeThroughDecals(const Asset3D& asset) {
+Asset3D UnderSeeThroughParts(const Asset3D& asset) {
   Asset3D under = asset;
   for (BodyTexture& body : under.bodies) {
     if (!body.front_under_labels.empty()) body.front_labels = body.front_under_labels;
     if (!body.back_under_labels.empty()) body.back_labels = body.back_under_labels;
+    const size_t label = size_t(body.part_label);
+    if (body.fades && label < under.part_opacity.size()) under.part_opacity[label] = 0.f;  // shows nothing
   }
   return under;
 }

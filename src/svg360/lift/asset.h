@@ -22,16 +22,15 @@ struct BodyTexture {
   cv::Mat back_rgba;
   cv::Mat front_labels;  // roi-sized CV_16U: the part each texel shows (body or one of its decals)
   cv::Mat back_labels;
-  // Where the body carries see-through decals (opacity < kSeeThroughOpacity): the part each
+  // Where the body carries see-through decals (IsSeeThrough, svg/drawing.h): the part each
   // texel shows with those decals taken away, so a part under one is traced whole under it
   // (issue 40 §3). Empty when it carries none.
   cv::Mat front_under_labels, back_under_labels;
   float opacity = 1.f;  // < 1: the body is see-through (blended by the renderer)
+  // Its part fades (Part::fades: a glow): the renderer blends its texels by their own alpha,
+  // and its texture is what it is painted over with it on top.
+  bool fades = false;
 };
-
-// Below this opacity a part is see-through: the renderer blends it (a body) and the tracer draws
-// what lies under it whole (a decal).
-inline constexpr double kSeeThroughOpacity = 0.98;
 
 // The material of an imported mesh (OBJ/glTF): base colour, optionally times a texture and the
 // vertex colours, and the part it belongs to when the file names one (0 = unknown).
@@ -105,11 +104,12 @@ struct Asset3D {
   double bounding_radius = 0;  // max distance of a vertex from the origin, object units
 };
 
-// True when a body carries see-through decals (BodyTexture::front_under_labels).
-bool HasSeeThroughDecals(const Asset3D& asset);
-// The asset with every body's texel labels replaced by its under-labels where it has them: its
-// renders' part ids are what lies under the see-through decals. Shares the textures' pixels.
-Asset3D UnderSeeThroughDecals(const Asset3D& asset);
+// True when a body carries see-through decals (BodyTexture::front_under_labels) or fades.
+bool HasSeeThroughParts(const Asset3D& asset);
+// The asset with every body's texel labels replaced by its under-labels where it has them, and
+// the bodies that fade drawing nothing: its renders' part ids are what lies under the
+// see-through parts. Shares the textures' pixels.
+Asset3D UnderSeeThroughParts(const Asset3D& asset);
 
 enum class FrameMode {
   // The input's scale and position on the input's canvas grown evenly about its centre, just

@@ -2,10 +2,14 @@
 // lift carries it near enough affinely (view 0 always), and as bands of flat colour elsewhere.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <pugixml.hpp>
 #include <string>
 
+#include "svg360/eval/metrics.h"
 #include "svg360/eval/roundtrip.h"
 #include "svg360/pipeline/pipeline.h"
 #include "svg360/svg/renderer.h"
@@ -15,6 +19,8 @@
 
 namespace svg360 {
 namespace {
+
+namespace fs = std::filesystem;
 
 struct ViewCheck {
   int gradients = 0;       // <linearGradient>/<radialGradient> elements in the view's SVG
@@ -71,6 +77,60 @@ TEST(GradientViews, GradientPartsAreSvgGradientsWhereTheLiftCarriesThemAffinely)
   std::cout << "re-rendered views against their renders, mean CIEDE2000: front " << front.delta_e << " (bands "
             << banded.delta_e << "), yaw 30 " << turned.delta_e << ", yaw 180 " << back.delta_e << ", yaw 90 (bands) "
             << side.delta_e << "\n";
+}
+
+// Issue 40 §4: a glow (a radial gradient fading to transparent, mostly outside the body it
+// lies over) is a see-through body of its own in front of the object. The object stays whole
+// under it (traced whole beneath it in view 0, its top seen from above); the glow is drawn
+// wherever it paints with its gradient's fade, so view 0 is the input.
+TEST(GradientViews, AGlowIsDrawnWithItsFadeOverTheBodyWholeUnderIt) {
+  const fs::path dir = testing::TempDir("glow");
+  const fs::path svg = testing::WriteText(dir, "glow.svg", R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 64 64">
+    <defs><radialGradient id="g"><stop offset="0" stop-color="#fff7c0" stop-opacity="0.9"/>
+      <stop offset="1" stop-color="#fff7c0" stop-opacity="0"/></radialGradient></defs>
+    <rect x="14" y="30" width="36" height="28" rx="4" fill="#e86a5a"/>
+    <circle cx="32" cy="22" r="20" fill="url(#g)"/></svg>)SVG");
+  RunOptions options;
+  options.input.size = 128;
+  options.grid = "0/0;30/0;0/90";
+  const StageResults r = RunStages(svg, options);
+  ASSERT_EQ(r.parts.size(), 2u);
+  EXPECT_TRUE(r.parts[1].fades);
+  EXPECT_FALSE(r.parts[0].fades);
+  const auto alpha_of = [&](const VectorView& v) {
+    const cv::Mat rgba = SvgRenderer(ParseSvg(WriteViewSvg(v, r.parts), "view.svg", LoadOptions{}), v.size).RenderDocument();
+    cv::Mat a;
+    cv::extractChannel(rgba, a, 3);
+    return a;
+  };
+  const auto only = [&](size_t i, int label) {
+    VectorView v = r.vectors[i];
+    std::erase_if(v.parts, [&](const PartVector& p) { return p.label != label; });
+    return v;
+  };
+  // View 0: the body traced whole, its rounded rectangle as the input draws it, not cut where
+  // the glow lies over it (the glow's top half covered it before).
+  const cv::Mat input_body = SvgRenderer(ParseSvg(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 64 64">
+    <rect x="14" y="30" width="36" height="28" rx="4" fill="#e86a5a"/></svg>)SVG", "body.svg", LoadOptions{}), 128).RenderDocument();
+  cv::Mat input_alpha;
+  cv::extractChannel(input_body, input_alpha, 3);
+  EXPECT_GE(MaskIou(alpha_of(only(0, 1)) >= 128, input_alpha >= 128), 0.99);
+  // The glow: its gradient with the input's stops, over all of its circle (a faint rim at r 19
+  // of 20 included), not the half-opaque disk of r 10 it was cut to.
+  const std::string view0 = WriteViewSvg(r.vectors[0], r.parts);
+  EXPECT_NE(view0.find("<radialGradient"), std::string::npos);
+  EXPECT_NE(view0.find("stop-opacity=\"0.9\""), std::string::npos);
+  const cv::Mat glow = alpha_of(only(0, 2)) > 0;
+  EXPECT_GT(glow.at<uint8_t>(int(22 * 2), int((32 + 18) * 2)), 0);  // 18 units right of its centre
+  EXPECT_GT(glow.at<uint8_t>(int((22 + 18) * 2), int(32 * 2)), 0);  // 18 below, over the body
+  // Turned by 30 degrees the glow keeps its gradient; from above the body's top shows.
+  EXPECT_NE(WriteViewSvg(r.vectors[1], r.parts).find("<radialGradient"), std::string::npos);
+  EXPECT_TRUE(std::any_of(r.vectors[2].parts.begin(), r.vectors[2].parts.end(), [](const PartVector& p) { return p.label == 1; }));
+  const fs::path out = dir / "family";
+  RunPipeline(svg, out, options);
+  const nlohmann::json front = EvaluateFamily(out)["front"];
+  EXPECT_GE(front["alpha_iou"].get<double>(), 0.98);
+  EXPECT_LE(front["mean_delta_e2000_foreground"].get<double>(), 1.0);
 }
 
 }  // namespace

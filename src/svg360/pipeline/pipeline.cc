@@ -85,8 +85,8 @@ void RenderAndVectorize(StageResults& r, const RunOptions& options, const Vector
   std::vector<double> render_seconds(n), vectorize_seconds(n);
   const FaceTexels texels = SolidFaceTexels(r.asset);
   // See-through decals: a second render of each view's part ids with them taken away.
-  const bool see_through = HasSeeThroughDecals(r.asset);
-  const Asset3D under = see_through ? UnderSeeThroughDecals(r.asset) : Asset3D{};
+  const bool see_through = HasSeeThroughParts(r.asset);
+  const Asset3D under = see_through ? UnderSeeThroughParts(r.asset) : Asset3D{};
   const FaceTexels under_texels = see_through ? SolidFaceTexels(under) : FaceTexels{};
   {
     Progress progress("render + vectorize + refine: views", static_cast<int>(n));

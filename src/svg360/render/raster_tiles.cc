@@ -338,6 +338,8 @@ float FaceOpacity(const Asset3D& asset, int f) {
                               : asset.bodies[asset.mesh.face_body[f]].opacity;
 }
 
+bool FaceFades(const Asset3D& asset, int f) { return !asset.bodies.empty() && asset.bodies[asset.mesh.face_body[f]].fades; }
+
 void SelectVisibleFaces(const Asset3D& asset, const std::vector<ScreenVertex>& screen, int n, VisibleFaces& out) {
   const Mesh& mesh = asset.mesh;
   const bool cull = !asset.bodies.empty();
@@ -359,7 +361,7 @@ void SelectVisibleFaces(const Asset3D& asset, const std::vector<ScreenVertex>& s
     if (box.empty()) continue;
     SetUpTriangle(a, b, c, box, out.triangle.emplace_back());  // in place: 152 bytes a face
     out.face.push_back(int(f));
-    out.clear.push_back(FaceOpacity(asset, int(f)) < 0.98f);
+    out.clear.push_back(FaceOpacity(asset, int(f)) < 0.98f || FaceFades(asset, int(f)));
   }
 }
 

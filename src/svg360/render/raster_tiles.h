@@ -67,6 +67,8 @@ void ProjectVertices(const Mesh& mesh, const Camera& camera, int ss, std::vector
 
 // A face's opacity: its body's, or an imported material's alpha.
 float FaceOpacity(const Asset3D& asset, int f);
+// Whether face f's body fades (BodyTexture::fades): blended by its texels' alpha, a clear face.
+bool FaceFades(const Asset3D& asset, int f);
 
 // The faces a view can see, in face order, each with its slot (the index here): front-facing
 // (our meshes are closed, faces counter-clockwise from outside, which is positive area in image

@@ -21,7 +21,7 @@ int AddSample(const TileLayers& layers, const SurfaceReader& reader, int sx, int
   if (fo < 0 && fc < 0) return 0;
   if (fo < 0) {  // see-through over background: straight colour, coverage carries the opacity
     const TexelRead t = reader.Read(fc, sx, sy);
-    const float a = reader.TexelOpacity(fc, t.label);
+    const float a = reader.TexelOpacity(fc, t);
     sum.Vote(t.label, 1);
     sum.min_depth = std::min(sum.min_depth, layers.clear.depth[idx]);
     sum.color += t.color * a;
@@ -34,9 +34,9 @@ int AddSample(const TileLayers& layers, const SurfaceReader& reader, int sx, int
   sum.min_depth = std::min(sum.min_depth, layers.opaque.depth[idx]);
   if (fc >= 0) {
     const TexelRead t = reader.Read(fc, sx, sy);
-    const float a = reader.TexelOpacity(fc, t.label);
+    const float a = reader.TexelOpacity(fc, t);
     color = t.color * a + color * (1 - a);
-    if (a > 0.5f) label = t.label;
+    if (a > 0.5f || (a > 0 && reader.Fades(fc))) label = t.label;  // a glow wherever it shows
     sum.min_depth = std::min(sum.min_depth, layers.clear.depth[idx]);
   }
   sum.Vote(label, 1);

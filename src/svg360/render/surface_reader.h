@@ -36,6 +36,7 @@ inline uint16_t TexelLabel(uint64_t texel) { return uint16_t(texel >> 32); }
 struct TexelRead {
   cv::Vec3f color;
   int label;
+  float alpha = 1.f;  // the texel's own alpha (0..1), read for a body that fades
 };
 
 // Texture lookup at (u, v) in 0..1 (v down), wrapping as glTF's default sampler does.
@@ -65,6 +66,10 @@ class SurfaceReader {
       FaceSetup& s = setups_[slot];
       s.face = f;
       s.opacity = FaceOpacity(asset, f);
+      if (FaceFades(asset, f)) {
+        if (fades_.empty()) fades_.assign(visible.face.size(), 0);
+        fades_[slot] = 1;
+      }
       ScreenTriangle triangle;
       triangle.ax = a.fx;
       triangle.ay = a.fy;
@@ -91,12 +96,16 @@ class SurfaceReader {
 
   // The opacity of the face in `slot` (VisibleFaces).
   float Opacity(int slot) const { return setups_[slot].opacity; }
-  // The opacity of a texel of part `label` on the face in `slot`: its part's where the asset
-  // lists them (Asset3D::part_opacity), else the face's.
-  float TexelOpacity(int slot, int label) const {
+  // The opacity of texel `t` on the face in `slot`: its part's where the asset lists them
+  // (Asset3D::part_opacity), else the face's; on a body that fades, times the texel's alpha.
+  float TexelOpacity(int slot, const TexelRead& t) const {
     const std::vector<float>& table = asset_.part_opacity;
-    return label > 0 && size_t(label) < table.size() ? table[size_t(label)] : setups_[slot].opacity;
+    const float opacity = t.label > 0 && size_t(t.label) < table.size() ? table[size_t(t.label)] : setups_[slot].opacity;
+    return Fades(slot) ? opacity * t.alpha : opacity;
   }
+
+  // Whether the face in `slot` belongs to a body that fades (BodyTexture::fades).
+  bool Fades(int slot) const { return !fades_.empty() && fades_[size_t(slot)]; }
 
   // The value (PackTexel) the face in `slot` shows everywhere, or 0 where it shows several.
   uint64_t SolidTexel(int slot) const { return solid_[slot]; }
@@ -136,7 +145,7 @@ class SurfaceReader {
     const cv::Vec4b* t;
     uint16_t label;
     RawTexel(slot, sx, sy, t, label);
-    return {Shade(s.face, cv::Vec3f((*t)[0], (*t)[1], (*t)[2])), label};
+    return {Shade(s.face, cv::Vec3f((*t)[0], (*t)[1], (*t)[2])), label, (*t)[3] / 255.f};
   }
 
  private:
@@ -295,6 +304,7 @@ class SurfaceReader {
   }
 
   const Asset3D& asset_;
+  std::vector<uint8_t> fades_;  // per slot: its body fades (empty: none does)
   const Mesh& mesh_;
   const RenderOptions& options_;
   bool imported_;

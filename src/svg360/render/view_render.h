@@ -35,7 +35,7 @@ struct ViewRender {
   // id fits a byte (FaceTexels::max_label <= 255: half the memory of the largest per-view
   // buffer, which the resolve writes and the vectorizer reads part by part), else CV_16UC1.
   cv::Mat sample_labels;
-  // Where the asset has see-through decals (HasSeeThroughDecals): the part ids with those decals
+  // Where the asset has see-through parts (HasSeeThroughParts): the part ids with those parts
   // taken away, per pixel and per sample as `labels` and `sample_labels`; empty otherwise. The
   // tracer draws a part under a see-through decal whole, and the decal over it.
   cv::Mat under_labels, under_sample_labels;

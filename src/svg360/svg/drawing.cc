@@ -159,7 +159,7 @@ int64_t Drawing::ForegroundPixels() const {
   return cv::countNonZero(alpha);
 }
 
-cv::Mat ComputePartMap(const std::vector<Layer>& layers, const cv::Mat& raster) {
+cv::Mat ComputePartMap(const std::vector<Layer>& layers, const cv::Mat& raster, const std::vector<uint8_t>& fades) {
   const int rows = raster.rows, cols = raster.cols;
   CheckInvariant(layers.size() < 65535, "too many parts for a 16-bit part map");
   cv::Mat best(rows, cols, CV_32F, cv::Scalar(0.f));
@@ -171,6 +171,7 @@ cv::Mat ComputePartMap(const std::vector<Layer>& layers, const cv::Mat& raster) 
   tbb::parallel_for(tbb::blocked_range<int>(0, rows, 16), [&](const tbb::blocked_range<int>& band) {
     for (int i = static_cast<int>(layers.size()) - 1; i >= 0; --i) {
       const Layer& layer = layers[i];
+      const bool whole = size_t(i) < fades.size() && fades[size_t(i)];
       const int y0 = std::max(band.begin(), layer.roi.y), y1 = std::min(band.end(), layer.roi.y + layer.roi.height);
       for (int y = y0; y < y1; ++y) {
         const cv::Vec4b* src = layer.rgba.ptr<cv::Vec4b>(y - layer.roi.y);
@@ -180,7 +181,7 @@ cv::Mat ComputePartMap(const std::vector<Layer>& layers, const cv::Mat& raster) 
         for (int x = 0; x < layer.roi.width; ++x) {
           const float a = src[x][3] / 255.f;
           if (a <= 0.f) continue;
-          const float c = a * t[x];
+          const float c = (whole ? 1.f : a) * t[x];
           if (c > b[x]) {
             b[x] = c;
             l[x] = static_cast<uint16_t>(i + 1);
@@ -286,6 +287,8 @@ Drawing BuildDrawing(Document doc, const InputOptions& options) {
     double peak = 0;
     cv::minMaxLoc(alpha, nullptr, &peak);
     part.peak_alpha = peak / 255.0;
+    part.fades = part.gradient && std::any_of(part.gradient->stops.begin(), part.gradient->stops.end(),
+                                              [](const GradientGeometry::Stop& s) { return s.alpha < 0.999; });
     drawing.parts.push_back(std::move(part));
     drawing.layers.push_back(std::move(layer));
   }
@@ -299,8 +302,14 @@ double SeeThroughOpacity(const Part& part) {
   return part.tag == "image" ? std::min(part.opacity, part.peak_alpha) : part.opacity;
 }
 
+bool IsSeeThrough(const Part& part) { return part.fades || SeeThroughOpacity(part) < kSeeThroughOpacity; }
+
+double DrawnAlpha(const Part& part) { return part.fades ? 1.0 : std::max(1.0, part.peak_alpha * 255.0 * 0.5); }
+
 void FinishDrawing(Drawing& drawing) {
-  drawing.part_map = ComputePartMap(drawing.layers, drawing.raster);
+  std::vector<uint8_t> fades;
+  for (const Part& part : drawing.parts) fades.push_back(part.fades);
+  drawing.part_map = ComputePartMap(drawing.layers, drawing.raster, fades);
   std::vector<int64_t> counts(drawing.parts.size() + 1, 0);
   for (int y = 0; y < drawing.part_map.rows; ++y) {
     const uint16_t* row = drawing.part_map.ptr<uint16_t>(y);

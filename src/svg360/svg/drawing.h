@@ -70,16 +70,31 @@ struct Part {
   // it is not a plain stroke for the line path.
   bool markers = false;
   double peak_alpha = 1.0;    // the most opaque its layer paints anywhere (0..1)
+  // Painted by a gradient svg360 draws (`gradient`) with a translucent stop: a glow or a soft
+  // highlight, fading out where it is painted. It is drawn wherever it paints (DrawnAlpha), is
+  // seen through (IsSeeThrough) and covers what it is painted over wherever it paints.
+  bool fades = false;
   int64_t visible_area = 0;   // pixels where this part wins the part map
   int64_t coverage_area = 0;  // pixels its own layer covers (alpha > 0), also where hidden
   cv::Rect bbox;              // of its coverage, in raster pixels
 };
 
+// Below this opacity a part is see-through: the renderer blends it (a body) and the tracer draws
+// what lies under it whole beneath it.
+inline constexpr double kSeeThroughOpacity = 0.98;
+
 // The opacity a part is seen through at: its opacity; for an embedded image, at most the peak
-// alpha of its pixels (a translucent picture: what lies under it shows as under a veil). The
-// lift and the tracer treat parts below kSeeThroughOpacity (lift/asset.h) as see-through.
-// Translucent gradient stops do not count: a glow is still cut where it wins the part map.
+// alpha of its pixels (a translucent picture: what lies under it shows as under a veil).
 double SeeThroughOpacity(const Part& part);
+
+// Whether the lift and the tracer treat a part as see-through: below kSeeThroughOpacity, or it
+// fades (a gradient with a translucent stop: its own alpha says how much shows through it).
+bool IsSeeThrough(const Part& part);
+
+// The alpha (0..255) from which a part's layer counts as drawn, for its shape: half its peak
+// alpha (antialiased edges, soft shadows), or any alpha for a part that fades (a glow's shape
+// is all of it, its fade is drawn by its gradient).
+double DrawnAlpha(const Part& part);
 
 // One element rendered alone, cropped to where its alpha is non-zero.
 struct Layer {
@@ -116,7 +131,9 @@ Drawing BuildDrawing(Document doc, const InputOptions& options);
 
 // The part map rule alone: labels (1-based layer index) from layers in paint order. Pixels with
 // `foreground` alpha 0 are background; foreground pixels no layer covers take the nearest label.
-cv::Mat ComputePartMap(const std::vector<Layer>& layers, const cv::Mat& raster);
+// A part that fades (`fades[i]`, empty: none) shows wherever it paints over what is under it
+// (a glow over a body: the body is traced whole beneath it), as it contributes its coverage.
+cv::Mat ComputePartMap(const std::vector<Layer>& layers, const cv::Mat& raster, const std::vector<uint8_t>& fades = {});
 
 // Recomputes what follows from the layers: the part map, every part's visible area and the
 // palette (distinct fill colours weighted by visible area; a gradient adds its stops).

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "svg360/color/color.h"
 
 namespace svg360::vectorize_internal {
@@ -39,7 +41,7 @@ std::vector<Sample> SamplePart(const ViewRender& view, const cv::Mat& visible, c
 }
 
 // Least squares affine map from the samples' view pixels to their input points.
-std::optional<Affine2> FitViewToInput(const std::vector<Sample>& samples) {
+std::optional<Affine2> LeastSquaresViewToInput(const std::vector<Sample>& samples) {
   cv::Matx33d normal = cv::Matx33d::zeros();
   cv::Vec3d right_u(0, 0, 0), right_v(0, 0, 0);
   for (const Sample& s : samples) {
@@ -51,13 +53,24 @@ std::optional<Affine2> FitViewToInput(const std::vector<Sample>& samples) {
   cv::Vec3d u, v;
   if (!cv::solve(normal, right_u, u, cv::DECOMP_CHOLESKY) || !cv::solve(normal, right_v, v, cv::DECOMP_CHOLESKY))
     return std::nullopt;
-  const Affine2 map{u[0], v[0], u[1], v[1], u[2], v[2]};
-  if (std::abs(map.Determinant()) < 1e-9) return std::nullopt;
-  // A part seen nearly edge-on (one direction squeezed over kMaxSqueeze times against the other)
-  // is a sliver: no gradient or image to gain there, and the inverse map is extreme.
+  return Affine2{u[0], v[0], u[1], v[1], u[2], v[2]};
+}
+
+// A map's singular values, the larger first.
+cv::Vec2d SingularValues(const Affine2& map) {
   cv::Mat w;
   cv::SVD::compute(cv::Mat(cv::Matx22d(map.a, map.c, map.b, map.d)), w, cv::SVD::NO_UV);
-  if (w.at<double>(0) > kMaxSqueeze * w.at<double>(1)) return std::nullopt;
+  return {w.at<double>(0), w.at<double>(1)};
+}
+
+// LeastSquaresViewToInput, refused where degenerate or a sliver.
+std::optional<Affine2> FitViewToInput(const std::vector<Sample>& samples) {
+  const std::optional<Affine2> map = LeastSquaresViewToInput(samples);
+  if (!map || std::abs(map->Determinant()) < 1e-9) return std::nullopt;
+  // A part seen nearly edge-on (one direction squeezed over kMaxSqueeze times against the other)
+  // is a sliver: no gradient or image to gain there, and the inverse map is extreme.
+  const cv::Vec2d w = SingularValues(*map);
+  if (w[0] > kMaxSqueeze * w[1]) return std::nullopt;
   return map;
 }
 
@@ -131,6 +144,28 @@ std::optional<GradientGeometry> GradientInView(const ViewRender& view, const Gra
     return std::nullopt;
   GradientGeometry out = gradient;
   out.to_raster = ToFrame(frame, *view_to_input, gradient.to_raster);
+  return out;
+}
+
+std::optional<GradientGeometry> BillboardGradientInView(const ViewRender& view, const GradientGeometry& gradient,
+                                                        const cv::Mat& visible, const cv::Rect& box,
+                                                        const cv::Rect& input_box, const PathFrame& frame) {
+  if (!view.from_input || input_box.empty()) return std::nullopt;
+  const std::vector<Sample> samples = SamplePart(view, visible, box);
+  if (samples.size() < 16) return std::nullopt;
+  // The view's scale against the input's: the least squeezed direction of the fitted map (a
+  // glow turned side-on is squeezed one way only, if at all).
+  const std::optional<Affine2> fitted = LeastSquaresViewToInput(samples);
+  if (!fitted) return std::nullopt;
+  const double scale = SingularValues(*fitted)[0];
+  if (!(scale > 1e-6)) return std::nullopt;
+  // The part's box centre in the view lands on its box centre in the input.
+  const cv::Rect seen = cv::boundingRect(visible) + box.tl();
+  const double vx = seen.x + seen.width / 2.0, vy = seen.y + seen.height / 2.0;
+  const double ix = input_box.x + input_box.width / 2.0, iy = input_box.y + input_box.height / 2.0;
+  const Affine2 view_to_input{scale, 0, 0, scale, ix - scale * vx, iy - scale * vy};
+  GradientGeometry out = gradient;
+  out.to_raster = ToFrame(frame, view_to_input, gradient.to_raster);
   return out;
 }
 

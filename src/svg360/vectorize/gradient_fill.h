@@ -33,6 +33,15 @@ std::optional<GradientGeometry> GradientInView(const ViewRender& view, const Gra
                                                const cv::Mat& visible, const cv::Rect& box, const PathFrame& frame,
                                                double max_delta_e, GradientFit* fit = nullptr);
 
+// A glow's gradient (a part that fades) in a view where its surface does not carry it affinely:
+// drawn as in the input, unsqueezed, its input box's centre (`input_box`, input raster pixels)
+// on the centre of the part's box in the view, at the view's scale (the least squeezed
+// direction of the map fitted from the view's pixels to the input). A volume of light looks the
+// same from every side. nullopt without an InputProjection or with fewer than 16 pixels.
+std::optional<GradientGeometry> BillboardGradientInView(const ViewRender& view, const GradientGeometry& gradient,
+                                                        const cv::Mat& visible, const cv::Rect& box,
+                                                        const cv::Rect& input_box, const PathFrame& frame);
+
 // An embedded image seen in `view`: the map from the image element's user space to the view's
 // `frame` units, through the affine map from the view's pixels to the input raster fitted over
 // the part's pixels (`visible` over `box`); nullopt without an InputProjection, with fewer than

@@ -18,6 +18,7 @@ namespace svg360 {
 
 using vectorize_internal::Cluster;
 using vectorize_internal::ClusterPartColors;
+using vectorize_internal::BillboardGradientInView;
 using vectorize_internal::GradientInView;
 using vectorize_internal::ImageInView;
 using vectorize_internal::PartColors;
@@ -529,7 +530,7 @@ struct ViewTracing {
   // except that with see-through decals a part that is not one of them takes its under-labels
   // (it is traced whole under them; issue 40 §3).
   cv::Mat opaque_labels, opaque_samples;
-  std::vector<uint8_t> see_through;  // per label: SeeThroughOpacity below kSeeThroughOpacity
+  std::vector<uint8_t> see_through;  // per label: IsSeeThrough
   cv::Mat solid;       // CV_8U, coverage >= 0.5
   bool hires = false;  // tracing the renderer's per-sample part ids
   int ss = 1;          // samples per pixel side of the tracing resolution
@@ -571,6 +572,27 @@ PartColors OneLayer(Rgb color, const cv::Mat& visible, const cv::Rect& box, int6
   return out;
 }
 
+// A part that fades (a glow) whose gradient cannot be mapped into the view (seen edge-on): its
+// colour bands as any part's, where the view is at least half opaque, not wherever it paints
+// (its faint rim over nothing would trace to specks). False where it shows nowhere so.
+bool KeepFadingCore(const ViewRender& view, const cv::Rect& box, cv::Mat& traced, cv::Mat& visible, cv::Mat& shape,
+                    cv::Rect& shape_box) {
+  cv::Mat alpha;
+  cv::extractChannel(view.rgba(box), alpha, 3);
+  const cv::Mat core = alpha >= 128;
+  traced &= core;
+  visible &= core;
+  if (shape.size() == core.size()) {
+    shape &= core;
+  } else {  // the tracing resolution's shape
+    cv::Mat core_hi;
+    cv::resize(core, core_hi, shape.size(), 0, 0, cv::INTER_NEAREST);
+    shape &= core_hi;
+  }
+  shape_box = cv::boundingRect(shape);
+  return cv::countNonZero(visible) > 0 && !shape_box.empty();
+}
+
 // One visible part (paper §3.4): its colour layers, the bottom one whole and extended under the
 // parts in front, each traced to paths; then the part joins the ones in front.
 PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const PartExtent& extent,
@@ -587,7 +609,7 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
   const cv::Rect box_hi(box.x * ss, box.y * ss, box.width * ss, box.height * ss);
   const bool own = t.opaque_labels.empty() || t.see_through[label];  // traced from the view's own ids
   const cv::Mat& labels = own ? view.labels : t.opaque_labels;
-  const cv::Mat traced = (labels(box) == label) & t.solid(box);
+  cv::Mat traced = (labels(box) == label) & t.solid(box);
   cv::Rect shape_box;  // in box_hi
   cv::Mat shape = t.hires ? PartShape((own ? view.sample_labels : t.opaque_samples)(box_hi), uint16_t(label), shape_box) : traced;
   if (!t.hires) shape_box = cv::boundingRect(traced);
@@ -596,10 +618,17 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
   if (!own && cv::countNonZero(visible) == 0) visible = traced;
   // A gradient with translucent stops shows what lies under it: drawn as a gradient only where
   // that is drawn whole beneath it (a see-through part); otherwise its bands are the composite.
+  // A glow is drawn with its gradient in every view: where its surface does not carry it
+  // affinely, as in the input about its centre (bands of its composite would trace to specks).
   const bool opaque_stops = info.gradient && std::all_of(info.gradient->stops.begin(), info.gradient->stops.end(),
                                                          [](const GradientGeometry::Stop& s) { return s.alpha >= 0.999; });
   if (info.gradient && options.svg_gradients && (opaque_stops || t.see_through[label]))
-    part.gradient_fill = GradientInView(view, *info.gradient, visible, box, options.frame, options.gradient_fit_delta_e);
+    part.gradient_fill = GradientInView(view, *info.gradient, visible, box, options.frame,
+                                        options.gradient_fit_delta_e);
+  if (info.fades && options.svg_gradients && !part.gradient_fill)
+    part.gradient_fill = BillboardGradientInView(view, *info.gradient, visible, box, info.bbox, options.frame);
+  if (info.fades && !part.gradient_fill && !KeepFadingCore(view, box, traced, visible, shape, shape_box))
+    return part;  // faint everywhere here: not drawn
   if (info.image) part.image_fill = ImageInView(view, info.image->to_raster, visible, box, options.frame, options.image_fit_px);
   PartColors colors = part.gradient_fill || part.image_fill ? OneLayer(info.color, visible, box, part.visible_pixels)
                                          : ClusterPartColors(view, info, part.gradient, visible, box, part.visible_pixels, options);
@@ -627,8 +656,9 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
     if (!layer.subpaths.empty()) part.layers.push_back(std::move(layer));
   }
   // The bottom mask adds to the shape only where front_box is set already: either gives the
-  // same union.
-  if (!shape_box.empty()) {
+  // same union. A see-through part is not in front: what is under it would show through it
+  // where it ran on under it (the parts under it are traced whole).
+  if (!shape_box.empty() && !t.see_through[label]) {
     front_box(shape_box) |= masks[0](shape_box);
     t.in_front_area |= shape_box + box_hi.tl();
   }
@@ -636,7 +666,8 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
 }
 
 // A see-through part over nothing shows at its opacity: its pixels are solid at half coverage,
-// alpha >= 128 x its opacity (a glass at 0.5 over the background is alpha 127 where whole).
+// alpha >= 128 x its opacity (a glass at 0.5 over the background is alpha 127 where whole); a
+// part that fades wherever it shows at all (its gradient draws the fade).
 void AddSeeThroughCoverage(const ViewRender& view, const std::vector<Part>& parts, const std::vector<uint8_t>& see_through,
                            cv::Mat& solid) {
   if (std::none_of(see_through.begin(), see_through.end(), [](uint8_t s) { return s != 0; })) return;
@@ -647,7 +678,8 @@ void AddSeeThroughCoverage(const ViewRender& view, const std::vector<Part>& part
     for (int x = 0; x < view.labels.cols; ++x) {
       const int l = label[x];
       if (out[x] || l <= 0 || size_t(l) > parts.size() || !see_through[size_t(l)]) continue;
-      if (rgba[x][3] > 0 && rgba[x][3] >= 128.0 * parts[size_t(l) - 1].opacity) out[x] = 255;
+      const Part& part = parts[size_t(l) - 1];
+      if (rgba[x][3] > 0 && (part.fades || rgba[x][3] >= 128.0 * part.opacity)) out[x] = 255;
     }
   }
 }
@@ -659,7 +691,7 @@ void AddSeeThroughCoverage(const ViewRender& view, const std::vector<Part>& part
 std::vector<int> SeeThroughAware(ViewTracing& t, const std::vector<Part>& parts) {
   const ViewRender& view = t.view;
   t.see_through.assign(parts.size() + 1, 0);
-  for (size_t i = 0; i < parts.size(); ++i) t.see_through[i + 1] = SeeThroughOpacity(parts[i]) < kSeeThroughOpacity;
+  for (size_t i = 0; i < parts.size(); ++i) t.see_through[i + 1] = IsSeeThrough(parts[i]);
   if (view.under_labels.empty()) return PartOrder(view);
   const auto replace = [&](const cv::Mat& own, const cv::Mat& under) {
     cv::Mat out = own.clone(), beneath;

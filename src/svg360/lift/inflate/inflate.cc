@@ -133,6 +133,33 @@ std::vector<float> PartDepthScales(const Drawing& drawing, const BodyPlan& plan,
   return scale;
 }
 
+// Whether two layers both paint (alpha > 0) on 4 pixels or more.
+bool LayersOverlap(const Layer& a, const Layer& b) {
+  const cv::Rect both = a.roi & b.roi;
+  int shared = 0;
+  for (int y = both.y; y < both.y + both.height && shared < 4; ++y)
+    for (int x = both.x; x < both.x + both.width; ++x) shared += a.AlphaAt(x, y) > 0 && b.AlphaAt(x, y) > 0;
+  return shared >= 4;
+}
+
+// The bodies that fade (issue 40 §4). Those with nothing painted over them are glows on top,
+// lifted on their own (BodyPlan::glow_on_top). In the object model the others are part of the
+// one surface: seen through, they are textured with what they are painted over, so every
+// earlier part their layer overlaps is one of their members too (traced whole beneath them).
+void PlanFadingBodies(const Drawing& drawing, const InflateOptions& options, BodyPlan& plan) {
+  const size_t n = drawing.parts.size();
+  plan.glow_on_top.assign(n, 0);
+  for (size_t b = 0; b < n; ++b) {
+    if (plan.root[b] != 0 || !drawing.parts[b].fades) continue;
+    const Layer& glow = drawing.layers[b];
+    plan.glow_on_top[b] = std::none_of(drawing.layers.begin() + long(b) + 1, drawing.layers.end(),
+                                       [&](const Layer& over) { return LayersOverlap(glow, over); });
+    if (plan.glow_on_top[b] || options.depth_model != DepthModel::kObject) continue;
+    for (size_t p = 0; p < b; ++p)
+      if (LayersOverlap(glow, drawing.layers[p])) plan.members[b + 1].push_back(int(p) + 1);
+  }
+}
+
 BodyPlan PlanBodies(const Drawing& drawing, const InflateOptions& options, LiftReport& rep) {
   BodyPlan plan;
   const std::vector<int> flat = PartIndices(drawing, options.flat_parts, "--part-flat");
@@ -160,12 +187,7 @@ BodyPlan PlanBodies(const Drawing& drawing, const InflateOptions& options, LiftR
   for (int d = 0; d < n; ++d) {
     if (root[d] == 0) continue;
     const Layer& decal = drawing.layers[d];
-    // Where the decal is drawn: alpha at least half its peak (a see-through decal's is its opacity).
-    cv::Mat decal_alpha;
-    cv::extractChannel(decal.rgba, decal_alpha, 3);
-    double peak = 0;
-    cv::minMaxLoc(decal_alpha, nullptr, &peak);
-    const int drawn = peak >= 255 ? 128 : std::max(1, int(std::lround(peak * 0.5)));
+    const double drawn = DrawnAlpha(drawing.parts[d]);  // half its peak (a see-through decal's is its opacity)
     cv::Mat covered(decal.roi.size(), CV_8U, cv::Scalar(0));
     for (int b = root[d]; b < d; ++b) {  // 0-based b: the bodies painted after the root
       if (root[b] != 0) continue;
@@ -186,6 +208,7 @@ BodyPlan PlanBodies(const Drawing& drawing, const InflateOptions& options, LiftR
     }
     if (cv::countNonZero(covered) > 0) plan.hidden_on[root[d]][d + 1] = covered;
   }
+  PlanFadingBodies(drawing, options, plan);
   for (std::vector<int>& m : plan.members) std::sort(m.begin(), m.end());  // paint order
   return plan;
 }
@@ -213,6 +236,7 @@ std::function<ShapePrior(int)> ResolveShapes(const Drawing& drawing, const BodyP
   return [&drawing, &options, &rep, axis_px, per_part_auto](int i) {
     for (const auto& [id, shape] : options.part_shapes)
       if (id == drawing.parts[i].id) return shape;
+    if (drawing.parts[i].fades) return ShapePrior::kRound;  // a glow: a volume of light, as deep as it is wide
     // A revolved drawing revolves the bodies symmetric about its axis; the others (a teapot's
     // spout and handle) keep inflation.
     if (per_part_auto && rep.shape == ShapePrior::kRevolve && options.shape == ShapePrior::kAuto &&

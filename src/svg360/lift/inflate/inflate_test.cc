@@ -165,7 +165,45 @@ TEST(Inflate, SeeThroughDecalsShowWhereDrawnAndKeepWhatLiesUnderThem) {
       EXPECT_TRUE(other.front_under_labels.empty());
     }
   }
-  EXPECT_TRUE(HasSeeThroughDecals(asset));
+  EXPECT_TRUE(HasSeeThroughParts(asset));
+}
+
+TEST(Inflate, AGlowIsABodyOfItsOwnInFrontAndTheObjectStaysWholeUnderIt) {
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <defs><radialGradient id="g"><stop offset="0" stop-color="#fff7c0" stop-opacity="0.9"/>
+        <stop offset="1" stop-color="#fff7c0" stop-opacity="0"/></radialGradient></defs>
+      <rect x="20" y="45" width="60" height="45" fill="#e86a5a"/>
+      <circle cx="50" cy="35" r="30" fill="url(#g)"/></svg>)SVG");
+  ASSERT_TRUE(d.parts[1].fades);
+  for (DepthModel model : {DepthModel::kObject, DepthModel::kParts}) {
+    InflateOptions options;
+    options.depth_model = model;
+    const Asset3D asset = InflateDrawing(d, options);
+    ASSERT_EQ(asset.bodies.size(), 2u);
+    EXPECT_TRUE(HasSeeThroughParts(asset));
+    // Texel (uv) extents of each body's front faces, in input raster pixels (2.56 a unit).
+    float glow_reach = 0, body_top = 1e9f, body_front = -1, glow_front = -1;
+    for (size_t f = 0; f < asset.mesh.faces.size(); ++f) {
+      if (asset.mesh.face_back[f]) continue;
+      const BodyTexture& body = asset.bodies[asset.mesh.face_body[f]];
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector2f uv = asset.mesh.uvs[asset.mesh.faces[f][k]] / 2.56f;
+        const float z = asset.mesh.positions[asset.mesh.faces[f][k]].z();
+        const bool over_body = uv.x() > 40 && uv.x() < 60 && uv.y() > 50 && uv.y() < 60;
+        if (body.part_label == 2) {
+          EXPECT_TRUE(body.fades);
+          glow_reach = std::max(glow_reach, std::hypot(uv.x() - 50.f, uv.y() - 35.f));
+          if (over_body) glow_front = std::max(glow_front, z);
+        } else {
+          body_top = std::min(body_top, uv.y());
+          if (over_body) body_front = std::max(body_front, z);
+        }
+      }
+    }
+    EXPECT_GT(glow_reach, 28) << "the glow is all of its circle, not the disk where it is half opaque";
+    EXPECT_LT(body_top, 46) << "the body's surface is whole under the glow";
+    EXPECT_GT(glow_front, body_front) << "the glow lies in front of the body";
+  }
 }
 
 TEST(Inflate, LaterBodiesAreInFrontWhereTheyOverlap) {

@@ -9,25 +9,24 @@ namespace svg360 {
 
 namespace {
 
-// A layer's mask: alpha at least half of the layer's own peak alpha, so parts drawn with
-// opacity < 1 keep their full shape.
-cv::Mat LayerMask(const Layer& layer) {
+// A part's mask on its layer: where it is drawn (DrawnAlpha: at least half the layer's own peak
+// alpha, so parts drawn with opacity < 1 keep their full shape; all of a part that fades).
+cv::Mat LayerMask(const Layer& layer, const Part& part) {
   cv::Mat alpha;
   cv::extractChannel(layer.rgba, alpha, 3);
-  double peak = 0;
-  cv::minMaxLoc(alpha, nullptr, &peak);
-  return alpha >= std::max(1.0, peak * 0.5);
+  return alpha >= DrawnAlpha(part);
 }
 
-// Fills colour (and labels) of texels whose alpha is below half the peak from the nearest texel
-// above it, so that sampling at the silhouette never reads undefined colour ("rims take the
-// colour of the nearest contour texel").
-void BleedOutward(cv::Mat& rgba, cv::Mat& labels) {
+// Fills colour (and labels) of texels whose alpha is below half the peak (below 1 with
+// `whole`: a body that fades keeps its faint colours) from the nearest texel above it, so that
+// sampling at the silhouette never reads undefined colour ("rims take the colour of the nearest
+// contour texel").
+void BleedOutward(cv::Mat& rgba, cv::Mat& labels, bool whole = false) {
   cv::Mat alpha;
   cv::extractChannel(rgba, alpha, 3);
   double peak = 0;
   cv::minMaxLoc(alpha, nullptr, &peak);
-  const cv::Mat solid = alpha >= std::max(1.0, peak * 0.5);
+  const cv::Mat solid = alpha >= (whole ? 1.0 : std::max(1.0, peak * 0.5));
   if (cv::countNonZero(solid) == 0) return;
   cv::Mat distance, nearest;
   cv::distanceTransform(~solid, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
@@ -97,7 +96,7 @@ std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction, 
   std::vector<cv::Mat> masks(n);
   std::vector<int> areas(n);
   for (int i = 0; i < n; ++i) {
-    masks[i] = LayerMask(drawing.layers[i]);
+    masks[i] = LayerMask(drawing.layers[i], drawing.parts[i]);
     areas[i] = cv::countNonZero(masks[i]);
   }
   std::vector<int> parent(n, 0);  // 1-based label of the direct parent, 0 = body
@@ -120,7 +119,7 @@ std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction, 
         break;
       }
     }
-    if (parent[i] == 0 && SeeThroughOpacity(drawing.parts[i]) < kSeeThroughOpacity) parent[i] = SeeThroughParent(masks, drawing, i, inside_fraction);
+    if (parent[i] == 0 && IsSeeThrough(drawing.parts[i])) parent[i] = SeeThroughParent(masks, drawing, i, inside_fraction);
   }
   // Chains resolve to the root body.
   std::vector<int> root(n, 0);
@@ -134,8 +133,9 @@ std::vector<int> ClassifyDecals(const Drawing& drawing, double inside_fraction, 
 
 // Each texel's part: the member with the largest contribution, front to back over `members`
 // (the part-map rule of the input stage, restricted to this body and its decals, with a
-// see-through part's contribution taken at its coverage); with
-// `skip_see_through`, the decals below kSeeThroughOpacity taken away (what lies under them).
+// see-through part's contribution taken at its coverage, a part that fades covering all it is
+// painted over); with `skip_see_through`, the see-through decals taken away (what lies under
+// them), and the body itself where it fades over the parts it is painted over.
 template <class HiddenAt>
 cv::Mat TexelLabels(const Drawing& drawing, const std::vector<int>& members, const cv::Rect& roi, int body_label,
                     const HiddenAt& hidden_at, bool skip_see_through) {
@@ -144,7 +144,8 @@ cv::Mat TexelLabels(const Drawing& drawing, const std::vector<int>& members, con
   std::vector<float> opacity(drawing.parts.size());
   for (size_t i = 0; i < opacity.size(); ++i) opacity[i] = float(std::clamp(SeeThroughOpacity(drawing.parts[i]), 1e-3, 1.0));
   for (auto it = members.rbegin(); it != members.rend(); ++it) {
-    if (skip_see_through && *it != body_label && SeeThroughOpacity(drawing.parts[*it - 1]) < kSeeThroughOpacity) continue;
+    const Part& part = drawing.parts[*it - 1];
+    if (skip_see_through && IsSeeThrough(part) && (*it != body_label || part.fades)) continue;
     const Layer& layer = drawing.layers[*it - 1];
     const cv::Rect both = layer.roi & roi;
     for (int y = both.y; y < both.y + both.height; ++y) {
@@ -154,8 +155,8 @@ cv::Mat TexelLabels(const Drawing& drawing, const std::vector<int>& members, con
         const int ty = y - roi.y, tx = x - roi.x;
         float& t = trans.at<float>(ty, tx);
         // A see-through part competes by its coverage, not its opacity: a veil at 0.45 shows
-        // wherever it is drawn over the parts under it.
-        const float weight = std::min(1.f, a / opacity[*it - 1]) * t;
+        // wherever it is drawn over the parts under it, a glow wherever it paints.
+        const float weight = (part.fades ? 1.f : std::min(1.f, a / opacity[*it - 1])) * t;
         if (weight > best.at<float>(ty, tx)) {
           best.at<float>(ty, tx) = weight;
           labels.at<uint16_t>(ty, tx) = static_cast<uint16_t>(*it);
@@ -202,8 +203,10 @@ BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std
     }
   }
   tex.front_labels = TexelLabels(drawing, members, roi, body_label, hidden_at, /*skip_see_through=*/false);
+  const Part& body = drawing.parts[body_label - 1];
+  // See-through decals, or a body that fades over the parts it is painted over (PlanBodies).
   const bool see_through_decal = std::any_of(members.begin(), members.end(), [&](int label) {
-    return label != body_label && SeeThroughOpacity(drawing.parts[label - 1]) < kSeeThroughOpacity;
+    return label != body_label ? IsSeeThrough(drawing.parts[label - 1]) : body.fades && label != members.front();
   });
   if (see_through_decal) tex.front_under_labels = TexelLabels(drawing, members, roi, body_label, hidden_at, true);
   tex.front_rgba = cv::Mat(roi.size(), CV_8UC4);
@@ -217,9 +220,9 @@ BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std
   }
   if (see_through_decal) {
     cv::Mat rgba = tex.front_rgba.clone();  // bled the same way as the labels it stands beside
-    BleedOutward(rgba, tex.front_under_labels);
+    BleedOutward(rgba, tex.front_under_labels, body.fades);
   }
-  BleedOutward(tex.front_rgba, tex.front_labels);
+  BleedOutward(tex.front_rgba, tex.front_labels, body.fades);
   if (back == BackMode::kMirror) {
     tex.back_rgba = tex.front_rgba;
     tex.back_labels = tex.front_labels;
@@ -227,9 +230,10 @@ BodyTexture ComposeBodyTexture(const Drawing& drawing, int body_label, const std
   } else {
     tex.back_rgba = body_layer.rgba.clone();
     tex.back_labels = cv::Mat(roi.size(), CV_16U, cv::Scalar(body_label));
-    BleedOutward(tex.back_rgba, tex.back_labels);
+    BleedOutward(tex.back_rgba, tex.back_labels, body.fades);
   }
-  tex.opacity = static_cast<float>(std::clamp(drawing.parts[body_label - 1].opacity, 0.0, 1.0));
+  tex.opacity = static_cast<float>(std::clamp(body.opacity, 0.0, 1.0));
+  tex.fades = body.fades;
   return tex;
 }
 

@@ -52,14 +52,17 @@ struct BodyGrid {
 
 class LayerSampler {
  public:
-  LayerSampler(const Layer& layer) : layer_(layer) {
+  // `fades`: the layer is a part that fades (Part::fades), drawn wherever it paints: any alpha
+  // samples as at least 0.5.
+  explicit LayerSampler(const Layer& layer, bool fades = false) : layer_(layer) {
     cv::Mat alpha;
     cv::extractChannel(layer.rgba, alpha, 3);
     double peak = 0;
     cv::minMaxLoc(alpha, nullptr, &peak);
-    inv_peak_ = peak > 0 ? 1.f / float(peak) : 0.f;
+    inv_peak_ = fades ? 0.5f : peak > 0 ? 1.f / float(peak) : 0.f;
   }
-  // Normalised alpha of pixel (x, y); 0 outside the layer.
+  // Normalised alpha of pixel (x, y) (its layer's alpha over its peak, at most 1; the outline
+  // lies at 0.5); 0 outside the layer.
   float operator()(int x, int y) const {
     if (!layer_.roi.contains({x, y})) return 0.f;
     return std::min(1.f, layer_.rgba.at<cv::Vec4b>(y - layer_.roi.y, x - layer_.roi.x)[3] * inv_peak_);
@@ -87,6 +90,10 @@ struct BodyPlan {
   std::vector<std::vector<int>> members;          // per label: the labels painted on its texture, paint order
   std::vector<std::map<int, cv::Mat>> hidden_on;  // per root: decal label -> mask (decal roi) left out there
   std::vector<float> depth_scale;                 // per part (0-based): --part-depth, 1 = none
+  // Per part (0-based): a body that fades (a glow) with nothing painted over it. The object
+  // model lifts it on its own in front of the object surface, which stays whole under it; a
+  // glow that later parts cover is part of the surface, textured with what it is painted over.
+  std::vector<uint8_t> glow_on_top;
 };
 
 // Far-side completion (issue 16; Monster Mash duplicates the parts a profile draws once): in a
@@ -158,8 +165,9 @@ void AppendSheet(Mesh& mesh, const std::vector<int>& polygon, int sheet, int bod
 
 void CheckTriangleLimit(const Drawing& drawing, const Mesh& mesh, const InflateOptions& options);
 
-// The whole drawing as one layer (its alpha is the union of the layers').
-Layer WholeDrawing(const Drawing& drawing);
+// The whole drawing as one layer: its alpha is the union of the layers', opaque wherever a body
+// that fades paints, except the glows on top (`glow_on_top`, by part: lifted on their own).
+Layer WholeDrawing(const Drawing& drawing, const std::vector<uint8_t>& glow_on_top);
 
 // The object's grid: inside where some body is, crossings of the outline from the drawing's
 // own alpha.
@@ -167,11 +175,19 @@ BodyGrid ObjectGrid(const std::vector<int>& owner, const LiftFrame& frame);
 
 // Step 5 of the object model: the surface, less the twinned limbs, then each limb as a tube on
 // both sides of the mid-plane. `body_index` numbers bodies in the order the cells meet them.
+// `glow_on_top`: BodyPlan's (the outline is the drawing's without them).
 void MeshObject(const Drawing& drawing, const LiftFrame& frame, const ObjectField& field,
-                const std::vector<Limb>& limbs, float merge_tolerance, const std::function<int(int)>& body_index,
-                Mesh& mesh);
+                const std::vector<Limb>& limbs, const std::vector<uint8_t>& glow_on_top, float merge_tolerance,
+                const std::function<int(int)>& body_index, Mesh& mesh);
 
 // ---- parts_model.cc
+
+// Steps 3-6 for one body (0-based part i) on its own: inflated under `shape`, its mid-surface
+// attached to `front_so_far` (the front of what lies beneath, per lift grid point; kNoSurface
+// where nothing), which it then raises to its own front; meshed and textured into `asset`.
+void LiftBodyOnItsOwn(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame, const InflateOptions& options,
+                      ShapePrior shape, float cap, float slab_half, int i, std::vector<float>& front_so_far,
+                      LiftReport& rep, Asset3D& asset);
 
 void LiftBodiesOnTheirOwn(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
                           const InflateOptions& options, const std::function<ShapePrior(int)>& body_shape, float cap,

@@ -36,11 +36,13 @@ class ObjectMesher {
   // `z_offset`: the mid-plane of this surface (0 for the object, +-s for a far-side twin).
   // `merge_tolerance`: how far (object units) a merged block's surface may depart from the
   // grid's (0: every cell on its own).
-  ObjectMesher(const Drawing& drawing, const std::vector<int>& front_owner, const std::vector<int>& back_owner,
-               const BodyGrid& grid, const std::vector<float>& half, const LiftFrame& frame, Mesh& mesh,
-               float merge_tolerance, float z_offset = 0)
+  // `silhouette`: the drawing as one layer (WholeDrawing), the outside the outline is measured against.
+  ObjectMesher(const Drawing& drawing, const Layer& silhouette, const std::vector<int>& front_owner,
+               const std::vector<int>& back_owner, const BodyGrid& grid, const std::vector<float>& half,
+               const LiftFrame& frame, Mesh& mesh, float merge_tolerance, float z_offset = 0)
       : drawing_(drawing), owner_{&front_owner, &back_owner}, grid_(grid), half_(half), frame_(frame), mesh_(mesh),
-        merge_tolerance_(merge_tolerance), z_offset_(z_offset), silhouette_(silhouette_layer_) {}
+        merge_tolerance_(merge_tolerance), z_offset_(z_offset), silhouette_layer_(silhouette),
+        silhouette_(silhouette_layer_) {}
 
   // Meshes both sheets; body_index(label) gives the Asset3D body of a label.
   void Run(const std::function<int(int)>& body_index) {
@@ -150,7 +152,8 @@ class ObjectMesher {
   float Half(int i, int j) const { return half_[grid_.unknown[grid_.Index(i, j)]]; }
   const LayerSampler& Sampler(int label) {
     auto it = samplers_.find(label);
-    if (it == samplers_.end()) it = samplers_.emplace(label, LayerSampler(drawing_.layers[label - 1])).first;
+    if (it == samplers_.end())
+      it = samplers_.emplace(label, LayerSampler(drawing_.layers[label - 1], drawing_.parts[label - 1].fades)).first;
     return it->second;
   }
   int AddVertex(double u, double v, float z) {
@@ -242,7 +245,7 @@ class ObjectMesher {
   float z_offset_ = 0;
   std::vector<uint8_t> cell_block_;  // per cell (from -1): its block's side at its top-left cell, 1 alone, 0 inside
   std::vector<uint8_t> corner_;      // per grid point: a corner of some cell or block (MarkCorners)
-  Layer silhouette_layer_ = WholeDrawing(drawing_);
+  Layer silhouette_layer_;
   LayerSampler silhouette_;
   std::vector<int> point_vertex_[2];
   std::map<int64_t, int> edges_;
@@ -270,10 +273,27 @@ void CheckTriangleLimit(const Drawing& drawing, const Mesh& mesh, const InflateO
   }
 }
 
-Layer WholeDrawing(const Drawing& drawing) {
+Layer WholeDrawing(const Drawing& drawing, const std::vector<uint8_t>& glow_on_top) {
   Layer whole;
   whole.roi = cv::Rect(0, 0, drawing.raster.cols, drawing.raster.rows);
   whole.rgba = drawing.raster;
+  if (std::none_of(drawing.parts.begin(), drawing.parts.end(), [](const Part& p) { return p.fades; })) return whole;
+  // 1 - the union of the layers' alpha (a part that fades: 1 wherever it paints), glows on top left out.
+  cv::Mat clear(whole.roi.size(), CV_32F, cv::Scalar(1));
+  for (size_t i = 0; i < drawing.parts.size(); ++i) {
+    if (i < glow_on_top.size() && glow_on_top[i]) continue;
+    const Layer& layer = drawing.layers[i];
+    const bool fades = drawing.parts[i].fades;
+    for (int y = 0; y < layer.roi.height; ++y)
+      for (int x = 0; x < layer.roi.width; ++x) {
+        const uint8_t a = layer.rgba.at<cv::Vec4b>(y, x)[3];
+        clear.at<float>(layer.roi.y + y, layer.roi.x + x) *= fades ? (a > 0 ? 0.f : 1.f) : 1.f - a / 255.f;
+      }
+  }
+  whole.rgba = drawing.raster.clone();
+  for (int y = 0; y < clear.rows; ++y)
+    for (int x = 0; x < clear.cols; ++x)
+      whole.rgba.at<cv::Vec4b>(y, x)[3] = cv::saturate_cast<uint8_t>((1.f - clear.at<float>(y, x)) * 255.f);
   return whole;
 }
 
@@ -297,18 +317,19 @@ BodyGrid ObjectGrid(const std::vector<int>& owner, const LiftFrame& frame) {
 }
 
 void MeshObject(const Drawing& drawing, const LiftFrame& frame, const ObjectField& field,
-                const std::vector<Limb>& limbs, float merge_tolerance, const std::function<int(int)>& body_index,
-                Mesh& mesh) {
+                const std::vector<Limb>& limbs, const std::vector<uint8_t>& glow_on_top, float merge_tolerance,
+                const std::function<int(int)>& body_index, Mesh& mesh) {
+  const Layer silhouette = WholeDrawing(drawing, glow_on_top);
   std::vector<int> main_front = field.owner, main_back = field.back_owner;
   for (const Limb& limb : limbs)
     for (size_t k = 0; k < main_front.size(); ++k)
       if (limb.owner[k]) main_front[k] = main_back[k] = 0;
-  ObjectMesher(drawing, main_front, main_back, field.grid, field.half, frame, mesh, merge_tolerance).Run(body_index);
+  ObjectMesher(drawing, silhouette, main_front, main_back, field.grid, field.half, frame, mesh, merge_tolerance).Run(body_index);
   for (const Limb& limb : limbs) {
     const BodyGrid limb_grid = ObjectGrid(limb.owner, frame);
     const std::vector<float> limb_half = RoundHalfThickness(limb_grid, frame.spacing);  // a tube
     for (float side : {1.f, -1.f})
-      ObjectMesher(drawing, limb.owner, limb.owner, limb_grid, limb_half, frame, mesh, merge_tolerance, side * limb.offset)
+      ObjectMesher(drawing, silhouette, limb.owner, limb.owner, limb_grid, limb_half, frame, mesh, merge_tolerance, side * limb.offset)
           .Run(body_index);
   }
 }

@@ -27,10 +27,10 @@ namespace {
 std::vector<int> BodyPerPoint(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame, bool top) {
   std::vector<int> owner(size_t(frame.n) * frame.n, 0);
   for (size_t i = 0; i < drawing.parts.size(); ++i) {
-    if (plan.root[i] != 0) continue;
+    if (plan.root[i] != 0 || plan.glow_on_top[i]) continue;  // lifted on its own, in front
     const Layer& layer = drawing.layers[i];
     if (layer.roi.area() == 0) continue;
-    const LayerSampler sample(layer);
+    const LayerSampler sample(layer, drawing.parts[i].fades);
     for (int j = std::max(0, layer.roi.y / frame.g); j <= std::min(frame.n - 1, (layer.roi.y + layer.roi.height) / frame.g); ++j)
       for (int k = std::max(0, layer.roi.x / frame.g); k <= std::min(frame.n - 1, (layer.roi.x + layer.roi.width) / frame.g); ++k) {
         int& o = owner[size_t(j) * frame.n + k];
@@ -47,10 +47,10 @@ void ApplyPartShapes(const Drawing& drawing, const BodyPlan& plan, const std::ve
                      const std::function<ShapePrior(int)>& body_shape, float cap, float slab_half, LiftReport& rep,
                      std::vector<float>& half) {
   for (size_t i = 0; i < drawing.parts.size(); ++i) {
-    if (plan.root[i] != 0) continue;
+    if (plan.root[i] != 0 || plan.glow_on_top[i]) continue;  // lifted on its own
     rep.parts[i].shape = body_shape(int(i));
     if (rep.parts[i].shape == rep.shape) continue;
-    const LayerSampler sample(drawing.layers[i]);
+    const LayerSampler sample(drawing.layers[i], drawing.parts[i].fades);
     const BodyGrid own = GridOver(drawing.layers[i].roi, sample, frame.g);
     if (own.inside_points.empty()) continue;
     const std::vector<float> own_half =
@@ -130,6 +130,23 @@ std::vector<Limb> PlanFarSide(const Drawing& drawing, const BodyPlan& plan, cons
   return TwinnedLimbs(std::move(limbs));
 }
 
+// The glows on top (BodyPlan::glow_on_top) are not part of the object's surface: each is a
+// see-through body of its own over the object's front (where it lies over the object; continued
+// smoothly where it reaches past it), so the object stays whole under it, seen from the side or above.
+void LiftFadingBodies(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame, const InflateOptions& options,
+                      const std::function<ShapePrior(int)>& body_shape, float cap, float slab_half,
+                      const ObjectField& field, LiftReport& rep, Asset3D& asset) {
+  std::vector<float> front(size_t(frame.n) * frame.n, kNoSurface);
+  for (size_t u = 0; u < field.grid.inside_points.size(); ++u) {
+    const int idx = field.grid.inside_points[u];
+    const int gi = field.grid.i0 + idx % field.grid.w, gj = field.grid.j0 + idx / field.grid.w;
+    front[size_t(gj) * frame.n + gi] = field.half[u];
+  }
+  for (size_t i = 0; i < drawing.parts.size(); ++i)
+    if (plan.glow_on_top[i] && drawing.layers[i].roi.area() > 0)
+      LiftBodyOnItsOwn(drawing, plan, frame, options, body_shape(int(i)), cap, slab_half, int(i), front, rep, asset);
+}
+
 }  // namespace
 
 void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
@@ -140,8 +157,11 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
   field.owner = BodyPerPoint(drawing, plan, frame, true);
   field.back_owner = BodyPerPoint(drawing, plan, frame, false);
   field.grid = ObjectGrid(field.owner, frame);
-  if (field.grid.inside_points.empty()) return;
-  field.crossing = ContourCrossings(field.grid, LayerSampler(WholeDrawing(drawing)), frame.g);
+  if (field.grid.inside_points.empty()) {
+    LiftFadingBodies(drawing, plan, frame, options, body_shape, cap, slab_half, field, rep, asset);
+    return;
+  }
+  field.crossing = ContourCrossings(field.grid, LayerSampler(WholeDrawing(drawing, plan.glow_on_top)), frame.g);
   SolveObjectHalfThickness(drawing, plan, frame, options, body_shape, cap, slab_half, rep, field);
   const std::vector<Limb> limbs = PlanFarSide(drawing, plan, frame, options, body_shape, cap, slab_half, rep, field);
   for (int u = 0; u < int(field.grid.inside_points.size()); ++u) {
@@ -167,7 +187,8 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
   });
   std::map<int, int> body_of_label;
   auto body_index = [&](int label) { return body_of_label.emplace(label, int(body_of_label.size())).first->second; };
-  MeshObject(drawing, frame, field, limbs, float(options.merge_tolerance_px / frame.size), body_index, asset.mesh);
+  MeshObject(drawing, frame, field, limbs, plan.glow_on_top, float(options.merge_tolerance_px / frame.size), body_index,
+             asset.mesh);
   rep.far_side_twins = static_cast<int>(limbs.size());
   CheckTriangleLimit(drawing, asset.mesh, options);  // throws after cancelling and waiting for the textures
   composing.wait();
@@ -180,6 +201,7 @@ void LiftObjectSurface(const Drawing& drawing, const BodyPlan& plan, const LiftF
   }
   for (size_t f = 0; f < asset.mesh.faces.size(); ++f) rep.parts[label_of_body[asset.mesh.face_body[f]] - 1].triangles++;
   rep.seconds_mesh += Since(tmesh);
+  LiftFadingBodies(drawing, plan, frame, options, body_shape, cap, slab_half, field, rep, asset);
 }
 
 }  // namespace svg360::lift_internal

@@ -156,46 +156,51 @@ void AppendClosedBodyMesh(const BodyGrid& grid, const std::vector<std::array<flo
 
 }  // namespace
 
+void LiftBodyOnItsOwn(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame, const InflateOptions& options,
+                      ShapePrior shape, float cap, float slab_half, int i, std::vector<float>& front_so_far,
+                      LiftReport& rep, Asset3D& asset) {
+  const float lift_eps = 1.0f / frame.size;  // a later body floats one pixel above the surface it sits on
+  const int label = i + 1;
+  const Layer& layer = drawing.layers[i];
+  const LayerSampler sample(layer, drawing.parts[i].fades);
+  auto tsolve = Clock::now();
+  const BodyGrid grid = GridOver(layer.roi, sample, frame.g);
+  if (grid.inside_points.empty()) return;  // thinner than the grid: nothing to inflate
+  const auto crossing = ContourCrossings(grid, sample, frame.g);
+  rep.parts[i].shape = shape;
+  std::vector<float> half = HalfThickness(shape, grid, crossing, frame, options, cap, slab_half, false);
+  for (float& h : half) h *= plan.depth_scale[i];  // --part-depth
+  std::vector<float> mid = AttachMidSurface(grid, half, shape, front_so_far, frame.n);
+  for (float& v : mid) v += lift_eps;
+  for (size_t u = 0; u < mid.size(); ++u) {
+    const int idx = grid.inside_points[u];
+    const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
+    if (gi >= 0 && gj >= 0 && gi < frame.n && gj < frame.n) {
+      float& f = front_so_far[size_t(gj) * frame.n + gi];
+      f = std::max(f, mid[u] + half[u]);
+    }
+  }
+  rep.seconds_solve += Since(tsolve);
+  auto tmesh = Clock::now();
+  const int first_face = static_cast<int>(asset.mesh.faces.size());
+  AppendClosedBodyMesh(grid, crossing, mid, half, frame, static_cast<int>(asset.bodies.size()), asset.mesh);
+  CheckTriangleLimit(drawing, asset.mesh, options);
+  rep.parts[i].triangles = static_cast<int>(asset.mesh.faces.size()) - first_face;
+  rep.parts[i].max_half_thickness = MaxOf(half);
+  asset.bodies.push_back(ComposeBodyTexture(drawing, label, plan.members[label], options.back, plan.hidden_on[label]));
+  rep.seconds_mesh += Since(tmesh);
+}
+
 void LiftBodiesOnTheirOwn(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
                           const InflateOptions& options, const std::function<ShapePrior(int)>& body_shape, float cap,
                           float slab_half, LiftReport& rep, Asset3D& asset) {
-  const float lift_eps = 1.0f / frame.size;  // a later body floats one pixel above the surface it sits on
   std::vector<float> front_so_far(size_t(frame.n) * frame.n, kNoSurface);
   const int n = static_cast<int>(drawing.parts.size());
   Progress progress("lift: inflate bodies", n);
   for (int i = 0; i < n; ++i) {
     progress.Tick();
     if (plan.root[i] != 0 || drawing.layers[i].roi.area() == 0) continue;
-    const int label = i + 1;
-    const Layer& layer = drawing.layers[i];
-    const LayerSampler sample(layer);
-    auto tsolve = Clock::now();
-    const BodyGrid grid = GridOver(layer.roi, sample, frame.g);
-    if (grid.inside_points.empty()) continue;  // thinner than the grid: nothing to inflate
-    const auto crossing = ContourCrossings(grid, sample, frame.g);
-    const ShapePrior shape = body_shape(i);
-    rep.parts[i].shape = shape;
-    std::vector<float> half = HalfThickness(shape, grid, crossing, frame, options, cap, slab_half, false);
-    for (float& h : half) h *= plan.depth_scale[i];  // --part-depth
-    std::vector<float> mid = AttachMidSurface(grid, half, shape, front_so_far, frame.n);
-    for (float& v : mid) v += lift_eps;
-    for (size_t u = 0; u < mid.size(); ++u) {
-      const int idx = grid.inside_points[u];
-      const int gi = grid.i0 + idx % grid.w, gj = grid.j0 + idx / grid.w;
-      if (gi >= 0 && gj >= 0 && gi < frame.n && gj < frame.n) {
-        float& f = front_so_far[size_t(gj) * frame.n + gi];
-        f = std::max(f, mid[u] + half[u]);
-      }
-    }
-    rep.seconds_solve += Since(tsolve);
-    auto tmesh = Clock::now();
-    const int first_face = static_cast<int>(asset.mesh.faces.size());
-    AppendClosedBodyMesh(grid, crossing, mid, half, frame, static_cast<int>(asset.bodies.size()), asset.mesh);
-    CheckTriangleLimit(drawing, asset.mesh, options);
-    rep.parts[i].triangles = static_cast<int>(asset.mesh.faces.size()) - first_face;
-    rep.parts[i].max_half_thickness = MaxOf(half);
-    asset.bodies.push_back(ComposeBodyTexture(drawing, label, plan.members[label], options.back, plan.hidden_on[label]));
-    rep.seconds_mesh += Since(tmesh);
+    LiftBodyOnItsOwn(drawing, plan, frame, options, body_shape(i), cap, slab_half, i, front_so_far, rep, asset);
   }
 }
 
