@@ -119,6 +119,10 @@ struct ObjectField {
   std::vector<float> half;
 };
 
+// The object model meshes a glow on top (BodyPlan::glow_on_top) on a grid this many times
+// coarser than the object's.
+inline constexpr int kGlowGridFactor = 4;
+
 // Object-model boxes: a part of the outline narrower than a disc of this fraction of the box's
 // half depth is a thin part (see ExtrudedHalfThickness): a tank's gun stays a rod. 0.2; more cuts
 // into a turret (docs/lift.md).

@@ -136,15 +136,24 @@ std::vector<Limb> PlanFarSide(const Drawing& drawing, const BodyPlan& plan, cons
 void LiftFadingBodies(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame, const InflateOptions& options,
                       const std::function<ShapePrior(int)>& body_shape, float cap, float slab_half,
                       const ObjectField& field, LiftReport& rep, Asset3D& asset) {
-  std::vector<float> front(size_t(frame.n) * frame.n, kNoSurface);
+  if (std::none_of(plan.glow_on_top.begin(), plan.glow_on_top.end(), [](uint8_t g) { return g != 0; })) return;
+  // On a grid kGlowGridFactor times coarser: a soft volume needs no fine facets (its outline
+  // still crosses cells where its alpha does); at the object's spacing a wide glow was 100,000
+  // triangles, most of a run.
+  LiftFrame coarse = frame;
+  coarse.g = frame.g * kGlowGridFactor;
+  coarse.n = (frame.size + coarse.g - 1) / coarse.g;
+  coarse.spacing = double(coarse.g) / frame.size;
+  std::vector<float> front(size_t(coarse.n) * coarse.n, kNoSurface);  // the object's front, sampled
   for (size_t u = 0; u < field.grid.inside_points.size(); ++u) {
     const int idx = field.grid.inside_points[u];
     const int gi = field.grid.i0 + idx % field.grid.w, gj = field.grid.j0 + idx / field.grid.w;
-    front[size_t(gj) * frame.n + gi] = field.half[u];
+    if (gi % kGlowGridFactor == 0 && gj % kGlowGridFactor == 0)
+      front[size_t(gj / kGlowGridFactor) * coarse.n + gi / kGlowGridFactor] = field.half[u];
   }
   for (size_t i = 0; i < drawing.parts.size(); ++i)
     if (plan.glow_on_top[i] && drawing.layers[i].roi.area() > 0)
-      LiftBodyOnItsOwn(drawing, plan, frame, options, body_shape(int(i)), cap, slab_half, int(i), front, rep, asset);
+      LiftBodyOnItsOwn(drawing, plan, coarse, options, body_shape(int(i)), cap, slab_half, int(i), front, rep, asset);
 }
 
 }  // namespace
