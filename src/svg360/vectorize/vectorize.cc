@@ -593,6 +593,14 @@ bool KeepFadingCore(const ViewRender& view, const cv::Rect& box, cv::Mat& traced
   return cv::countNonZero(visible) > 0 && !shape_box.empty();
 }
 
+// A glow drawn with its gradient: pinholes in its shape (its faint rim's texels seen face-on
+// from the side show no alpha) closed, a pixel wide (`ss` samples a pixel), so that its path
+// is one outline, not a hairline of specks.
+void CloseFadingPinholes(cv::Mat& shape, int ss) {
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * ss + 1, 2 * ss + 1));
+  cv::morphologyEx(shape, shape, cv::MORPH_CLOSE, kernel, cv::Point(-1, -1), 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+}
+
 // One visible part (paper §3.4): its colour layers, the bottom one whole and extended under the
 // parts in front, each traced to paths; then the part joins the ones in front.
 PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const PartExtent& extent,
@@ -629,6 +637,7 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
     part.gradient_fill = BillboardGradientInView(view, *info.gradient, visible, box, info.bbox, options.frame);
   if (info.fades && !part.gradient_fill && !KeepFadingCore(view, box, traced, visible, shape, shape_box))
     return part;  // faint everywhere here: not drawn
+  if (part.gradient_fill && info.fades) CloseFadingPinholes(shape, ss);
   if (info.image) part.image_fill = ImageInView(view, info.image->to_raster, visible, box, options.frame, options.image_fit_px);
   PartColors colors = part.gradient_fill || part.image_fill ? OneLayer(info.color, visible, box, part.visible_pixels)
                                          : ClusterPartColors(view, info, part.gradient, visible, box, part.visible_pixels, options);
