@@ -22,7 +22,7 @@ int AddSample(const TileLayers& layers, const SurfaceReader& reader, int sx, int
   if (fo < 0) {  // see-through over background: straight colour, coverage carries the opacity
     const TexelRead t = reader.Read(fc, sx, sy);
     const float a = reader.TexelOpacity(fc, t);
-    sum.Vote(t.label, 1);
+    if (a > 0) sum.Vote(t.label, 1);  // a texel showing nothing (a glow's clear rim, or taken away) has no say
     sum.min_depth = std::min(sum.min_depth, layers.clear.depth[idx]);
     sum.color += t.color * a;
     sum.coverage += a;

@@ -531,6 +531,9 @@ struct ViewTracing {
   // (it is traced whole under them; issue 40 §3).
   cv::Mat opaque_labels, opaque_samples;
   std::vector<uint8_t> see_through;  // per label: IsSeeThrough
+  // Per label: it shows in opaque_labels (a see-through part under another one: a translucent
+  // body under a sheen), so it is traced whole from them too.
+  std::vector<uint8_t> in_opaque;
   cv::Mat solid;       // CV_8U, coverage >= 0.5
   bool hires = false;  // tracing the renderer's per-sample part ids
   int ss = 1;          // samples per pixel side of the tracing resolution
@@ -615,7 +618,8 @@ PartVector VectorizePart(ViewTracing& t, const Part& info, int label, const Part
   const cv::Rect frame(0, 0, view.labels.cols, view.labels.rows);
   const cv::Rect box = PartBox(extent, frame, options);
   const cv::Rect box_hi(box.x * ss, box.y * ss, box.width * ss, box.height * ss);
-  const bool own = t.opaque_labels.empty() || t.see_through[label];  // traced from the view's own ids
+  // Traced from the view's own ids: a see-through part not under another one.
+  const bool own = t.opaque_labels.empty() || (t.see_through[label] && !t.in_opaque[label]);
   const cv::Mat& labels = own ? view.labels : t.opaque_labels;
   cv::Mat traced = (labels(box) == label) & t.solid(box);
   cv::Rect shape_box;  // in box_hi
@@ -715,6 +719,12 @@ std::vector<int> SeeThroughAware(ViewTracing& t, const std::vector<Part>& parts)
     return out;
   };
   t.opaque_labels = replace(view.labels, view.under_labels);
+  t.in_opaque.assign(parts.size() + 1, 0);
+  for (int y = 0; y < t.opaque_labels.rows; ++y)
+    for (int x = 0; x < t.opaque_labels.cols; ++x) {
+      const int label = t.opaque_labels.at<uint16_t>(y, x);
+      if (label > 0 && size_t(label) <= parts.size()) t.in_opaque[size_t(label)] = 1;
+    }
   if (t.hires && !view.under_sample_labels.empty()) t.opaque_samples = replace(view.sample_labels, view.under_sample_labels);
   else t.opaque_samples = t.opaque_labels;
   ViewRender opaque_view;
@@ -752,7 +762,7 @@ VectorView VectorizeView(const ViewRender& view, const std::vector<Part>& parts,
   if (!tracing.opaque_labels.empty()) {  // a part under see-through decals: its whole shape
     const std::vector<PartExtent> whole = VisibleExtents(tracing.opaque_labels, tracing.solid, parts.size());
     for (size_t label = 1; label < extents.size(); ++label)
-      if (!tracing.see_through[label]) extents[label] = whole[label];
+      if (!tracing.see_through[label] || tracing.in_opaque[label]) extents[label] = whole[label];
   }
   // The parts in front are kept only over the union of the parts' boxes: zeroing the whole
   // view at tracing resolution (3 MB at 591 px) was 1 % of a run.
