@@ -71,9 +71,13 @@ def test_rasters_and_part_masks(dolphin):
         rgba, mask = dolphin.raster(view.index), dolphin.part_mask(view.index)
         assert rgba.shape == (size, size, 4) and rgba.dtype == np.uint8
         assert mask.shape == (size, size) and mask.dtype == np.uint16
-        # Every part the view shows has pixels in the mask, and only those parts do.
-        shown = {dolphin.parts[k - 1]["id"] for k in np.unique(mask) if k}
-        assert shown == set(view.parts), view.file
+        # Every part the view's SVG draws has pixels in the mask, and every part with more than
+        # a speck there (potrace drops specks of up to turdsize = 2 px; a part seen edge-on can
+        # show only a few scattered ones) is drawn.
+        ids, counts = np.unique(mask, return_counts=True)
+        shown = {dolphin.parts[k - 1]["id"] for k in ids if k}
+        more_than_specks = {dolphin.parts[k - 1]["id"] for k, n in zip(ids, counts) if k and n > 8}
+        assert more_than_specks <= set(view.parts) <= shown, view.file
         # The mask covers the drawn pixels.
         drawn = rgba[..., 3] >= 128
         assert (drawn & (mask > 0)).sum() >= 0.99 * drawn.sum()

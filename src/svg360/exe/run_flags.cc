@@ -133,7 +133,7 @@ void AddShapeFlags(CLI::App& cmd, RunFlags& flags) {
       ->capture_default_str();
   cmd.add_option("--box-bevel", o.lift.box_bevel, "object model, extrude: bevel width / box depth")->capture_default_str();
   cmd.add_option("--max-side-area", o.lift.max_side_area,
-                 "object model, round: most area the side view may cover / the drawing's (0 = no cap)")
+                 "object model, every shape but revolve: most area the side view may cover / the drawing's (0 = no cap)")
       ->capture_default_str();
   cmd.add_option("--profile-box-depth", o.lift.profile_box_depth,
                  "object model, extrude of a profile (a vehicle side-on): box depth / silhouette height")

@@ -84,12 +84,15 @@ struct InflateOptions {
   // depth. Defaults 1.5 and 0.05 (a wide bevel turns the box into a lens side-on; docs/lift.md).
   double profile_box_depth = 1.5;
   double profile_box_bevel = 0.05;
-  // Object model, round prior: the most the lifted object's side silhouette (its widest depth in
-  // every row, summed) may cover, as a fraction of the drawing's silhouette; a deeper lift is
-  // scaled in depth to it. A drawing shows its object from the side that shows most of it (a
-  // fish, a deer, an axe are drawn side-on), so turned a quarter it shows less; round cross
-  // sections would make a disc-shaped fish a ball. Default 0.4 (docs/lift.md); 0 = no cap.
-  double max_side_area = 0.4;
+  // Object model, every prior but revolve (whose side view is its front by construction): the
+  // most the lifted object's side silhouette (its widest depth in every row, summed) may cover,
+  // as a fraction of the drawing's silhouette; a deeper lift is scaled in depth to it. A drawing
+  // shows its object from the side that shows most of it (icons draw a fish, a sword, a sign
+  // from the side that tells it; the corpus' cases face their largest side to the camera), so
+  // turned a quarter it shows no more. Default 1.0, fitted leave-pack-out on the corpus' train
+  // packs (docs/corpus.md: 0.4, set on gt3d's round models, made every stick and bottle too thin);
+  // 0 = no cap.
+  double max_side_area = 1.0;
   // Object model, profiles (mirror symmetry < 0.85): thin limbs hanging below the body or
   // standing on it (legs, ears, antlers) get a twin on the far side of the mid-plane, so a deer
   // seen from the front stands on four legs. Default on.
@@ -143,7 +146,7 @@ struct LiftReport {
   ShapePrior shape = ShapePrior::kInflate;  // the drawing's prior (auto resolved)
   std::string shape_reason;                 // "--shape revolve" or the cue that decided
   ShapeCues cues;
-  // Round prior (object model): the side silhouette's area over the drawing's before the cap
+  // Object model: the side silhouette's area over the drawing's before the cap
   // (InflateOptions::max_side_area), and the depth scale the cap applied (1 = none).
   double side_over_front_area = 0, side_area_scale = 1;
   DepthPrior depth_prior;  // the fitted depth factor (1 with --no-depth-prior)

@@ -422,15 +422,18 @@ TEST(Inflate, ATreeOnOneTrunkIsRevolved) {
 }
 
 // A round profile (a disc-shaped fish) is scaled in depth so that its side view covers at most
-// max_side_area of the drawing's area; without the cap its round cross sections make it a ball.
+// max_side_area of the drawing's area (0.4 here); without the cap its round cross sections make
+// it a ball.
 TEST(Inflate, RoundProfileSideViewIsCappedInArea) {
   const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
       <ellipse cx="45" cy="50" rx="32" ry="30" fill="#7a6e4e"/>
       <path d="M74 50 L94 34 L94 66 Z" fill="#7a6e4e"/>
       <circle cx="30" cy="42" r="5" fill="#111"/></svg>)SVG",
                              256);
+  InflateOptions cap;
+  cap.max_side_area = 0.4;
   LiftReport capped;
-  const Asset3D a = InflateDrawing(d, InflateOptions{}, &capped);
+  const Asset3D a = InflateDrawing(d, cap, &capped);
   ASSERT_EQ(capped.shape, ShapePrior::kRound) << capped.shape_reason;
   EXPECT_GT(capped.side_over_front_area, 0.5);  // a ball: about 0.8 before the cap
   EXPECT_NEAR(capped.side_area_scale, 0.4 / capped.side_over_front_area, 1e-6);
@@ -446,6 +449,22 @@ TEST(Inflate, RoundProfileSideViewIsCappedInArea) {
   for (const Eigen::Vector3f& p : a.mesh.positions) widest_a = std::max(widest_a, double(std::abs(p.x())));
   for (const Eigen::Vector3f& p : b.mesh.positions) widest_b = std::max(widest_b, double(std::abs(p.x())));
   EXPECT_NEAR(widest_a, widest_b, 1e-6);
+}
+
+// By default no object turned a quarter shows more than the drawing shows (a drawing shows its
+// object from its largest side): a tall, narrow box front (a plank, a sign post) whose box depth
+// (0.5 x sqrt(12 x 80) = 15.5 units) would exceed its width is made as deep as it is wide.
+TEST(Inflate, NoSideViewCoversMoreThanTheDrawing) {
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="44" y="10" width="12" height="80" fill="#8a6a3a"/></svg>)SVG",
+                             256);
+  LiftReport report;
+  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
+  ASSERT_EQ(report.shape, ShapePrior::kExtrude) << report.shape_reason;
+  EXPECT_NEAR(report.side_over_front_area, 15.5 / 12, 0.05);
+  EXPECT_NEAR(report.side_area_scale, 1 / report.side_over_front_area, 1e-6);
+  // Half its width deep at its centre, in object units (100 drawing units = 1).
+  EXPECT_NEAR(MaxDepthIn(asset, -0.03, 0.03, -0.1, 0.1), 0.06, 0.005);
 }
 
 // A straight-edged front that fills its box is a box even when a lean-to on one side breaks its

@@ -107,7 +107,7 @@ void SolveObjectHalfThickness(const Drawing& drawing, const BodyPlan& plan, cons
   field.half = HalfThickness(rep.shape, field.grid, field.crossing, frame, options, cap, slab_half, true,
                              IsProfile(rep.cues) ? kThinPartRadius : kFrontThinPartRadius);
   ApplyPartShapes(drawing, plan, field.owner, field.grid, frame, options, body_shape, cap, slab_half, rep, field.half);
-  if (rep.shape == ShapePrior::kRound) CapSideArea(field.grid, frame, options.max_side_area, rep, field.half);
+  if (rep.shape != ShapePrior::kRevolve) CapSideArea(field.grid, frame, options.max_side_area, rep, field.half);
   ScalePartDepths(plan, frame, field);
 }
 
