@@ -381,6 +381,7 @@ LineDrawing SolidifyLines(Drawing& drawing, const LineOptions& options) {
   lines.width_px = StrokeWidthPx(drawing);
   for (const Part& p : drawing.parts) lines.input_paths += p.stroke.has_value();
   lines.input_raster = drawing.raster.clone();
+  drawing.solidified_lines = true;
   if (drawing.parts.empty()) return lines;
   lines.input_strokes = lines_internal::CollectInputStrokes(drawing, options.style == DrawingStyle::kAuto, lines.input_strokes_why);
   if (lines.input_strokes.empty()) spdlog::debug("lines: view 0 traces its lines: {}", lines.input_strokes_why);

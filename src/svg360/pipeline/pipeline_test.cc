@@ -7,6 +7,7 @@
 #include <mutex>
 #include <set>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "svg360/eval/metrics.h"
 #include "svg360/eval/novel_views.h"
@@ -540,6 +541,63 @@ TEST(Pipeline, LineIconsBecomeFamiliesOfStrokedViews) {
     EXPECT_GE(family["part_consistency_view0_nbr"]["mean"].get<double>(), 0.6);
   }
   std::cout << "lowest view-0 stroke IoU over the line icons: " << lowest << ", median " << Median(ious) << "\n";
+}
+
+// The silhouette (alpha >= 128) of a render: its bounding box and the share of it covered.
+struct Silhouette {
+  cv::Rect box;
+  double box_fill = 0;
+};
+Silhouette SilhouetteOf(const cv::Mat& rgba) {
+  cv::Mat alpha;
+  cv::extractChannel(rgba, alpha, 3);
+  const cv::Mat mask = alpha >= 128;
+  Silhouette s;
+  s.box = cv::boundingRect(mask);
+  if (s.box.area() > 0) s.box_fill = double(cv::countNonZero(mask)) / s.box.area();
+  return s;
+}
+
+// Issue 36 §4: a line-drawn house is a box and a line-drawn truck a box on wheels, not the
+// revolved tower and the round capsule they were. Both icons are drawn here in the style of
+// Lucide and Tabler (24-unit canvas, stroke 2, round caps): the house a pentagon with a door,
+// the truck a cargo box, a cab and two wheels. Seen from above each is a rectangle (a revolved
+// house would be a disc, box fill 0.785), and the truck turned a quarter is half as wide as it
+// is long. The same house filled is not a line icon, and the rule leaves it alone.
+TEST(Pipeline, LineDrawnHouseAndTruckAreBoxes) {
+  const fs::path dir = testing::TempDir("pipeline_line_boxes");
+  const std::string head = R"(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 24 24" fill="none" stroke="#000" )"
+                           R"(stroke-width="2" stroke-linecap="round" stroke-linejoin="round">)";
+  WriteFile(dir / "house.svg", head + R"(<path id="walls" d="M3 10 L12 3 L21 10 V20 H3 Z"/>)"
+                                      R"(<path id="door" d="M9 20 V14 H15 V20"/></svg>)");
+  WriteFile(dir / "truck.svg", head + R"(<path id="cargo" d="M2 5 H14 V17 H2 Z"/>)"
+                                      R"(<path id="cab" d="M14 9 H18 L22 13 V17 H14"/>)"
+                                      R"(<circle id="rear" cx="6" cy="18" r="2"/><circle id="front" cx="18" cy="18" r="2"/></svg>)");
+  WriteFile(dir / "house-filled.svg", R"(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 24 24">)"
+                                      R"(<path id="walls" d="M3 10 L12 3 L21 10 V20 H3 Z" fill="#c44"/></svg>)");
+  RunOptions options;
+  options.grid = "0/0;90/0;0/90";
+  options.input.size = 256;
+  for (const std::string name : {"house", "truck"}) {
+    SCOPED_TRACE(name);
+    const StageResults r = RunLiftAndRender(dir / (name + ".svg"), options);
+    ASSERT_TRUE(r.lines.active);
+    EXPECT_TRUE(r.lift_report.cues.drawn_as_lines);
+    EXPECT_EQ(r.lift_report.shape, ShapePrior::kExtrude) << r.lift_report.shape_reason;
+    ASSERT_EQ(r.renders.size(), 3u);
+    const Silhouette front = SilhouetteOf(r.renders[0].rgba), side = SilhouetteOf(r.renders[1].rgba),
+                     top = SilhouetteOf(r.renders[2].rgba);
+    EXPECT_GE(top.box_fill, 0.9) << "seen from above, a box is a rectangle";
+    std::printf("  %s: %s; side width / front width %.2f, top view box fill %.2f\n", name.c_str(),
+                r.lift_report.shape_reason.c_str(), double(side.box.width) / front.box.width, top.box_fill);
+    if (name == "truck") {
+      EXPECT_NE(r.lift_report.shape_reason.find("box on wheels"), std::string::npos) << r.lift_report.shape_reason;
+      EXPECT_NEAR(double(side.box.width) / front.box.width, kShortProfileBoxDepth, 0.08);
+    }
+  }
+  const StageResults filled = RunLiftAndRender(dir / "house-filled.svg", options);
+  EXPECT_FALSE(filled.lines.active);
+  EXPECT_FALSE(filled.lift_report.cues.drawn_as_lines);
 }
 
 // The <path> elements of one part's group in a view SVG.

@@ -120,6 +120,9 @@ struct Drawing {
   std::vector<Layer> layers;  // layers[i] belongs to parts[i]
   cv::Mat part_map;           // CV_16UC1, argmax_i alpha_i * prod_{j>i} (1 - alpha_j); 0 = background
   std::vector<PaletteEntry> palette;  // distinct fill colours, heaviest first
+  // The parts are the regions a line icon's strokes enclose (SolidifyLines, lines/lines.h): the
+  // outline is the designer's own straight runs and arcs, not a traced or faceted one.
+  bool solidified_lines = false;
 
   int size() const { return raster.cols; }
   int64_t ForegroundPixels() const;  // raster alpha > 0

@@ -287,6 +287,8 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
     double box_depth = options.box_depth * std::sqrt(double(bbox.width) * bbox.height);
     if (IsProfile(rep.cues)) {
       box_depth = options.profile_box_depth * bbox.height;
+      // A short box on wheels (a line icon's truck) 1.5 times its height deep would be deeper than long.
+      if (IsShortBoxyLineProfile(rep.cues)) box_depth = kShortProfileBoxDepth * bbox.width;
       object_options.box_bevel = options.profile_box_bevel;
     }
     const float box_half = static_cast<float>(0.5 * box_depth / frame.size);

@@ -24,7 +24,8 @@ nlohmann::json ShapeCues::ToJson() const {
           {"convexity", convexity},
           {"box_fill", box_fill},
           {"quarter_turn_symmetry", quarter_turn_symmetry},
-          {"aspect", aspect}};
+          {"aspect", aspect},
+          {"drawn_as_lines", drawn_as_lines}};
 }
 
 namespace {
@@ -285,6 +286,7 @@ ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal
   cues.aspect = box.height > 0 ? double(box.width) / box.height : 0;
   cues.quarter_turn_symmetry = QuarterTurnIou(silhouette(box));
   cues.dominant_color = DominantColor(drawing.raster);
+  cues.drawn_as_lines = drawing.solidified_lines;
   return cues;
 }
 
@@ -322,8 +324,14 @@ bool IsBoxFront(const ShapeCues& cues) {
   return cues.straight_outline >= 0.6 && cues.box_fill >= 0.7 && cues.aspect < kLongProfileAspect;
 }
 
+bool IsShortBoxyLineProfile(const ShapeCues& cues) {
+  return cues.drawn_as_lines && cues.centred_mirror_symmetry < kFrontalSymmetry && cues.aspect >= 1.1 &&
+         cues.aspect < kLongProfileAspect && cues.box_fill >= 0.6 && cues.convexity >= 0.75 && cues.straight_outline >= 0.4;
+}
+
 bool IsProfile(const ShapeCues& cues) {
-  return IsLongCompactProfile(cues) || (cues.mirror_symmetry < kFrontalSymmetry && !IsBoxFront(cues));
+  return IsLongCompactProfile(cues) || IsShortBoxyLineProfile(cues) ||
+         (cues.mirror_symmetry < kFrontalSymmetry && !IsBoxFront(cues));
 }
 
 ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
@@ -339,8 +347,19 @@ ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
                   cues.centred_mirror_symmetry, kFrontalSymmetry, cues.aspect, kLongProfileAspect, cues.box_fill, cues.convexity);
     return decide(ShapePrior::kExtrude);
   }
+  if (IsShortBoxyLineProfile(cues)) {
+    std::snprintf(text, sizeof text,
+                  "a line icon's profile (centred mirror symmetry %.2f < %.2f), boxy (aspect %.2f, box fill %.2f, "
+                  "straight outline %.2f): a box on wheels",
+                  cues.centred_mirror_symmetry, kFrontalSymmetry, cues.aspect, cues.box_fill, cues.straight_outline);
+    return decide(ShapePrior::kExtrude);
+  }
   const bool frontal = !IsProfile(cues);
-  const bool rounded_solid = cues.convexity >= 0.95 && cues.box_fill < 0.85;
+  // A convex outline that does not fill its box is a rounded solid (a half coconut), unless it
+  // is a line icon's polygon: straight runs (>= 0.5) filling most of its box (>= 0.7, as a box
+  // front: a house, a store, a monitor; a cone or a lamp fills less and is revolved).
+  const bool line_polygon = cues.drawn_as_lines && cues.straight_outline >= 0.5 && cues.box_fill >= 0.7;
+  const bool rounded_solid = cues.convexity >= 0.95 && cues.box_fill < 0.85 && !line_polygon;
   if (frontal && cues.mirror_symmetry < kFrontalSymmetry) {
     std::snprintf(text, sizeof text,
                   "a box front (straight outline %.2f >= 0.60, box fill %.2f >= 0.70, aspect %.2f) whose mirror "

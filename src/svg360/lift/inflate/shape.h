@@ -51,6 +51,9 @@ struct ShapeCues {
   // The silhouette's bounding box width over its height (not in [0, 1]): a vehicle seen from the
   // side is long and low.
   double aspect = 0;
+  // A line icon (Drawing::solidified_lines): its straight runs are drawn straight on purpose, so
+  // a convex polygon is a box, not a rounded solid, and a boxy profile is a box on wheels.
+  bool drawn_as_lines = false;
   nlohmann::json ToJson() const;
 };
 ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal_root);
@@ -87,8 +90,15 @@ bool IsLongCompactProfile(const ShapeCues& cues);
 // not long (aspect < kLongProfileAspect): a house or a cabinet seen from the front, even where a
 // detail (a chimney, a handle) breaks its mirror symmetry (docs/lift.md).
 bool IsBoxFront(const ShapeCues& cues);
-// Seen side-on: a long compact profile, or not mirror symmetric about any near-central axis and
-// not a box front.
+// A line icon's short boxy profile (drawn_as_lines, centred mirror symmetry < kFrontalSymmetry,
+// aspect in [1.1, kLongProfileAspect), box fill >= 0.6, convexity >= 0.75, straight outline >=
+// 0.4): a truck, a caravan, an ambulance side-on, a box on wheels kShortProfileBoxDepth of its
+// length deep. Thresholds chosen on a hand-made table of 83 Lucide icons (docs/lift.md); filled
+// drawings are left out: their cues do not tell a lorry from an elephant.
+bool IsShortBoxyLineProfile(const ShapeCues& cues);
+inline constexpr double kShortProfileBoxDepth = 0.5;
+// Seen side-on: a long compact profile, a short boxy line profile, or not mirror symmetric about
+// any near-central axis and not a box front.
 bool IsProfile(const ShapeCues& cues);
 
 // A layer's mask (alpha >= 0.5) on the full raster of `size`.

@@ -85,6 +85,43 @@ TEST(Shape, FaceOnDiscsAreNotRevolved) {
   EXPECT_NE(reason.find("quarter turn"), std::string::npos) << reason;
 }
 
+// A line icon's straight-edged polygon and boxy profile are boxes; the same cues from a filled
+// drawing keep the rules the corpus was fitted with (a convex low-poly outline is a rounded
+// solid; a short profile is round). Cues of a Lucide-style house and truck.
+TEST(Shape, LineIconPolygonsAndBoxyProfilesAreBoxes) {
+  ShapeCues house;
+  house.mirror_symmetry = house.centred_mirror_symmetry = 1.0;
+  house.symmetric_bands = 0.87;
+  house.straight_outline = 0.77;
+  house.convexity = 1.0;
+  house.box_fill = 0.82;
+  house.quarter_turn_symmetry = 0.78;
+  house.aspect = 0.95;
+  ShapeCues truck;
+  truck.mirror_symmetry = truck.centred_mirror_symmetry = 0.71;
+  truck.straight_outline = 0.58;
+  truck.convexity = 0.92;
+  truck.box_fill = 0.78;
+  truck.aspect = 1.25;
+  EXPECT_EQ(ChooseObjectShape(house), ShapePrior::kRevolve);
+  EXPECT_EQ(ChooseObjectShape(truck), ShapePrior::kRound);
+  EXPECT_FALSE(IsShortBoxyLineProfile(truck));
+  house.drawn_as_lines = truck.drawn_as_lines = true;
+  std::string reason;
+  EXPECT_EQ(ChooseObjectShape(house, &reason), ShapePrior::kExtrude) << reason;
+  EXPECT_EQ(ChooseObjectShape(truck, &reason), ShapePrior::kExtrude) << reason;
+  EXPECT_NE(reason.find("box on wheels"), std::string::npos) << reason;
+  EXPECT_TRUE(IsShortBoxyLineProfile(truck));
+  EXPECT_TRUE(IsProfile(truck));
+  // A cone or a lamp drawn in lines fills less of its box and is still revolved.
+  ShapeCues cone = house;
+  cone.box_fill = 0.58;
+  cone.straight_outline = 0.53;
+  cone.symmetric_bands = 0.98;
+  cone.quarter_turn_symmetry = 0.44;
+  EXPECT_EQ(ChooseObjectShape(cone, &reason), ShapePrior::kRevolve) << reason;
+}
+
 // The automatic choice against a hand-made table of what each dev object is
 // (tests/data/dev_shapes.tsv).
 TEST(Shape, AutoChoiceMatchesTheHandMadeTableOnTheDevSet) {
