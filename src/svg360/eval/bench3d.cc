@@ -28,6 +28,13 @@ namespace svg360 {
 
 namespace {
 
+// The yaw a corpus case's drawing was seen from (gt.json "drawing_yaw"; 0 for gt3d's and when
+// unreadable: ReadTruthModel reports a bad gt.json).
+double CaseDrawingYaw(const fs::path& dir) {
+  std::ifstream in(dir / "gt.json");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  return j.is_object() && j.contains("drawing_yaw") && j["drawing_yaw"].is_number() ? j["drawing_yaw"].get<double>() : 0.0;
+}
 
 // One way of lifting the drawing: a name and what it changes in the run's options.
 struct LiftRow {
@@ -55,8 +62,11 @@ const std::vector<LiftRow>& AllRows() {
          o.lift.bevel = 0;
          o.lift.profile_box_bevel = 0;
        }},
-      {"oracle", "--lifter mesh:model.glb (the true model, aligned as any import)",
-       [](RunOptions& o, const fs::path& dir) { o.lifter = "mesh:" + (dir / "model.glb").string(); }},
+      {"oracle", "--lifter mesh:model.glb --import-yaw Y (the true model, aligned as any import; Y the case's drawing yaw)",
+       [](RunOptions& o, const fs::path& dir) {
+         o.lifter = "mesh:" + (dir / "model.glb").string();
+         o.import.drawing_yaw = CaseDrawingYaw(dir);
+       }},
   };
   return rows;
 }
@@ -134,6 +144,7 @@ struct RowResult {
   std::string error;
   std::string shape, shape_reason;  // the built-in lift's prior and why (empty for imports)
   double depth_prior = 1;           // the fitted depth factor it got
+  nlohmann::json cues;              // the shape cues the prior was chosen from
   double MeanOver(const std::vector<ViewAngle>& views, bool color, std::optional<ViewBucket> bucket) const {
     double sum = 0;
     int n = 0;
@@ -176,6 +187,7 @@ RowResult RunRow(const TruthModel& model, const LiftRow& row, const RunOptions& 
       result.shape = ToString(r.lift_report.shape);
       result.shape_reason = r.lift_report.shape_reason;
       result.depth_prior = r.lift_report.depth_prior.factor;
+      result.cues = r.lift_report.cues.ToJson();
     }
     result.scores.resize(r.renders.size());
     tbb::parallel_for(size_t(0), r.renders.size(), [&](size_t i) {
@@ -244,7 +256,7 @@ void RecordRow(const TruthModel& model, const LiftRow& row, const RowResult& r, 
   } else {
     const double iou = r.MeanOver(model.views, false, {}), color = r.MeanOver(model.views, true, {});
     rj = {{"iou", iou}, {"color", color}, {"seconds", r.seconds}, {"side_width_ratio", r.SideWidthRatio(model.views)}};
-    if (!r.shape.empty()) rj["lift"] = {{"shape", r.shape}, {"shape_reason", r.shape_reason}, {"depth_prior", r.depth_prior}};
+    if (!r.shape.empty()) rj["lift"] = {{"shape", r.shape}, {"shape_reason", r.shape_reason}, {"depth_prior", r.depth_prior}, {"cues", r.cues}};
     f.all["iou"].push_back(iou);
     f.all["color"].push_back(color);
     f.all["side_width_ratio"].push_back(r.SideWidthRatio(model.views));

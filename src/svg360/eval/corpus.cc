@@ -29,6 +29,11 @@ void CorpusOptions::Check() const {
   CheckOption(size >= 64 && size <= 2048, "--size", "must be 64 to 2048");
   CheckOption(ortho_units > 2, "--ortho-units", "must exceed 2 (the bounding sphere's diameter)");
   CheckOption(per_pack >= 0, "--per-pack", "must be 0 (all) or more");
+  CheckOption(!drawing_yaws.empty(), "--drawing-yaws", "needs at least one yaw");
+  for (size_t i = 0; i < drawing_yaws.size(); ++i) {
+    CheckOption(drawing_yaws[i] >= -90 && drawing_yaws[i] <= 90, "--drawing-yaws", "each must be -90 to 90 degrees");
+    CheckOption(std::count(drawing_yaws.begin(), drawing_yaws.end(), drawing_yaws[i]) == 1, "--drawing-yaws", "are listed twice");
+  }
 }
 
 std::string PackCategory(const std::string& pack) {
@@ -262,21 +267,28 @@ std::string CheckCorpusModel(const CorpusCase& c, const fs::path& clone) {
   return CheckModel(clone / c.source, asset, turn, areas);
 }
 
-std::string WriteCorpusCase(const CorpusCase& c, const fs::path& clone, const fs::path& out, const CorpusOptions& options) {
-  Asset3D asset;
-  int turn = 0;
-  std::vector<int> areas;
-  if (const std::string status = CheckModel(clone / c.source, asset, turn, areas); status != "ok") return status;
-  SetFrame(asset, options.size, options.ortho_units);
-  const std::vector<ViewAngle> grid = DefaultGrid();
+std::string TurnedCaseId(const std::string& id, int drawing_yaw) {
+  if (drawing_yaw == 0) return id;
+  return id + "__yaw" + (drawing_yaw > 0 ? "+" : "-") + std::to_string(std::abs(drawing_yaw));
+}
+
+namespace {
+
+// One case of `asset` (normalised, its largest side at yaw 0) drawn from `drawing_yaw`: the
+// drawing traced from the view at that yaw, the true views at the default grid turned by it.
+void WriteCaseFolder(const Asset3D& asset, const CorpusCase& c, const fs::path& clone, const fs::path& out,
+                     const CorpusOptions& options, int drawing_yaw, int turn, const std::vector<int>& areas) {
+  std::vector<ViewAngle> grid = DefaultGrid(), cameras = grid;
+  for (ViewAngle& v : cameras) v.yaw += drawing_yaw;
   RenderOptions render;
   render.keep_samples = false;
-  const std::vector<ViewRender> views = RenderViews(asset, grid, render);
+  const std::vector<ViewRender> views = RenderViews(asset, cameras, render);
+  const std::string id = TurnedCaseId(c.id, drawing_yaw);
 
   nlohmann::json regions = nlohmann::json::array();
   const std::string svg = TraceDrawing(views[0], asset.materials, options.size, fs::path(c.source).stem().string(), regions);
-  const double iou = AlphaIou(SvgRenderer(ParseSvg(svg, c.id + "/input.svg", LoadOptions{}), options.size).RenderDocument(), views[0].rgba);
-  AtomicOutputDir dir(out / c.id, /*force=*/true);
+  const double iou = AlphaIou(SvgRenderer(ParseSvg(svg, id + "/input.svg", LoadOptions{}), options.size).RenderDocument(), views[0].rgba);
+  AtomicOutputDir dir(out / id, /*force=*/true);
   fs::create_directories(dir.path() / "views");
   nlohmann::json view_list = nlohmann::json::array();
   char name[32];
@@ -289,9 +301,9 @@ std::string WriteCorpusCase(const CorpusCase& c, const fs::path& clone, const fs
   fs::copy_file(clone / c.source, dir.path() / "model.glb");
 
   const nlohmann::json gt = {
-      {"id", c.id}, {"source", c.source}, {"blob", c.blob}, {"pack", c.pack}, {"category", c.category}, {"split", c.split},
+      {"id", id}, {"source", c.source}, {"blob", c.blob}, {"pack", c.pack}, {"category", c.category}, {"split", c.split},
       {"size", options.size}, {"ortho_scale_units", options.ortho_units}, {"px_per_unit", options.size / options.ortho_units},
-      {"input_axis", kSideOfTurn[turn]},
+      {"input_axis", kSideOfTurn[turn]}, {"drawing_yaw", drawing_yaw},
       {"axis_areas_128px", {{"+z", areas[0]}, {"-x", areas[1]}, {"-z", areas[2]}, {"+x", areas[3]}}},
       {"triangles", asset.mesh.faces.size()}, {"materials", asset.materials.size()},
       {"render", "svg360 corpus: svg360's glTF import and rasterizer, flat base colours, 3x3 supersampling"},
@@ -300,6 +312,17 @@ std::string WriteCorpusCase(const CorpusCase& c, const fs::path& clone, const fs
       {"views", view_list}};
   WriteFile(dir.path() / "gt.json", gt.dump(1) + "\n");
   dir.Commit();
+}
+
+}  // namespace
+
+std::string WriteCorpusCase(const CorpusCase& c, const fs::path& clone, const fs::path& out, const CorpusOptions& options) {
+  Asset3D asset;
+  int turn = 0;
+  std::vector<int> areas;
+  if (const std::string status = CheckModel(clone / c.source, asset, turn, areas); status != "ok") return status;
+  SetFrame(asset, options.size, options.ortho_units);
+  for (const int yaw : options.drawing_yaws) WriteCaseFolder(asset, c, clone, out, options, yaw, turn, areas);
   return "ok";
 }
 

@@ -16,7 +16,10 @@
 // largest of its four horizontal side views faces the input camera; its true views at the 51
 // default cameras through svg360's own mesh import and rasterizer (flat base colours); and its
 // drawing: that input view traced region by region (one <path> per connected region of one
-// material, potrace), painted far to near by median depth.
+// material, potrace), painted far to near by median depth. With drawing yaws besides 0 (issue 36
+// §1: many icons are drawn three-quarter) the same model also gives a case ID__yaw+30 whose
+// drawing is its view from yaw 30 and whose 51 true views are taken about that drawing (view k
+// at the grid's yaw + 30): the lift is judged on a three-quarter drawing as on a front one.
 #pragma once
 
 #include <filesystem>
@@ -32,6 +35,7 @@ struct CorpusOptions {
   int per_pack = 0;               // eligible models per pack written (evenly spread); 0 = all
   std::vector<std::string> packs;  // only these packs; empty = all
   bool list_only = false;         // write cases.tsv (every file, its status under all four rules), no case folders
+  std::vector<int> drawing_yaws = {0};  // degrees in [-90, 90], each a case of its own (0: ID, else ID__yaw+Y)
   void Check() const;
 };
 
@@ -60,8 +64,12 @@ std::set<std::string> ReadExclusionList(const std::filesystem::path& file);
 // Rules 3-4 on the model (read and four small renders, no case written): "ok" or why not.
 std::string CheckCorpusModel(const CorpusCase& c, const std::filesystem::path& clone);
 
-// Writes OUT/ID/ (input.svg, views/NNN.png, gt.json, model.glb) for one case and returns its
-// status (rules 3-4: "ok" or why not; nothing is left behind for a case left out).
+// The folder name of a model's case drawn from `drawing_yaw`: ID at 0, else ID__yaw+Y / ID__yaw-Y.
+std::string TurnedCaseId(const std::string& id, int drawing_yaw);
+
+// Writes OUT/ID/ (input.svg, views/NNN.png, gt.json, model.glb) for one case, and one folder per
+// further drawing yaw, and returns its status (rules 3-4: "ok" or why not; nothing is left
+// behind for a case left out). gt.json's "drawing_yaw" is the yaw the drawing was seen from.
 std::string WriteCorpusCase(const CorpusCase& c, const std::filesystem::path& clone, const std::filesystem::path& out,
                             const CorpusOptions& options);
 

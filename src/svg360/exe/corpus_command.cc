@@ -49,6 +49,10 @@ Action AddCorpusCommand(CLI::App& cmd, const GlobalOptions&) {
   cmd.add_option("--per-pack", state->options.per_pack, "eligible models written per pack, evenly spread (0 = all)")->capture_default_str();
   cmd.add_option("--packs", state->options.packs, "only these packs (repeatable)");
   cmd.add_option("--size", state->options.size, "view side in pixels")->capture_default_str();
+  cmd.add_option("--drawing-yaws", state->options.drawing_yaws,
+                 "the yaws each model is drawn from, one case each (0: ID; 30: ID__yaw+30, a three-quarter drawing)")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd.add_flag("--list-only", state->options.list_only, "check every model (all four rules) and write cases.tsv, no case folders");
   return [state]() {
     state->options.Check();

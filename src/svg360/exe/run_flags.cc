@@ -29,6 +29,7 @@ struct RunFlags {
   std::string depth_model = "object", style = "auto";
   std::string axes = "detect", splat_filter = "auto";
   bool keep_file_axes = false;
+  double import_yaw = 0;
   std::vector<std::string> part_shapes, part_depths;
   RunOptions options;
 };
@@ -54,6 +55,9 @@ void AddSourceFlags(CLI::App& cmd, RunFlags& flags) {
       ->capture_default_str();
   cmd.add_flag("--keep-file-axes", flags.keep_file_axes,
                "ply:/mesh: do not search the 24 axis rotations for the best match with the input");
+  cmd.add_option("--import-yaw", flags.import_yaw,
+                 "ply:/mesh: the drawing shows the asset from this yaw (degrees; 30: a three-quarter drawing)")
+      ->capture_default_str();
 }
 
 // The built-in lift's mesh: limits, inflation, decals, grid, merging, backs.
@@ -208,6 +212,7 @@ RunOptions ResolveRunOptions(const RunFlags& flags, bool segmentation_chosen, co
   options.segmentation_chosen = segmentation_chosen;
   options.import.axes = ValueNamed(kPlyAxesNames, flags.axes, "--axes");
   options.import.align = !flags.keep_file_axes;
+  options.import.drawing_yaw = flags.import_yaw;
   options.output.export_views = flags.export_views;
   options.output.export_sprites = flags.export_sprites;
   options.output.export_gif = flags.export_gif;

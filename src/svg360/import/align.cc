@@ -140,7 +140,14 @@ void FitToDrawing(Asset3D& asset, const Drawing& drawing, const cv::Rect& input_
     offset = Eigen::Vector3f(float(-c.x()), float(-c.y()), 0.f) * s;
   };
 
-  const auto rotations = options.align ? AxisRotations() : std::vector<std::pair<Eigen::Matrix3f, std::string>>{{Eigen::Matrix3f::Identity(), "identity"}};
+  auto rotations = options.align ? AxisRotations() : std::vector<std::pair<Eigen::Matrix3f, std::string>>{{Eigen::Matrix3f::Identity(), "identity"}};
+  if (options.drawing_yaw != 0) {
+    // Seen from yaw D is seen from yaw 0 after the asset turns by -D about the up axis.
+    const Eigen::Matrix3f turn = Eigen::AngleAxisf(float(-options.drawing_yaw * M_PI / 180), Eigen::Vector3f::UnitY()).toRotationMatrix();
+    char suffix[48];
+    std::snprintf(suffix, sizeof suffix, ", then drawn from yaw %g", options.drawing_yaw);
+    for (auto& [matrix, name] : rotations) matrix = turn * matrix, name += suffix;
+  }
   // The search looks at small silhouettes: a large cloud is thinned to every k-th Gaussian
   // (at most 65536), each grown by sqrt(k) so that the surface stays covered.
   Asset3D coarse = asset;
@@ -235,6 +242,7 @@ std::string ToString(const LifterSpec& spec) {
 void ImportOptions::Check() const {
   CheckOption(align_size >= 32 && align_size <= 1024, "align size", "must be 32 to 1024");
   CheckOption(warn_iou >= 0 && warn_iou <= 1, "warn IoU", "must be in [0, 1]");
+  CheckOption(drawing_yaw >= -180 && drawing_yaw <= 180, "--import-yaw", "must be -180 to 180 degrees");
 }
 
 nlohmann::json AlignmentReport::ToJson() const {
@@ -291,6 +299,7 @@ Asset3D ImportAsset(const LifterSpec& spec, const Drawing& drawing, const Import
   alignment.own_frame = own_frame;
   if (own_frame) {
     alignment.rotation_name = "identity (svg360 wrote the file: its own object units)";
+    if (options.drawing_yaw != 0) spdlog::warn("import: {} is in its drawing's own frame; --import-yaw is not applied", spec.path.string());
   } else {
     FitToDrawing(asset, drawing, input_box, options, alignment);
   }

@@ -37,6 +37,11 @@ struct ImportOptions {
   // Search the 24 rotations made of axis flips and quarter turns for the one whose yaw-0
   // silhouette best matches the input's alpha (default on); off keeps the file's axes.
   bool align = true;
+  // The yaw (degrees) the drawing shows the asset from: 0 (default) a front drawing; 30 a
+  // three-quarter drawing, whose views turn about it (view k of the family sees the asset from
+  // its yaw + 30). Each candidate rotation is turned by it before its silhouette is compared.
+  // Files svg360 wrote are in their drawing's frame already and are not turned.
+  double drawing_yaw = 0;
   // Side of the silhouettes compared while aligning, pixels (default 128).
   int align_size = 128;
   // Warn when the best yaw-0 silhouette IoU against the input is below this (default 0.8).

@@ -88,21 +88,22 @@ TEST(Shape, FaceOnDiscsAreNotRevolved) {
 // A line icon's straight-edged polygon and boxy profile are boxes; the same cues from a filled
 // drawing keep the rules the corpus was fitted with (a convex low-poly outline is a rounded
 // solid; a short profile is round). Cues of a Lucide-style house and truck.
+// Cues as a drawing's measurement gives them (mirror symmetry both about the best and the centred axis).
+ShapeCues CuesOf(double mirror, double bands, double straight, double convexity, double box_fill, double quarter, double aspect) {
+  ShapeCues c;
+  c.mirror_symmetry = c.centred_mirror_symmetry = mirror;
+  c.symmetric_bands = bands;
+  c.straight_outline = straight;
+  c.convexity = convexity;
+  c.box_fill = box_fill;
+  c.quarter_turn_symmetry = quarter;
+  c.aspect = aspect;
+  return c;
+}
+
 TEST(Shape, LineIconPolygonsAndBoxyProfilesAreBoxes) {
-  ShapeCues house;
-  house.mirror_symmetry = house.centred_mirror_symmetry = 1.0;
-  house.symmetric_bands = 0.87;
-  house.straight_outline = 0.77;
-  house.convexity = 1.0;
-  house.box_fill = 0.82;
-  house.quarter_turn_symmetry = 0.78;
-  house.aspect = 0.95;
-  ShapeCues truck;
-  truck.mirror_symmetry = truck.centred_mirror_symmetry = 0.71;
-  truck.straight_outline = 0.58;
-  truck.convexity = 0.92;
-  truck.box_fill = 0.78;
-  truck.aspect = 1.25;
+  ShapeCues house = CuesOf(1.0, 0.87, 0.77, 1.0, 0.82, 0.78, 0.95);
+  ShapeCues truck = CuesOf(0.71, 0.0, 0.58, 0.92, 0.78, 0.52, 1.25);
   EXPECT_EQ(ChooseObjectShape(house), ShapePrior::kRevolve);
   EXPECT_EQ(ChooseObjectShape(truck), ShapePrior::kRound);
   EXPECT_FALSE(IsShortBoxyLineProfile(truck));
@@ -114,11 +115,8 @@ TEST(Shape, LineIconPolygonsAndBoxyProfilesAreBoxes) {
   EXPECT_TRUE(IsShortBoxyLineProfile(truck));
   EXPECT_TRUE(IsProfile(truck));
   // A cone or a lamp drawn in lines fills less of its box and is still revolved.
-  ShapeCues cone = house;
-  cone.box_fill = 0.58;
-  cone.straight_outline = 0.53;
-  cone.symmetric_bands = 0.98;
-  cone.quarter_turn_symmetry = 0.44;
+  ShapeCues cone = CuesOf(1.0, 0.98, 0.53, 1.0, 0.58, 0.44, 0.91);
+  cone.drawn_as_lines = true;
   EXPECT_EQ(ChooseObjectShape(cone, &reason), ShapePrior::kRevolve) << reason;
 }
 
