@@ -84,10 +84,11 @@ corpus: build
 	$(BUILD)/svg360 corpus $(CLONE) -o $(CORPUS) $(addprefix --packs ,$(VALIDATION_PACKS))
 	$(BUILD)/svg360 bench-3d $(CORPUS) --rows default --rows no-depth-prior --rows inflate --rows round --rows card --rows oracle --report docs/corpus-validation.md --json bench/corpus-validation.json --sheets ''
 # The validation packs' models drawn three-quarter (issue 36 §1: from yaw +30 and -45; ID__yaw+30,
-# ID__yaw-45), scored as `corpus` scores their front drawings (about 10 minutes).
+# ID__yaw-45), scored as `corpus` scores their front drawings, by default and told the drawing's
+# yaw (--drawing-yaw; about 12 minutes).
 corpus-three-quarter: build
 	$(BUILD)/svg360 corpus $(CLONE) -o $(CORPUS)-three-quarter --drawing-yaws 30,-45 $(addprefix --packs ,$(VALIDATION_PACKS))
-	$(BUILD)/svg360 bench-3d $(CORPUS)-three-quarter --rows default --rows oracle --report docs/corpus-three-quarter.md --json bench/corpus-three-quarter.json --sheets ''
+	$(BUILD)/svg360 bench-3d $(CORPUS)-three-quarter --rows default --rows told-yaw --rows oracle --report docs/corpus-three-quarter.md --json bench/corpus-three-quarter.json --sheets ''
 
 # The lift's depth prior (issue 36 §3; docs/corpus.md): PER_PACK cases of each train pack (0 = all),
 # scored without the table, and scripts/fit-depth-prior.py fits the table on them (rewrites

@@ -40,6 +40,7 @@ double CaseDrawingYaw(const fs::path& dir) {
 struct LiftRow {
   std::string name, what;
   std::function<void(RunOptions&, const fs::path& model_dir)> apply;
+  bool only_when_named = false;  // left out of "all rows" (it equals another row on gt3d)
 };
 
 const std::vector<LiftRow>& AllRows() {
@@ -62,7 +63,9 @@ const std::vector<LiftRow>& AllRows() {
          o.lift.bevel = 0;
          o.lift.profile_box_bevel = 0;
        }},
-      {"oracle", "--lifter mesh:model.glb --import-yaw Y (the true model, aligned as any import; Y the case's drawing yaw)",
+      {"told-yaw", "--drawing-yaw Y: the default told the yaw the case's drawing was seen from (three-quarter cases)",
+       [](RunOptions& o, const fs::path& dir) { o.lift.drawing_yaw = CaseDrawingYaw(dir); }, true},
+      {"oracle", "--lifter mesh:model.glb --drawing-yaw Y (the true model, aligned as any import; Y the case's drawing yaw)",
        [](RunOptions& o, const fs::path& dir) {
          o.lifter = "mesh:" + (dir / "model.glb").string();
          o.import.drawing_yaw = CaseDrawingYaw(dir);
@@ -463,7 +466,8 @@ BenchReport RunBench3d(const std::vector<fs::path>& model_dirs, const Bench3dOpt
   ThreadScope threads(options.threads);
   Bench3dResults res;
   for (const LiftRow& r : AllRows())
-    if (options.rows.empty() || std::count(options.rows.begin(), options.rows.end(), r.name)) res.rows.push_back(r);
+    if (options.rows.empty() ? !r.only_when_named : std::count(options.rows.begin(), options.rows.end(), r.name) > 0)
+      res.rows.push_back(r);
   for (const std::string& name : options.rows)
     if (std::optional<LiftRow> r = DepthScaleRow(name)) res.rows.push_back(*r);
   if (res.rows.empty()) throw InputError("--rows: none of the given rows exists");

@@ -81,7 +81,7 @@ TEST(Corpus, ACaseOfAGt3dModelHasGt3dsViewsAndExclusionsHold) {
 
 // Issue 36 §1: a three-quarter drawing. The case drawn from yaw 30 is the model seen from there:
 // its view 0 is the front case's yaw-30 view, pixel for pixel, and its view k the front case's
-// at yaw + 30. The true model imported with --import-yaw 30 (bench-3d's oracle row on such a
+// at yaw + 30. The true model imported with --drawing-yaw 30 (bench-3d's oracle row on such a
 // case) reproduces those views; without it the 24 axis rotations cannot.
 TEST(Corpus, AThreeQuarterDrawingsViewsTurnAboutIt) {
   SVG360_SKIP_WITHOUT_SHARED_DATA("gt3d");
@@ -135,7 +135,7 @@ TEST(Corpus, AThreeQuarterDrawingsViewsTurnAboutIt) {
   const double without = worst_iou(run);
   run.import.drawing_yaw = 30;
   const double with = worst_iou(run);
-  std::printf("  oracle on the yaw-30 drawing: worst IoU of views 0, yaw 90, top %.3f (without --import-yaw %.3f)\n", with, without);
+  std::printf("  oracle on the yaw-30 drawing: worst IoU of views 0, yaw 90, top %.3f (without --drawing-yaw %.3f)\n", with, without);
   EXPECT_GE(with, 0.95);
   EXPECT_LT(without, with - 0.05);
   fs::remove_all(clone);

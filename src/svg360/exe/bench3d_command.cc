@@ -21,7 +21,7 @@ Action AddBench3dCommand(CLI::App& cmd, const GlobalOptions& global) {
   };
   auto state = std::make_shared<State>();
   cmd.add_option("inputs", state->inputs, "ground-truth model folders (with gt.json), or folders of them")->required();
-  cmd.add_option("--rows", state->rows, "rows to run (default all): default no-depth-prior parts inflate round revolve extrude card oracle, depth:S (--no-depth-prior --depth-scale S)");
+  cmd.add_option("--rows", state->rows, "rows to run (default all but told-yaw): default no-depth-prior parts inflate round revolve extrude card oracle, told-yaw (--drawing-yaw from gt.json), depth:S (--no-depth-prior --depth-scale S)");
   cmd.add_option("--sheet-rows", state->sheet_rows, "rows drawn under the true views in each model's sheet")
       ->capture_default_str();
   cmd.add_option("--report", state->report, "Markdown report to write ('' = none)")->capture_default_str();

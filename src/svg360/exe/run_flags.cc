@@ -29,7 +29,7 @@ struct RunFlags {
   std::string depth_model = "object", style = "auto";
   std::string axes = "detect", splat_filter = "auto";
   bool keep_file_axes = false;
-  double import_yaw = 0;
+  double drawing_yaw = 0;
   std::vector<std::string> part_shapes, part_depths;
   RunOptions options;
 };
@@ -55,8 +55,9 @@ void AddSourceFlags(CLI::App& cmd, RunFlags& flags) {
       ->capture_default_str();
   cmd.add_flag("--keep-file-axes", flags.keep_file_axes,
                "ply:/mesh: do not search the 24 axis rotations for the best match with the input");
-  cmd.add_option("--import-yaw", flags.import_yaw,
-                 "ply:/mesh: the drawing shows the asset from this yaw (degrees; 30: a three-quarter drawing)")
+  cmd.add_option("--drawing-yaw", flags.drawing_yaw,
+                 "the drawing shows its object from this yaw (degrees; 30: a three-quarter drawing): the lift unfolds and "
+                 "turns it, ply:/mesh: the asset is turned")
       ->capture_default_str();
 }
 
@@ -135,6 +136,9 @@ void AddShapeFlags(CLI::App& cmd, RunFlags& flags) {
                "object model, profiles: do not twin legs, ears and antlers on the far side");
   cmd.add_option("--box-depth", o.lift.box_depth, "object model, extrude: box depth / sqrt(width x height) of the silhouette")
       ->capture_default_str();
+  cmd.add_option("--seal-cracks", o.lift.seal_cracks_px,
+                 "a box: gaps between two of the drawing's regions up to this wide (px at 512) sealed before the lift (0 = off)")
+      ->capture_default_str();
   cmd.add_option("--box-bevel", o.lift.box_bevel, "object model, extrude: bevel width / box depth")->capture_default_str();
   cmd.add_option("--max-side-area", o.lift.max_side_area,
                  "object model, every shape but revolve: most area the side view may cover / the drawing's (0 = no cap)")
@@ -212,7 +216,8 @@ RunOptions ResolveRunOptions(const RunFlags& flags, bool segmentation_chosen, co
   options.segmentation_chosen = segmentation_chosen;
   options.import.axes = ValueNamed(kPlyAxesNames, flags.axes, "--axes");
   options.import.align = !flags.keep_file_axes;
-  options.import.drawing_yaw = flags.import_yaw;
+  options.import.drawing_yaw = flags.drawing_yaw;
+  options.lift.drawing_yaw = flags.drawing_yaw;
   options.output.export_views = flags.export_views;
   options.output.export_sprites = flags.export_sprites;
   options.output.export_gif = flags.export_gif;

@@ -242,7 +242,7 @@ std::string ToString(const LifterSpec& spec) {
 void ImportOptions::Check() const {
   CheckOption(align_size >= 32 && align_size <= 1024, "align size", "must be 32 to 1024");
   CheckOption(warn_iou >= 0 && warn_iou <= 1, "warn IoU", "must be in [0, 1]");
-  CheckOption(drawing_yaw >= -180 && drawing_yaw <= 180, "--import-yaw", "must be -180 to 180 degrees");
+  CheckOption(drawing_yaw >= -180 && drawing_yaw <= 180, "--drawing-yaw", "must be -180 to 180 degrees");
 }
 
 nlohmann::json AlignmentReport::ToJson() const {
@@ -299,7 +299,7 @@ Asset3D ImportAsset(const LifterSpec& spec, const Drawing& drawing, const Import
   alignment.own_frame = own_frame;
   if (own_frame) {
     alignment.rotation_name = "identity (svg360 wrote the file: its own object units)";
-    if (options.drawing_yaw != 0) spdlog::warn("import: {} is in its drawing's own frame; --import-yaw is not applied", spec.path.string());
+    if (options.drawing_yaw != 0) spdlog::warn("import: {} is in its drawing's own frame; --drawing-yaw is not applied", spec.path.string());
   } else {
     FitToDrawing(asset, drawing, input_box, options, alignment);
   }

@@ -89,6 +89,7 @@ nlohmann::json FamilyManifest(const fs::path& input, const StageResults& r, cons
                         {"cues", r.lift_report.cues.ToJson()},
                         {"depth_prior", DepthPriorJson(r.lift_report.depth_prior)}};
     if (options.lift.depth_scale != 1) manifest["lift"]["depth_scale"] = options.lift.depth_scale;
+    if (r.lift_report.sealed_crack_pixels > 0) manifest["lift"]["sealed_crack_pixels"] = r.lift_report.sealed_crack_pixels;
   } else {
     manifest["import"] = r.import_report.ToJson();
   }

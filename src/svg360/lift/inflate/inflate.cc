@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
@@ -43,6 +44,8 @@ void InflateOptions::Check() const {
   for (const auto& [id, scale] : part_depths)
     CheckOption(scale > 0 && scale <= 8, "--part-depth", "a part's depth scale must be in (0, 8] (" + id + ")");
   CheckOption(depth_scale > 0 && depth_scale <= 8, "--depth-scale", "must be in (0, 8]");
+  CheckOption(drawing_yaw >= -180 && drawing_yaw <= 180, "--drawing-yaw", "must be -180 to 180 degrees");
+  CheckOption(seal_cracks_px >= 0 && seal_cracks_px <= 16, "--seal-cracks", "must be 0 (off) to 16 pixels");
 }
 
 nlohmann::json InflateOptions::ToJson() const {
@@ -73,6 +76,8 @@ nlohmann::json InflateOptions::ToJson() const {
           {"flat_parts", flat_parts},
           {"depth_scale", depth_scale},
           {"depth_prior", depth_prior},
+          {"drawing_yaw", drawing_yaw},
+          {"seal_cracks_px", seal_cracks_px},
           {"thickness", thickness},
           {"bevel", bevel}};
 }
@@ -103,6 +108,7 @@ nlohmann::json LiftReport::ToJson() const {
           {"side_over_front_area", side_over_front_area},
           {"side_area_scale", side_area_scale},
           {"depth_prior", DepthPriorJson(depth_prior)},
+          {"sealed_crack_pixels", sealed_crack_pixels},
           {"parts", parts_json},
           {"seconds", {{"layers", seconds_layers}, {"solve", seconds_solve}, {"mesh", seconds_mesh}}}};
 }
@@ -246,12 +252,43 @@ std::function<ShapePrior(int)> ResolveShapes(const Drawing& drawing, const BodyP
   };
 }
 
+// InflateOptions::drawing_yaw: the lifted side unfolded in width and turned by -D about the up
+// axis (seen from yaw D is seen from yaw 0 after the object turns by -D, as the import's
+// --drawing-yaw does). The unfolding is the factor in [1, 2] that makes the turned object as
+// wide at yaw 0 as the drawing: 1 / cos D for a flat one, less for a deep one, whose depth shows.
+// Texture coordinates stay with their vertices.
+void TurnToDrawingYaw(Asset3D& asset, double drawing_yaw_degrees) {
+  const double yaw = drawing_yaw_degrees * M_PI / 180, c = std::cos(yaw), s = std::sin(yaw);
+  std::vector<Eigen::Vector3f>& positions = asset.mesh.positions;
+  if (positions.empty()) return;
+  const auto width_at_yaw0 = [&](double unfold) {
+    double lo = 1e30, hi = -1e30;
+    for (const Eigen::Vector3f& p : positions) {
+      const double x = unfold * p.x() * c - p.z() * s;  // x of AngleAxis(-yaw, up) * (unfold x, y, z)
+      lo = std::min(lo, x), hi = std::max(hi, x);
+    }
+    return hi - lo;
+  };
+  double lo_x = 1e30, hi_x = -1e30;
+  for (const Eigen::Vector3f& p : positions) lo_x = std::min(lo_x, double(p.x())), hi_x = std::max(hi_x, double(p.x()));
+  const double drawn = hi_x - lo_x;
+  double low = 1, high = 2;
+  if (width_at_yaw0(low) >= drawn) high = low;
+  for (int i = 0; i < 30 && high - low > 1e-4; ++i) (width_at_yaw0(0.5 * (low + high)) > drawn ? high : low) = 0.5 * (low + high);
+  const float unfold = float(low);
+  const Eigen::Matrix3f turn = Eigen::AngleAxisf(float(-yaw), Eigen::Vector3f::UnitY()).toRotationMatrix();
+  for (Eigen::Vector3f& p : positions) {
+    p.x() *= unfold;
+    p = turn * p;
+  }
+}
+
 }  // namespace
 
-Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, LiftReport* report) {
+Asset3D InflateDrawing(const Drawing& input, const InflateOptions& options, LiftReport* report) {
   options.Check();
   LiftFrame frame;
-  frame.size = drawing.size();
+  frame.size = input.size();
   frame.g = options.grid_px > 0 ? options.grid_px : std::max(1, (int)std::lround(frame.size / 256.0));
   frame.n = (frame.size + frame.g - 1) / frame.g;
   frame.spacing = double(frame.g) / frame.size;
@@ -261,11 +298,11 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
   asset.view_size = frame.size;
   asset.scale = frame.size;
   cv::Mat alpha;
-  cv::extractChannel(drawing.raster, alpha, 3);
+  cv::extractChannel(input.raster, alpha, 3);
   const cv::Rect bbox = cv::boundingRect(alpha);
   asset.input_center = {bbox.x + bbox.width / 2.0, bbox.y + bbox.height / 2.0};
-  asset.part_opacity.assign(drawing.parts.size() + 1, 1.f);
-  for (size_t i = 0; i < drawing.parts.size(); ++i) asset.part_opacity[i + 1] = float(std::clamp(drawing.parts[i].opacity, 0.0, 1.0));
+  asset.part_opacity.assign(input.parts.size() + 1, 1.f);
+  for (size_t i = 0; i < input.parts.size(); ++i) asset.part_opacity[i + 1] = float(std::clamp(input.parts[i].opacity, 0.0, 1.0));
   asset.center = asset.input_center;
   frame.input_center = asset.input_center;
   const double longest = double(std::max(bbox.width, bbox.height)) / frame.size;
@@ -277,9 +314,21 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
   rep.depth_model = options.depth_model;
 
   auto t0 = Clock::now();
-  const BodyPlan plan = PlanBodies(drawing, options, rep);  // step 2
+  BodyPlan plan = PlanBodies(input, options, rep);  // step 2
   rep.seconds_layers = Since(t0);
-  const std::function<ShapePrior(int)> body_shape = ResolveShapes(drawing, plan, options, bbox, rep);
+  // The cues read the drawing as it is drawn; they were fitted on traced drawings, cracks and all.
+  const std::function<ShapePrior(int)> body_shape = ResolveShapes(input, plan, options, bbox, rep);
+  // Step 0 for a box: its cracks sealed, so that it is one solid (a round or inflated lift is not
+  // sealed: its depth follows the outline, and the cracks' dips kept the flat ones flat).
+  std::optional<Drawing> sealed;
+  if (rep.shape == ShapePrior::kExtrude)
+    sealed = SealHairlineCracks(input, int(std::lround(options.seal_cracks_px * input.size() / 512.0)),
+                                &rep.sealed_crack_pixels);
+  if (sealed) {
+    rep.parts.clear();
+    plan = PlanBodies(*sealed, options, rep);
+  }
+  const Drawing& drawing = sealed ? *sealed : input;
   if (options.depth_model == DepthModel::kObject) {
     // A box seen from the front is as deep as a fraction of the geometric mean of its width and
     // height, one seen side-on (a vehicle) as a multiple of its height (issue 16's measurements).
@@ -305,6 +354,8 @@ Asset3D InflateDrawing(const Drawing& drawing, const InflateOptions& options, Li
     for (Eigen::Vector3f& p : asset.mesh.positions) p.z() *= float(z_scale);
     for (LiftReport::Entry& e : rep.parts) e.max_half_thickness *= float(z_scale);
   }
+  // A body of revolution looks the same from every yaw: nothing to unfold or turn.
+  if (options.drawing_yaw != 0 && rep.shape != ShapePrior::kRevolve) TurnToDrawingYaw(asset, options.drawing_yaw);
   for (const Eigen::Vector3f& p : asset.mesh.positions) asset.bounding_radius = std::max<double>(asset.bounding_radius, p.norm());
   spdlog::info("lift: {} bodies, {} triangles, bounding radius {:.3f}", asset.bodies.size(), asset.mesh.faces.size(),
                asset.bounding_radius);

@@ -1,6 +1,7 @@
 // The embedded lifter: layered Poisson inflation of the SVG's own parts into a closed, labelled
 // 3D asset (the CPU stand-in for SVG360 §3.1's TRELLIS lift).
 //
+//  0. a box's hairline cracks between regions (a tracer's gaps) sealed (SealHairlineCracks);
 //  1. full mask of every part (its own layer, also where later parts hide it);
 //  2. decal or body: a part >= 95 % inside one earlier part is a decal painted on that part's
 //     root body (and on any body painted between them that it lies over, where it lies over
@@ -121,6 +122,19 @@ struct InflateOptions {
   // bevel width as a fraction of the thickness (default 0.25; 0 = sharp edges).
   double thickness = 0.12;
   double bevel = 0.25;
+  // The yaw the drawing shows its object from (--drawing-yaw, degrees in [-180, 180]; 30: a
+  // three-quarter icon). The lift reads the drawing as the object's side seen square-on; with D
+  // set, that side's width is unfolded (by up to 2: 1 / |cos D| for a flat object, less for a
+  // deep one, so that turned it is as wide at yaw 0 as the drawing) and the object is turned by
+  // -D about the up axis, so that view 0 shows it from yaw D again. A revolved drawing is left
+  // as it is (the same from every yaw). Default 0.
+  double drawing_yaw = 0;
+  // Where the drawing is lifted as a box (extrude), gaps between two regions up to this wide
+  // (pixels at a 512 px drawing, scaled with its size), which tracers leave between regions that
+  // touch, are sealed before the lift with the nearest region's colour, so a house traced slat
+  // by slat is one box, not a stack of slabs bevelled at every gap (docs/corpus.md). Default 4;
+  // 0 = off.
+  double seal_cracks_px = 4;
   // Most triangles the lifted mesh may have; more is refused (default 5 000 000).
   int64_t max_triangles = 5000000;
 
@@ -150,6 +164,7 @@ struct LiftReport {
   // (InflateOptions::max_side_area), and the depth scale the cap applied (1 = none).
   double side_over_front_area = 0, side_area_scale = 1;
   DepthPrior depth_prior;  // the fitted depth factor (1 with --no-depth-prior)
+  int sealed_crack_pixels = 0;  // step 0: a box's crack pixels sealed (SealHairlineCracks)
   double seconds_layers = 0, seconds_solve = 0, seconds_mesh = 0;
   nlohmann::json ToJson() const;
 };

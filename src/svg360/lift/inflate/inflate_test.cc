@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 
 #include "svg360/util/testing.h"
@@ -486,6 +487,79 @@ TEST(Inflate, BoxFrontWithALeanToIsABox) {
   // 0.5 x sqrt(75 x 60) units deep at the house's centre (x = 42.5, y = 55 in drawing units).
   const double cx = (42.5 - 52.5) / 100.0, cy = (55 - 55) / 100.0;
   EXPECT_NEAR(MaxDepthIn(asset, cx - 0.05, cx + 0.05, cy - 0.05, cy + 0.05), 0.5 * 0.5 * std::sqrt(0.75 * 0.6), 0.01);
+}
+
+// The smallest |z| of the front sheet's vertices in a window: 0 where the surface dips to its
+// outline there.
+double MinFrontDepthIn(const Asset3D& asset, double x0, double x1, double y0, double y1) {
+  double least = 1e9;
+  for (const Eigen::Vector3f& p : asset.mesh.positions)
+    if (p.z() > 0 && p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1) least = std::min(least, double(p.z()));
+  return least;
+}
+
+TEST(Inflate, AHairlineCrackBetweenRegionsIsSealedAndTheBoxStaysWhole) {
+  // A wall traced slat by slat: two regions 0.6 units (1.5 px at 256) apart, as a tracer leaves
+  // them. Sealed, the box runs across the crack at its full depth; unsealed, it is two slabs
+  // whose bevels dip to nothing along the crack.
+  const Drawing wall = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="20" y="30" width="60" height="19.7" fill="#a98"/>
+      <rect x="20" y="50.3" width="60" height="19.7" fill="#987"/></svg>)SVG",
+                                256);
+  InflateOptions options;
+  options.shape = ShapePrior::kExtrude;
+  LiftReport report;
+  const Asset3D sealed = InflateDrawing(wall, options, &report);
+  const double box_half = MaxDepthIn(sealed, -0.1, 0.1, -0.15, 0.15);
+  EXPECT_GT(report.sealed_crack_pixels, 60 * 2.56);  // the crack's length, at least a pixel high
+  EXPECT_LT(report.sealed_crack_pixels, 60 * 2.56 * 3);
+  EXPECT_GT(MinFrontDepthIn(sealed, -0.1, 0.1, -0.02, 0.02), 0.9 * box_half);
+  options.seal_cracks_px = 0;
+  const Asset3D cracked = InflateDrawing(wall, options, &report);
+  EXPECT_EQ(report.sealed_crack_pixels, 0);
+  EXPECT_LT(MinFrontDepthIn(cracked, -0.1, 0.1, -0.02, 0.02), 0.5 * box_half);
+
+  // Gaps wider than the seal's reach and concave corners are the drawing's, not cracks.
+  const Drawing apart = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <path d="M20 20 H50 V50 H80 V80 H20 Z" fill="#a98"/>
+      <rect x="55" y="20" width="25" height="26" fill="#987"/></svg>)SVG",
+                                256);
+  InflateDrawing(apart, InflateOptions{}, &report);
+  EXPECT_EQ(report.sealed_crack_pixels, 0);
+}
+
+TEST(Inflate, AThreeQuarterDrawingIsUnfoldedAndTurnedToItsYaw) {
+  // A thin plank drawn from yaw 60 (--drawing-yaw 60): the drawing shows it at half its length.
+  // Lifted, it is unfolded to about twice the drawn width (a flat object's 1 / cos 60), turned so
+  // that it is as wide as the drawing at yaw 0, and as long as that seen square-on from yaw -60.
+  const Drawing plank = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="30" y="45" width="40" height="10" fill="#a73"/></svg>)SVG",
+                                 256);
+  InflateOptions options;
+  options.shape = ShapePrior::kExtrude;
+  options.box_depth = 0.05;
+  const Asset3D square = InflateDrawing(plank, options);
+  options.drawing_yaw = 60;
+  const Asset3D turned = InflateDrawing(plank, options);
+  const auto extent_x = [](const Asset3D& a, double turn_degrees) {
+    const Eigen::Matrix3f r = Eigen::AngleAxisf(float(turn_degrees * M_PI / 180), Eigen::Vector3f::UnitY()).toRotationMatrix();
+    float lo = 1e9f, hi = -1e9f;
+    for (const Eigen::Vector3f& p : a.mesh.positions) lo = std::min(lo, (r * p).x()), hi = std::max(hi, (r * p).x());
+    return double(hi - lo);
+  };
+  const double drawn = extent_x(square, 0);
+  EXPECT_NEAR(drawn, 0.4, 0.01);
+  EXPECT_NEAR(extent_x(turned, 0), drawn, 0.002);            // as wide as the drawing at yaw 0
+  EXPECT_NEAR(extent_x(turned, 60), 2 * drawn, 0.1 * drawn);  // its own length, seen square-on
+  // A body of revolution is the same from every yaw: left as it is.
+  const Drawing vase = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <path d="M40 20 H60 L70 80 H30 Z" fill="#48c"/></svg>)SVG",
+                                256);
+  InflateOptions revolve;
+  revolve.shape = ShapePrior::kRevolve;
+  const Asset3D upright = InflateDrawing(vase, revolve);
+  revolve.drawing_yaw = 60;
+  EXPECT_EQ(InflateDrawing(vase, revolve).mesh.positions, upright.mesh.positions);
 }
 
 }  // namespace

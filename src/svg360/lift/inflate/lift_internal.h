@@ -5,7 +5,8 @@
 //   parts_model.cc    --depth-model parts: each body on its own, attached to those under it;
 //   object_model.cc   --depth-model object: one closed surface over the whole silhouette;
 //   object_mesher.cc  that surface's mesh (front and back sheets, sealed at the outline);
-//   limbs.cc          thin limbs of a profile and their far-side twins.
+//   limbs.cc          thin limbs of a profile and their far-side twins;
+//   seal.cc           hairline cracks between the drawing's regions sealed first.
 #pragma once
 
 #include <Eigen/Core>
@@ -16,6 +17,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "svg360/lift/inflate/inflate.h"
@@ -210,6 +212,16 @@ const Limb* FindStalk(const std::vector<Limb>& limbs);
 // profile shows at least two (a deer's fore and hind legs, a table's two legs): a single one
 // (a stalk, or a post beside a house) stands on the mid-plane.
 std::vector<Limb> TwinnedLimbs(std::vector<Limb> limbs);
+
+// ---- seal.cc
+
+// Step 0: the drawing with its hairline cracks sealed, or nullopt where it has none. A crack is
+// a pixel below half opacity with two different parts on top within `max_width_px` on its two
+// sides along its row or its column (a gap a tracer leaves between two regions; a gap within
+// one region's outline, as a scroll's curl, is the drawing's). It takes the colour and the part of the
+// nearest such pixel, so that the object's grid, its outline and its textures run across it.
+// Drawings with a part that fades (a glow) are left as they are. `sealed_pixels`: how many.
+std::optional<Drawing> SealHairlineCracks(const Drawing& drawing, int max_width_px, int* sealed_pixels = nullptr);
 
 // ---- object_model.cc
 
