@@ -272,4 +272,22 @@ double Ssim(const cv::Mat& rgba_a, const cv::Mat& rgba_b) {
   return cv::mean(map)[0];
 }
 
+cv::Mat NearestSourcePixel(const cv::Mat& sources) {
+  cv::Mat nearest_of(sources.size(), CV_32SC2, cv::Scalar(-1, -1));
+  if (cv::countNonZero(sources) == 0) return nearest_of;
+  // distanceTransform labels the zero pixels of its input (here the sources) 1, 2, ... in scan order.
+  cv::Mat distance, label;
+  cv::distanceTransform(sources == 0, distance, label, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
+  std::vector<cv::Vec2i> seeds(1, {-1, -1});
+  for (int y = 0; y < sources.rows; ++y)
+    for (int x = 0; x < sources.cols; ++x)
+      if (sources.at<uint8_t>(y, x)) seeds.push_back({x, y});
+  for (int y = 0; y < sources.rows; ++y)
+    for (int x = 0; x < sources.cols; ++x) {
+      const int k = label.at<int>(y, x);
+      if (k > 0 && size_t(k) < seeds.size()) nearest_of.at<cv::Vec2i>(y, x) = seeds[size_t(k)];
+    }
+  return nearest_of;
+}
+
 }  // namespace svg360

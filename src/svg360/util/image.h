@@ -51,6 +51,11 @@ cv::Mat ShrinkByArea(const cv::Mat& image, cv::Size size);
 // Alpha >= threshold (0..255) as a CV_8U 0/255 mask.
 cv::Mat AlphaMask(const cv::Mat& rgba, int threshold = 128);
 
+// For every pixel, the nearest nonzero pixel of the CV_8U mask `sources` (itself where nonzero;
+// L2 distance, cv::distanceTransform's 5x5 mask): CV_32SC2 (x, y), or (-1, -1) where `sources`
+// is all zero.
+cv::Mat NearestSourcePixel(const cv::Mat& sources);
+
 // Mean SSIM (Wang et al. 2004: 11x11 Gaussian window, sigma 1.5, K1 0.01, K2 0.03) of the
 // luminance of two RGBA images composited over white.
 double Ssim(const cv::Mat& rgba_a, const cv::Mat& rgba_b);

@@ -95,3 +95,20 @@ TEST(Image, SsimIsOneForEqualImagesAndLowerForNoise) {
 }
 }  // namespace
 }  // namespace svg360
+
+namespace svg360 {
+namespace {
+TEST(Image, NearestSourcePixelIsTheClosestSourceOrItself) {
+  cv::Mat sources(20, 30, CV_8U, cv::Scalar(0));
+  EXPECT_EQ(NearestSourcePixel(sources).at<cv::Vec2i>(5, 5), cv::Vec2i(-1, -1));
+  sources.at<uint8_t>(2, 3) = 255;   // (x 3, y 2)
+  sources.at<uint8_t>(15, 25) = 255;  // (x 25, y 15)
+  const cv::Mat nearest = NearestSourcePixel(sources);
+  EXPECT_EQ(nearest.at<cv::Vec2i>(2, 3), cv::Vec2i(3, 2));
+  EXPECT_EQ(nearest.at<cv::Vec2i>(0, 0), cv::Vec2i(3, 2));
+  EXPECT_EQ(nearest.at<cv::Vec2i>(19, 29), cv::Vec2i(25, 15));
+  EXPECT_EQ(nearest.at<cv::Vec2i>(14, 20), cv::Vec2i(25, 15));
+  EXPECT_EQ(nearest.at<cv::Vec2i>(6, 8), cv::Vec2i(3, 2));
+}
+}  // namespace
+}  // namespace svg360

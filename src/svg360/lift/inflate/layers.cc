@@ -4,6 +4,7 @@
 
 #include "svg360/lift/inflate/inflate.h"
 #include "svg360/util/error.h"
+#include "svg360/util/image.h"
 
 namespace svg360 {
 
@@ -28,18 +29,13 @@ void BleedOutward(cv::Mat& rgba, cv::Mat& labels, bool whole = false) {
   cv::minMaxLoc(alpha, nullptr, &peak);
   const cv::Mat solid = alpha >= (whole ? 1.0 : std::max(1.0, peak * 0.5));
   if (cv::countNonZero(solid) == 0) return;
-  cv::Mat distance, nearest;
-  cv::distanceTransform(~solid, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
-  std::vector<cv::Point> seeds(1);
-  for (int y = 0; y < solid.rows; ++y)
-    for (int x = 0; x < solid.cols; ++x)
-      if (solid.at<uint8_t>(y, x)) seeds.push_back({x, y});
+  const cv::Mat nearest = NearestSourcePixel(solid);
   for (int y = 0; y < rgba.rows; ++y) {
     for (int x = 0; x < rgba.cols; ++x) {
       if (solid.at<uint8_t>(y, x)) continue;
-      const int idx = nearest.at<int>(y, x);
-      if (idx <= 0 || idx >= static_cast<int>(seeds.size())) continue;
-      const cv::Point s = seeds[idx];
+      const cv::Vec2i n = nearest.at<cv::Vec2i>(y, x);
+      if (n[0] < 0) continue;
+      const cv::Point s(n[0], n[1]);
       cv::Vec4b& px = rgba.at<cv::Vec4b>(y, x);
       const cv::Vec4b& src = rgba.at<cv::Vec4b>(s);
       px = {src[0], src[1], src[2], px[3]};

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "svg360/lift/inflate/lift_internal.h"
+#include "svg360/util/image.h"
 
 namespace svg360::lift_internal {
 
@@ -74,20 +75,16 @@ std::optional<Drawing> SealHairlineCracks(const Drawing& drawing, int max_width_
   if (count == 0) return std::nullopt;
 
   // Each crack pixel takes the colour and the top part of the nearest solid pixel.
-  cv::Mat distance, nearest;
-  cv::distanceTransform(~solid, distance, nearest, cv::DIST_L2, cv::DIST_MASK_5, cv::DIST_LABEL_PIXEL);
-  std::vector<cv::Point> seeds(1);
-  for (int y = 0; y < solid.rows; ++y)
-    for (int x = 0; x < solid.cols; ++x)
-      if (solid.at<uint8_t>(y, x)) seeds.push_back({x, y});
+  const cv::Mat nearest = NearestSourcePixel(solid);
   std::map<int, std::vector<std::pair<cv::Point, cv::Point>>> by_part;  // part -> (crack pixel, its source)
   for (int y = 0; y < cracks.rows; ++y)
     for (int x = 0; x < cracks.cols; ++x) {
       if (!cracks.at<uint8_t>(y, x)) continue;
-      const int idx = nearest.at<int>(y, x);
-      if (idx <= 0 || idx >= int(seeds.size())) continue;
-      const int part = top.at<int>(seeds[idx]);
-      if (part >= 0) by_part[part].push_back({{x, y}, seeds[idx]});
+      const cv::Vec2i n = nearest.at<cv::Vec2i>(y, x);
+      if (n[0] < 0) continue;
+      const cv::Point source(n[0], n[1]);
+      const int part = top.at<int>(source);
+      if (part >= 0) by_part[part].push_back({{x, y}, source});
     }
 
   Drawing sealed = drawing;
