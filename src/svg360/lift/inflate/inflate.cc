@@ -324,9 +324,11 @@ Asset3D InflateDrawing(const Drawing& input, const InflateOptions& options, Lift
   if (rep.shape == ShapePrior::kExtrude)
     sealed = SealHairlineCracks(input, int(std::lround(options.seal_cracks_px * input.size() / 512.0)),
                                 &rep.sealed_crack_pixels);
-  if (sealed) {
+  if (sealed) {  // the bodies planned again on the sealed drawing, their time counted with the first plan's
+    const auto t_replan = Clock::now();
     rep.parts.clear();
     plan = PlanBodies(*sealed, options, rep);
+    rep.seconds_layers += Since(t_replan);
   }
   const Drawing& drawing = sealed ? *sealed : input;
   if (options.depth_model == DepthModel::kObject) {

@@ -422,6 +422,27 @@ TEST(Inflate, ATreeOnOneTrunkIsRevolved) {
   EXPECT_EQ(given.shape, ShapePrior::kInflate);
 }
 
+// A long animal in profile whose fin reaches the bottom of its box (a whale, corpus fish_pack):
+// the fin stands under the rest as a tree's trunk does, but revolving a body three times as long
+// as tall about it would make a disc as deep as the whale is long. It stays round, no deeper than
+// it is tall.
+TEST(Inflate, ALongProfileOnAFinIsNotRevolvedAboutIt) {
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <path d="M6 42 C10 30 30 28 50 32 L80 38 L94 32 L90 42 L94 50 L80 44 L50 50 C30 54 10 52 6 42 Z"
+            fill="#5c6b9c"/>
+      <path d="M34 48 L40 48 L44 64 L39 64 Z" fill="#5c6b9c"/></svg>)SVG",
+                             256);
+  LiftReport report;
+  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
+  ASSERT_LT(report.cues.mirror_symmetry, kFrontalSymmetry) << report.cues.ToJson().dump();
+  ASSERT_GT(report.cues.aspect, kMaxStalkAspect);
+  EXPECT_EQ(report.shape, ShapePrior::kRound) << report.shape_reason;
+  EXPECT_EQ(report.shape_reason.find("stalk"), std::string::npos) << report.shape_reason;
+  double deepest = 0;
+  for (const Eigen::Vector3f& p : asset.mesh.positions) deepest = std::max(deepest, double(std::abs(p.z())));
+  EXPECT_LT(deepest, 0.12);  // the body is 20 units tall (0.2 object units): half of it and a margin
+}
+
 // A round profile (a disc-shaped fish) is scaled in depth so that its side view covers at most
 // max_side_area of the drawing's area (0.4 here); without the cap its round cross sections make
 // it a ball.

@@ -115,13 +115,16 @@ void SolveObjectHalfThickness(const Drawing& drawing, const BodyPlan& plan, cons
 // the whole rest (FindStalk) is re-solved as revolved first when the prior was chosen
 // automatically: a tree's crown, a lampshade or a mushroom's cap is round about its stalk, so
 // seen from the side it is about as wide as from the front, which inflation of the profile
-// (a thin crown) is not (docs/lift.md).
+// (a thin crown) is not (docs/lift.md). Only a profile at most kMaxStalkAspect times as wide as
+// tall: a long one on a fin or a leg reaching the bottom (a whale, a rat, a swordfish) is an
+// animal, and revolving its length about the stalk makes a disc as deep as it is long.
 std::vector<Limb> PlanFarSide(const Drawing& drawing, const BodyPlan& plan, const LiftFrame& frame,
                               const InflateOptions& options, const std::function<ShapePrior(int)>& body_shape, float cap,
                               float slab_half, LiftReport& rep, ObjectField& field) {
   if (!options.far_side_twins || !IsProfile(rep.cues)) return {};
   std::vector<Limb> limbs = FindLimbs(field.owner, field.grid, field.half, frame);
-  if (options.shape == ShapePrior::kAuto && FindStalk(limbs) && rep.shape != ShapePrior::kRevolve) {
+  if (options.shape == ShapePrior::kAuto && FindStalk(limbs) && rep.shape != ShapePrior::kRevolve &&
+      rep.cues.aspect <= kMaxStalkAspect) {
     rep.shape = ShapePrior::kRevolve;
     rep.shape_reason = "a profile standing on one stalk under the whole rest (a tree, a lamp, a mushroom): revolved";
     SolveObjectHalfThickness(drawing, plan, frame, options, body_shape, cap, slab_half, rep, field);

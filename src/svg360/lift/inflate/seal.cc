@@ -50,10 +50,14 @@ cv::Mat TopPartPerPixel(const Drawing& drawing) {
   return top;
 }
 
-// `layer` grown to hold `roi`, its new pixels transparent.
-void GrowLayer(Layer& layer, const cv::Rect& roi) {
+// `layer` given pixels of its own (a drawing's copy shares them with the drawing), grown to hold
+// `roi`, its new pixels transparent.
+void OwnAndGrowLayer(Layer& layer, const cv::Rect& roi) {
   const cv::Rect grown = layer.roi | roi;
-  if (grown == layer.roi) return;
+  if (grown == layer.roi) {
+    layer.rgba = layer.rgba.clone();
+    return;
+  }
   cv::Mat rgba(grown.size(), CV_8UC4, cv::Scalar(0, 0, 0, 0));
   if (layer.roi.area() > 0) layer.rgba.copyTo(rgba(cv::Rect(layer.roi.tl() - grown.tl(), layer.roi.size())));
   layer.rgba = rgba;
@@ -66,10 +70,8 @@ std::optional<Drawing> SealHairlineCracks(const Drawing& drawing, int max_width_
   if (sealed_pixels) *sealed_pixels = 0;
   if (max_width_px <= 0 || drawing.raster.empty() || drawing.parts.empty()) return std::nullopt;
   if (std::any_of(drawing.parts.begin(), drawing.parts.end(), [](const Part& p) { return p.fades; })) return std::nullopt;
-  cv::Mat alpha;
-  cv::extractChannel(drawing.raster, alpha, 3);
-  const cv::Mat solid = alpha >= 128;
   const cv::Mat top = TopPartPerPixel(drawing);
+  const cv::Mat solid = top >= 0;  // the sources: pixels some part is on top at
   const cv::Mat cracks = CrackPixels(top, max_width_px);
   const int count = cv::countNonZero(cracks);
   if (count == 0) return std::nullopt;
@@ -83,8 +85,7 @@ std::optional<Drawing> SealHairlineCracks(const Drawing& drawing, int max_width_
       const cv::Vec2i n = nearest.at<cv::Vec2i>(y, x);
       if (n[0] < 0) continue;
       const cv::Point source(n[0], n[1]);
-      const int part = top.at<int>(source);
-      if (part >= 0) by_part[part].push_back({{x, y}, source});
+      by_part[top.at<int>(source)].push_back({{x, y}, source});
     }
 
   Drawing sealed = drawing;
@@ -93,10 +94,9 @@ std::optional<Drawing> SealHairlineCracks(const Drawing& drawing, int max_width_
   int done = 0;
   for (auto& [part, pixels] : by_part) {
     Layer& layer = sealed.layers[part];
-    layer.rgba = layer.rgba.clone();
     std::vector<cv::Point> points;
     for (const auto& pair : pixels) points.push_back(pair.first);
-    GrowLayer(layer, cv::boundingRect(points));
+    OwnAndGrowLayer(layer, cv::boundingRect(points));
     for (const auto& [p, source] : pixels) {
       cv::Vec4b colour = layer.rgba.at<cv::Vec4b>(source - layer.roi.tl());
       colour[3] = 255;

@@ -82,6 +82,9 @@ inline constexpr double kFrontalSymmetry = 0.85;
 // bus). 2.0: long enough for a tank, not for a car or an SUV, which a box 1.5 times their height
 // deep would make deeper than they are long (docs/lift.md).
 inline constexpr double kLongProfileAspect = 2.0;
+// A profile standing on one stalk is revolved (a tree) only up to this aspect (width over
+// height): the train packs' trees and lamps reach 1.03, their long animals on a fin start at 1.68.
+inline constexpr double kMaxStalkAspect = 1.5;
 // A profile (centred mirror symmetry < kFrontalSymmetry), long (aspect >= kLongProfileAspect)
 // and compact (box fill >= 0.6, convexity >= 0.75): a vehicle seen side-on, whose depth follows
 // its height, not its local width. Tested before the frontal rules.
