@@ -373,6 +373,29 @@ TEST(Inflate, ProfileLegsGetAFarSideTwin) {
   EXPECT_EQ(none.far_side_twins, 0);
 }
 
+// An upward limb (an ear, an antler, a guitar's neck) stays on the mid-plane: twinned, it made a
+// guitar two necks seen from the side and lost on the corpus and gt3d (docs/corpus.md). The
+// animal above with a tall ear on its head: the two legs are twinned, the ear is not.
+TEST(Inflate, AnUpwardLimbIsNotTwinned) {
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <path d="M15 35 H70 V25 H88 V45 H70 V60 H15 Z" fill="#963"/>
+      <rect x="80" y="5" width="5" height="21" fill="#963"/>
+      <rect x="20" y="59" width="6" height="30" fill="#963"/>
+      <rect x="58" y="59" width="6" height="30" fill="#963"/></svg>)SVG",
+                             256);
+  LiftReport report;
+  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
+  EXPECT_EQ(report.far_side_twins, 2);
+  // Above the head (drawing y < 22; the bbox centre is at y = 47) the ear is one piece about the
+  // mid-plane, no deeper than it is wide (2.5 units = 0.025 object units, and a margin).
+  double ear_depth = 0;
+  int ear_vertices = 0;
+  for (const Eigen::Vector3f& p : asset.mesh.positions)
+    if (p.y() > (47 - 22) / 100.0) ear_depth = std::max(ear_depth, double(std::abs(p.z()))), ++ear_vertices;
+  EXPECT_GT(ear_vertices, 10);
+  EXPECT_LT(ear_depth, 0.04);
+}
+
 // A single limb standing on the ground is a trunk or a stem, on the mid-plane: a tree in profile
 // (a crown leaning right, one trunk down to the ground) gets no twin, unlike the animal above.
 TEST(Inflate, ASingleStandingLimbIsNotTwinned) {

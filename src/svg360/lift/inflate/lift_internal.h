@@ -109,6 +109,7 @@ struct Limb {
   float offset = 0;        // object units from the mid-plane
   bool stands = false;     // attached at its top and reaching the silhouette's bottom (a leg)
   bool carries = false;    // stands, and the rest of the silhouette ends above its middle (a trunk)
+  bool upward = false;     // attached at its bottom (an ear, an antler, a guitar's neck)
 };
 
 // The object's surface before meshing: who owns each grid point (front and back sheet), the
@@ -208,9 +209,11 @@ std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid,
 // stands: a palm's trunk, a lamp's stem, a mushroom's stalk.
 const Limb* FindStalk(const std::vector<Limb>& limbs);
 
-// The limbs twinned on the far side. Limbs that stand on the ground are twinned only when the
-// profile shows at least two (a deer's fore and hind legs, a table's two legs): a single one
-// (a stalk, or a post beside a house) stands on the mid-plane.
+// The limbs twinned on the far side: those attached at their top (legs). Limbs that stand on
+// the ground are twinned only when the profile shows at least two (a deer's fore and hind legs,
+// a table's two legs): a single one (a stalk, or a post beside a house) stands on the mid-plane.
+// Upward limbs (ears, antlers, a fin on top, a guitar's neck, a bow's limbs) stay on it: twinned,
+// they lost on the corpus' train packs, its validation packs and gt3d (docs/corpus.md).
 std::vector<Limb> TwinnedLimbs(std::vector<Limb> limbs);
 
 // ---- seal.cc

@@ -1,4 +1,4 @@
-// Thin limbs of a profile (legs, ears, antlers) and their far-side twins.
+// Thin limbs of a profile (legs, ears, antlers) and the legs' far-side twins.
 #include "svg360/lift/inflate/lift_internal.h"
 
 #include <spdlog/spdlog.h>
@@ -74,6 +74,7 @@ std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid,
     limb.offset = float(0.6 * contact_half);
     limb.stands = where <= 0.25 && top + h >= box.y + box.height - std::max(2.0, 0.05 * box.height);
     limb.carries = limb.stands && body_bottom < top + h / 2;
+    limb.upward = where >= 0.75;
     limbs.push_back(std::move(limb));
   }
   return limbs;
@@ -88,6 +89,7 @@ const Limb* FindStalk(const std::vector<Limb>& limbs) {
 std::vector<Limb> TwinnedLimbs(std::vector<Limb> limbs) {
   if (std::count_if(limbs.begin(), limbs.end(), [](const Limb& l) { return l.stands; }) < 2)
     limbs.erase(std::remove_if(limbs.begin(), limbs.end(), [](const Limb& l) { return l.stands; }), limbs.end());
+  limbs.erase(std::remove_if(limbs.begin(), limbs.end(), [](const Limb& l) { return l.upward; }), limbs.end());
   return limbs;
 }
 
