@@ -133,7 +133,7 @@ void AddShapeFlags(CLI::App& cmd, RunFlags& flags) {
   cmd.add_flag("!--no-depth-prior", o.lift.depth_prior,
                "no depth from the drawing's name (<title>, aria-label, file name; a table fitted on the corpus)");
   cmd.add_flag("!--no-far-side-twins", o.lift.far_side_twins,
-               "object model, profiles: do not twin legs, ears and antlers on the far side");
+               "object model, profiles: do not twin legs on the far side (nor revolve a profile on one stalk)");
   cmd.add_option("--box-depth", o.lift.box_depth, "object model, extrude: box depth / sqrt(width x height) of the silhouette")
       ->capture_default_str();
   cmd.add_option("--seal-cracks", o.lift.seal_cracks_px,

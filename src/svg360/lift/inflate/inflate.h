@@ -94,9 +94,9 @@ struct InflateOptions {
   // packs (docs/corpus.md: 0.4, set on gt3d's round models, made every stick and bottle too thin);
   // 0 = no cap.
   double max_side_area = 1.0;
-  // Object model, profiles (mirror symmetry < 0.85): thin limbs hanging below the body or
-  // standing on it (legs, ears, antlers) get a twin on the far side of the mid-plane, so a deer
-  // seen from the front stands on four legs. Default on.
+  // Object model, profiles (mirror symmetry < 0.85): thin limbs hanging below the body (legs)
+  // get a twin on the far side of the mid-plane, so a deer seen from the front stands on four
+  // legs; upward limbs (ears, antlers) stay on it (TwinnedLimbs). Default on.
   bool far_side_twins = true;
   // Shape prior of every body (see shape.h). Default auto: chosen from the drawing's cues.
   ShapePrior shape = ShapePrior::kAuto;

@@ -349,13 +349,19 @@ MidPlaneSpread SpreadBelow(const Asset3D& asset, double centre_y, double row) {
   return s;
 }
 
-TEST(Inflate, ProfileLegsGetAFarSideTwin) {
-  // An animal in profile: a body, a head to the right, two legs drawn below the body.
-  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+// An animal in profile: a body, a head to the right, two legs drawn below the body; `extra`
+// goes after them.
+Drawing AnimalInProfile(const std::string& extra = "") {
+  return FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
       <path d="M15 35 H70 V25 H88 V45 H70 V60 H15 Z" fill="#963"/>
       <rect x="20" y="59" width="6" height="30" fill="#963"/>
-      <rect x="58" y="59" width="6" height="30" fill="#963"/></svg>)SVG",
-                             256);
+      <rect x="58" y="59" width="6" height="30" fill="#963"/>)SVG" +
+                      extra + "</svg>",
+                  256);
+}
+
+TEST(Inflate, ProfileLegsGetAFarSideTwin) {
+  const Drawing d = AnimalInProfile();
   LiftReport report;
   const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
   EXPECT_EQ(report.far_side_twins, 2);
@@ -377,12 +383,7 @@ TEST(Inflate, ProfileLegsGetAFarSideTwin) {
 // guitar two necks seen from the side and lost on the corpus and gt3d (docs/corpus.md). The
 // animal above with a tall ear on its head: the two legs are twinned, the ear is not.
 TEST(Inflate, AnUpwardLimbIsNotTwinned) {
-  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
-      <path d="M15 35 H70 V25 H88 V45 H70 V60 H15 Z" fill="#963"/>
-      <rect x="80" y="5" width="5" height="21" fill="#963"/>
-      <rect x="20" y="59" width="6" height="30" fill="#963"/>
-      <rect x="58" y="59" width="6" height="30" fill="#963"/></svg>)SVG",
-                             256);
+  const Drawing d = AnimalInProfile(R"SVG(<rect x="80" y="5" width="5" height="21" fill="#963"/>)SVG");
   LiftReport report;
   const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
   EXPECT_EQ(report.far_side_twins, 2);

@@ -99,8 +99,8 @@ struct BodyPlan {
 };
 
 // Far-side completion (issue 16; Monster Mash duplicates the parts a profile draws once): in a
-// profile, thin limbs that hang below the body or stand on it (legs, ears, antlers) exist on
-// both sides of the body's mid-plane. Limbs are what an opening of the silhouette by a disk of
+// profile, thin limbs that hang below the body (legs) exist on both sides of the body's
+// mid-plane; those standing on it (ears, antlers) are found too, and stay on it. Limbs are what an opening of the silhouette by a disk of
 // 0.3 x the body's largest inscribed radius takes away, when longer (vertically) than twice
 // their mean width and touching the rest at their top or bottom end; each is twinned at
 // +-0.6 x the body's half thickness where it attaches (TwinnedLimbs).
