@@ -109,7 +109,6 @@ struct Limb {
   float offset = 0;        // object units from the mid-plane
   bool stands = false;     // attached at its top and reaching the silhouette's bottom (a leg)
   bool carries = false;    // stands, and the rest of the silhouette ends above its middle (a trunk)
-  bool upward = false;     // attached at its bottom (an ear, an antler, a guitar's neck)
 };
 
 // The object's surface before meshing: who owns each grid point (front and back sheet), the

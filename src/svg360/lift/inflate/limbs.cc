@@ -1,4 +1,4 @@
-// Thin limbs of a profile (legs, ears, antlers) and the legs' far-side twins.
+// Thin limbs hanging from a profile (legs, stalks) and their far-side twins.
 #include "svg360/lift/inflate/lift_internal.h"
 
 #include <spdlog/spdlog.h>
@@ -65,7 +65,9 @@ std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid,
         if (body.at<uint8_t>(j, i)) contact_half = std::max(contact_half, double(half[grid.unknown[grid.Index(i, j)]]));
     if (contacts == 0) continue;  // a separate piece, not a limb
     const double where = (contact_y / contacts - top) / std::max(1, h - 1);
-    if (where > 0.25 && where < 0.75) continue;
+    // Only limbs hanging from their top (legs): an upward one (an ear, an antler, a guitar's
+    // neck) stays on the mid-plane, neither twinned nor a stalk (docs/corpus.md).
+    if (where > 0.25) continue;
     Limb limb;
     limb.owner.assign(size_t(n) * n, 0);
     for (int j = top; j < top + h; ++j)
@@ -74,7 +76,6 @@ std::vector<Limb> FindLimbs(const std::vector<int>& owner, const BodyGrid& grid,
     limb.offset = float(0.6 * contact_half);
     limb.stands = where <= 0.25 && top + h >= box.y + box.height - std::max(2.0, 0.05 * box.height);
     limb.carries = limb.stands && body_bottom < top + h / 2;
-    limb.upward = where >= 0.75;
     limbs.push_back(std::move(limb));
   }
   return limbs;
@@ -89,7 +90,6 @@ const Limb* FindStalk(const std::vector<Limb>& limbs) {
 std::vector<Limb> TwinnedLimbs(std::vector<Limb> limbs) {
   if (std::count_if(limbs.begin(), limbs.end(), [](const Limb& l) { return l.stands; }) < 2)
     limbs.erase(std::remove_if(limbs.begin(), limbs.end(), [](const Limb& l) { return l.stands; }), limbs.end());
-  limbs.erase(std::remove_if(limbs.begin(), limbs.end(), [](const Limb& l) { return l.upward; }), limbs.end());
   return limbs;
 }
 
