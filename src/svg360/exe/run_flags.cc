@@ -134,7 +134,10 @@ void AddShapeFlags(CLI::App& cmd, RunFlags& flags) {
                "no depth from the drawing's name (<title>, aria-label, file name; a table fitted on the corpus)");
   cmd.add_flag("!--no-far-side-twins", o.lift.far_side_twins,
                "object model, profiles: do not twin legs on the far side (nor revolve a profile on one stalk)");
-  cmd.add_option("--box-depth", o.lift.box_depth, "object model, extrude: box depth / sqrt(width x height) of the silhouette")
+  cmd.add_option("--box-depth", o.lift.box_depth, "object model, extrude: box depth / (width^(1-e) x height^e) of the silhouette")
+      ->capture_default_str();
+  cmd.add_option("--box-depth-height-weight", o.lift.box_depth_height_weight,
+                 "object model, extrude seen from the front: e in box depth = box depth x width^(1-e) x height^e")
       ->capture_default_str();
   cmd.add_option("--seal-cracks", o.lift.seal_cracks_px,
                  "a box: gaps between two of the drawing's regions up to this wide (px at 512) sealed before the lift (0 = off)")

@@ -35,6 +35,8 @@ void InflateOptions::Check() const {
   CheckOption(thickness > 0 && thickness <= 1, "--thickness", "must be in (0, 1]");
   CheckOption(bevel >= 0 && bevel <= 1, "--bevel", "must be in [0, 1]");
   CheckOption(box_depth > 0 && box_depth <= 4, "--box-depth", "must be in (0, 4]");
+  CheckOption(box_depth_height_weight >= 0 && box_depth_height_weight <= 1, "--box-depth-height-weight",
+              "must be in [0, 1]");
   CheckOption(box_bevel >= 0 && box_bevel <= 1, "--box-bevel", "must be in [0, 1]");
   CheckOption(max_side_area >= 0 && max_side_area <= 4, "--max-side-area", "must be in [0, 4] (0 = no cap)");
   CheckOption(profile_box_depth > 0 && profile_box_depth <= 4, "--profile-box-depth", "must be in (0, 4]");
@@ -57,6 +59,7 @@ nlohmann::json InflateOptions::ToJson() const {
           {"back", ToString(back)},
           {"depth_model", ToString(depth_model)},
           {"box_depth", box_depth},
+          {"box_depth_height_weight", box_depth_height_weight},
           {"box_bevel", box_bevel},
           {"max_side_area", max_side_area},
           {"profile_box_depth", profile_box_depth},
@@ -335,7 +338,8 @@ Asset3D InflateDrawing(const Drawing& input, const InflateOptions& options, Lift
     // A box seen from the front is as deep as a fraction of the geometric mean of its width and
     // height, one seen side-on (a vehicle) as a multiple of its height (issue 16's measurements).
     InflateOptions object_options = options;
-    double box_depth = options.box_depth * std::sqrt(double(bbox.width) * bbox.height);
+    const double e = options.box_depth_height_weight;
+    double box_depth = options.box_depth * std::pow(double(bbox.width), 1 - e) * std::pow(double(bbox.height), e);
     if (IsProfile(rep.cues)) {
       box_depth = options.profile_box_depth * bbox.height;
       // A short box on wheels (a line icon's truck) 1.5 times its height deep would be deeper than long.

@@ -70,11 +70,18 @@ struct InflateOptions {
   BackMode back = BackMode::kMirror;
   // Default object: one surface brings the side views to the object's depth (docs/lift.md).
   DepthModel depth_model = DepthModel::kObject;
-  // Object model, extrude (a box seen from the front): its depth as a fraction of the geometric
-  // mean sqrt(width x height) of the silhouette's bounding box. A furniture or building front
-  // is about as deep as the mean of its two sides, not as its smaller side (a tall tower, a
-  // long couch). Default 0.5 (how it was chosen: docs/lift.md).
+  // Object model, extrude (a box seen from the front): its depth as a fraction of a mean of the
+  // width and height of the silhouette's bounding box (weighted by box_depth_height_weight). A
+  // furniture or building front is deeper than its smaller side (a tall tower, a long couch).
+  // Default 0.5 (how it was chosen: docs/lift.md).
   double box_depth = 0.5;
+  // Object model, extrude seen from the front: how much of the box's depth follows its height
+  // rather than its width, the exponent e of depth = box_depth x width^(1-e) x height^e (0.5 is
+  // the geometric mean; 0 a fraction of the width, 1 of the height). Default 0.3: the corpus'
+  // frontal boxes are about 0.56 as deep as wide whatever their aspect, so a long couch is
+  // deeper and a tall tower shallower than the geometric mean makes them (fitted on the train
+  // packs: docs/corpus.md).
+  double box_depth_height_weight = 0.3;
   // Object model, extrude: the box's bevel width as a fraction of its depth. Default 0.05: a
   // wide bevel turns every part of the front shorter than it (a roof, a drawer) into a lens seen
   // from the side; thin parts (a pedestal, legs, a gate's posts) keep a rod's depth anyway

@@ -304,15 +304,22 @@ TEST(Inflate, ObjectSurfaceShowsTheTopLayerInFrontAndTheFirstLayerBehind) {
 
 TEST(Inflate, FrontalBoxIsAsDeepAsTheBoxDepth) {
   // A mirror-symmetric, straight-edged drawing (a cabinet front, 60 x 40 of 100 units): auto
-  // makes a box 0.5 x sqrt(width x height) deep.
+  // makes a box box_depth x width^(1-e) x height^e deep, e = box_depth_height_weight (0.3).
   const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
       <rect x="20" y="30" width="60" height="40" fill="#a73"/>
       <rect x="30" y="40" width="40" height="8" fill="#530"/></svg>)SVG",
                              256);
-  LiftReport report;
-  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
-  EXPECT_EQ(report.shape, ShapePrior::kExtrude) << report.shape_reason;
-  EXPECT_NEAR(MaxDepthIn(asset, -0.1, 0.1, -0.1, 0.1), 0.5 * 0.5 * std::sqrt(0.6 * 0.4), 0.01);
+  for (const double e : {0.3, 0.0, 1.0}) {
+    InflateOptions options;
+    options.box_depth_height_weight = e;
+    LiftReport report;
+    const Asset3D asset = InflateDrawing(d, options, &report);
+    EXPECT_EQ(report.shape, ShapePrior::kExtrude) << report.shape_reason;
+    // Half the depth, at the front's centre: 0.133 at the default, 0.15 as deep as half the
+    // width, 0.10 as half the height.
+    EXPECT_NEAR(MaxDepthIn(asset, -0.1, 0.1, -0.1, 0.1), 0.5 * 0.5 * std::pow(0.6, 1 - e) * std::pow(0.4, e), 0.005)
+        << "e = " << e;
+  }
 }
 
 TEST(Inflate, LongCompactProfileIsABoxAsDeepAsItsHeightTimesTheProfileDepth) {
@@ -499,13 +506,16 @@ TEST(Inflate, RoundProfileSideViewIsCappedInArea) {
 
 // By default no object turned a quarter shows more than the drawing shows (a drawing shows its
 // object from its largest side): a tall, narrow box front (a plank, a sign post) whose box depth
-// (0.5 x sqrt(12 x 80) = 15.5 units) would exceed its width is made as deep as it is wide.
+// (0.5 x sqrt(12 x 80) = 15.5 units with the box depth's geometric mean, e = 0.5) would exceed
+// its width is made as deep as it is wide.
 TEST(Inflate, NoSideViewCoversMoreThanTheDrawing) {
   const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
       <rect x="44" y="10" width="12" height="80" fill="#8a6a3a"/></svg>)SVG",
                              256);
+  InflateOptions options;
+  options.box_depth_height_weight = 0.5;
   LiftReport report;
-  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
+  const Asset3D asset = InflateDrawing(d, options, &report);
   ASSERT_EQ(report.shape, ShapePrior::kExtrude) << report.shape_reason;
   EXPECT_NEAR(report.side_over_front_area, 15.5 / 12, 0.05);
   EXPECT_NEAR(report.side_area_scale, 1 / report.side_over_front_area, 1e-6);
