@@ -322,6 +322,26 @@ TEST(Inflate, FrontalBoxIsAsDeepAsTheBoxDepth) {
   }
 }
 
+TEST(Inflate, ASparseFrontalBoxIsRevolvedRunByRun) {
+  // A stool from the front (a seat 60 x 8 on two legs 6 x 40 at its ends): straight-edged and
+  // mirror symmetric, but filling a third of its box. Revolved run by run, the seat is as deep
+  // as it is wide and each leg as deep as it is wide, where one box would give the legs the
+  // seat's depth.
+  const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
+      <rect x="20" y="26" width="60" height="8" fill="#a0522d"/>
+      <rect x="20" y="34" width="6" height="40" fill="#6d4c41"/>
+      <rect x="74" y="34" width="6" height="40" fill="#6d4c41"/></svg>)SVG",
+                             256);
+  LiftReport report;
+  const Asset3D asset = InflateDrawing(d, InflateOptions{}, &report);
+  EXPECT_EQ(report.shape, ShapePrior::kRevolve) << report.shape_reason;
+  EXPECT_LT(report.cues.box_fill, kSparseBoxFill);
+  // The seat's centre (object units: 100 drawing units = 1; y up): half its width deep.
+  EXPECT_NEAR(MaxDepthIn(asset, -0.05, 0.05, 0.12, 0.2), 0.30, 0.02);
+  // A leg's middle: half the leg's width deep, not the seat's.
+  EXPECT_NEAR(MaxDepthIn(asset, -0.29, -0.25, -0.15, -0.05), 0.03, 0.01);
+}
+
 TEST(Inflate, LongCompactProfileIsABoxAsDeepAsItsHeightTimesTheProfileDepth) {
   // A tank side-on: hull, turret and a gun to the left; long (aspect 3), compact, asymmetric.
   const Drawing d = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">

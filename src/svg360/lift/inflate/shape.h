@@ -67,7 +67,8 @@ ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason = nullptr);
 // The object depth model's rule (issue 16), from the drawing's cues, in order: a long, compact
 // profile (IsLongCompactProfile: a vehicle seen side-on) is a box; a mirror-symmetric
 // drawing is seen from the front: with a straight outline it is a box (extrude) unless it is
-// convex without filling its box (a half coconut: a rounded solid); with symmetric horizontal
+// convex without filling its box (a half coconut: a rounded solid) or, filled, sparse (box fill
+// < kSparseBoxFill: revolved run by run); with symmetric horizontal
 // bands (a burger, a cake) it is revolved, unless its outline is as symmetric under a quarter
 // turn (>= 0.9: a disc seen face on, whose depth revolving would make its width); a rounded
 // solid or such a disc is inflated; any other frontal drawing (curved, no bands: a double axe,
@@ -82,6 +83,12 @@ inline constexpr double kFrontalSymmetry = 0.85;
 // bus). 2.0: long enough for a tank, not for a car or an SUV, which a box 1.5 times their height
 // deep would make deeper than they are long (docs/lift.md).
 inline constexpr double kLongProfileAspect = 2.0;
+// A filled frontal drawing with a straight outline that fills less of its box than this (a
+// stool, a table, a lamp on its stand, a dock, a potion) is revolved, each run along a row about
+// its own centre, rather than made one box: its parts want depths of their own, as wide as each
+// is. Chosen on the corpus' train packs under gt3d's floor (docs/corpus.md); line icons keep
+// their box (their table, IsShortBoxyLineProfile).
+inline constexpr double kSparseBoxFill = 0.7;
 // A profile standing on one stalk is revolved (a tree) only up to this aspect (width over
 // height): the train packs' trees and lamps reach 1.03, their long animals on a fin start at 1.68.
 inline constexpr double kMaxStalkAspect = 1.5;

@@ -172,7 +172,10 @@ TEST(Shape, MirrorSymmetryFindsTheAxisBesideACrank) {
   const ShapeCues cues = MeasureShapeCues(well, ClassifyDecals(well, 0.95));
   EXPECT_LT(cues.centred_mirror_symmetry, 0.85) << cues.ToJson().dump();
   EXPECT_GE(cues.mirror_symmetry, 0.9) << cues.ToJson().dump();
-  EXPECT_EQ(ChooseObjectShape(cues), ShapePrior::kExtrude) << cues.ToJson().dump();
+  EXPECT_FALSE(IsProfile(cues)) << cues.ToJson().dump();
+  // Seen from the front; its posts and roof leave most of its box empty: revolved run by run.
+  EXPECT_LT(cues.box_fill, kSparseBoxFill) << cues.ToJson().dump();
+  EXPECT_EQ(ChooseObjectShape(cues), ShapePrior::kRevolve) << cues.ToJson().dump();
 }
 
 }  // namespace
