@@ -335,8 +335,8 @@ Asset3D InflateDrawing(const Drawing& input, const InflateOptions& options, Lift
   }
   const Drawing& drawing = sealed ? *sealed : input;
   if (options.depth_model == DepthModel::kObject) {
-    // A box seen from the front is as deep as a fraction of the geometric mean of its width and
-    // height, one seen side-on (a vehicle) as a multiple of its height (issue 16's measurements).
+    // A box seen from the front is as deep as a fraction of a weighted mean of its width and
+    // height (box_depth_height_weight), one seen side-on (a vehicle) as a multiple of its height.
     InflateOptions object_options = options;
     const double e = options.box_depth_height_weight;
     double box_depth = options.box_depth * std::pow(double(bbox.width), 1 - e) * std::pow(double(bbox.height), e);

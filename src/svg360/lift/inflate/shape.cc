@@ -367,14 +367,15 @@ ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
                   cues.straight_outline, cues.box_fill, cues.aspect, cues.mirror_symmetry);
     return decide(ShapePrior::kExtrude);
   }
-  if (frontal && cues.straight_outline >= 0.4 && !rounded_solid && !cues.drawn_as_lines && cues.box_fill < kSparseBoxFill) {
+  const bool straight_front = frontal && cues.straight_outline >= 0.4 && !rounded_solid;
+  if (straight_front && !cues.drawn_as_lines && cues.box_fill < kSparseBoxFill) {
     std::snprintf(text, sizeof text,
                   "seen from the front (mirror symmetry %.2f >= %.2f), straight outline %.2f >= 0.40 but sparse (box fill "
                   "%.2f < %.2f): revolved run by run",
                   cues.mirror_symmetry, kFrontalSymmetry, cues.straight_outline, cues.box_fill, kSparseBoxFill);
     return decide(ShapePrior::kRevolve);
   }
-  if (frontal && cues.straight_outline >= 0.4 && !rounded_solid) {
+  if (straight_front) {
     std::snprintf(text, sizeof text, "seen from the front (mirror symmetry %.2f >= %.2f), straight outline %.2f >= 0.40: a box",
                   cues.mirror_symmetry, kFrontalSymmetry, cues.straight_outline);
     return decide(ShapePrior::kExtrude);

@@ -87,7 +87,7 @@ inline constexpr double kLongProfileAspect = 2.0;
 // stool, a table, a lamp on its stand, a dock, a potion) is revolved, each run along a row about
 // its own centre, rather than made one box: its parts want depths of their own, as wide as each
 // is. Chosen on the corpus' train packs under gt3d's floor (docs/corpus.md); line icons keep
-// their box (their table, IsShortBoxyLineProfile).
+// their box (the corpus has none; their rules were set on a table of Lucide icons, docs/lift.md).
 inline constexpr double kSparseBoxFill = 0.7;
 // A profile standing on one stalk is revolved (a tree) only up to this aspect (width over
 // height): the train packs' trees and lamps reach 1.03, their long animals on a fin start at 1.68.
