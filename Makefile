@@ -98,7 +98,7 @@ PER_PACK ?= 40
 TRAIN_PACKS = $(shell awk -F'\t' '$$7 == "ok" && $$6 == "train" {print $$4}' bench/corpus/cases.tsv | sort -u)
 fit-depth-prior: build
 	$(BUILD)/svg360 corpus $(CLONE) -o $(CORPUS)-train --per-pack $(PER_PACK) $(addprefix --packs ,$(TRAIN_PACKS))
-	$(BUILD)/svg360 bench-3d $(CORPUS)-train --rows no-depth-prior --rows depth:0.5 --rows depth:0.71 --rows depth:1.41 --rows depth:2 \
+	$(BUILD)/svg360 bench-3d $(CORPUS)-train --rows no-depth-prior --rows depth:0.25 --rows depth:0.35 --rows depth:0.5 --rows depth:0.71 --rows depth:1.41 --rows depth:2 \
 	  --report '' --json $(BUILD)/depth-prior-train.json --sheets ''
 	/usr/bin/python3 scripts/fit-depth-prior.py --row no-depth-prior $(BUILD)/depth-prior-train.json
 

@@ -34,7 +34,7 @@ MODIFIERS = {"small", "large", "big", "tiny", "huge", "medium", "double", "singl
              "open", "closed", "broken", "round", "square", "first", "short", "long", "old", "new", "evil",
              "fire", "burnt", "hard", "soft", "light", "dark", "left", "right", "top", "bottom", "half", "full",
              "empty", "variant", "type", "version", "and", "the", "with", "svg", "icon"}
-GRID = [math.log(0.5) + i * math.log(4) / 40 for i in range(41)]  # log factors 0.5 .. 2
+GRID = [math.log(0.25) + i * math.log(8) / 60 for i in range(61)]  # log factors 0.25 .. 2 (kDepthPriorRange)
 
 
 def table_word(word):

@@ -15,8 +15,8 @@ namespace svg360 {
 
 class Document;
 
-// The factors the fit tried (bench-3d rows depth:0.5 to depth:2); a name's factor stays within them.
-inline constexpr double kDepthPriorRange[2] = {0.5, 2.0};
+// The factors the fit tried (bench-3d rows depth:0.25 to depth:2); a name's factor stays within them.
+inline constexpr double kDepthPriorRange[2] = {0.25, 2.0};
 
 struct DepthPrior {
   std::string name;                // what the drawing is called (see DrawingName)
