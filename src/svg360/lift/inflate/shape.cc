@@ -402,6 +402,13 @@ ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
                   cues.mirror_symmetry, cues.symmetric_bands);
     return decide(ShapePrior::kRevolve);
   }
+  if (frontal && cues.symmetric_bands < 0.8 && !rounded_solid && cues.box_fill >= kFilledCurvedFront) {
+    std::snprintf(text, sizeof text,
+                  "seen from the front (mirror symmetry %.2f), curved outline but filling its box (box fill %.2f >= "
+                  "%.2f: a house, a bonfire): revolved run by run",
+                  cues.mirror_symmetry, cues.box_fill, kFilledCurvedFront);
+    return decide(ShapePrior::kRevolve);
+  }
   if (frontal && cues.symmetric_bands < 0.8 && !rounded_solid) {
     std::snprintf(text, sizeof text,
                   "seen from the front (mirror symmetry %.2f), curved outline, no bands, not a rounded solid: round "

@@ -178,6 +178,18 @@ TEST(Shape, MirrorSymmetryFindsTheAxisBesideACrank) {
   EXPECT_EQ(ChooseObjectShape(cues), ShapePrior::kRevolve) << cues.ToJson().dump();
 }
 
+// A frontal drawing with a curved outline that fills its box (a traced house: balconies and eaves
+// break its straight runs) is revolved run by run; one that leaves most of its box empty (a double
+// axe) stays round. Cues of the corpus' buildings_pack_3 2Story and rpg_items Axe_Double_Golden.
+TEST(Shape, ACurvedFrontFillingItsBoxIsRevolvedAndASparseOneIsRound) {
+  const ShapeCues house = CuesOf(0.94, 0.0, 0.38, 0.88, 0.79, 0.63, 0.92);
+  const ShapeCues axe = CuesOf(0.88, 0.05, 0.09, 0.53, 0.33, 0.05, 0.41);
+  std::string reason;
+  EXPECT_EQ(ChooseObjectShape(house, &reason), ShapePrior::kRevolve) << reason;
+  EXPECT_NE(reason.find("filling its box"), std::string::npos) << reason;
+  EXPECT_EQ(ChooseObjectShape(axe, &reason), ShapePrior::kRound) << reason;
+}
+
 // A profile on a wide base (a shed, a rock: what stands on its lowest rows spans most of its
 // width) is revolved run by run; a profile on legs (an animal: its feet span about half its
 // width) stays round.
