@@ -25,7 +25,6 @@ nlohmann::json ShapeCues::ToJson() const {
           {"box_fill", box_fill},
           {"quarter_turn_symmetry", quarter_turn_symmetry},
           {"aspect", aspect},
-          {"footprint", footprint},
           {"drawn_as_lines", drawn_as_lines}};
 }
 
@@ -269,21 +268,6 @@ double DominantColor(const cv::Mat& raster) {
   return foreground ? double(top) / double(foreground) : 0;
 }
 
-// ShapeCues::footprint: the span of the silhouette's bottom rows over the box's width.
-double Footprint(const cv::Mat& silhouette, const cv::Rect& box) {
-  const int band = std::max(1, int(std::lround(0.04 * box.height)));
-  int left = box.x + box.width, right = box.x - 1;
-  for (int y = box.y + box.height - band; y < box.y + box.height; ++y) {
-    const uint8_t* row = silhouette.ptr<uint8_t>(y);
-    for (int x = box.x; x < box.x + box.width; ++x)
-      if (row[x]) {
-        left = std::min(left, x);
-        right = std::max(right, x);
-      }
-  }
-  return right >= left ? double(right - left + 1) / box.width : 0;
-}
-
 }  // namespace
 
 ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal_root) {
@@ -300,7 +284,6 @@ ShapeCues MeasureShapeCues(const Drawing& drawing, const std::vector<int>& decal
   cues.straight_outline = StraightOutline(silhouette);
   ConvexityAndBoxFill(silhouette, box, cues);
   cues.aspect = box.height > 0 ? double(box.width) / box.height : 0;
-  cues.footprint = Footprint(silhouette, box);
   cues.quarter_turn_symmetry = QuarterTurnIou(silhouette(box));
   cues.dominant_color = DominantColor(drawing.raster);
   cues.drawn_as_lines = drawing.solidified_lines;
@@ -402,13 +385,6 @@ ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
                   cues.mirror_symmetry, cues.symmetric_bands);
     return decide(ShapePrior::kRevolve);
   }
-  if (frontal && cues.symmetric_bands < 0.8 && !rounded_solid && cues.box_fill >= kFilledCurvedFront) {
-    std::snprintf(text, sizeof text,
-                  "seen from the front (mirror symmetry %.2f), curved outline but filling its box (box fill %.2f >= "
-                  "%.2f: a house, a bonfire): revolved run by run",
-                  cues.mirror_symmetry, cues.box_fill, kFilledCurvedFront);
-    return decide(ShapePrior::kRevolve);
-  }
   if (frontal && cues.symmetric_bands < 0.8 && !rounded_solid) {
     std::snprintf(text, sizeof text,
                   "seen from the front (mirror symmetry %.2f), curved outline, no bands, not a rounded solid: round "
@@ -423,13 +399,6 @@ ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason) {
                   cues.symmetric_bands >= 0.8 ? "symmetric bands but a quarter turn leaves it as it is (a disc seen face on)"
                                               : "convex and not filling its box (a rounded solid)");
     return decide(ShapePrior::kInflate);
-  }
-  if (cues.footprint >= kWideFootprint) {
-    std::snprintf(text, sizeof text,
-                  "a profile (mirror symmetry %.2f < %.2f) on a wide base (footprint %.2f >= %.2f: a building, a rock): "
-                  "revolved run by run",
-                  cues.mirror_symmetry, kFrontalSymmetry, cues.footprint, kWideFootprint);
-    return decide(ShapePrior::kRevolve);
   }
   std::snprintf(text, sizeof text, "a profile (mirror symmetry %.2f < %.2f): round (a torso as deep as it is tall)",
                 cues.mirror_symmetry, kFrontalSymmetry);

@@ -51,10 +51,6 @@ struct ShapeCues {
   // The silhouette's bounding box width over its height (not in [0, 1]): a vehicle seen from the
   // side is long and low.
   double aspect = 0;
-  // How much of the box's width what stands on its lowest rows (the bottom 4 %, one row at least)
-  // spans, from its leftmost to its rightmost pixel: near 1 for a building, a rock or a bed on its
-  // legs at both ends, about 0.5 for an animal on its legs, small for a tree on its trunk.
-  double footprint = 0;
   // A line icon (Drawing::solidified_lines): its straight runs are drawn straight on purpose, so
   // a convex polygon is a box, not a rounded solid, and a boxy profile is a box on wheels.
   bool drawn_as_lines = false;
@@ -74,11 +70,10 @@ ShapePrior ChooseShape(const ShapeCues& cues, std::string* reason = nullptr);
 // convex without filling its box (a half coconut: a rounded solid) or, filled, sparse (box fill
 // < kSparseBoxFill: revolved run by run); with symmetric horizontal
 // bands (a burger, a cake) it is revolved, unless its outline is as symmetric under a quarter
-// turn (>= 0.9: a disc seen face on, whose depth revolving would make its width); a curved one
-// filling its box (>= kFilledCurvedFront) is revolved run by run; a rounded solid or such a disc
-// is inflated; any other frontal drawing (curved, no bands: a double axe, a trophy) is round, so each part is as deep as it is wide; a profile on a wide base (footprint
-// >= kWideFootprint) is revolved run by run; any other profile is round (a torso as deep as it is
-// tall, legs as deep as they are wide). The rules were set on the 20 gt3d models
+// turn (>= 0.9: a disc seen face on, whose depth revolving would make its width); a rounded
+// solid or such a disc is inflated; any other frontal drawing (curved, no bands: a double axe,
+// a trophy) is round, so each part is as deep as it is wide; any other profile is round (a torso
+// as deep as it is tall, legs as deep as they are wide). The rules were set on the 20 gt3d models
 // (docs/lift.md says how, and what each gained). LiftObjectSurface may still revolve a profile
 // standing on a single stalk (a tree).
 ShapePrior ChooseObjectShape(const ShapeCues& cues, std::string* reason = nullptr);
@@ -94,17 +89,6 @@ inline constexpr double kLongProfileAspect = 2.0;
 // is. Chosen on the corpus' train packs under gt3d's floor (docs/corpus.md); line icons keep
 // their box (the corpus has none; their rules were set on a table of Lucide icons, docs/lift.md).
 inline constexpr double kSparseBoxFill = 0.7;
-// A frontal drawing whose outline is not straight (a traced house's balconies and eaves, a
-// bonfire's logs) but fills at least this share of its box is revolved run by run, not made round
-// (round made each storey or log a tube as deep as it is wide). On the train packs every such case
-// filling 0.72 or more gained (buildings 0.58-0.72 -> 0.79-0.84); the knight, armour and watch
-// towers at 0.54-0.60 are mixed (docs/corpus.md).
-inline constexpr double kFilledCurvedFront = 0.7;
-// A profile whose footprint reaches this (a building, a rock, a stump, a bonfire: it stands on a
-// wide base, not on legs) is revolved run by run rather than made round: seen from any side it is
-// as wide as from the front. Chosen leave-pack-out on the train packs (docs/corpus.md); their
-// animals stand on 0.42 to 0.61 of their width.
-inline constexpr double kWideFootprint = 0.8;
 // A profile standing on one stalk is revolved (a tree) only up to this aspect (width over
 // height): the train packs' trees and lamps reach 1.03, their long animals on a fin start at 1.68.
 inline constexpr double kMaxStalkAspect = 1.5;

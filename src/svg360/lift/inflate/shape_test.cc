@@ -178,38 +178,5 @@ TEST(Shape, MirrorSymmetryFindsTheAxisBesideACrank) {
   EXPECT_EQ(ChooseObjectShape(cues), ShapePrior::kRevolve) << cues.ToJson().dump();
 }
 
-// A frontal drawing with a curved outline that fills its box (a traced house: balconies and eaves
-// break its straight runs) is revolved run by run; one that leaves most of its box empty (a double
-// axe) stays round. Cues of the corpus' buildings_pack_3 2Story and rpg_items Axe_Double_Golden.
-TEST(Shape, ACurvedFrontFillingItsBoxIsRevolvedAndASparseOneIsRound) {
-  const ShapeCues house = CuesOf(0.94, 0.0, 0.38, 0.88, 0.79, 0.63, 0.92);
-  const ShapeCues axe = CuesOf(0.88, 0.05, 0.09, 0.53, 0.33, 0.05, 0.41);
-  std::string reason;
-  EXPECT_EQ(ChooseObjectShape(house, &reason), ShapePrior::kRevolve) << reason;
-  EXPECT_NE(reason.find("filling its box"), std::string::npos) << reason;
-  EXPECT_EQ(ChooseObjectShape(axe, &reason), ShapePrior::kRound) << reason;
-}
-
-// A profile on a wide base (a shed, a rock: what stands on its lowest rows spans most of its
-// width) is revolved run by run; a profile on legs (an animal: its feet span about half its
-// width) stays round.
-TEST(Shape, AProfileOnAWideBaseIsRevolvedAndOneOnLegsIsRound) {
-  const Drawing shed = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
-      <path d="M5 90 L95 90 L95 60 L60 20 L40 45 L5 50 Z" fill="#8d6e63"/></svg>)SVG");
-  const ShapeCues shed_cues = MeasureShapeCues(shed, ClassifyDecals(shed, 0.95));
-  EXPECT_TRUE(IsProfile(shed_cues)) << shed_cues.ToJson().dump();
-  EXPECT_GE(shed_cues.footprint, 0.98) << shed_cues.ToJson().dump();
-  std::string reason;
-  EXPECT_EQ(ChooseObjectShape(shed_cues, &reason), ShapePrior::kRevolve) << reason;
-  EXPECT_NE(reason.find("wide base"), std::string::npos) << reason;
-  const Drawing animal = FromText(R"SVG(<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 100 100">
-      <ellipse cx="50" cy="45" rx="40" ry="18" fill="#795548"/><circle cx="88" cy="25" r="10" fill="#795548"/>
-      <rect x="20" y="55" width="6" height="35" fill="#795548"/><rect x="65" y="55" width="6" height="35" fill="#795548"/></svg>)SVG");
-  const ShapeCues animal_cues = MeasureShapeCues(animal, ClassifyDecals(animal, 0.95));
-  EXPECT_TRUE(IsProfile(animal_cues)) << animal_cues.ToJson().dump();
-  EXPECT_NEAR(animal_cues.footprint, 51.0 / 88.0, 0.03) << animal_cues.ToJson().dump();
-  EXPECT_EQ(ChooseObjectShape(animal_cues), ShapePrior::kRound) << animal_cues.ToJson().dump();
-}
-
 }  // namespace
 }  // namespace svg360
