@@ -160,6 +160,32 @@ TEST(Shape, AutoChoiceMatchesTheHandMadeTableOnTheDevSet) {
   EXPECT_GE(accuracy, 0.75) << wrong.str();
 }
 
+// The object model's rule never revolves what is not round about a vertical axis
+// (tests/data/not_revolved.tsv: side-on vehicles and animals, a butterfly).
+TEST(Shape, ThingsThatAreNotRoundAboutAnAxisAreNotRevolved) {
+  SVG360_SKIP_WITHOUT_SHARED_DATA("dev");
+  std::ifstream table(testing::SourceDir() / "tests/data/not_revolved.tsv");
+  ASSERT_TRUE(table) << "tests/data/not_revolved.tsv missing";
+  std::string line;
+  int checked = 0;
+  while (std::getline(table, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string folder, file;
+    fields >> folder >> file;
+    const auto path = testing::SharedDataDir() / folder / file;
+    if (!std::filesystem::exists(path)) continue;
+    InputOptions input;
+    input.size = 256;
+    const Drawing d = LoadDrawing(path, input);
+    const ShapeCues cues = MeasureShapeCues(d, ClassifyDecals(d, 0.95));
+    std::string reason;
+    EXPECT_NE(ChooseObjectShape(cues, &reason), ShapePrior::kRevolve) << folder << "/" << file << ": " << reason;
+    ++checked;
+  }
+  EXPECT_GE(checked, 8) << "the drawings of tests/data/not_revolved.tsv are missing from " << testing::SharedDataDir();
+}
+
 // A crank beside a well moves its bounding box's centre off the well's axis: the mirror symmetry
 // is measured about the best axis near the centre, the centred one about the box's centre.
 TEST(Shape, MirrorSymmetryFindsTheAxisBesideACrank) {
